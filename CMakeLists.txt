@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.25)
+project(wiper VERSION 0.1.0 DESCRIPTION "Learn, plan and wipe: firmware for a torque-controlled arm"
+        LANGUAGES C CXX ASM)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+set(WIPER_BOARD "host" CACHE STRING "Board folder under board/ to build for")
+option(WIPER_SANITIZE "Host build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+# Warnings for the project's own code. Eigen and CppUTest come in as SYSTEM includes.
+add_library(wiper_warnings INTERFACE)
+target_compile_options(wiper_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wundef -Wcast-qual -Wpointer-arith -Wimplicit-fallthrough
+  -Wnon-virtual-dtor -Wconversion -Wsign-conversion -Wdouble-promotion -Wnull-dereference
+  -Wextra-semi -Werror)
+
+if(WIPER_SANITIZE)
+  if(CMAKE_CROSSCOMPILING)
+    message(FATAL_ERROR "WIPER_SANITIZE is a host option")
+  endif()
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# One set of Eigen settings for host and target (struct layout and checks must agree everywhere).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+add_library(wiper_eigen INTERFACE)
+target_link_libraries(wiper_eigen INTERFACE Eigen3::Eigen)
+get_target_property(wiper_eigen_include Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+target_include_directories(wiper_eigen SYSTEM INTERFACE ${wiper_eigen_include})
+target_compile_definitions(wiper_eigen INTERFACE
+  EIGEN_MPL2_ONLY
+  EIGEN_DONT_VECTORIZE          # same code and layout on host and Cortex-M
+  EIGEN_MAX_ALIGN_BYTES=0       # no over-aligned members: host structs match target structs
+  EIGEN_STACK_ALLOCATION_LIMIT=16384  # a fixed matrix above 16 KiB is a compile error
+  $<IF:$<BOOL:${CMAKE_CROSSCOMPILING}>,EIGEN_NO_MALLOC,EIGEN_RUNTIME_NO_MALLOC>)
+# eigen_assert must be defined before any Eigen header: force-include the project's definition.
+target_compile_options(wiper_eigen INTERFACE
+  "$<$<COMPILE_LANGUAGE:CXX>:-include${CMAKE_SOURCE_DIR}/algo/include/algo/eigen_config.hpp>")
+
+add_subdirectory(algo)
+add_subdirectory(hal)
+add_subdirectory(board)
+add_subdirectory(firmware)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

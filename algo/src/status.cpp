@@ -1,0 +1,27 @@
+#include "algo/status.hpp"
+
+namespace wiper {
+
+const char* to_string(Status status) {
+  switch (status) {
+    case Status::ok:
+      return "ok";
+    case Status::non_finite_input:
+      return "non_finite_input";
+    case Status::empty_input:
+      return "empty_input";
+    case Status::out_of_range:
+      return "out_of_range";
+    case Status::over_capacity:
+      return "over_capacity";
+    case Status::degenerate_input:
+      return "degenerate_input";
+    case Status::invalid_state:
+      return "invalid_state";
+    case Status::timeout:
+      return "timeout";
+  }
+  return "unknown_status";
+}
+
+}  // namespace wiper

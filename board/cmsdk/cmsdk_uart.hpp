@@ -1,0 +1,36 @@
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "hal/byte_transport.hpp"
+
+namespace wiper::board {
+
+/// Arm CMSDK APB UART (Cortex-M System Design Kit TRM, DDI 0479, 4.3): one byte of TX and RX
+/// buffering, polled. write() and read() never block: they move what the UART can take now.
+class CmsdkUart final : public hal::ByteTransport {
+ public:
+  explicit constexpr CmsdkUart(std::uintptr_t base) : base_(base) {}
+
+  /// Enables TX and RX at pclk_hz / baud_divisor baud. The TRM requires a divisor of at
+  /// least 16; false (and the UART untouched) otherwise.
+  bool start(std::uint32_t baud_divisor);
+
+  /// Bytes a sender overran (RX overrun) since start; the UART has no room to keep them.
+  std::uint32_t rx_overruns() const { return rx_overruns_; }
+
+ private:
+  std::size_t do_write(std::span<const std::byte> bytes) override;
+  std::size_t do_read(std::span<std::byte> buffer) override;
+
+  volatile std::uint32_t& reg(std::uintptr_t offset) const {
+    return *reinterpret_cast<volatile std::uint32_t*>(base_ + offset);
+  }
+
+  std::uintptr_t base_;
+  std::uint32_t rx_overruns_ = 0;
+};
+
+}  // namespace wiper::board

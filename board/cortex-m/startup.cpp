@@ -1,0 +1,164 @@
+#include "startup.hpp"
+
+#include <cstdint>
+
+#include "cortex_m_registers.hpp"
+#include "hal/console_stream.hpp"
+#include "semihosting.hpp"
+
+// Symbols from board/cortex-m/sections.ld.
+extern "C" {
+extern std::uint32_t __stack_start;
+extern std::uint32_t __stack_end;
+extern std::uint32_t _sidata;
+extern std::uint32_t _sdata;
+extern std::uint32_t _edata;
+extern std::uint32_t _sbss;
+extern std::uint32_t _ebss;
+using InitFunction = void (*)();
+extern InitFunction __preinit_array_start[];
+extern InitFunction __preinit_array_end[];
+extern InitFunction __init_array_start[];
+extern InitFunction __init_array_end[];
+}
+
+// Calling ::main from C++ is ill-formed; bind to the symbol instead.
+extern "C" int wiper_application_main() asm("main");
+
+namespace wiper::board::cortex_m {
+namespace {
+
+constexpr std::uint32_t kStackPaint = 0x57495052u;  // "WIPR"
+
+std::uint32_t* current_stack_pointer() {
+  std::uint32_t* sp;
+  asm volatile("mov %0, sp" : "=r"(sp));
+  return sp;
+}
+
+void print_register(hal::ConsoleStream& out, const char* name, std::uint32_t value) {
+  out << "  " << name << " = " << hal::Hex{value} << '\n';
+}
+
+}  // namespace
+
+StackUsage stack_usage() {
+  const std::uint32_t* word = &__stack_start;
+  while (word < &__stack_end && *word == kStackPaint) {
+    ++word;
+  }
+  const auto size = static_cast<std::uint32_t>(
+      reinterpret_cast<std::uintptr_t>(&__stack_end) - reinterpret_cast<std::uintptr_t>(&__stack_start));
+  const auto used = static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(&__stack_end) -
+                                               reinterpret_cast<std::uintptr_t>(word));
+  return {used, size};
+}
+
+bool stack_overflowed() { return __stack_start != kStackPaint; }
+
+void fatal_exit(ExitCode code) {
+  console().flush();
+  semihosting::exit(static_cast<int>(code));
+}
+
+}  // namespace wiper::board::cortex_m
+
+using namespace wiper::board;
+
+extern "C" [[noreturn]] void Reset_Handler() {
+  using namespace cortex_m;
+#if defined(__ARM_FP)
+  // The FPU must be on before the first floating-point instruction (else a NOCP UsageFault).
+  reg(kScbCpacr) = reg(kScbCpacr) | kCpacrCp10Cp11Full;
+  asm volatile("dsb\n\tisb" ::: "memory");
+#endif
+  // Paint the free stack below us so the high-water mark can be measured later.
+  for (std::uint32_t* word = &__stack_start; word < current_stack_pointer() - 16; ++word) {
+    *word = kStackPaint;
+  }
+  const std::uint32_t* source = &_sidata;
+  for (std::uint32_t* word = &_sdata; word < &_edata;) {
+    *word++ = *source++;
+  }
+  for (std::uint32_t* word = &_sbss; word < &_ebss;) {
+    *word++ = 0u;
+  }
+  // Static constructors (newlib's __libc_init_array needs crti's _init: iterate ourselves).
+  for (InitFunction* f = __preinit_array_start; f < __preinit_array_end; ++f) {
+    (*f)();
+  }
+  for (InitFunction* f = __init_array_start; f < __init_array_end; ++f) {
+    (*f)();
+  }
+  wiper::board::exit(wiper_application_main());
+}
+
+// Called by HardFault_Handler with the exception frame the core pushed (r0-r3, r12, lr, pc, xpsr).
+extern "C" [[noreturn]] __attribute__((used)) void wiper_report_hard_fault(
+    const std::uint32_t* frame) {
+  using namespace cortex_m;
+  console().flush();
+  wiper::hal::ConsoleStream out(console());
+  out << "\n*** HardFault\n";
+  print_register(out, "CFSR ", reg(kScbCfsr));
+  print_register(out, "HFSR ", reg(kScbHfsr));
+  print_register(out, "MMFAR", reg(kScbMmfar));
+  print_register(out, "BFAR ", reg(kScbBfar));
+  print_register(out, "PC   ", frame[6]);
+  print_register(out, "LR   ", frame[5]);
+  print_register(out, "xPSR ", frame[7]);
+  print_register(out, "R0   ", frame[0]);
+  if (stack_overflowed()) {
+    out << "  (the stack has overflowed)\n";
+  }
+  fatal_exit(ExitCode::hard_fault);
+}
+
+// Picks the stack the fault was taken on (EXC_RETURN bit 2) and hands its frame over.
+extern "C" __attribute__((naked)) void HardFault_Handler() {
+  asm volatile(
+      "tst lr, #4\n\t"
+      "ite eq\n\t"
+      "mrseq r0, msp\n\t"
+      "mrsne r0, psp\n\t"
+      "b wiper_report_hard_fault\n\t");
+}
+
+extern "C" [[noreturn]] void Default_Handler() {
+  std::uint32_t ipsr;
+  asm volatile("mrs %0, ipsr" : "=r"(ipsr));
+  console().flush();
+  wiper::hal::ConsoleStream(console()) << "\n*** unexpected exception " << ipsr << '\n';
+  cortex_m::fatal_exit(ExitCode::unexpected_interrupt);
+}
+
+extern "C" void SysTick_Handler();
+
+namespace {
+
+using Handler = void (*)();
+constexpr int kExternalInterrupts = 48;  // covers the MPS2 FPGA images' interrupt lines
+
+struct VectorTable {
+  const void* initial_stack_pointer;
+  Handler core[15];
+  Handler external[kExternalInterrupts];
+};
+
+}  // namespace
+
+// ARMv7-M B1.5.3: word 0 is the initial SP, then Reset, NMI, HardFault, MemManage, BusFault,
+// UsageFault, four reserved, SVCall, DebugMonitor, reserved, PendSV, SysTick, then the IRQs.
+extern "C" __attribute__((section(".isr_vector"), used)) const VectorTable wiper_vector_table = {
+    &__stack_end,
+    {Reset_Handler, Default_Handler, HardFault_Handler, Default_Handler, Default_Handler,
+     Default_Handler, nullptr, nullptr, nullptr, nullptr, Default_Handler, Default_Handler, nullptr,
+     Default_Handler, SysTick_Handler},
+    {
+#define WIPER_DEFAULT_8                                                                        \
+  Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,          \
+      Default_Handler, Default_Handler, Default_Handler
+        WIPER_DEFAULT_8, WIPER_DEFAULT_8, WIPER_DEFAULT_8, WIPER_DEFAULT_8, WIPER_DEFAULT_8,
+        WIPER_DEFAULT_8,
+#undef WIPER_DEFAULT_8
+    }};

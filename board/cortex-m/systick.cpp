@@ -1,0 +1,44 @@
+#include "systick.hpp"
+
+#include "cortex_m_registers.hpp"
+
+namespace {
+// Written only by the SysTick exception; a 32-bit aligned read is atomic on ARMv7-M.
+volatile std::uint32_t g_tick_count = 0;
+}  // namespace
+
+extern "C" void SysTick_Handler() { g_tick_count = g_tick_count + 1u; }
+
+namespace wiper::board {
+
+bool SysTickSource::start(std::uint32_t core_hz, std::uint32_t rate_hz) {
+  if (rate_hz == 0 || core_hz % rate_hz != 0) {
+    return false;
+  }
+  const std::uint32_t reload = core_hz / rate_hz - 1u;
+  if (reload == 0 || reload > cortex_m::kSystRvrMax) {
+    return false;
+  }
+  using namespace cortex_m;
+  reg(kSystCsr) = 0;
+  reg(kSystRvr) = reload;
+  reg(kSystCvr) = 0;
+  reg(kSystCsr) = kSystCsrEnable | kSystCsrTickInt | kSystCsrClkSourceCore;
+  rate_hz_ = rate_hz;
+  return true;
+}
+
+std::uint32_t SysTickSource::do_now() const { return g_tick_count; }
+
+std::uint32_t SysTickSource::do_wait_next() {
+  if (rate_hz_ == 0) {
+    return g_tick_count;  // not started: there is no tick to wait for
+  }
+  const std::uint32_t start = g_tick_count;
+  while (g_tick_count == start) {
+    asm volatile("wfi");
+  }
+  return g_tick_count;
+}
+
+}  // namespace wiper::board

@@ -1,0 +1,112 @@
+#include <time.h>
+
+#include <array>
+#include <cstddef>
+#include <cstdio>
+#include <cstdlib>
+
+#include "algo/assert.hpp"
+#include "board/board.hpp"
+
+namespace wiper::board {
+namespace {
+
+constexpr std::uint32_t kControlRateHz = 1000;
+
+class StdoutConsole final : public hal::Console {
+ private:
+  void do_write(const char* text, std::size_t length) override {
+    std::fwrite(text, 1, length, stdout);
+  }
+  void do_flush() override { std::fflush(stdout); }
+};
+
+std::uint64_t monotonic_ns() {
+  timespec now{};
+  clock_gettime(CLOCK_MONOTONIC, &now);
+  return static_cast<std::uint64_t>(now.tv_sec) * 1'000'000'000u +
+         static_cast<std::uint64_t>(now.tv_nsec);
+}
+
+/// Milliseconds of CLOCK_MONOTONIC since init(), wrapping at 2^32 like SysTick's count.
+class MonotonicTicks final : public hal::TickSource {
+ public:
+  void start() { origin_ns_ = monotonic_ns(); }
+
+ private:
+  std::uint32_t do_now() const override {
+    return static_cast<std::uint32_t>((monotonic_ns() - origin_ns_) / 1'000'000u);
+  }
+  std::uint32_t do_rate_hz() const override { return kControlRateHz; }
+  std::uint32_t do_wait_next() override {
+    const std::uint32_t start = do_now();
+    std::uint32_t current = start;
+    while (current == start) {
+      const timespec pause{0, 100'000};  // 0.1 ms
+      nanosleep(&pause, nullptr);
+      current = do_now();
+    }
+    return current;
+  }
+
+  std::uint64_t origin_ns_ = 0;
+};
+
+/// What is written can be read back: stands in for a UART with its TX wired to its RX.
+class LoopbackSerial final : public hal::ByteTransport {
+ private:
+  std::size_t do_write(std::span<const std::byte> bytes) override {
+    std::size_t written = 0;
+    while (written < bytes.size() && count_ < buffer_.size()) {
+      buffer_[(head_ + count_) % buffer_.size()] = bytes[written++];
+      ++count_;
+    }
+    return written;
+  }
+  std::size_t do_read(std::span<std::byte> out) override {
+    std::size_t read = 0;
+    while (read < out.size() && count_ > 0) {
+      out[read++] = buffer_[head_];
+      head_ = (head_ + 1) % buffer_.size();
+      --count_;
+    }
+    return read;
+  }
+
+  std::array<std::byte, 256> buffer_{};
+  std::size_t head_ = 0;
+  std::size_t count_ = 0;
+};
+
+StdoutConsole g_console;
+MonotonicTicks g_ticks;
+LoopbackSerial g_serial;
+
+constexpr BoardInfo kInfo{"host", "host", "double", 0};
+
+}  // namespace
+
+void init() { g_ticks.start(); }
+const BoardInfo& info() { return kInfo; }
+hal::Console& console() { return g_console; }
+hal::TickSource& ticks() { return g_ticks; }
+hal::ByteTransport& serial() { return g_serial; }
+StackUsage stack_usage() { return {0, 0}; }
+
+void exit(int status) {
+  g_console.flush();
+  std::exit(status);
+}
+
+}  // namespace wiper::board
+
+namespace wiper {
+
+// Weak: the host unit-test runner replaces it with one that fails the current test.
+__attribute__((weak)) void assertion_failed(const char* expression, const char* file, int line) {
+  std::fflush(stdout);
+  std::fprintf(stderr, "\n*** assertion failed: %s\n    at %s:%d\n", expression, file, line);
+  std::_Exit(static_cast<int>(board::ExitCode::assertion_failed));
+}
+
+}  // namespace wiper

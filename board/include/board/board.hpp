@@ -1,0 +1,61 @@
+#pragma once
+
+#include <cstdint>
+
+#include "hal/byte_transport.hpp"
+#include "hal/console.hpp"
+#include "hal/tick_source.hpp"
+
+// The one interface a board offers the firmware. Exactly one board library is linked into an
+// image (chosen by WIPER_BOARD at configure time), so these are plain functions: bring-up is
+// global by nature. Everything past bring-up is handed on as hal interfaces (dependency
+// injection), so the code that uses them runs unchanged against the host mock.
+
+namespace wiper::board {
+
+/// What the board is, for banners and logs.
+struct BoardInfo {
+  const char* name;       ///< board folder name, e.g. "mps2-an386"
+  const char* cpu;        ///< e.g. "cortex-m4f"
+  const char* fpu;        ///< "none", "single" or "double"
+  std::uint32_t core_hz;  ///< core clock (0 where unknown, e.g. the host)
+};
+
+/// How much of the main stack has been touched since reset (painted at reset on target).
+struct StackUsage {
+  std::uint32_t used_bytes;
+  std::uint32_t size_bytes;
+};
+
+/// Exit statuses a board reports to QEMU (SYS_EXIT_EXTENDED) or the host shell. Test images
+/// return the number of failed tests, capped below these.
+enum class ExitCode : int {
+  success = 0,
+  assertion_failed = 100,  ///< WIPER_ASSERT / eigen_assert
+  hard_fault = 101,        ///< HardFault (the fault registers are printed first)
+  stack_overflow = 102,    ///< the stack's guard paint was overwritten
+  unexpected_interrupt = 103,
+  aborted = 104,           ///< abort() or a pure virtual call
+};
+
+/// Clocks, the control tick (1 kHz), the serial port and the console. Call once, first.
+void init();
+
+const BoardInfo& info();
+
+/// Human-readable text: semihosting in QEMU, stdout on the host.
+hal::Console& console();
+
+/// The 1 kHz control tick.
+hal::TickSource& ticks();
+
+/// The serial port (CMSDK UART0 on the MPS2 boards).
+hal::ByteTransport& serial();
+
+/// Current stack use (high-water mark on target; zero on the host, where the OS owns the stack).
+StackUsage stack_usage();
+
+/// Flushes the console and ends the program with `status` (QEMU exits with it).
+[[noreturn]] void exit(int status);
+
+}  // namespace wiper::board

@@ -1,0 +1,51 @@
+// The board interface for the QEMU-emulated Arm MPS2 boards (AN385, AN386, AN500). They share
+// the peripherals used here; what differs (CPU, name) comes from the board's board_config.hpp.
+
+#include "algo/assert.hpp"
+#include "board/board.hpp"
+#include "board_config.hpp"
+#include "cmsdk_uart.hpp"
+#include "hal/console_stream.hpp"
+#include "semihosting.hpp"
+#include "semihosting_console.hpp"
+#include "startup.hpp"
+#include "systick.hpp"
+
+namespace wiper::board {
+namespace {
+
+constexpr std::uint32_t kControlRateHz = 1000;
+constexpr std::uint32_t kUartBaudDivisor = 217;  // 25 MHz / 217 = 115200 baud
+
+constinit SemihostingConsole g_console;
+constinit SysTickSource g_ticks;
+constinit CmsdkUart g_uart{config::kUart0Base};
+
+constexpr BoardInfo kInfo{config::kName, config::kCpu, config::kFpu, config::kCoreHz};
+
+}  // namespace
+
+void init() {
+  // Both only fail for constants chosen wrongly above: an invariant, not an input.
+  const bool ticks_started = g_ticks.start(config::kCoreHz, kControlRateHz);
+  WIPER_ASSERT(ticks_started);
+  const bool uart_started = g_uart.start(kUartBaudDivisor);
+  WIPER_ASSERT(uart_started);
+}
+
+const BoardInfo& info() { return kInfo; }
+hal::Console& console() { return g_console; }
+hal::TickSource& ticks() { return g_ticks; }
+hal::ByteTransport& serial() { return g_uart; }
+StackUsage stack_usage() { return cortex_m::stack_usage(); }
+
+void exit(int status) {
+  if (cortex_m::stack_overflowed()) {
+    hal::ConsoleStream(g_console) << "\n*** stack overflow (the guard paint is gone)\n";
+    cortex_m::fatal_exit(ExitCode::stack_overflow);
+  }
+  g_console.flush();
+  semihosting::exit(status);
+}
+
+}  // namespace wiper::board
