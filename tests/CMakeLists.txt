@@ -1,1 +1,76 @@
+# Unit tests. The same sources build for the host (CppUTest, leak detection on) and for each
+# Cortex-M board (the harness in target_harness/, run inside QEMU by ctest).
 
+if(CMAKE_CROSSCOMPILING)
+  add_library(wiper_target_harness STATIC target_harness/target_test.cpp)
+  target_include_directories(wiper_target_harness PUBLIC target_harness support)
+  target_compile_definitions(wiper_target_harness PUBLIC WIPER_TARGET_TESTS)
+  target_link_libraries(wiper_target_harness PUBLIC wiper_hal wiper_board_interface
+    PRIVATE wiper_warnings)
+  add_library(wiper_test_main OBJECT target_harness/target_main.cpp)
+  target_link_libraries(wiper_test_main PUBLIC wiper_target_harness PRIVATE wiper_warnings)
+else()
+  # Debian 12's CppUTestConfig.cmake computes its prefix wrongly (/usr/lib/include), so find
+  # the headers and archives directly and describe them as imported targets.
+  find_path(WIPER_CPPUTEST_INCLUDE_DIR CppUTest/TestHarness.h REQUIRED)
+  find_library(WIPER_CPPUTEST_LIBRARY CppUTest REQUIRED)
+  find_library(WIPER_CPPUTEST_EXT_LIBRARY CppUTestExt REQUIRED)
+  add_library(wiper_cpputest STATIC IMPORTED)
+  set_target_properties(wiper_cpputest PROPERTIES IMPORTED_LOCATION ${WIPER_CPPUTEST_LIBRARY})
+  target_include_directories(wiper_cpputest SYSTEM INTERFACE ${WIPER_CPPUTEST_INCLUDE_DIR})
+  add_library(wiper_cpputest_ext STATIC IMPORTED)
+  set_target_properties(wiper_cpputest_ext PROPERTIES IMPORTED_LOCATION ${WIPER_CPPUTEST_EXT_LIBRARY})
+  target_link_libraries(wiper_cpputest_ext INTERFACE wiper_cpputest)
+  # OBJECT, not STATIC: host_assert.cpp must win over the host board's weak assertion handler.
+  add_library(wiper_test_main OBJECT support/host_main.cpp support/host_assert.cpp)
+  target_include_directories(wiper_test_main PUBLIC support)
+  target_link_libraries(wiper_test_main PUBLIC wiper_cpputest_ext wiper_algo
+    PRIVATE wiper_warnings)
+  target_compile_options(wiper_test_main PUBLIC
+    -include${CMAKE_CURRENT_SOURCE_DIR}/support/cpputest_new_macros.hpp)
+endif()
+
+set(WIPER_EXPECT_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect.cmake)
+
+# wiper_add_unit_tests(<name> SOURCES <files> LIBRARIES <libs>): one test executable (host) or
+# image (target), registered with ctest. On target ctest prepends QEMU (the emulator).
+function(wiper_add_unit_tests name)
+  cmake_parse_arguments(arg "" "" "SOURCES;LIBRARIES" ${ARGN})
+  add_executable(${name} ${arg_SOURCES})
+  target_link_libraries(${name} PRIVATE ${arg_LIBRARIES} wiper_test_main wiper_warnings)
+  wiper_image(${name})
+  if(CMAKE_CROSSCOMPILING)
+    add_test(NAME ${name} COMMAND ${name})
+  else()
+    add_test(NAME ${name} COMMAND ${name} -v)
+  endif()
+  set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS unit)
+endfunction()
+
+# wiper_add_expect_test(<name> COMMAND <args> EXIT <n|nonzero> OUTPUT <regex>...)
+function(wiper_add_expect_test name)
+  cmake_parse_arguments(arg "" "EXIT" "COMMAND;OUTPUT" ${ARGN})
+  list(JOIN arg_COMMAND "|" joined)
+  set(defines -DCOMMAND=${joined} -DEXPECT_EXIT=${arg_EXIT})
+  set(i 1)
+  foreach(regex IN LISTS arg_OUTPUT)
+    list(APPEND defines "-DEXPECT_OUTPUT_${i}=${regex}")
+    math(EXPR i "${i} + 1")
+  endforeach()
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} ${defines} -P ${WIPER_EXPECT_SCRIPT})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS platform)
+endfunction()
+
+wiper_add_unit_tests(algo_tests
+  SOURCES algo/status_test.cpp algo/result_test.cpp algo/static_vector_test.cpp
+  LIBRARIES wiper_algo)
+
+wiper_add_unit_tests(hal_tests
+  SOURCES hal/console_stream_test.cpp
+  LIBRARIES wiper_hal)
+
+wiper_add_unit_tests(board_tests
+  SOURCES board/board_test.cpp
+  LIBRARIES wiper_board_interface)
+
+add_subdirectory(platform)

@@ -36,7 +36,7 @@ set(CMAKE_C_FLAGS_INIT "${wiper_target_common_flags}")
 set(CMAKE_CXX_FLAGS_INIT "${wiper_target_common_flags} ${wiper_target_cxx_flags}")
 set(CMAKE_ASM_FLAGS_INIT "${WIPER_CPU_FLAGS}")
 set(CMAKE_EXE_LINKER_FLAGS_INIT
-    "${WIPER_CPU_FLAGS} -nostartfiles --specs=nano.specs -Wl,--gc-sections -Wl,--print-memory-usage -Wl,--no-warn-rwx-segments")
+    "-nostartfiles --specs=nano.specs -Wl,--gc-sections -Wl,--print-memory-usage -Wl,--no-warn-rwx-segments")
 
 set(CMAKE_EXECUTABLE_SUFFIX_C .elf)
 set(CMAKE_EXECUTABLE_SUFFIX_CXX .elf)

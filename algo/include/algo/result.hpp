@@ -1,6 +1,6 @@
 #pragma once
 
-#include <new>
+#include <memory>
 #include <type_traits>
 #include <utility>
 
@@ -16,14 +16,15 @@ class [[nodiscard]] Result {
   static_assert(!std::is_reference_v<T>, "Result holds values");
 
  public:
+  // construct_at, not placement new: CppUTest's leak detector makes `new` a macro in tests.
   // Implicit on purpose: `return value;` and `return Status::x;` both read naturally.
-  Result(const T& value) : status_(Status::ok) { new (&storage_.value) T(value); }
-  Result(T&& value) : status_(Status::ok) { new (&storage_.value) T(std::move(value)); }
+  Result(const T& value) : status_(Status::ok) { std::construct_at(&storage_.value, value); }
+  Result(T&& value) : status_(Status::ok) { std::construct_at(&storage_.value, std::move(value)); }
   Result(Status status) : status_(status) { WIPER_ASSERT(status != Status::ok); }
 
   Result(const Result& other) : status_(other.status_) {
     if (ok()) {
-      new (&storage_.value) T(other.storage_.value);
+      std::construct_at(&storage_.value, other.storage_.value);
     }
   }
   Result& operator=(const Result& other) {
@@ -31,7 +32,7 @@ class [[nodiscard]] Result {
       destroy();
       status_ = other.status_;
       if (ok()) {
-        new (&storage_.value) T(other.storage_.value);
+        std::construct_at(&storage_.value, other.storage_.value);
       }
     }
     return *this;
@@ -59,7 +60,7 @@ class [[nodiscard]] Result {
  private:
   void destroy() {
     if (ok()) {
-      storage_.value.~T();
+      std::destroy_at(&storage_.value);
     }
   }
 

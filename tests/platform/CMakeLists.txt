@@ -1,0 +1,67 @@
+# Platform tests: the firmware image runs and self-checks; on target, the harness, the fault
+# handlers and the no-heap gate are each shown to fail the way they must; the budgets hold.
+
+set(firmware $<TARGET_FILE:wiper-firmware>)
+if(CMAKE_CROSSCOMPILING)
+  set(qemu ${WIPER_QEMU} ${WIPER_QEMU_ARGS})
+  wiper_add_expect_test(firmware.self_check
+    COMMAND ${qemu} -serial none -kernel ${firmware}
+    EXIT 0 OUTPUT "on ${WIPER_BOARD}" "self-check passed" "stack: [0-9]+ of [0-9]+ bytes used")
+  # The UART driver, seen from outside: QEMU's UART0 is wired to stdout here.
+  wiper_add_expect_test(firmware.uart_output
+    COMMAND ${qemu} -serial stdio -kernel ${firmware}
+    EXIT 0 OUTPUT "wiper: serial port up")
+else()
+  wiper_add_expect_test(firmware.self_check
+    COMMAND ${firmware} EXIT 0 OUTPUT "on host" "self-check passed")
+endif()
+
+if(NOT CMAKE_CROSSCOMPILING)
+  add_executable(host_guard_probe host_guard_probe.cpp)
+  target_link_libraries(host_guard_probe PRIVATE wiper_test_main wiper_warnings)
+  wiper_add_expect_test(platform.host_guards_fail_tests
+    COMMAND $<TARGET_FILE:host_guard_probe> -v
+    EXIT nonzero
+    OUTPUT "LeakIsReported[^\n]*\n[^\n]*Memory leak\\(s\\) found"
+           "assertion failed: is_malloc_allowed"
+           "Errors \\(2 failures, 2 tests")
+  return()
+endif()
+
+add_executable(harness_failure_probe harness_failure_probe.cpp)
+target_link_libraries(harness_failure_probe PRIVATE wiper_test_main wiper_warnings)
+wiper_image(harness_failure_probe)
+wiper_add_expect_test(platform.harness_reports_failures
+  COMMAND ${qemu} -serial none -kernel $<TARGET_FILE:harness_failure_probe>
+  EXIT 3
+  OUTPUT "ok   Probe.Passes" "FAIL Probe.FailingCheck\n[^\n]*CHECK\\(two == 3\\) failed"
+         "LONGS_EQUAL\\(2, 3\\)\n +expected <2> but was <3>" "FAIL Probe.FailingDoubles"
+         "\n1 passed, 3 failed\n")
+
+add_executable(hard_fault_probe hard_fault_probe.cpp)
+target_link_libraries(hard_fault_probe PRIVATE wiper_warnings)
+wiper_image(hard_fault_probe)
+wiper_add_expect_test(platform.hard_fault_is_reported
+  COMMAND ${qemu} -serial none -kernel $<TARGET_FILE:hard_fault_probe>
+  EXIT 101
+  OUTPUT "\\*\\*\\* HardFault" "CFSR  = 0x00010000"  # UFSR.UNDEFINSTR
+         "HFSR  = 0x40000000"  # FORCED: escalated from UsageFault
+         "PC    = 0x[0-9a-f]+")
+
+add_executable(assert_probe assert_probe.cpp)
+target_link_libraries(assert_probe PRIVATE wiper_algo wiper_warnings)
+wiper_image(assert_probe)
+wiper_add_expect_test(platform.assertion_is_reported
+  COMMAND ${qemu} -serial none -kernel $<TARGET_FILE:assert_probe>
+  EXIT 100 OUTPUT "assertion failed: two == 3" "assert_probe.cpp:[0-9]+")
+
+# The no-heap gate must refuse an image that allocates. EXCLUDE_FROM_ALL: only this test
+# builds it, and the build is expected to fail at link time.
+add_executable(heap_probe EXCLUDE_FROM_ALL heap_probe.cpp)
+target_link_libraries(heap_probe PRIVATE wiper_warnings)
+wiper_image(heap_probe)
+wiper_add_expect_test(platform.no_heap_gate_refuses_allocation
+  COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target heap_probe
+  EXIT nonzero
+  OUTPUT "undefined reference to `__wrap_malloc'" "undefined reference to `__wrap__Znwj'")
+set_tests_properties(platform.no_heap_gate_refuses_allocation PROPERTIES RUN_SERIAL TRUE)
