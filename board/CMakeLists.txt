@@ -68,10 +68,15 @@ if(CMAKE_CROSSCOMPILING)
 endif()
 
 # Turns an executable into an image for the configured board: links the board, and on target the
-# no-heap gate, a map file and a size report after every link.
+# no-heap gate, a map file and a size report after every link. Target images are listed in the
+# global property WIPER_IMAGES for the budget checks, unless NO_BUDGET is given.
 function(wiper_image target)
+  cmake_parse_arguments(arg "NO_BUDGET" "" "" ${ARGN})
   target_link_libraries(${target} PRIVATE wiper_board)
   if(CMAKE_CROSSCOMPILING)
+    if(NOT arg_NO_BUDGET)
+      set_property(GLOBAL APPEND PROPERTY WIPER_IMAGES ${target})
+    endif()
     target_link_libraries(${target} PRIVATE wiper_no_heap)
     target_link_options(${target} PRIVATE "LINKER:-Map=$<TARGET_FILE:${target}>.map,--cref")
     add_custom_command(TARGET ${target} POST_BUILD

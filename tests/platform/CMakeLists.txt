@@ -25,6 +25,16 @@ if(NOT CMAKE_CROSSCOMPILING)
     OUTPUT "LeakIsReported[^\n]*\n[^\n]*Memory leak\\(s\\) found"
            "assertion failed: is_malloc_allowed"
            "Errors \\(2 failures, 2 tests")
+  if(WIPER_SANITIZE)
+    add_executable(sanitizer_probe sanitizer_probe.cpp)
+    target_link_libraries(sanitizer_probe PRIVATE wiper_warnings)
+    wiper_add_expect_test(platform.ubsan_stops_undefined_behaviour
+      COMMAND $<TARGET_FILE:sanitizer_probe> ubsan
+      EXIT nonzero OUTPUT "runtime error: signed integer overflow")
+    wiper_add_expect_test(platform.asan_stops_bad_access
+      COMMAND $<TARGET_FILE:sanitizer_probe> asan
+      EXIT nonzero OUTPUT "AddressSanitizer: stack-buffer-overflow")
+  endif()
   return()
 endif()
 
@@ -59,9 +69,34 @@ wiper_add_expect_test(platform.assertion_is_reported
 # builds it, and the build is expected to fail at link time.
 add_executable(heap_probe EXCLUDE_FROM_ALL heap_probe.cpp)
 target_link_libraries(heap_probe PRIVATE wiper_warnings)
-wiper_image(heap_probe)
+wiper_image(heap_probe NO_BUDGET)
 wiper_add_expect_test(platform.no_heap_gate_refuses_allocation
   COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target heap_probe
   EXIT nonzero
   OUTPUT "undefined reference to `__wrap_malloc'" "undefined reference to `__wrap__Znwj'")
 set_tests_properties(platform.no_heap_gate_refuses_allocation PROPERTIES RUN_SERIAL TRUE)
+
+# Budgets (board/budgets.json): flash and RAM of every image, forbidden symbols, stack frames.
+find_program(WIPER_PYTHON python3 REQUIRED)
+set(budget_script ${PROJECT_SOURCE_DIR}/scripts/check_budgets.py)
+set(budget_file ${PROJECT_SOURCE_DIR}/board/budgets.json)
+get_property(images GLOBAL PROPERTY WIPER_IMAGES)
+foreach(image IN LISTS images)
+  add_test(NAME budget.${image}
+    COMMAND ${WIPER_PYTHON} ${budget_script} image --budgets ${budget_file} --board ${WIPER_BOARD}
+            --elf $<TARGET_FILE:${image}> --size ${CMAKE_SIZE} --nm ${CMAKE_NM})
+  set_tests_properties(budget.${image} PROPERTIES LABELS budget)
+endforeach()
+add_test(NAME budget.stack_frames
+  COMMAND ${WIPER_PYTHON} ${budget_script} stack --budgets ${budget_file}
+          --objects ${CMAKE_BINARY_DIR}/algo ${CMAKE_BINARY_DIR}/hal ${CMAKE_BINARY_DIR}/board
+                    ${CMAKE_BINARY_DIR}/firmware)
+set_tests_properties(budget.stack_frames PROPERTIES LABELS budget)
+wiper_add_expect_test(platform.budget_check_refuses_overrun
+  COMMAND ${WIPER_PYTHON} ${budget_script} image --budgets ${CMAKE_CURRENT_SOURCE_DIR}/tiny_budgets.json
+          --board ${WIPER_BOARD} --elf $<TARGET_FILE:wiper-firmware> --size ${CMAKE_SIZE} --nm ${CMAKE_NM}
+  EXIT 1 OUTPUT "flash [0-9]+ of 1024 bytes [^\n]*OVER BUDGET" "ram [0-9]+ of 1024 bytes [^\n]*OVER BUDGET")
+wiper_add_expect_test(platform.stack_check_refuses_large_frames
+  COMMAND ${WIPER_PYTHON} ${budget_script} stack --budgets ${CMAKE_CURRENT_SOURCE_DIR}/tiny_budgets.json
+          --objects ${CMAKE_BINARY_DIR}/firmware
+  EXIT 1 OUTPUT "OVER BUDGET: [^\n]*check_linear_algebra")
