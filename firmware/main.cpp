@@ -12,8 +12,7 @@ int main() {
   out << "wiper " << WIPER_VERSION << " on " << info.name << " (" << info.cpu << ", FPU "
       << info.fpu << ")\n";
 
-  const bool passed =
-      firmware::run_self_check(board::console(), board::ticks(), board::serial());
+  const bool passed = firmware::run_self_check(board::console(), board::ticks(), board::serial());
 
   const board::StackUsage stack = board::stack_usage();
   if (stack.size_bytes > 0) {

@@ -25,8 +25,9 @@ bool report(hal::ConsoleStream& out, std::string_view name, bool passed) {
 }
 
 bool check_statics(hal::ConsoleStream& out) {
-  return report(out, "static init (.data, .bss, constructors)",
-                g_data_word == 0x5EED1234u && g_bss_word == 0u && g_constructed.marker == 0xC0FFEEu);
+  return report(
+      out, "static init (.data, .bss, constructors)",
+      g_data_word == 0x5EED1234u && g_bss_word == 0u && g_constructed.marker == 0xC0FFEEu);
 }
 
 // Waits for `count` ticks, giving up after a bounded number of polls (a stopped timer must

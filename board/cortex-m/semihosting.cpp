@@ -22,7 +22,9 @@ std::uintptr_t call(std::uintptr_t operation, const void* argument) {
 
 }  // namespace
 
-void write0(const char* text) { call(kSysWrite0, text); }
+void write0(const char* text) {
+  call(kSysWrite0, text);
+}
 
 void exit(int status) {
   const std::uintptr_t block[2] = {kAdpStoppedApplicationExit, static_cast<std::uintptr_t>(status)};

@@ -1,5 +1,7 @@
 #include "startup.hpp"
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 
 #include "cortex_m_registers.hpp"
@@ -47,14 +49,16 @@ StackUsage stack_usage() {
   while (word < &__stack_end && *word == kStackPaint) {
     ++word;
   }
-  const auto size = static_cast<std::uint32_t>(
-      reinterpret_cast<std::uintptr_t>(&__stack_end) - reinterpret_cast<std::uintptr_t>(&__stack_start));
+  const auto size = static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(&__stack_end) -
+                                               reinterpret_cast<std::uintptr_t>(&__stack_start));
   const auto used = static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(&__stack_end) -
                                                reinterpret_cast<std::uintptr_t>(word));
   return {used, size};
 }
 
-bool stack_overflowed() { return __stack_start != kStackPaint; }
+bool stack_overflowed() {
+  return __stack_start != kStackPaint;
+}
 
 void fatal_exit(ExitCode code) {
   console().flush();
@@ -137,13 +141,21 @@ extern "C" void SysTick_Handler();
 namespace {
 
 using Handler = void (*)();
-constexpr int kExternalInterrupts = 48;  // covers the MPS2 FPGA images' interrupt lines
+constexpr std::size_t kExternalInterrupts = 48;  // covers the MPS2 FPGA images' interrupt lines
 
 struct VectorTable {
   const void* initial_stack_pointer;
   Handler core[15];
-  Handler external[kExternalInterrupts];
+  std::array<Handler, kExternalInterrupts> external;
 };
+
+constexpr std::array<Handler, kExternalInterrupts> all_default_handlers() {
+  std::array<Handler, kExternalInterrupts> handlers{};
+  for (Handler& handler : handlers) {
+    handler = Default_Handler;
+  }
+  return handlers;
+}
 
 }  // namespace
 
@@ -154,11 +166,4 @@ extern "C" __attribute__((section(".isr_vector"), used)) const VectorTable wiper
     {Reset_Handler, Default_Handler, HardFault_Handler, Default_Handler, Default_Handler,
      Default_Handler, nullptr, nullptr, nullptr, nullptr, Default_Handler, Default_Handler, nullptr,
      Default_Handler, SysTick_Handler},
-    {
-#define WIPER_DEFAULT_8                                                                        \
-  Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,          \
-      Default_Handler, Default_Handler, Default_Handler
-        WIPER_DEFAULT_8, WIPER_DEFAULT_8, WIPER_DEFAULT_8, WIPER_DEFAULT_8, WIPER_DEFAULT_8,
-        WIPER_DEFAULT_8,
-#undef WIPER_DEFAULT_8
-    }};
+    all_default_handlers()};

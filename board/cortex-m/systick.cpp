@@ -7,7 +7,9 @@ namespace {
 volatile std::uint32_t g_tick_count = 0;
 }  // namespace
 
-extern "C" void SysTick_Handler() { g_tick_count = g_tick_count + 1u; }
+extern "C" void SysTick_Handler() {
+  g_tick_count = g_tick_count + 1u;
+}
 
 namespace wiper::board {
 
@@ -28,7 +30,9 @@ bool SysTickSource::start(std::uint32_t core_hz, std::uint32_t rate_hz) {
   return true;
 }
 
-std::uint32_t SysTickSource::do_now() const { return g_tick_count; }
+std::uint32_t SysTickSource::do_now() const {
+  return g_tick_count;
+}
 
 std::uint32_t SysTickSource::do_wait_next() {
   if (rate_hz_ == 0) {

@@ -86,12 +86,24 @@ constexpr BoardInfo kInfo{"host", "host", "double", 0};
 
 }  // namespace
 
-void init() { g_ticks.start(); }
-const BoardInfo& info() { return kInfo; }
-hal::Console& console() { return g_console; }
-hal::TickSource& ticks() { return g_ticks; }
-hal::ByteTransport& serial() { return g_serial; }
-StackUsage stack_usage() { return {0, 0}; }
+void init() {
+  g_ticks.start();
+}
+const BoardInfo& info() {
+  return kInfo;
+}
+hal::Console& console() {
+  return g_console;
+}
+hal::TickSource& ticks() {
+  return g_ticks;
+}
+hal::ByteTransport& serial() {
+  return g_serial;
+}
+StackUsage stack_usage() {
+  return {0, 0};
+}
 
 void exit(int status) {
   g_console.flush();

@@ -33,11 +33,21 @@ void init() {
   WIPER_ASSERT(uart_started);
 }
 
-const BoardInfo& info() { return kInfo; }
-hal::Console& console() { return g_console; }
-hal::TickSource& ticks() { return g_ticks; }
-hal::ByteTransport& serial() { return g_uart; }
-StackUsage stack_usage() { return cortex_m::stack_usage(); }
+const BoardInfo& info() {
+  return kInfo;
+}
+hal::Console& console() {
+  return g_console;
+}
+hal::TickSource& ticks() {
+  return g_ticks;
+}
+hal::ByteTransport& serial() {
+  return g_uart;
+}
+StackUsage stack_usage() {
+  return cortex_m::stack_usage();
+}
 
 void exit(int status) {
   if (cortex_m::stack_overflowed()) {

@@ -61,7 +61,8 @@ ConsoleStream& ConsoleStream::operator<<(Decimal decimal) {
   if (value == 0.0) {
     return *this << '0';
   }
-  const int significant = decimal.significant < 1 ? 1 : (decimal.significant > 9 ? 9 : decimal.significant);
+  const int significant =
+      decimal.significant < 1 ? 1 : (decimal.significant > 9 ? 9 : decimal.significant);
 
   // Normalise to [1, 10) and round to `significant` digits. Diagnostics only: the repeated
   // scaling may cost the last digit for extreme exponents.

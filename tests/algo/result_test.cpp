@@ -24,9 +24,7 @@ wiper::Result<int> halve_even(int value) {
 
 }  // namespace
 
-TEST_GROUP(Result) {
-  void setup() { Tracked::live = 0; }
-};
+TEST_GROUP(Result){};
 
 TEST(Result, CarriesAValue) {
   const wiper::Result<int> result = halve_even(10);
@@ -44,6 +42,7 @@ TEST(Result, CarriesTheReasonForNoValue) {
 }
 
 TEST(Result, ConstructsAndDestroysItsValueExactlyOnce) {
+  Tracked::live = 0;
   {
     wiper::Result<Tracked> holding(Tracked(7));
     LONGS_EQUAL(1, Tracked::live);

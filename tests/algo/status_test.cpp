@@ -23,7 +23,9 @@ constexpr NamedStatus kAllStatuses[] = {
     {wiper::Status::timeout, "timeout"},
 };
 
-wiper::Status fails_with(wiper::Status status) { return status; }
+wiper::Status fails_with(wiper::Status status) {
+  return status;
+}
 
 wiper::Status try_twice(wiper::Status first, wiper::Status second, int& steps) {
   WIPER_TRY(fails_with(first));

@@ -36,9 +36,10 @@ __attribute__((noinline)) std::uint32_t touch_stack(std::size_t bytes) {
 
 }  // namespace
 
-TEST_GROUP(Board) {
-  void setup() { wiper::board::init(); }
-};
+TEST_GROUP(Board){void setup(){wiper::board::init();
+}
+}
+;
 
 TEST(Board, DescribesItself) {
   const wiper::board::BoardInfo& info = wiper::board::info();

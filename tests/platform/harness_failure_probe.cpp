@@ -5,7 +5,9 @@
 
 TEST_GROUP(Probe){};
 
-TEST(Probe, Passes) { CHECK(1 + 1 == 2); }
+TEST(Probe, Passes) {
+  CHECK(1 + 1 == 2);
+}
 
 TEST(Probe, FailingCheck) {
   const int two = 2;
@@ -13,6 +15,10 @@ TEST(Probe, FailingCheck) {
   FAIL("a failed CHECK must end the test before this line");
 }
 
-TEST(Probe, FailingEqual) { LONGS_EQUAL(2, 3); }
+TEST(Probe, FailingEqual) {
+  LONGS_EQUAL(2, 3);
+}
 
-TEST(Probe, FailingDoubles) { DOUBLES_EQUAL(1.0, 1.5, 0.25); }
+TEST(Probe, FailingDoubles) {
+  DOUBLES_EQUAL(1.0, 1.5, 0.25);
+}

@@ -5,7 +5,9 @@
 
 namespace {
 
-__attribute__((noinline)) int overflow(int value) { return value + 1; }
+__attribute__((noinline)) int overflow(int value) {
+  return value + 1;
+}
 
 __attribute__((noinline)) int read_past(int index) {
   volatile int values[4] = {1, 2, 3, 4};

@@ -14,5 +14,7 @@
 #include <CppUTest/TestHarness.h>
 
 // Lets CHECK_EQUAL print a Status by name on the host, as the target harness does.
-inline SimpleString StringFrom(wiper::Status status) { return wiper::to_string(status); }
+inline SimpleString StringFrom(wiper::Status status) {
+  return wiper::to_string(status);
+}
 #endif

@@ -32,19 +32,25 @@ Registration::Registration(TestCase& test) {
   s.last = &test;
 }
 
-void count_check() { ++state().checks; }
+void count_check() {
+  ++state().checks;
+}
 
-bool current_test_failed() { return state().current_failed; }
+bool current_test_failed() {
+  return state().current_failed;
+}
 
 hal::ConsoleStream& begin_failure(const char* file, int line) {
   RunState& s = state();
   s.current_failed = true;
-  *s.out << "FAIL " << s.current->group << '.' << s.current->name << "\n    " << file << ':'
-         << line << ": ";
+  *s.out << "FAIL " << s.current->group << '.' << s.current->name << "\n    " << file << ':' << line
+         << ": ";
   return *s.out;
 }
 
-void end_failure() { state().console->write("\n"); }
+void end_failure() {
+  state().console->write("\n");
+}
 
 bool doubles_equal(double expected, double actual, double tolerance) {
   // Same rules as CppUTest's doubles_equal: NaN never matches; equal infinities do.

@@ -94,77 +94,76 @@ struct TestGroupBase {
 };
 }  // namespace wiper::test
 
-#define TEST(group, name)                                                                        \
-  struct WiperTest_##group##_##name final : WiperTestGroup_##group {                            \
-    void testBody();                                                                             \
-  };                                                                                             \
-  static void wiper_test_run_##group##_##name() {                                                \
-    WiperTest_##group##_##name test;                                                             \
-    test.setup();                                                                                \
-    if (!::wiper::test::current_test_failed()) {                                                 \
-      test.testBody();                                                                           \
-    }                                                                                            \
-    test.teardown();                                                                             \
-  }                                                                                              \
-  static ::wiper::test::TestCase wiper_test_case_##group##_##name{                               \
-      #group, #name, __FILE__, __LINE__, &wiper_test_run_##group##_##name};                      \
-  static const ::wiper::test::Registration wiper_test_registration_##group##_##name{             \
-      wiper_test_case_##group##_##name};                                                         \
+#define TEST(group, name)                                                            \
+  struct WiperTest_##group##_##name final : WiperTestGroup_##group {                 \
+    void testBody();                                                                 \
+  };                                                                                 \
+  static void wiper_test_run_##group##_##name() {                                    \
+    WiperTest_##group##_##name test;                                                 \
+    test.setup();                                                                    \
+    if (!::wiper::test::current_test_failed()) {                                     \
+      test.testBody();                                                               \
+    }                                                                                \
+    test.teardown();                                                                 \
+  }                                                                                  \
+  static ::wiper::test::TestCase wiper_test_case_##group##_##name{                   \
+      #group, #name, __FILE__, __LINE__, &wiper_test_run_##group##_##name};          \
+  static const ::wiper::test::Registration wiper_test_registration_##group##_##name{ \
+      wiper_test_case_##group##_##name};                                             \
   void WiperTest_##group##_##name::testBody()
 
-#define WIPER_TEST_FAIL(...)                                                \
-  do {                                                                      \
-    ::wiper::test::begin_failure(__FILE__, __LINE__) << __VA_ARGS__;        \
-    ::wiper::test::end_failure();                                           \
-    return;                                                                 \
+#define WIPER_TEST_FAIL(...)                                         \
+  do {                                                               \
+    ::wiper::test::begin_failure(__FILE__, __LINE__) << __VA_ARGS__; \
+    ::wiper::test::end_failure();                                    \
+    return;                                                          \
   } while (false)
 
-#define CHECK_TEXT(condition, text)                                         \
-  do {                                                                      \
-    ::wiper::test::count_check();                                           \
-    if (!(condition)) {                                                     \
-      WIPER_TEST_FAIL("CHECK(" #condition ") failed: " << text);            \
-    }                                                                       \
+#define CHECK_TEXT(condition, text)                              \
+  do {                                                           \
+    ::wiper::test::count_check();                                \
+    if (!(condition)) {                                          \
+      WIPER_TEST_FAIL("CHECK(" #condition ") failed: " << text); \
+    }                                                            \
   } while (false)
 
-#define CHECK(condition)                                                    \
-  do {                                                                      \
-    ::wiper::test::count_check();                                           \
-    if (!(condition)) {                                                     \
-      WIPER_TEST_FAIL("CHECK(" #condition ") failed");                      \
-    }                                                                       \
+#define CHECK(condition)                               \
+  do {                                                 \
+    ::wiper::test::count_check();                      \
+    if (!(condition)) {                                \
+      WIPER_TEST_FAIL("CHECK(" #condition ") failed"); \
+    }                                                  \
   } while (false)
 
 #define CHECK_TRUE(condition) CHECK(condition)
 #define CHECK_FALSE(condition) CHECK(!(condition))
 #define FAIL(text) WIPER_TEST_FAIL("FAIL: " << text)
 
-#define WIPER_CHECK_EQUAL_AS(expression, expected_value, actual_value, equal)            \
-  do {                                                                                   \
-    ::wiper::test::count_check();                                                        \
-    const auto& wiper_expected_ = (expected_value);                                      \
-    const auto& wiper_actual_ = (actual_value);                                          \
-    if (!(equal)) {                                                                      \
-      ::wiper::test::report_not_equal(__FILE__, __LINE__, expression, wiper_expected_,   \
-                                      wiper_actual_);                                    \
-      return;                                                                            \
-    }                                                                                    \
+#define WIPER_CHECK_EQUAL_AS(expression, expected_value, actual_value, equal)          \
+  do {                                                                                 \
+    ::wiper::test::count_check();                                                      \
+    const auto& wiper_expected_ = (expected_value);                                    \
+    const auto& wiper_actual_ = (actual_value);                                        \
+    if (!(equal)) {                                                                    \
+      ::wiper::test::report_not_equal(__FILE__, __LINE__, expression, wiper_expected_, \
+                                      wiper_actual_);                                  \
+      return;                                                                          \
+    }                                                                                  \
   } while (false)
 
-#define CHECK_EQUAL(expected, actual)                                                 \
-  WIPER_CHECK_EQUAL_AS("CHECK_EQUAL(" #expected ", " #actual ")", expected, actual,   \
+#define CHECK_EQUAL(expected, actual)                                               \
+  WIPER_CHECK_EQUAL_AS("CHECK_EQUAL(" #expected ", " #actual ")", expected, actual, \
                        wiper_expected_ == wiper_actual_)
-#define LONGS_EQUAL(expected, actual)                                                 \
-  WIPER_CHECK_EQUAL_AS("LONGS_EQUAL(" #expected ", " #actual ")",                     \
+#define LONGS_EQUAL(expected, actual)                                                    \
+  WIPER_CHECK_EQUAL_AS("LONGS_EQUAL(" #expected ", " #actual ")",                        \
                        static_cast<long long>(expected), static_cast<long long>(actual), \
                        wiper_expected_ == wiper_actual_)
-#define UNSIGNED_LONGS_EQUAL(expected, actual)                                        \
-  WIPER_CHECK_EQUAL_AS("UNSIGNED_LONGS_EQUAL(" #expected ", " #actual ")",            \
-                       static_cast<unsigned long long>(expected),                     \
-                       static_cast<unsigned long long>(actual),                       \
-                       wiper_expected_ == wiper_actual_)
-#define STRCMP_EQUAL(expected, actual)                                                \
-  WIPER_CHECK_EQUAL_AS("STRCMP_EQUAL(" #expected ", " #actual ")",                    \
+#define UNSIGNED_LONGS_EQUAL(expected, actual)                             \
+  WIPER_CHECK_EQUAL_AS("UNSIGNED_LONGS_EQUAL(" #expected ", " #actual ")", \
+                       static_cast<unsigned long long>(expected),          \
+                       static_cast<unsigned long long>(actual), wiper_expected_ == wiper_actual_)
+#define STRCMP_EQUAL(expected, actual)                                                       \
+  WIPER_CHECK_EQUAL_AS("STRCMP_EQUAL(" #expected ", " #actual ")",                           \
                        static_cast<const char*>(expected), static_cast<const char*>(actual), \
                        ::wiper::test::strings_equal(wiper_expected_, wiper_actual_))
 

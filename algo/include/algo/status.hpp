@@ -6,29 +6,31 @@ namespace wiper {
 
 /// Why an operation did not happen. Every function that takes outside data returns one of these
 /// (or a Result carrying one) and leaves its state unchanged when it is not `ok`.
-enum class [[nodiscard]] Status : std::uint8_t {
-  ok = 0,
-  non_finite_input,  ///< a NaN or an infinity where a finite number is needed
-  empty_input,       ///< no data where some is needed
-  out_of_range,      ///< a value outside its documented range
-  over_capacity,     ///< more data than the static capacity chosen at compile time
-  degenerate_input,  ///< finite and in range, but geometrically or numerically degenerate
-  invalid_state,     ///< the call is not allowed in the object's current state
-  timeout,           ///< something did not happen in time
+enum class [[nodiscard]] Status : std::uint8_t{
+    ok = 0,
+    non_finite_input,  ///< a NaN or an infinity where a finite number is needed
+    empty_input,       ///< no data where some is needed
+    out_of_range,      ///< a value outside its documented range
+    over_capacity,     ///< more data than the static capacity chosen at compile time
+    degenerate_input,  ///< finite and in range, but geometrically or numerically degenerate
+    invalid_state,     ///< the call is not allowed in the object's current state
+    timeout,           ///< something did not happen in time
 };
 
 /// A stable, human-readable name (the enumerator's name), for logs and the console.
 const char* to_string(Status status);
 
-inline constexpr bool is_ok(Status status) { return status == Status::ok; }
+inline constexpr bool is_ok(Status status) {
+  return status == Status::ok;
+}
 
 }  // namespace wiper
 
 /// Returns the status from the enclosing function if `expression` is not ok.
-#define WIPER_TRY(expression)                                  \
-  do {                                                         \
-    const ::wiper::Status wiper_try_status_ = (expression);    \
-    if (wiper_try_status_ != ::wiper::Status::ok) {            \
-      return wiper_try_status_;                                \
-    }                                                          \
+#define WIPER_TRY(expression)                               \
+  do {                                                      \
+    const ::wiper::Status wiper_try_status_ = (expression); \
+    if (wiper_try_status_ != ::wiper::Status::ok) {         \
+      return wiper_try_status_;                             \
+    }                                                       \
   } while (false)

@@ -35,7 +35,7 @@ enum class ExitCode : int {
   hard_fault = 101,        ///< HardFault (the fault registers are printed first)
   stack_overflow = 102,    ///< the stack's guard paint was overwritten
   unexpected_interrupt = 103,
-  aborted = 104,           ///< abort() or a pure virtual call
+  aborted = 104,  ///< abort() or a pure virtual call
 };
 
 /// Clocks, the control tick (1 kHz), the serial port and the console. Call once, first.
