@@ -74,3 +74,8 @@ wiper_add_unit_tests(board_tests
   LIBRARIES wiper_board_interface)
 
 add_subdirectory(platform)
+
+# Benchmarks: built with everything (so they keep compiling), run by scripts/bench, never by ctest.
+add_executable(platform_bench bench/platform_bench.cpp)
+target_link_libraries(platform_bench PRIVATE wiper_algo wiper_hal wiper_warnings)
+wiper_image(platform_bench)

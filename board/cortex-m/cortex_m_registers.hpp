@@ -21,11 +21,13 @@ constexpr std::uint32_t kSystCsrClkSourceCore = 1u << 2;
 constexpr std::uint32_t kSystRvrMax = 0x00FFFFFFu;
 
 // System control block
-constexpr std::uintptr_t kScbCpacr = 0xE000ED88u;  // coprocessor access (CP10/CP11 = FPU)
-constexpr std::uintptr_t kScbCfsr = 0xE000ED28u;   // configurable fault status (MMFSR|BFSR|UFSR)
-constexpr std::uintptr_t kScbHfsr = 0xE000ED2Cu;   // HardFault status
-constexpr std::uintptr_t kScbMmfar = 0xE000ED34u;  // MemManage fault address
-constexpr std::uintptr_t kScbBfar = 0xE000ED38u;   // BusFault address
+constexpr std::uintptr_t kScbIcsr = 0xE000ED04u;    // interrupt control and state
+constexpr std::uint32_t kIcsrPendStSet = 1u << 26;  // SysTick exception pending
+constexpr std::uintptr_t kScbCpacr = 0xE000ED88u;   // coprocessor access (CP10/CP11 = FPU)
+constexpr std::uintptr_t kScbCfsr = 0xE000ED28u;    // configurable fault status (MMFSR|BFSR|UFSR)
+constexpr std::uintptr_t kScbHfsr = 0xE000ED2Cu;    // HardFault status
+constexpr std::uintptr_t kScbMmfar = 0xE000ED34u;   // MemManage fault address
+constexpr std::uintptr_t kScbBfar = 0xE000ED38u;    // BusFault address
 constexpr std::uint32_t kCpacrCp10Cp11Full = 0xFu << 20;
 
 }  // namespace wiper::board::cortex_m

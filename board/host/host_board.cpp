@@ -32,10 +32,11 @@ std::uint64_t monotonic_ns() {
 class MonotonicTicks final : public hal::TickSource {
  public:
   void start() { origin_ns_ = monotonic_ns(); }
+  std::uint64_t elapsed_ns() const { return monotonic_ns() - origin_ns_; }
 
  private:
   std::uint32_t do_now() const override {
-    return static_cast<std::uint32_t>((monotonic_ns() - origin_ns_) / 1'000'000u);
+    return static_cast<std::uint32_t>(elapsed_ns() / 1'000'000u);
   }
   std::uint32_t do_rate_hz() const override { return kControlRateHz; }
   std::uint32_t do_wait_next() override {
@@ -103,6 +104,9 @@ hal::ByteTransport& serial() {
 }
 StackUsage stack_usage() {
   return {0, 0};
+}
+std::uint64_t now_ns() {
+  return g_ticks.elapsed_ns();
 }
 
 void exit(int status) {

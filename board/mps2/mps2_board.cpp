@@ -49,6 +49,11 @@ StackUsage stack_usage() {
   return cortex_m::stack_usage();
 }
 
+std::uint64_t now_ns() {
+  static_assert(1'000'000'000u % config::kCoreHz == 0, "whole nanoseconds per core cycle");
+  return g_ticks.core_cycles() * (1'000'000'000u / config::kCoreHz);
+}
+
 void exit(int status) {
   if (cortex_m::stack_overflowed()) {
     hal::ConsoleStream(g_console) << "\n*** stack overflow (the guard paint is gone)\n";

@@ -102,3 +102,29 @@ TEST(Board, StackHighWaterMarkSeesDeepCalls) {
   UNSIGNED_LONGS_EQUAL(before.size_bytes, after.size_bytes);
 }
 #endif
+
+TEST(Board, NanosecondClockNeverStepsBack) {
+  std::uint64_t previous = wiper::board::now_ns();
+  for (int i = 0; i < 20'000; ++i) {
+    const std::uint64_t now = wiper::board::now_ns();
+    CHECK(now >= previous);
+    previous = now;
+  }
+}
+
+TEST(Board, NanosecondClockAgreesWithTheTick) {
+  wiper::hal::TickSource& ticks = wiper::board::ticks();
+  const std::uint32_t first_tick = ticks.wait_next();
+  const std::uint64_t start_ns = wiper::board::now_ns();
+  std::uint32_t tick = first_tick;
+  while (wiper::hal::ticks_between(first_tick, tick) < 20u) {
+    tick = ticks.wait_next();
+  }
+  const std::uint64_t elapsed_ns = wiper::board::now_ns() - start_ns;
+  const std::uint64_t elapsed_ticks = wiper::hal::ticks_between(first_tick, tick);
+  // Both clocks were read just after a tick edge: they agree to within one tick of 1 ms, however
+  // late a loaded machine let us see the edges.
+  CHECK(elapsed_ticks >= 20u);
+  CHECK(elapsed_ns + 1'000'000u >= elapsed_ticks * 1'000'000u);
+  CHECK(elapsed_ns <= (elapsed_ticks + 1u) * 1'000'000u);
+}

@@ -52,6 +52,11 @@ hal::TickSource& ticks();
 /// The serial port (CMSDK UART0 on the MPS2 boards).
 hal::ByteTransport& serial();
 
+/// Monotonic nanoseconds since init(), for measurements (not for control: use ticks()). On
+/// Cortex-M it is derived from SysTick (one core clock of resolution, 40 ns at 25 MHz); in QEMU
+/// it is virtual time, which under `-icount shift=0` advances exactly 1 ns per instruction.
+std::uint64_t now_ns();
+
 /// Current stack use (high-water mark on target; zero on the host, where the OS owns the stack).
 StackUsage stack_usage();
 
