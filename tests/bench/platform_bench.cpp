@@ -28,8 +28,8 @@ int main() {
     for (int i = 0; i < jacobian.size(); ++i) {
       jacobian.data()[i] = x + 0.1f * static_cast<float>(i % 7) + (i % 6 == 0 ? 1.0f : 0.0f);
     }
-    const Eigen::Matrix<float, 6, 6> jjt = jacobian * jacobian.transpose() +
-                                           0.01f * Eigen::Matrix<float, 6, 6>::Identity();
+    Eigen::Matrix<float, 6, 6> jjt = jacobian * jacobian.transpose();
+    jjt.diagonal().array() += 0.01f;  // damping, as a damped least-squares solve would add
     bench::keep(Eigen::Matrix<float, 6, 1>(jjt.ldlt().solve(Eigen::Matrix<float, 6, 1>::Ones())));
   });
   board::console().flush();
