@@ -25,7 +25,7 @@ foreach(symbol IN LISTS WIPER_ALLOCATOR_SYMBOLS)
   target_link_options(wiper_no_heap INTERFACE "LINKER:--wrap=${symbol}")
 endforeach()
 
-# The MPS2 boards share all code; each board folder adds its memory map and board_config.hpp.
+# The MPS2 boards share all code; each board folder adds its memory map, CPU and FPU.
 function(wiper_add_mps2_board board_dir)
   if(NOT CMAKE_CROSSCOMPILING)
     message(FATAL_ERROR "${WIPER_BOARD} is a Cortex-M board: configure with a cross preset (m4, m7, m3)")
@@ -42,7 +42,9 @@ function(wiper_add_mps2_board board_dir)
     ${common}/cortex-m/systick.cpp
     ${common}/cmsdk/cmsdk_uart.cpp
     ${common}/mps2/mps2_board.cpp)
-  target_include_directories(wiper_board PRIVATE ${board_dir} ${common}/cortex-m ${common}/cmsdk)
+  target_include_directories(wiper_board PRIVATE ${common}/cortex-m ${common}/cmsdk)
+  target_compile_definitions(wiper_board PRIVATE WIPER_BOARD_NAME="${WIPER_BOARD}"
+    WIPER_BOARD_CPU_NAME="${WIPER_BOARD_CPU}" WIPER_BOARD_FPU="${WIPER_BOARD_FPU}")
   target_link_libraries(wiper_board PUBLIC wiper_board_interface PRIVATE wiper_warnings)
   target_link_options(wiper_board INTERFACE
     -T${board_dir}/memory.ld -L${common}/cortex-m)

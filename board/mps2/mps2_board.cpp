@@ -1,5 +1,5 @@
 // The board interface for the QEMU-emulated Arm MPS2 boards (AN385, AN386, AN500). They share
-// the peripherals used here; what differs (CPU, name) comes from the board's board_config.hpp.
+// the peripherals used here; what differs (name, CPU, FPU) comes from the board's board.cmake.
 
 #include "algo/assert.hpp"
 #include "board/board.hpp"
