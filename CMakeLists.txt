@@ -16,7 +16,9 @@ add_library(wiper_warnings INTERFACE)
 target_compile_options(wiper_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wundef -Wcast-qual -Wpointer-arith -Wimplicit-fallthrough
   -Wnon-virtual-dtor -Wconversion -Wsign-conversion -Wdouble-promotion -Wnull-dereference
-  -Wextra-semi -Werror)
+  -Wextra-semi -Werror
+  # GCC's note that passing std::span by value changed ABI in GCC 7.1: nothing here mixes ABIs.
+  $<$<BOOL:${CMAKE_CROSSCOMPILING}>:-Wno-psabi>)
 
 if(WIPER_SANITIZE)
   if(CMAKE_CROSSCOMPILING)

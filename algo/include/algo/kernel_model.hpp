@@ -1,0 +1,127 @@
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <span>
+
+#include "result.hpp"
+#include "scalar_math.hpp"
+
+namespace wiper {
+
+/// One Gauss kernel of Eq. (6): w·exp(−½(c − h·φ)²). Its centre in phase is c/h, its width 1/h.
+template <typename Scalar>
+struct GaussKernel {
+  Scalar weight;  ///< w
+  Scalar center;  ///< c
+  Scalar width;   ///< h (a concentration: larger is narrower)
+};
+
+/// The rhythmic movement of one degree of freedom as a sum of Gauss kernels over the phase,
+/// Eq. (6): f(φ) = Σᵢ wᵢ·exp(−½(cᵢ − hᵢφ)²).
+///
+/// Eq. (6) alone is not periodic: a kernel near φ = 1 would be cut off at the wrap to 0. Here
+/// each kernel sees the nearest periodic image of φ: cᵢ − hᵢ(φ + n) with the integer n that
+/// brings φ + n within half a period of the kernel's centre cᵢ/hᵢ. With hᵢ >= kMinimumWidth a
+/// kernel is below exp(−18) ≈ 1.5e-8 of its weight half a period away (and is dropped past
+/// that), so f and df/dφ are continuous everywhere, across the wrap included.
+template <typename Scalar, std::size_t MaxKernels>
+class KernelModel {
+ public:
+  /// h >= 12 keeps a kernel's far side (half a period away, |h·½| >= 6) under the cutoff.
+  static constexpr double kMinimumWidth = 12.0;
+  /// Kernels with |c − h(φ + n)| above this contribute < exp(−18) of their weight: skipped.
+  static constexpr double kCutoff = 6.0;
+
+  /// empty_input for no kernels, over_capacity for more than MaxKernels, non_finite_input for
+  /// NaN/Inf, out_of_range for a width below kMinimumWidth.
+  static Result<KernelModel> create(std::span<const GaussKernel<Scalar>> kernels) {
+    if (kernels.empty()) {
+      return Status::empty_input;
+    }
+    if (kernels.size() > MaxKernels) {
+      return Status::over_capacity;
+    }
+    KernelModel model;
+    for (std::size_t i = 0; i < kernels.size(); ++i) {
+      const GaussKernel<Scalar>& k = kernels[i];
+      if (!is_finite(k.weight) || !is_finite(k.center) || !is_finite(k.width)) {
+        return Status::non_finite_input;
+      }
+      if (static_cast<double>(k.width) < kMinimumWidth) {
+        return Status::out_of_range;
+      }
+      // Store the centre as a phase in [0, 1): the kernel is the same for c and c + n·h.
+      double center_phase = static_cast<double>(k.center) / static_cast<double>(k.width);
+      center_phase -= static_cast<double>(static_cast<long long>(center_phase));
+      if (center_phase < 0.0) {
+        center_phase += 1.0;
+      }
+      model.weights_[i] = k.weight;
+      model.widths_[i] = k.width;
+      model.center_phases_[i] = static_cast<Scalar>(center_phase);
+    }
+    model.count_ = kernels.size();
+    return model;
+  }
+
+  /// f(φ), Eq. (6) on the nearest periodic image. φ in [0, 1).
+  Scalar evaluate(Scalar phase) const {
+    Scalar sum = Scalar(0);
+    for (std::size_t i = 0; i < count_; ++i) {
+      const Scalar argument = widths_[i] * circular_offset(center_phases_[i], phase);
+      if (abs(argument) < Scalar(kCutoff)) {
+        sum = sum + weights_[i] * exp(Scalar(-0.5) * argument * argument);
+      }
+    }
+    return sum;
+  }
+
+  /// df/dφ at φ in [0, 1).
+  Scalar derivative(Scalar phase) const {
+    Scalar sum = Scalar(0);
+    for (std::size_t i = 0; i < count_; ++i) {
+      const Scalar argument = widths_[i] * circular_offset(center_phases_[i], phase);
+      if (abs(argument) < Scalar(kCutoff)) {
+        // d/dφ of exp(−½a²) with a = h(μ − φ): exp(−½a²)·a·h
+        sum = sum + weights_[i] * exp(Scalar(-0.5) * argument * argument) * argument * widths_[i];
+      }
+    }
+    return sum;
+  }
+
+  std::size_t size() const { return count_; }
+
+  /// The kernels in Eq. (6)'s parameters, with c = h·(centre phase in [0, 1)).
+  GaussKernel<Scalar> kernel(std::size_t i) const {
+    WIPER_ASSERT(i < count_);
+    return {weights_[i], widths_[i] * center_phases_[i], widths_[i]};
+  }
+
+  /// Centre of kernel i as a phase in [0, 1).
+  Scalar center_phase(std::size_t i) const {
+    WIPER_ASSERT(i < count_);
+    return center_phases_[i];
+  }
+
+  /// The shortest signed distance μ − φ on the unit circle, in [−½, ½).
+  static Scalar circular_offset(Scalar center_phase, Scalar phase) {
+    Scalar offset = center_phase - phase;
+    if (!(offset < Scalar(0.5))) {
+      offset = offset - Scalar(1);
+    } else if (offset < Scalar(-0.5)) {
+      offset = offset + Scalar(1);
+    }
+    return offset;
+  }
+
+ private:
+  KernelModel() = default;
+
+  std::array<Scalar, MaxKernels> weights_{};
+  std::array<Scalar, MaxKernels> widths_{};
+  std::array<Scalar, MaxKernels> center_phases_{};
+  std::size_t count_ = 0;
+};
+
+}  // namespace wiper
