@@ -64,7 +64,8 @@ endfunction()
 wiper_add_unit_tests(algo_tests
   SOURCES algo/status_test.cpp algo/result_test.cpp algo/static_vector_test.cpp
           algo/phase_oscillator_test.cpp algo/ijspeert_oscillator_test.cpp
-          algo/kernel_model_test.cpp algo/kernel_fit_test.cpp
+          algo/kernel_model_test.cpp algo/kernel_fit_test.cpp algo/planar_transform_test.cpp
+          algo/second_order_filter_test.cpp algo/trajectory_generator_test.cpp
   LIBRARIES wiper_algo)
 
 wiper_add_unit_tests(hal_tests

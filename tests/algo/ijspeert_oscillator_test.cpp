@@ -11,7 +11,9 @@ namespace {
 using Oscillator = wiper::IjspeertOscillator<double>;
 
 // The parameters of Fig. 1: E₀ = 0.5, k = 2π, μ = 10, α_u = 200.
-wiper::IjspeertParameters<double> figure_one() { return {}; }
+wiper::IjspeertParameters<double> figure_one() {
+  return {};
+}
 
 Oscillator started_at_energy(double energy) {
   // All energy in z at u = 0: E = z²/2.
@@ -87,8 +89,9 @@ TEST(IjspeertOscillator, RefusesBadInput) {
   parameters.frequency = 0.0;
   CHECK_EQUAL(wiper::Status::out_of_range, Oscillator::create(parameters, 1.0, 0.0).status());
   parameters = figure_one();
-  CHECK_EQUAL(wiper::Status::non_finite_input,
-              Oscillator::create(parameters, std::numeric_limits<double>::quiet_NaN(), 0.0).status());
+  CHECK_EQUAL(
+      wiper::Status::non_finite_input,
+      Oscillator::create(parameters, std::numeric_limits<double>::quiet_NaN(), 0.0).status());
   Oscillator oscillator = started_at_energy(0.5);
   const double z = oscillator.z();
   CHECK_EQUAL(wiper::Status::non_finite_input,

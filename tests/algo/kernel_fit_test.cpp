@@ -9,15 +9,19 @@
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr std::size_t kFitSamples = 250;   // every 4th of the 1 kHz period
+constexpr std::size_t kFitSamples = 250;  // every 4th of the 1 kHz period
 constexpr std::size_t kCheckSamples = 1000;
 
 using Fit = wiper::KernelFit<double, 32>;
 using Model = Fit::Model;
 
 // The synthetic stroke: x = 0.10·cos 2πt + 0.02·cos 6πt, y = 0.05·sin 4πt, T = 1 s.
-double synthetic_x(double t) { return 0.10 * std::cos(2 * kPi * t) + 0.02 * std::cos(6 * kPi * t); }
-double synthetic_y(double t) { return 0.05 * std::sin(4 * kPi * t); }
+double synthetic_x(double t) {
+  return 0.10 * std::cos(2 * kPi * t) + 0.02 * std::cos(6 * kPi * t);
+}
+double synthetic_y(double t) {
+  return 0.05 * std::sin(4 * kPi * t);
+}
 
 // Static: the fit's buffers and the samples are too big for a test's stack on target.
 Fit g_fit;
@@ -84,11 +88,11 @@ TEST(KernelFit, FitsTheSyntheticStrokeWithTwentyFiveKernels) {
 TEST(KernelFit, MovesCentresAndWidthsTowardsAModelItCanRepresent) {
   // Samples drawn from a 6-kernel model with uneven centres and widths.
   const std::array<wiper::GaussKernel<double>, 6> truth_kernels{{{0.05, 14.0 * 0.0, 14.0},
-                                                                  {-0.02, 15.0 * 0.18, 15.0},
-                                                                  {0.04, 13.0 * 0.33, 13.0},
-                                                                  {0.01, 16.0 * 0.5, 16.0},
-                                                                  {-0.03, 14.0 * 0.66, 14.0},
-                                                                  {0.02, 15.0 * 0.84, 15.0}}};
+                                                                 {-0.02, 15.0 * 0.18, 15.0},
+                                                                 {0.04, 13.0 * 0.33, 13.0},
+                                                                 {0.01, 16.0 * 0.5, 16.0},
+                                                                 {-0.03, 14.0 * 0.66, 14.0},
+                                                                 {0.02, 15.0 * 0.84, 15.0}}};
   const Model truth = Model::create(truth_kernels).value();
   wiper::KernelFitOptions options;
   options.kernels = 6;
@@ -123,21 +127,23 @@ TEST(KernelFit, RefusesBadSamplesAndLeavesTheModelAlone) {
     phases[j] = static_cast<double>(j) / phases.size();
     values[j] = synthetic_y(phases[j]);
   }
-  CHECK_EQUAL(wiper::Status::empty_input,
-              g_fit.fit(std::span<const double>(), std::span<const double>(), options, g_model)
-                  .status());
-  CHECK_EQUAL(wiper::Status::degenerate_input,
-              g_fit.fit(std::span<const double>(phases).first(20), values, options, g_model)
-                  .status());
+  CHECK_EQUAL(
+      wiper::Status::empty_input,
+      g_fit.fit(std::span<const double>(), std::span<const double>(), options, g_model).status());
+  CHECK_EQUAL(
+      wiper::Status::degenerate_input,
+      g_fit.fit(std::span<const double>(phases).first(20), values, options, g_model).status());
   options.kernels = 14;  // 40 samples cannot pin 3·14 parameters
-  CHECK_EQUAL(wiper::Status::degenerate_input, g_fit.fit(phases, values, options, g_model).status());
+  CHECK_EQUAL(wiper::Status::degenerate_input,
+              g_fit.fit(phases, values, options, g_model).status());
   options.kernels = 33;
   CHECK_EQUAL(wiper::Status::over_capacity, g_fit.fit(phases, values, options, g_model).status());
   options.kernels = 0;
   CHECK_EQUAL(wiper::Status::out_of_range, g_fit.fit(phases, values, options, g_model).status());
   options.kernels = 10;
   values[3] = std::numeric_limits<double>::infinity();
-  CHECK_EQUAL(wiper::Status::non_finite_input, g_fit.fit(phases, values, options, g_model).status());
+  CHECK_EQUAL(wiper::Status::non_finite_input,
+              g_fit.fit(phases, values, options, g_model).status());
   values[3] = 0.0;
   phases[5] = 1.0;
   CHECK_EQUAL(wiper::Status::out_of_range, g_fit.fit(phases, values, options, g_model).status());

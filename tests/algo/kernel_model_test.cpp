@@ -19,9 +19,8 @@ double equation_six(const Kernel& k, double phase) {
 
 Model three_kernels() {
   // Centres (c/h) at 0.2, 0.55 and 0.97: the last straddles the wrap.
-  const std::array<Kernel, 3> kernels{{{0.08, 20.0 * 0.2, 20.0},
-                                       {-0.05, 30.0 * 0.55, 30.0},
-                                       {0.03, 25.0 * 0.97, 25.0}}};
+  const std::array<Kernel, 3> kernels{
+      {{0.08, 20.0 * 0.2, 20.0}, {-0.05, 30.0 * 0.55, 30.0}, {0.03, 25.0 * 0.97, 25.0}}};
   return Model::create(kernels).value();
 }
 

@@ -10,11 +10,11 @@ namespace wiper {
 /// Parameters of the limit-cycle oscillator of Ijspeert et al. [9], Eqs. (1)-(2).
 template <typename Scalar>
 struct IjspeertParameters {
-  Scalar target_energy = Scalar(0.5);        ///< E₀
-  Scalar convergence_rate = Scalar(10);      ///< μ
+  Scalar target_energy = Scalar(0.5);            ///< E₀
+  Scalar convergence_rate = Scalar(10);          ///< μ
   Scalar frequency = Scalar(6.283185307179586);  ///< k [rad/s]: the period is 2π/k
-  Scalar error_gain = Scalar(200);           ///< α_u [1/m²]
-  Scalar dt = Scalar(0.001);                 ///< integration step [s]
+  Scalar error_gain = Scalar(200);               ///< α_u [1/m²]
+  Scalar dt = Scalar(0.001);                     ///< integration step [s]
 };
 
 /// The oscillator the paper compares against (Eqs. (1)-(3)), kept as a reference. Reading
@@ -25,12 +25,11 @@ template <typename Scalar>
 class IjspeertOscillator {
  public:
   /// out_of_range unless E₀, μ, k, dt > 0 and α_u >= 0; non_finite_input for NaN/Inf.
-  static Result<IjspeertOscillator> create(const IjspeertParameters<Scalar>& parameters,
-                                           Scalar z0, Scalar u0) {
+  static Result<IjspeertOscillator> create(const IjspeertParameters<Scalar>& parameters, Scalar z0,
+                                           Scalar u0) {
     const IjspeertParameters<Scalar>& p = parameters;
-    if (!is_finite(p.target_energy) || !is_finite(p.convergence_rate) ||
-        !is_finite(p.frequency) || !is_finite(p.error_gain) || !is_finite(p.dt) ||
-        !is_finite(z0) || !is_finite(u0)) {
+    if (!is_finite(p.target_energy) || !is_finite(p.convergence_rate) || !is_finite(p.frequency) ||
+        !is_finite(p.error_gain) || !is_finite(p.dt) || !is_finite(z0) || !is_finite(u0)) {
       return Status::non_finite_input;
     }
     if (!(p.target_energy > Scalar(0)) || !(p.convergence_rate > Scalar(0)) ||
@@ -70,9 +69,9 @@ class IjspeertOscillator {
   /// with time, so the sign is flipped to make φ increase like the sawtooth oscillator's.
   Scalar phase() const {
     constexpr double kTwoPi = 6.283185307179586;
-    double turns = -std::atan2(static_cast<double>(z_),
-                               static_cast<double>(parameters_.frequency * u_)) /
-                   kTwoPi;
+    double turns =
+        -std::atan2(static_cast<double>(z_), static_cast<double>(parameters_.frequency * u_)) /
+        kTwoPi;
     if (turns < 0.0) {
       turns += 1.0;
     }

@@ -14,19 +14,19 @@ namespace wiper {
 
 /// How KernelFit works and when it stops.
 struct KernelFitOptions {
-  std::size_t kernels = 25;           ///< N
-  std::size_t max_iterations = 200;   ///< conjugate-gradient iterations (0: least squares only)
-  double relative_tolerance = 1e-9;   ///< stop when an iteration lowers the error by less
+  std::size_t kernels = 25;          ///< N
+  std::size_t max_iterations = 200;  ///< conjugate-gradient iterations (0: least squares only)
+  double relative_tolerance = 1e-9;  ///< stop when an iteration lowers the error by less
   double initial_width_per_kernel = 1.25;  ///< starting h = this·N (kernel sigma 0.8 spacing)
 };
 
 /// What a fit achieved.
 template <typename Scalar>
 struct KernelFitReport {
-  Scalar rms;                   ///< RMS of model − samples after the fit
-  Scalar least_squares_rms;     ///< RMS after the linear least-squares start
-  std::size_t iterations;       ///< conjugate-gradient iterations taken
-  std::size_t evaluations;      ///< error (and gradient) evaluations, line searches included
+  Scalar rms;                ///< RMS of model − samples after the fit
+  Scalar least_squares_rms;  ///< RMS after the linear least-squares start
+  std::size_t iterations;    ///< conjugate-gradient iterations taken
+  std::size_t evaluations;   ///< error (and gradient) evaluations, line searches included
 };
 
 /// Fits the kernel model of Eq. (6) to samples of one period, as the paper does: all wᵢ, cᵢ,
@@ -46,7 +46,8 @@ class KernelFit {
   /// empty_input (no samples), non_finite_input, out_of_range (a phase outside [0, 1), or
   /// kernels < 1), over_capacity (kernels > MaxKernels), degenerate_input (sizes differ, or
   /// fewer than 3 samples per kernel, or phases so bunched the least-squares system is singular).
-  Result<KernelFitReport<Scalar>> fit(std::span<const Scalar> phases, std::span<const Scalar> values,
+  Result<KernelFitReport<Scalar>> fit(std::span<const Scalar> phases,
+                                      std::span<const Scalar> values,
                                       const KernelFitOptions& options, Model& model) {
     WIPER_TRY(validate(phases, values, options));
     phases_ = phases;
@@ -55,8 +56,8 @@ class KernelFit {
     evaluations_ = 0;
 
     // Starting layout: evenly spaced centres, equal widths.
-    const double start_width =
-        std::max(Model::kMinimumWidth, options.initial_width_per_kernel * static_cast<double>(count_));
+    const double start_width = std::max(
+        Model::kMinimumWidth, options.initial_width_per_kernel * static_cast<double>(count_));
     width_scale_ = static_cast<Scalar>(start_width);
     double sum_squares = 0.0;
     for (const Scalar v : values) {
@@ -80,7 +81,8 @@ class KernelFit {
       const Scalar h = width_[i] * width_scale_;
       kernels[i] = {weight_[i] * weight_scale_, h * center_[i] / static_cast<Scalar>(count_), h};
     }
-    Result<Model> made = Model::create(std::span<const GaussKernel<Scalar>>(kernels.data(), count_));
+    Result<Model> made =
+        Model::create(std::span<const GaussKernel<Scalar>>(kernels.data(), count_));
     if (!made.ok()) {
       return made.status();
     }

@@ -33,6 +33,9 @@ class KernelModel {
   /// Kernels with |c − h(φ + n)| above this contribute < exp(−18) of their weight: skipped.
   static constexpr double kCutoff = 6.0;
 
+  /// An empty model (no kernels): evaluates to 0. Use create() for a real one.
+  KernelModel() = default;
+
   /// empty_input for no kernels, over_capacity for more than MaxKernels, non_finite_input for
   /// NaN/Inf, out_of_range for a width below kMinimumWidth.
   static Result<KernelModel> create(std::span<const GaussKernel<Scalar>> kernels) {
@@ -116,8 +119,6 @@ class KernelModel {
   }
 
  private:
-  KernelModel() = default;
-
   std::array<Scalar, MaxKernels> weights_{};
   std::array<Scalar, MaxKernels> widths_{};
   std::array<Scalar, MaxKernels> center_phases_{};

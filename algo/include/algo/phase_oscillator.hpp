@@ -11,11 +11,11 @@ struct PhaseOscillatorParameters {
   /// m: phase advance per control step when tracking is perfect, i.e. dt / period; in (0, 1).
   Scalar step;
   /// α_φ [1/m]: tracking errors well below 1/α_φ barely brake (the "low reaction zone").
-  /// Default 80 /m with k_φ = 4: a 2 mm lag brakes by 0.07 %, a 1 cm lag by 29 %, a 5 cm push
-  /// to 0.4 % of full speed.
-  Scalar braking_gain = Scalar(80);
+  /// Default 40 /m with k_φ = 8, a sharp knee at 2.5 cm: a 1 cm lag (the filter's lag on a fast
+  /// stroke) costs 0.07 % of the speed, 2 cm 14 %, 2.5 cm half, and a 5 cm push leaves 0.4 %.
+  Scalar braking_gain = Scalar(40);
   /// k_φ: the order of the braking effect, an integer >= 1 (the paper asks k_φ > 1).
-  int braking_order = 4;
+  int braking_order = 8;
 };
 
 /// One step of the oscillator.
