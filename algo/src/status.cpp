@@ -20,6 +20,14 @@ const char* to_string(Status status) {
       return "invalid_state";
     case Status::timeout:
       return "timeout";
+    case Status::too_few_samples:
+      return "too_few_samples";
+    case Status::too_few_cycles:
+      return "too_few_cycles";
+    case Status::constant_signal:
+      return "constant_signal";
+    case Status::non_increasing_time:
+      return "non_increasing_time";
   }
   return "unknown_status";
 }

@@ -26,7 +26,8 @@ TEST_GROUP(SecondOrderFilter){};
 TEST(SecondOrderFilter, StepResponseIsTheCriticallyDampedSolution) {
   // Eq. (8) with α = 2ω, β = ω² from rest at 0 towards 1: y(t) = 1 − (1 + ωt)·e^(−ωt).
   const double omega = 60.0;
-  Filter1 filter = Filter1::create(unlimited(2 * omega, omega * omega), Filter1::Vector(0.0)).value();
+  Filter1 filter =
+      Filter1::create(unlimited(2 * omega, omega * omega), Filter1::Vector(0.0)).value();
   for (int k = 1; k <= 300; ++k) {
     CHECK(filter.step(Filter1::Vector(1.0)) == wiper::Status::ok);
     const double t = k * 0.001;
@@ -46,9 +47,9 @@ TEST(SecondOrderFilter, StepResponseIsTheUnderdampedSolution) {
   for (int k = 1; k <= 500; ++k) {
     CHECK(filter.step(Filter1::Vector(1.0)) == wiper::Status::ok);
     const double t = k * 0.001;
-    const double expected =
-        1.0 - std::exp(-zeta * omega * t) * (std::cos(omega_d * t) +
-                                             zeta / std::sqrt(1 - zeta * zeta) * std::sin(omega_d * t));
+    const double expected = 1.0 - std::exp(-zeta * omega * t) *
+                                      (std::cos(omega_d * t) +
+                                       zeta / std::sqrt(1 - zeta * zeta) * std::sin(omega_d * t));
     DOUBLES_EQUAL(expected, filter.position()(0), 1e-12);
   }
 }
@@ -88,8 +89,9 @@ TEST(SecondOrderFilter, RefusesBadInputAndKeepsItsState) {
   p.dt = std::numeric_limits<double>::quiet_NaN();
   CHECK_EQUAL(wiper::Status::non_finite_input, Filter1::create(p, Filter1::Vector(0.0)).status());
   p = {};
-  CHECK_EQUAL(wiper::Status::non_finite_input,
-              Filter1::create(p, Filter1::Vector(std::numeric_limits<double>::infinity())).status());
+  CHECK_EQUAL(
+      wiper::Status::non_finite_input,
+      Filter1::create(p, Filter1::Vector(std::numeric_limits<double>::infinity())).status());
   Filter1 filter = Filter1::create(p, Filter1::Vector(0.25)).value();
   CHECK_EQUAL(wiper::Status::non_finite_input,
               filter.step(Filter1::Vector(std::numeric_limits<double>::quiet_NaN())));

@@ -21,6 +21,10 @@ constexpr NamedStatus kAllStatuses[] = {
     {wiper::Status::degenerate_input, "degenerate_input"},
     {wiper::Status::invalid_state, "invalid_state"},
     {wiper::Status::timeout, "timeout"},
+    {wiper::Status::too_few_samples, "too_few_samples"},
+    {wiper::Status::too_few_cycles, "too_few_cycles"},
+    {wiper::Status::constant_signal, "constant_signal"},
+    {wiper::Status::non_increasing_time, "non_increasing_time"},
 };
 
 wiper::Status fails_with(wiper::Status status) {

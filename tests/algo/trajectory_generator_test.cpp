@@ -61,8 +61,8 @@ TEST(TrajectoryGenerator, GoalIsTheTransformedModelAtTheOscillatorsPhase) {
     }
     DOUBLES_EQUAL(expected_phase, step->phase, 1e-9);
     DOUBLES_EQUAL(1.0, step->braking, 0.0);
-    const Vector expected = h.apply(Vector(models[0].evaluate(step->phase),
-                                           models[1].evaluate(step->phase)));
+    const Vector expected =
+        h.apply(Vector(models[0].evaluate(step->phase), models[1].evaluate(step->phase)));
     DOUBLES_EQUAL(expected(0), step->goal(0), 1e-15);
     DOUBLES_EQUAL(expected(1), step->goal(1), 1e-15);
   }

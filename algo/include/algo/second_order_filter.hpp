@@ -14,8 +14,8 @@ struct SecondOrderFilterParameters {
   double mass = 1.0;          ///< m [kg]
   double stiffness = 3600.0;  ///< k [N/m]: with d = 2√(k·m) critically damped at 60 rad/s,
                               ///< so y lags a moving f̃ by d/k = 33 ms
-  double dt = 0.001;        ///< control period [s]
-  double max_speed = 0.5;   ///< |ẏ| limit [m/s] over all degrees of freedom
+  double dt = 0.001;          ///< control period [s]
+  double max_speed = 0.5;     ///< |ẏ| limit [m/s] over all degrees of freedom
 };
 
 /// ÿ + α_y·ẏ + β_y·(y − f̃) = 0 with α_y = d/m, β_y = k/m (Eqs. (8)-(9)): the set-point y follows

@@ -8,13 +8,17 @@ namespace wiper {
 /// (or a Result carrying one) and leaves its state unchanged when it is not `ok`.
 enum class [[nodiscard]] Status : std::uint8_t{
     ok = 0,
-    non_finite_input,  ///< a NaN or an infinity where a finite number is needed
-    empty_input,       ///< no data where some is needed
-    out_of_range,      ///< a value outside its documented range
-    over_capacity,     ///< more data than the static capacity chosen at compile time
-    degenerate_input,  ///< finite and in range, but geometrically or numerically degenerate
-    invalid_state,     ///< the call is not allowed in the object's current state
-    timeout,           ///< something did not happen in time
+    non_finite_input,     ///< a NaN or an infinity where a finite number is needed
+    empty_input,          ///< no data where some is needed
+    out_of_range,         ///< a value outside its documented range
+    over_capacity,        ///< more data than the static capacity chosen at compile time
+    degenerate_input,     ///< finite and in range, but geometrically or numerically degenerate
+    invalid_state,        ///< the call is not allowed in the object's current state
+    timeout,              ///< something did not happen in time
+    too_few_samples,      ///< fewer samples than the method needs
+    too_few_cycles,       ///< a rhythmic recording holds less than 1.5 cycles (or none is found)
+    constant_signal,      ///< a recording that does not move
+    non_increasing_time,  ///< time stamps that do not strictly increase
 };
 
 /// A stable, human-readable name (the enumerator's name), for logs and the console.

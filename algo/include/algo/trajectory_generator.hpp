@@ -50,8 +50,7 @@ class TrajectoryGenerator {
   static Result<TrajectoryGenerator> create(const Models& models,
                                             const TrajectoryGeneratorParameters<Scalar>& parameters,
                                             const PlanarTransform<Scalar>& transform,
-                                            const Vector& start,
-                                            Scalar initial_phase = Scalar(0)) {
+                                            const Vector& start, Scalar initial_phase = Scalar(0)) {
     for (const Model& model : models) {
       if (model.size() == 0) {
         return Status::empty_input;
@@ -95,9 +94,9 @@ class TrajectoryGenerator {
     if (filtered != Status::ok) {
       return filtered;  // only if the models produced a non-finite value
     }
-    return GeneratorStep<Scalar, Dofs>{filter_.position(), filter_.velocity(), goal_,
-                                       phase->phase,       phase->braking,     phase->wrapped,
-                                       switched};
+    return GeneratorStep<Scalar, Dofs>{
+        filter_.position(), filter_.velocity(), goal_,   phase->phase,
+        phase->braking,     phase->wrapped,     switched};
   }
 
   /// Queues H for the next wrap (§III-C: the plan moves to its next copy when the oscillator
