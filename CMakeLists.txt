@@ -38,7 +38,7 @@ target_compile_definitions(wiper_eigen INTERFACE
   EIGEN_MPL2_ONLY
   EIGEN_DONT_VECTORIZE          # same code and layout on host and Cortex-M
   EIGEN_MAX_ALIGN_BYTES=0       # no over-aligned members: host structs match target structs
-  EIGEN_STACK_ALLOCATION_LIMIT=16384  # a fixed matrix above 16 KiB is a compile error
+  EIGEN_STACK_ALLOCATION_LIMIT=32768  # a fixed matrix above 32 KiB is a compile error
   $<IF:$<BOOL:${CMAKE_CROSSCOMPILING}>,EIGEN_NO_MALLOC,EIGEN_RUNTIME_NO_MALLOC>)
 # eigen_assert must be defined before any Eigen header: force-include the project's definition.
 target_compile_options(wiper_eigen INTERFACE
@@ -48,6 +48,9 @@ add_subdirectory(algo)
 add_subdirectory(hal)
 add_subdirectory(board)
 add_subdirectory(firmware)
+if(NOT CMAKE_CROSSCOMPILING)
+  add_subdirectory(tools)
+endif()
 
 include(CTest)
 if(BUILD_TESTING)

@@ -66,7 +66,7 @@ wiper_add_unit_tests(algo_tests
           algo/phase_oscillator_test.cpp algo/ijspeert_oscillator_test.cpp
           algo/kernel_model_test.cpp algo/kernel_fit_test.cpp algo/planar_transform_test.cpp
           algo/second_order_filter_test.cpp algo/trajectory_generator_test.cpp
-          algo/period_extraction_test.cpp
+          algo/period_extraction_test.cpp algo/convex_hull_test.cpp
   LIBRARIES wiper_algo)
 
 wiper_add_unit_tests(hal_tests
@@ -83,3 +83,13 @@ add_subdirectory(platform)
 add_executable(platform_bench bench/platform_bench.cpp)
 target_link_libraries(platform_bench PRIVATE wiper_algo wiper_hal wiper_warnings)
 wiper_image(platform_bench)
+
+# The `wipe` command line (host only): its contracts, on the shared recordings where present
+# (CI lays shared/ beside the clone) and on the fixtures in tools/data.
+if(NOT CMAKE_CROSSCOMPILING)
+  find_program(WIPER_PYTHON python3 REQUIRED)
+  add_test(NAME tools.wipe_learn
+    COMMAND ${WIPER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/wipe_learn_test.py
+            $<TARGET_FILE:wipe> ${PROJECT_SOURCE_DIR}/../shared/data)
+  set_tests_properties(tools.wipe_learn PROPERTIES LABELS tools TIMEOUT 300)
+endif()

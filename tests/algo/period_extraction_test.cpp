@@ -48,8 +48,8 @@ void record(const Recording& r) {
     const double t = static_cast<double>(j) / r.rate_hz;
     const double angle = 2 * kPi * (t / r.period_s + r.start_phase);
     g_t[j] = t;
-    g_x[j] = r.radius_m * std::cos(angle) + r.drift_x_m_per_s * t +
-             r.drift_curve_m_per_s2 * t * t + r.noise_m * noise.next();
+    g_x[j] = r.radius_m * std::cos(angle) + r.drift_x_m_per_s * t + r.drift_curve_m_per_s2 * t * t +
+             r.noise_m * noise.next();
     g_y[j] = r.radius_m * std::sin(angle) + 0.5 * r.drift_x_m_per_s * t + r.noise_m * noise.next();
   }
 }
@@ -67,8 +67,10 @@ double worst_distance_to_circle(double radius, double start_phase) {
   // The cycle starts where the first cut starts: at start_phase (t = 0).
   double worst = 0.0;
   for (std::size_t j = 0; j < x.size(); ++j) {
-    const double angle = 2 * kPi * (static_cast<double>(j) / static_cast<double>(x.size()) + start_phase);
-    worst = std::fmax(worst, std::hypot(x[j] - radius * std::cos(angle), y[j] - radius * std::sin(angle)));
+    const double angle =
+        2 * kPi * (static_cast<double>(j) / static_cast<double>(x.size()) + start_phase);
+    worst = std::fmax(worst,
+                      std::hypot(x[j] - radius * std::cos(angle), y[j] - radius * std::sin(angle)));
   }
   return worst;
 }

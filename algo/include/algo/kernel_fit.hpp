@@ -35,8 +35,9 @@ struct KernelFitReport {
 ///
 /// The optimisation runs in scaled coordinates (w over the signal's RMS, the centre in kernel
 /// spacings, h over its starting value) so that one step moves all three kinds alike; widths
-/// are kept >= KernelModel's minimum by projection. Work buffers are members: no heap, and a
-/// KernelFit with MaxKernels = 64 in double is about 40 KiB, so give it static storage on target.
+/// are kept >= KernelModel's minimum by projection. Work buffers are members (no heap, no large
+/// stack frames): about 16·MaxKernels² bytes in double (64 KiB for 64 kernels, 16 KiB for 32),
+/// so give a KernelFit static storage.
 template <typename Scalar, std::size_t MaxKernels>
 class KernelFit {
  public:
@@ -183,28 +184,29 @@ class KernelFit {
   // in w): (ΦᵀΦ + λI)w = Φᵀy, with a ridge λ far below the Gram matrix's scale.
   bool solve_weights() {
     const Parameters p = parameters();
-    Gram gram = Gram::Zero(static_cast<Eigen::Index>(count_), static_cast<Eigen::Index>(count_));
-    Column rhs = Column::Zero(static_cast<Eigen::Index>(count_));
-    Column row(static_cast<Eigen::Index>(count_));
+    const auto n = static_cast<Eigen::Index>(count_);
+    gram_.setZero(n, n);
+    rhs_.setZero(n);
+    row_.resize(n);
     for (std::size_t j = 0; j < phases_.size(); ++j) {
       for (std::size_t i = 0; i < count_; ++i) {
-        row(static_cast<Eigen::Index>(i)) = activation(p, i, phases_[j]).value;
+        row_(static_cast<Eigen::Index>(i)) = activation(p, i, phases_[j]).value;
       }
-      gram.noalias() += row * row.transpose();
-      rhs.noalias() += row * (values_[j] / weight_scale_);
+      gram_.noalias() += row_ * row_.transpose();
+      rhs_.noalias() += row_ * (values_[j] / weight_scale_);
     }
-    const Scalar ridge = Scalar(1e-10) * gram.trace() / static_cast<Scalar>(count_);
-    gram.diagonal().array() += ridge;
-    const Eigen::LDLT<Gram> solver(gram);
-    if (solver.info() != Eigen::Success || !solver.isPositive()) {
+    const Scalar ridge = Scalar(1e-10) * gram_.trace() / static_cast<Scalar>(count_);
+    gram_.diagonal().array() += ridge;
+    solver_.compute(gram_);
+    if (solver_.info() != Eigen::Success || !solver_.isPositive()) {
       return false;
     }
-    const Column w = solver.solve(rhs);
+    rhs_ = solver_.solve(rhs_);
     for (std::size_t i = 0; i < count_; ++i) {
-      if (!is_finite(w(static_cast<Eigen::Index>(i)))) {
+      if (!is_finite(rhs_(static_cast<Eigen::Index>(i)))) {
         return false;
       }
-      weight_[i] = w(static_cast<Eigen::Index>(i));
+      weight_[i] = rhs_(static_cast<Eigen::Index>(i));
     }
     return true;
   }
@@ -403,6 +405,11 @@ class KernelFit {
   std::array<Scalar, MaxKernels> center_{};
   std::array<Scalar, MaxKernels> width_{};
   std::array<Activation, MaxKernels> activations_{};
+  // The normal equations and their factorisation live here, not on the stack: N×N doubles.
+  Gram gram_;
+  Column rhs_;
+  Column row_;
+  Eigen::LDLT<Gram> solver_;
 };
 
 }  // namespace wiper

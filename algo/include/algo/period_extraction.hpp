@@ -32,8 +32,9 @@ struct PeriodReport {
 /// than exactly one.
 ///
 /// 1. Resample the recording on a uniform grid (linear interpolation).
-/// 2. Estimate the period from the autocorrelation of the linearly detrended signal (first
-///    peak after the first zero crossing, refined by a parabola).
+/// 2. Estimate the period from the autocorrelation of the linearly detrended signal, each lag
+///    normalised by the energy of its overlap (first peak after the first zero crossing,
+///    refined by a parabola).
 /// 3. Remove the drift (the hand moving across the table while it circles): a centred moving
 ///    average over exactly one period keeps the drift and cancels the rhythm.
 /// 4. Cut cycles at one-period steps, each boundary re-aligned by cross-correlation against
@@ -42,7 +43,7 @@ struct PeriodReport {
 ///    (remove the end-to-start mismatch linearly over the phase) and report the spread.
 ///
 /// MaxGrid bounds the resampled recording; all buffers are members (no heap): with double,
-/// about 16·Dofs·MaxGrid bytes, so give it static storage.
+/// about (16·Dofs + 16)·MaxGrid bytes, so give it static storage.
 template <typename Scalar, int Dofs, std::size_t MaxGrid, std::size_t CyclePoints>
 class PeriodExtractor {
   static_assert(Dofs >= 1 && CyclePoints >= 8, "at least one axis and 8 cycle points");
@@ -78,6 +79,7 @@ class PeriodExtractor {
     if (!(min_lag < max_lag)) {
       return Status::too_few_cycles;
     }
+    prepare_correlation();
     for (std::size_t lag = 0; lag <= static_cast<std::size_t>(max_lag) + 1; ++lag) {
       correlation_[lag] = autocorrelation(lag);
     }
@@ -102,8 +104,9 @@ class PeriodExtractor {
     }
     double closure_squared = 0.0;
     const double variability = average_cycles(cycles, closure_squared);
-    report_ = {period / rate,       cycles, variability, std::sqrt(drift_squared),
-               std::sqrt(closure_squared), periodicity};
+    report_ = {
+        period / rate, cycles, variability, std::sqrt(drift_squared), std::sqrt(closure_squared),
+        periodicity};
     return report_;
   }
 
@@ -209,7 +212,9 @@ class PeriodExtractor {
     }
   }
 
-  // Normalised autocorrelation summed over the axes at an integer lag.
+  // Autocorrelation at an integer lag, summed over the axes and normalised by the energy of
+  // the two overlapping stretches (so a perfectly periodic signal scores exactly 1 at its
+  // period, however short the recording). Needs energy_prefix_ from prepare_correlation().
   double autocorrelation(std::size_t lag) const {
     double sum = 0.0;
     for (std::size_t axis = 0; axis < kAxes; ++axis) {
@@ -217,7 +222,20 @@ class PeriodExtractor {
         sum += grid_[axis][g] * grid_[axis][g + lag];
       }
     }
-    return sum / static_cast<double>(grid_size_ - lag);
+    const double head = energy_prefix_[grid_size_ - lag];                  // samples [0, n − lag)
+    const double tail = energy_prefix_[grid_size_] - energy_prefix_[lag];  // samples [lag, n)
+    return head > 0.0 && tail > 0.0 ? sum / std::sqrt(head * tail) : 0.0;
+  }
+
+  void prepare_correlation() {
+    energy_prefix_[0] = 0.0;
+    for (std::size_t g = 0; g < grid_size_; ++g) {
+      double energy = 0.0;
+      for (std::size_t axis = 0; axis < kAxes; ++axis) {
+        energy += grid_[axis][g] * grid_[axis][g];
+      }
+      energy_prefix_[g + 1] = energy_prefix_[g] + energy;
+    }
   }
 
   // The first strong autocorrelation peak after the first zero crossing, in grid samples
@@ -236,8 +254,8 @@ class PeriodExtractor {
     for (std::size_t l = first; l <= max_lag; ++l) {
       best = std::fmax(best, correlation_[l]);
     }
-    if (!(best > 0.2 * energy)) {
-      return 0.0;  // nothing repeats
+    if (!(best > 0.2 * energy)) {  // energy = correlation at lag 0 = 1
+      return 0.0;                  // nothing repeats
     }
     for (std::size_t l = first; l <= max_lag; ++l) {
       const double r = correlation_[l];
@@ -286,8 +304,8 @@ class PeriodExtractor {
     };
     const double p0 = sample(i - 1), p1 = sample(i), p2 = sample(i + 1), p3 = sample(i + 2);
     return p1 + 0.5 * u *
-                    (p2 - p0 + u * (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3 +
-                                    u * (3.0 * (p1 - p2) + p3 - p0)));
+                    (p2 - p0 +
+                     u * (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3 + u * (3.0 * (p1 - p2) + p3 - p0)));
   }
 
   // Cross-correlation of one period starting at `start` with the first cycle.
@@ -390,6 +408,7 @@ class PeriodExtractor {
   std::array<double, kAxes> axis_variability_{};
   std::array<double, kMaxBoundaries> boundaries_{};
   std::array<double, MaxGrid + 2> correlation_{};
+  std::array<double, MaxGrid + 1> energy_prefix_{};
   std::size_t grid_size_ = 0;
   std::size_t cycle_count_ = 0;
   double grid_rate_ = 1.0;

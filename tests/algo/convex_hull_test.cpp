@@ -1,0 +1,110 @@
+#include "algo/convex_hull.hpp"
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "unit_test.hpp"
+
+namespace {
+
+using Hull = wiper::ConvexHull<double, 256>;
+using Point = Hull::Point;
+
+Hull g_hull;  // static: 6 KiB of buffers
+
+struct Noise {
+  std::uint32_t state;
+  double next() {  // xorshift32 → [−1, 1)
+    state ^= state << 13;
+    state ^= state >> 17;
+    state ^= state << 5;
+    return static_cast<double>(state) / 2147483648.0 - 1.0;
+  }
+};
+
+bool contains_point(std::span<const Point> candidates, const Point& p) {
+  for (const Point& c : candidates) {
+    if (c == p) {
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+TEST_GROUP(ConvexHull){};
+
+TEST(ConvexHull, ASquareWithPointsInsideAndOnItsEdges) {
+  const std::array<Point, 9> points{Point(0.5, 0.5), Point(1, 1),   Point(0, 0),
+                                    Point(1, 0),     Point(0.5, 0), Point(0, 1),
+                                    Point(0.2, 0.7), Point(1, 0.5), Point(0.9, 0.1)};
+  Hull::Vertices hull;
+  CHECK_EQUAL(wiper::Status::ok, g_hull.compute(points, hull));
+  UNSIGNED_LONGS_EQUAL(4, hull.size());
+  // Counter-clockwise from the lowest-leftmost corner; edge midpoints dropped.
+  CHECK(hull[0] == Point(0, 0));
+  CHECK(hull[1] == Point(1, 0));
+  CHECK(hull[2] == Point(1, 1));
+  CHECK(hull[3] == Point(0, 1));
+}
+
+TEST(ConvexHull, RandomCloudsAgainstBruteForce) {
+  Noise noise{2024u};
+  std::array<Point, 200> points{};
+  for (int trial = 0; trial < 20; ++trial) {
+    const std::size_t n = 3 + static_cast<std::size_t>(trial) * 9;
+    for (std::size_t i = 0; i < n; ++i) {
+      points[i] = Point(noise.next(), 0.4 * noise.next());
+    }
+    const std::span<const Point> cloud(points.data(), n);
+    Hull::Vertices hull;
+    CHECK_EQUAL(wiper::Status::ok, g_hull.compute(cloud, hull));
+    // Every vertex is an input point and every turn is to the left (strictly convex) ...
+    for (std::size_t i = 0; i < hull.size(); ++i) {
+      CHECK(contains_point(cloud, hull[i]));
+      const Point& a = hull[i];
+      const Point& b = hull[(i + 1) % hull.size()];
+      const Point& c = hull[(i + 2) % hull.size()];
+      CHECK(Hull::cross(a, b, c) > 0.0);
+    }
+    // ... and no input point lies outside any edge.
+    for (const Point& p : cloud) {
+      for (std::size_t i = 0; i < hull.size(); ++i) {
+        CHECK(Hull::cross(hull[i], hull[(i + 1) % hull.size()], p) >= -1e-12);
+      }
+    }
+    // Brute force: a point is a hull vertex iff some edge direction has it alone extreme;
+    // equivalently, it is not inside the hull of the others. Check that count by angles.
+    std::size_t extreme = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      bool on_hull = false;
+      for (int k = 0; k < 720 && !on_hull; ++k) {
+        const double angle = k * 3.14159265358979323846 / 360.0;
+        const Point direction(std::cos(angle), std::sin(angle));
+        bool strictly_max = true;
+        for (std::size_t j = 0; j < n && strictly_max; ++j) {
+          strictly_max = j == i || direction.dot(points[j]) < direction.dot(points[i]);
+        }
+        on_hull = strictly_max;
+      }
+      extreme += on_hull ? 1 : 0;
+    }
+    UNSIGNED_LONGS_EQUAL(extreme, hull.size());
+  }
+}
+
+TEST(ConvexHull, RefusesBadPointSets) {
+  Hull::Vertices hull;
+  CHECK_EQUAL(wiper::Status::empty_input, g_hull.compute({}, hull));
+  const std::array<Point, 3> collinear{Point(0, 0), Point(1, 1), Point(2, 2)};
+  CHECK_EQUAL(wiper::Status::degenerate_input, g_hull.compute(collinear, hull));
+  const std::array<Point, 3> nan{Point(0, 0), Point(1, std::numeric_limits<double>::quiet_NaN()),
+                                 Point(2, 0)};
+  CHECK_EQUAL(wiper::Status::non_finite_input, g_hull.compute(nan, hull));
+  static std::array<Point, 257> too_many{};
+  CHECK_EQUAL(wiper::Status::over_capacity, g_hull.compute(too_many, hull));
+  CHECK(hull.empty());
+}

@@ -1,0 +1,37 @@
+#pragma once
+
+#include <map>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace wiper::tools {
+
+/// A usage mistake (unknown option, missing value): exit status 2.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Bad input data or a failed step: exit status 1.
+struct InputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// `--name value` options of one subcommand.
+class CommandLine {
+ public:
+  /// Parses `arguments`; every option must be in `known`. Throws UsageError.
+  CommandLine(const std::vector<std::string>& arguments, const std::set<std::string>& known);
+
+  std::optional<std::string> text(const std::string& name) const;
+  std::string required_text(const std::string& name) const;
+  /// An integer option within [low, high]; `fallback` when absent. Throws UsageError.
+  long integer(const std::string& name, long fallback, long low, long high) const;
+
+ private:
+  std::map<std::string, std::string> values_;
+};
+
+}  // namespace wiper::tools

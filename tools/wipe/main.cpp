@@ -1,0 +1,49 @@
+// wipe: the host command line of wiper. Subcommands: learn (more to come: plan, frame, sim,
+// demo). Exit status: 0 done, 1 bad input, 2 usage.
+
+#include <exception>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "command_line.hpp"
+#include "learn_command.hpp"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: wipe learn --demo DEMO.csv [--kernels N] [--out primitive.json]\n";
+
+}  // namespace
+
+namespace wiper {
+
+// Host tools report a broken invariant like any other fatal error: one line, non-zero exit.
+[[noreturn]] void assertion_failed(const char* expression, const char* file, int line) {
+  std::cerr << "wipe: internal error: " << expression << " at " << file << ':' << line << '\n';
+  std::exit(3);
+}
+
+}  // namespace wiper
+
+int main(int argc, char** argv) {
+  const std::vector<std::string> arguments(argv + 1, argv + argc);
+  if (arguments.empty() || arguments[0] == "--help" || arguments[0] == "-h") {
+    std::cerr << kUsage;
+    return arguments.empty() ? 2 : 0;
+  }
+  const std::string command = arguments[0];
+  const std::vector<std::string> rest(arguments.begin() + 1, arguments.end());
+  try {
+    if (command == "learn") {
+      return wiper::tools::run_learn(rest);
+    }
+    throw wiper::tools::UsageError("unknown command '" + command + "'");
+  } catch (const wiper::tools::UsageError& error) {
+    std::cerr << "wipe " << command << ": " << error.what() << '\n' << kUsage;
+    return 2;
+  } catch (const std::exception& error) {
+    std::cerr << "wipe " << command << ": " << error.what() << '\n';
+    return 1;
+  }
+}
