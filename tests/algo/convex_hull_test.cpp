@@ -33,6 +33,39 @@ bool contains_point(std::span<const Point> candidates, const Point& p) {
   return false;
 }
 
+std::array<Point, 256> g_reference{};
+
+// Counter-clockwise hull from the lowest-then-leftmost point; collinear points skipped by
+// always taking the farthest candidate.
+std::size_t jarvis_march(std::span<const Point> points, std::array<Point, 256>& out) {
+  std::size_t start = 0;
+  for (std::size_t i = 1; i < points.size(); ++i) {
+    if (points[i].y() < points[start].y() ||
+        (points[i].y() == points[start].y() && points[i].x() < points[start].x())) {
+      start = i;
+    }
+  }
+  std::size_t count = 0;
+  std::size_t current = start;
+  do {
+    out[count++] = points[current];
+    std::size_t next = current == 0 ? 1 : 0;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      if (i == current) {
+        continue;
+      }
+      const double turn = Hull::cross(points[current], points[next], points[i]);
+      const bool farther = (points[i] - points[current]).squaredNorm() >
+                           (points[next] - points[current]).squaredNorm();
+      if (turn < 0.0 || (turn == 0.0 && farther)) {
+        next = i;
+      }
+    }
+    current = next;
+  } while (current != start && count < out.size());
+  return count;
+}
+
 }  // namespace
 
 TEST_GROUP(ConvexHull){};
@@ -76,23 +109,13 @@ TEST(ConvexHull, RandomCloudsAgainstBruteForce) {
         CHECK(Hull::cross(hull[i], hull[(i + 1) % hull.size()], p) >= -1e-12);
       }
     }
-    // Brute force: a point is a hull vertex iff some edge direction has it alone extreme;
-    // equivalently, it is not inside the hull of the others. Check that count by angles.
-    std::size_t extreme = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      bool on_hull = false;
-      for (int k = 0; k < 720 && !on_hull; ++k) {
-        const double angle = k * 3.14159265358979323846 / 360.0;
-        const Point direction(std::cos(angle), std::sin(angle));
-        bool strictly_max = true;
-        for (std::size_t j = 0; j < n && strictly_max; ++j) {
-          strictly_max = j == i || direction.dot(points[j]) < direction.dot(points[i]);
-        }
-        on_hull = strictly_max;
-      }
-      extreme += on_hull ? 1 : 0;
+    // Reference: gift wrapping (Jarvis march), a different algorithm on the same exact
+    // predicate, must visit the same vertices in the same order.
+    const std::size_t reference = jarvis_march(cloud, g_reference);
+    UNSIGNED_LONGS_EQUAL(reference, hull.size());
+    for (std::size_t i = 0; i < reference && i < hull.size(); ++i) {
+      CHECK(g_reference[i] == hull[i]);
     }
-    UNSIGNED_LONGS_EQUAL(extreme, hull.size());
   }
 }
 

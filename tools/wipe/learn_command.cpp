@@ -19,8 +19,8 @@ namespace wiper::tools {
 namespace {
 
 constexpr std::size_t kMaxKernels = 64;
-constexpr std::size_t kCyclePoints = 200;       // phases of the extracted period
-constexpr std::size_t kMaxGrid = 1u << 18;      // 17 min at 250 Hz
+constexpr std::size_t kCyclePoints = 200;                // phases of the extracted period
+constexpr std::size_t kMaxGrid = 1u << 18;               // 17 min at 250 Hz
 constexpr std::size_t kHullSamples = 20 * kCyclePoints;  // hull samples: holds every listed phase
 
 using Extractor = PeriodExtractor<double, 2, kMaxGrid, kCyclePoints>;
@@ -108,8 +108,8 @@ void write_atomically(const std::string& path, const std::string& text) {
 int run_learn(const std::vector<std::string>& arguments) {
   const CommandLine options(arguments, {"demo", "kernels", "out"});
   const std::string demo = options.required_text("demo");
-  const auto kernels = static_cast<std::size_t>(
-      options.integer("kernels", 25, 1, static_cast<long>(kMaxKernels)));
+  const auto kernels =
+      static_cast<std::size_t>(options.integer("kernels", 25, 1, static_cast<long>(kMaxKernels)));
   const std::string out = options.text("out").value_or("primitive.json");
 
   const CsvTable table(demo);
@@ -140,8 +140,7 @@ int run_learn(const std::vector<std::string>& arguments) {
   Hull::Vertices hull;
   const Status hull_status = hull_builder->compute(samples, hull);
   if (hull_status != Status::ok) {
-    throw InputError(std::string("the learnt stroke has no area (") + to_string(hull_status) +
-                     ")");
+    throw InputError(std::string("the learnt stroke has no area (") + to_string(hull_status) + ")");
   }
 
   const double nrms = std::fmax(fit_x.nrms, fit_y.nrms);
@@ -179,12 +178,9 @@ int run_learn(const std::vector<std::string>& arguments) {
   primitive["model"] = model;
   write_atomically(out, primitive.dump(1));
 
-  const nlohmann::json summary = {{"period_s", period->period_s},
-                                  {"kernels", kernels},
-                                  {"cycles_found", period->cycles},
-                                  {"nrms", nrms},
-                                  {"variability", period->variability},
-                                  {"out", out}};
+  const nlohmann::json summary = {{"period_s", period->period_s},       {"kernels", kernels},
+                                  {"cycles_found", period->cycles},     {"nrms", nrms},
+                                  {"variability", period->variability}, {"out", out}};
   std::cout << summary.dump() << '\n';
   return 0;
 }

@@ -68,6 +68,19 @@ class KernelModel {
     return model;
   }
 
+  /// The same kernels in another scalar type (e.g. a double fit run as fixed point).
+  template <typename Other>
+  static Result<KernelModel> converted_from(const KernelModel<Other, MaxKernels>& other) {
+    std::array<GaussKernel<Scalar>, MaxKernels> kernels{};
+    for (std::size_t i = 0; i < other.size(); ++i) {
+      const GaussKernel<Other> k = other.kernel(i);
+      kernels[i] = {static_cast<Scalar>(static_cast<double>(k.weight)),
+                    static_cast<Scalar>(static_cast<double>(k.center)),
+                    static_cast<Scalar>(static_cast<double>(k.width))};
+    }
+    return create(std::span<const GaussKernel<Scalar>>(kernels.data(), other.size()));
+  }
+
   /// f(φ), Eq. (6) on the nearest periodic image. φ in [0, 1).
   Scalar evaluate(Scalar phase) const {
     Scalar sum = Scalar(0);
