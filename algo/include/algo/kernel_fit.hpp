@@ -399,8 +399,8 @@ class KernelFit {
   std::span<const Scalar> values_;
   std::size_t count_ = 0;
   std::size_t evaluations_ = 0;
-  Scalar weight_scale_ = Scalar(1);
-  Scalar width_scale_ = Scalar(1);
+  Scalar weight_scale_ = Scalar(0);  // zero until fit(): keeps a static KernelFit in .bss
+  Scalar width_scale_ = Scalar(0);
   std::array<Scalar, MaxKernels> weight_{};
   std::array<Scalar, MaxKernels> center_{};
   std::array<Scalar, MaxKernels> width_{};

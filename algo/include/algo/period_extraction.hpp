@@ -43,7 +43,7 @@ struct PeriodReport {
 ///    (remove the end-to-start mismatch linearly over the phase) and report the spread.
 ///
 /// MaxGrid bounds the resampled recording; all buffers are members (no heap): with double,
-/// about (16·Dofs + 16)·MaxGrid bytes, so give it static storage.
+/// about (8·Dofs + 16)·MaxGrid bytes, so give it static storage.
 template <typename Scalar, int Dofs, std::size_t MaxGrid, std::size_t CyclePoints>
 class PeriodExtractor {
   static_assert(Dofs >= 1 && CyclePoints >= 8, "at least one axis and 8 cycle points");
@@ -274,6 +274,7 @@ class PeriodExtractor {
   // Subtracts the centred moving average over one period (clamped at the ends); returns how
   // far that average moved from the first to the last sample.
   double remove_moving_average(std::size_t axis, double period) {
+    std::array<double, MaxGrid + 2>& drift = correlation_;  // no longer needed: reuse it
     const auto window = static_cast<std::size_t>(std::lround(period));
     const std::size_t half = window / 2;
     for (std::size_t g = 0; g < grid_size_; ++g) {
@@ -285,12 +286,12 @@ class PeriodExtractor {
       for (std::size_t i = first; i < first + window; ++i) {
         sum += grid_[axis][i];
       }
-      drift_[axis][g] = sum / static_cast<double>(window);
+      drift[g] = sum / static_cast<double>(window);
     }
     for (std::size_t g = 0; g < grid_size_; ++g) {
-      grid_[axis][g] -= drift_[axis][g];
+      grid_[axis][g] -= drift[g];
     }
-    return drift_[axis][grid_size_ - 1] - drift_[axis][0];
+    return drift[grid_size_ - 1] - drift[0];
   }
 
   double value_at(std::size_t axis, double position) const {
@@ -402,7 +403,6 @@ class PeriodExtractor {
   }
 
   std::array<std::array<double, MaxGrid>, kAxes> grid_{};
-  std::array<std::array<double, MaxGrid>, kAxes> drift_{};
   std::array<std::array<Scalar, CyclePoints>, kAxes> mean_cycle_{};
   std::array<double, CyclePoints> mean_{};
   std::array<double, kAxes> axis_variability_{};
@@ -411,7 +411,7 @@ class PeriodExtractor {
   std::array<double, MaxGrid + 1> energy_prefix_{};
   std::size_t grid_size_ = 0;
   std::size_t cycle_count_ = 0;
-  double grid_rate_ = 1.0;
+  double grid_rate_ = 0.0;  // zero until extract(): keeps a static extractor in .bss
   PeriodReport report_{};
 };
 
