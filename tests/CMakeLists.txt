@@ -83,6 +83,15 @@ add_subdirectory(platform)
 add_executable(platform_bench bench/platform_bench.cpp)
 target_link_libraries(platform_bench PRIVATE wiper_algo wiper_hal wiper_warnings)
 wiper_image(platform_bench)
+add_executable(generator_bench bench/generator_bench.cpp)
+target_link_libraries(generator_bench PRIVATE wiper_algo wiper_hal wiper_warnings)
+if(NOT CMAKE_CROSSCOMPILING)
+  target_sources(generator_bench PRIVATE bench/allocation_counter.cpp)
+  target_compile_definitions(generator_bench PRIVATE WIPER_HOST_BENCH)
+  target_link_options(generator_bench PRIVATE
+    LINKER:--wrap=malloc LINKER:--wrap=calloc LINKER:--wrap=realloc)
+endif()
+wiper_image(generator_bench)
 
 # The `wipe` command line (host only): its contracts, on the shared recordings where present
 # (CI lays shared/ beside the clone) and on the fixtures in tools/data.

@@ -13,7 +13,9 @@ using Q = wiper::Q7_24;
 constexpr double kUlp = 1.0 / (1 << 24);
 constexpr double kPi = 3.14159265358979323846;
 
-double d(Q q) { return static_cast<double>(q); }
+double d(Q q) {
+  return static_cast<double>(q);
+}
 
 }  // namespace
 

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "unit_test.hpp"
@@ -71,6 +72,42 @@ TEST(KernelModel, KeepsTheKernelsItWasGiven) {
   DOUBLES_EQUAL(-0.05, model.kernel(1).weight, 0.0);
   DOUBLES_EQUAL(30.0 * 0.55, model.kernel(1).center, 1e-12);
   DOUBLES_EQUAL(0.97, model.center_phase(2), 1e-12);
+}
+
+TEST(KernelModel, WindowedEvaluationEqualsTheFullSum) {
+  // Random kernel sets in random order: evaluate() visits only the kernels near φ, so it must
+  // agree with the sum over all of them (and with Eq. (6) on the nearest image).
+  std::uint32_t state = 99u;
+  auto uniform = [&state] {
+    state ^= state << 13;
+    state ^= state >> 17;
+    state ^= state << 5;
+    return static_cast<double>(state) / 4294967296.0;
+  };
+  for (int trial = 0; trial < 20; ++trial) {
+    std::array<Kernel, 8> kernels{};
+    for (Kernel& k : kernels) {
+      const double width = 12.0 + 60.0 * uniform();
+      k = {uniform() - 0.5, width * (uniform() - 0.3), width};  // centres beyond [0, 1) too
+    }
+    const Model model = Model::create(kernels).value();
+    for (std::size_t i = 1; i < model.size(); ++i) {
+      CHECK(model.center_phase(i - 1) <= model.center_phase(i));  // kept sorted
+    }
+    for (double phase = 0.0; phase < 1.0; phase += 0.00731) {
+      double reference = 0.0;
+      for (const Kernel& k : kernels) {
+        for (int image = -2; image <= 2; ++image) {  // Eq. (6) at φ + n, nearest image only
+          const double a = k.center - k.width * (phase + image);
+          if (std::fabs(a) < 0.5 * k.width && std::fabs(a) < Model::kCutoff) {
+            reference += k.weight * std::exp(-0.5 * a * a);
+          }
+        }
+      }
+      DOUBLES_EQUAL(model.evaluate_all(phase), model.evaluate(phase), 1e-14);
+      DOUBLES_EQUAL(reference, model.evaluate(phase), 1e-14);
+    }
+  }
 }
 
 TEST(KernelModel, RefusesBadKernels) {

@@ -43,7 +43,9 @@ class Fixed {
   constexpr explicit operator double() const {
     return static_cast<double>(raw_) / static_cast<double>(kOne);
   }
-  constexpr explicit operator float() const { return static_cast<float>(static_cast<double>(*this)); }
+  constexpr explicit operator float() const {
+    return static_cast<float>(static_cast<double>(*this));
+  }
 
   static constexpr Fixed max() { return from_raw(std::numeric_limits<std::int32_t>::max()); }
   static constexpr Fixed lowest() { return from_raw(std::numeric_limits<std::int32_t>::min()); }
@@ -136,29 +138,34 @@ class Fixed {
 
   static Fixed exponential(Fixed a) {
     // e^x = 2^(x·log₂e) = 2^k · 2^f with k = floor, f ∈ [0, 1).
-    constexpr std::int64_t kLog2E = static_cast<std::int64_t>(1.4426950408889634 * (1LL << 30));
-    const std::int64_t y = (std::int64_t{a.raw_} * kLog2E) >> 30;  // Q.F
-    const std::int64_t k = y >> FractionBits;                       // floor (arithmetic shift)
-    const std::int64_t f = y - (k << FractionBits);                 // [0, 2^F)
+    constexpr std::int32_t kLog2E = static_cast<std::int32_t>(1.4426950408889634 * (1LL << 30));
+    const std::int64_t y = (std::int64_t{a.raw_} * kLog2E) >> 30;  // Q.F (one SMULL)
+    const std::int64_t k = y >> FractionBits;                      // floor (arithmetic shift)
+    const std::int64_t f = y - (k << FractionBits);                // [0, 2^F)
     if (k >= 31 - FractionBits) {
       return max();
     }
     if (k < -FractionBits - 1) {
       return Fixed();
     }
-    // 2^f on [0, 1): Taylor series of e^(f·ln2) to degree 9 in Q.30 (remainder < 1e-8).
-    constexpr std::int64_t kLn2 = static_cast<std::int64_t>(0.6931471805599453 * (1LL << 30));
-    const std::int64_t t = (f << (30 - FractionBits)) * kLn2 >> 30;  // f·ln2, Q0.30
-    std::int64_t term = 1LL << 30;
-    std::int64_t sum = term;
-    for (int n = 1; n <= 9; ++n) {
-      term = (term * t >> 30) / n;
-      sum += term;
+    // 2^f = e^(f·ln2) on [0, 1) by Horner on the degree-9 Taylor polynomial in Q.30: every
+    // product is int32 × int32 (one SMULL on Cortex-M3), no division (remainder < 1e-8).
+    constexpr std::int32_t kLn2 = static_cast<std::int32_t>(0.6931471805599453 * (1LL << 30));
+    const auto t = static_cast<std::int32_t>(
+        (std::int64_t{static_cast<std::int32_t>(f << (30 - FractionBits))} * kLn2) >>
+        30);  // f·ln2, Q.30
+    constexpr std::int32_t kInverseFactorial[10] = {1 << 30,  1 << 30, 1 << 29, 178956971,
+                                                    44739243, 8947849, 1491308, 213044,
+                                                    26631,    2959};  // 2^30/n!
+    std::int32_t sum = kInverseFactorial[9];
+    for (int n = 8; n >= 0; --n) {
+      sum = kInverseFactorial[n] + static_cast<std::int32_t>((std::int64_t{sum} * t) >> 30);
     }
     // sum ∈ [1, 2) in Q.30; scale by 2^k and drop to Q.F, rounding.
     const int shift = 30 - FractionBits - static_cast<int>(k);
+    const std::int64_t wide = sum;
     const std::int64_t scaled =
-        shift > 0 ? (sum + (std::int64_t{1} << (shift - 1))) >> shift : sum << -shift;
+        shift > 0 ? (wide + (std::int64_t{1} << (shift - 1))) >> shift : wide << -shift;
     return from_raw(saturate(scaled));
   }
 

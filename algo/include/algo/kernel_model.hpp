@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <span>
@@ -46,6 +47,8 @@ class KernelModel {
       return Status::over_capacity;
     }
     KernelModel model;
+    std::array<double, MaxKernels> phases{};
+    std::array<std::size_t, MaxKernels> order{};
     for (std::size_t i = 0; i < kernels.size(); ++i) {
       const GaussKernel<Scalar>& k = kernels[i];
       if (!is_finite(k.weight) || !is_finite(k.center) || !is_finite(k.width)) {
@@ -54,16 +57,27 @@ class KernelModel {
       if (static_cast<double>(k.width) < kMinimumWidth) {
         return Status::out_of_range;
       }
-      // Store the centre as a phase in [0, 1): the kernel is the same for c and c + n·h.
+      // The centre as a phase in [0, 1): the kernel is the same for c and c + n·h.
       double center_phase = static_cast<double>(k.center) / static_cast<double>(k.width);
       center_phase -= static_cast<double>(static_cast<long long>(center_phase));
       if (center_phase < 0.0) {
         center_phase += 1.0;
       }
+      phases[i] = center_phase < 1.0 ? center_phase : 0.0;
+      order[i] = i;
+    }
+    // Kept sorted by centre, so evaluate() can visit only the kernels near φ.
+    std::sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(kernels.size()),
+              [&](std::size_t a, std::size_t b) { return phases[a] < phases[b]; });
+    double reach = 0.0;
+    for (std::size_t i = 0; i < kernels.size(); ++i) {
+      const GaussKernel<Scalar>& k = kernels[order[i]];
       model.weights_[i] = k.weight;
       model.widths_[i] = k.width;
-      model.center_phases_[i] = static_cast<Scalar>(center_phase);
+      model.center_phases_[i] = static_cast<Scalar>(phases[order[i]]);
+      reach = std::max(reach, kCutoff / static_cast<double>(k.width));
     }
+    model.reach_ = static_cast<Scalar>(reach);
     model.count_ = kernels.size();
     return model;
   }
@@ -82,12 +96,54 @@ class KernelModel {
   }
 
   /// f(φ), Eq. (6) on the nearest periodic image. φ in [0, 1).
+  ///
+  /// The 1 kHz path: only kernels whose centre lies within the largest reach (kCutoff/h) of
+  /// φ can contribute, so the sorted centres are searched for the window [φ − reach, φ + reach]
+  /// (wrapping) and only the kernels in it are evaluated.
   Scalar evaluate(Scalar phase) const {
+    if (count_ == 0) {
+      return Scalar(0);
+    }
+    Scalar low = phase - reach_;
+    if (low < Scalar(0)) {
+      low = low + Scalar(1);
+    }
+    const Scalar* centers = center_phases_.data();
+    std::size_t i =
+        static_cast<std::size_t>(std::lower_bound(centers, centers + count_, low) - centers);
+    if (i == count_) {
+      i = 0;
+    }
+    const Scalar window = reach_ + reach_;
+    Scalar sum = Scalar(0);
+    for (std::size_t visited = 0; visited < count_; ++visited) {
+      Scalar ahead = center_phases_[i] - low;  // how far past the window's start, mod 1
+      if (ahead < Scalar(0)) {
+        ahead = ahead + Scalar(1);
+      }
+      if (!(ahead < window)) {
+        break;
+      }
+      const Scalar argument = widths_[i] * circular_offset(center_phases_[i], phase);
+      const Scalar squared = argument * argument;
+      if (squared < Scalar(kCutoff * kCutoff)) {
+        sum = sum + weights_[i] * exp_nonpositive(Scalar(-0.5) * squared);
+      }
+      if (++i == count_) {
+        i = 0;
+      }
+    }
+    return sum;
+  }
+
+  /// f(φ) summed over every kernel (no window): the reference evaluate() is tested against.
+  Scalar evaluate_all(Scalar phase) const {
     Scalar sum = Scalar(0);
     for (std::size_t i = 0; i < count_; ++i) {
       const Scalar argument = widths_[i] * circular_offset(center_phases_[i], phase);
-      if (abs(argument) < Scalar(kCutoff)) {
-        sum = sum + weights_[i] * exp(Scalar(-0.5) * argument * argument);
+      const Scalar squared = argument * argument;
+      if (squared < Scalar(kCutoff * kCutoff)) {
+        sum = sum + weights_[i] * exp_nonpositive(Scalar(-0.5) * squared);
       }
     }
     return sum;
@@ -98,9 +154,10 @@ class KernelModel {
     Scalar sum = Scalar(0);
     for (std::size_t i = 0; i < count_; ++i) {
       const Scalar argument = widths_[i] * circular_offset(center_phases_[i], phase);
-      if (abs(argument) < Scalar(kCutoff)) {
+      const Scalar squared = argument * argument;
+      if (squared < Scalar(kCutoff * kCutoff)) {
         // d/dφ of exp(−½a²) with a = h(μ − φ): exp(−½a²)·a·h
-        sum = sum + weights_[i] * exp(Scalar(-0.5) * argument * argument) * argument * widths_[i];
+        sum = sum + weights_[i] * exp_nonpositive(Scalar(-0.5) * squared) * argument * widths_[i];
       }
     }
     return sum;
@@ -108,7 +165,8 @@ class KernelModel {
 
   std::size_t size() const { return count_; }
 
-  /// The kernels in Eq. (6)'s parameters, with c = h·(centre phase in [0, 1)).
+  /// The kernels in Eq. (6)'s parameters, with c = h·(centre phase in [0, 1)), sorted by
+  /// centre phase (create() sorts them; the sum does not depend on the order).
   GaussKernel<Scalar> kernel(std::size_t i) const {
     WIPER_ASSERT(i < count_);
     return {weights_[i], widths_[i] * center_phases_[i], widths_[i]};
@@ -134,7 +192,8 @@ class KernelModel {
  private:
   std::array<Scalar, MaxKernels> weights_{};
   std::array<Scalar, MaxKernels> widths_{};
-  std::array<Scalar, MaxKernels> center_phases_{};
+  std::array<Scalar, MaxKernels> center_phases_{};  // sorted, in [0, 1)
+  Scalar reach_{};  // the largest kCutoff/h: beyond it from φ no kernel contributes
   std::size_t count_ = 0;
 };
 
