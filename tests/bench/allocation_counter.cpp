@@ -10,7 +10,9 @@ long g_allocations = 0;
 }
 
 namespace wiper::bench {
-long allocations() { return g_allocations; }
+long allocations() {
+  return g_allocations;
+}
 }  // namespace wiper::bench
 
 extern "C" {
@@ -38,5 +40,9 @@ void* operator new(std::size_t size) {
   }
   throw std::bad_alloc();
 }
-void operator delete(void* pointer) noexcept { std::free(pointer); }
-void operator delete(void* pointer, std::size_t) noexcept { std::free(pointer); }
+void operator delete(void* pointer) noexcept {
+  std::free(pointer);
+}
+void operator delete(void* pointer, std::size_t) noexcept {
+  std::free(pointer);
+}

@@ -97,8 +97,8 @@ int main() {
     const long before = wiper::bench::allocations();
     int* volatile probe = new int(1);  // volatile: a new/delete pair may be elided
     delete probe;
-    out << "allocation counter sees a new: " << (wiper::bench::allocations() > before ? "yes" : "NO")
-        << '\n';
+    out << "allocation counter sees a new: "
+        << (wiper::bench::allocations() > before ? "yes" : "NO") << '\n';
   }
 #endif
   bench_scalar<float>(out, "float", 10'000);

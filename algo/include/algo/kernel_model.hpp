@@ -124,7 +124,9 @@ class KernelModel {
       if (!(ahead < window)) {
         break;
       }
-      const Scalar argument = widths_[i] * circular_offset(center_phases_[i], phase);
+      // centre − φ ≡ ahead − reach (mod 1), and ahead − reach is in [−reach, reach) ⊂ [−½, ½):
+      // it already is the circular offset.
+      const Scalar argument = widths_[i] * (ahead - reach_);
       const Scalar squared = argument * argument;
       if (squared < Scalar(kCutoff * kCutoff)) {
         sum = sum + weights_[i] * exp_nonpositive(Scalar(-0.5) * squared);
