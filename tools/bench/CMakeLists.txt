@@ -1,0 +1,3 @@
+# Host benchmarks that read recordings. Run by scripts/bench, never by ctest.
+add_executable(fit_bench fit_bench.cpp)
+target_link_libraries(fit_bench PRIVATE wiper_algo wiper_tool_support wiper_warnings)
