@@ -66,7 +66,8 @@ int main(int argc, char** argv) {
   const auto extractor = std::make_unique<Extractor>();
   for (int i = 1; i < argc; ++i) {
     const wiper::tools::CsvTable table(argv[i]);
-    const auto report = extractor->extract(table.column("t"), {table.column("x"), table.column("y")});
+    const auto report =
+        extractor->extract(table.column("t"), {table.column("x"), table.column("y")});
     if (!report.ok()) {
       std::fprintf(stderr, "%s: %s\n", argv[i], wiper::to_string(report.status()));
       return 1;
@@ -96,9 +97,9 @@ int main(int argc, char** argv) {
           Fit::Model model;
           const auto start = std::chrono::steady_clock::now();
           const auto report = fit->fit(phases, *values, options, model);
-          milliseconds[mode] += std::chrono::duration<double, std::milli>(
-                                    std::chrono::steady_clock::now() - start)
-                                    .count();
+          milliseconds[mode] +=
+              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                  .count();
           if (!report.ok()) {
             std::fprintf(stderr, "fit failed: %s\n", wiper::to_string(report.status()));
             return 1;

@@ -48,22 +48,23 @@ inline bool is_positive_infinity(double x) {
   return std::isinf(x) && x > 0.0;
 }
 
-/// e^x for x <= 0, as the kernels need it (their argument is −½a², a² < 36). float: Cody-Waite
-/// range reduction to r ∈ [−ln2/2, ln2/2] and a degree-6 polynomial, relative error below
-/// 3e-7 (two float ulps), about a third of newlib's expf on Cortex-M4; values under 2^−126
-/// become 0. double: std::exp. Other scalars: their own exp (found by ADL).
+/// e^x for x <= 0, as the kernels need it (their argument is −½a², a² < 36). float: x = n·ln2/8
+/// + r with |r| <= ln2/16 (Cody-Waite, ln2/8 split in two), e^x = 2^(n>>3)·2^((n&7)/8)·e^r with
+/// an 8-entry table and a cubic for e^r; relative error below 3e-7 (two float ulps), a third of
+/// the instructions of newlib's expf on Cortex-M4. Values under 2^−126 become 0.
+/// double: std::exp. Other scalars: their own exp (found by ADL).
 inline float exp_nonpositive(float x) {
+  static constexpr float kTwoToEighths[8] = {1.0f,        1.09050773f, 1.18920712f, 1.29683955f,
+                                             1.41421356f, 1.54221083f, 1.68179283f, 1.83400809f};
   if (x < -87.0f) {
     return 0.0f;
   }
-  const float k = static_cast<float>(static_cast<int>(x * 1.44269504f - 0.5f));  // round(x/ln2)
-  const float r = (x - k * 0.693145752f) - k * 1.42860677e-6f;  // ln2 split in two parts
-  const float p =
-      1.0f +
-      r * (1.0f + r * (0.5f + r * (0.166666672f + r * (0.0416666679f + r * (0.00833333377f +
-                                                                            r * 0.00138888892f)))));
-  const auto exponent = static_cast<std::uint32_t>(static_cast<int>(k) + 127) << 23;
-  return p * std::bit_cast<float>(exponent);
+  const int n = static_cast<int>(x * 11.5415602f - 0.5f);  // round(x·8/ln2) for x <= 0
+  const float nf = static_cast<float>(n);
+  const float r = (x - nf * 0.086639404296875f) - nf * 3.99327312e-6f;  // ln2/8 = hi + lo
+  const float p = 1.0f + r * (1.0f + r * (0.5f + r * 0.166666672f));
+  const auto exponent = static_cast<std::uint32_t>((n >> 3) + 127) << 23;  // floor(n/8)
+  return p * kTwoToEighths[n & 7] * std::bit_cast<float>(exponent);
 }
 inline double exp_nonpositive(double x) {
   return std::exp(x);

@@ -1,0 +1,31 @@
+#include "algo/scalar_math.hpp"
+
+#include <cmath>
+
+#include "unit_test.hpp"
+
+TEST_GROUP(ScalarMath){};
+
+TEST(ScalarMath, FloatKernelExponentialIsWithinTwoUlps) {
+  double worst = 0.0;
+  for (double x = -87.0; x <= 0.0; x += 0.00937) {
+    const float xf = static_cast<float>(x);
+    const double exact = std::exp(static_cast<double>(xf));
+    const double relative = std::fabs(static_cast<double>(wiper::exp_nonpositive(xf)) - exact) / exact;
+    worst = std::fmax(worst, relative);
+  }
+  DOUBLES_EQUAL(0.0, worst, 3e-7);
+  DOUBLES_EQUAL(1.0, static_cast<double>(wiper::exp_nonpositive(0.0f)), 3e-7);
+  DOUBLES_EQUAL(0.0, static_cast<double>(wiper::exp_nonpositive(-100.0f)), 0.0);
+  DOUBLES_EQUAL(std::exp(-18.0), wiper::exp_nonpositive(-18.0), 1e-22);  // double: std::exp
+}
+
+TEST(ScalarMath, IntegerPowerBySquaringIsRepeatedMultiplication) {
+  for (int n = 0; n <= 12; ++n) {
+    double expected = 1.0;
+    for (int i = 0; i < n; ++i) {
+      expected *= 1.37;
+    }
+    DOUBLES_EQUAL(expected, wiper::integer_power(1.37, n), 1e-12 * expected);
+  }
+}
