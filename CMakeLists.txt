@@ -11,6 +11,10 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(WIPER_BOARD "host" CACHE STRING "Board folder under board/ to build for")
 option(WIPER_SANITIZE "Host build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
+# Nothing reads errno after a math call: let sqrt and friends compile to the instruction alone
+# (no error-path call), on host and target alike.
+add_compile_options(-fno-math-errno)
+
 # Warnings for the project's own code. Eigen and CppUTest come in as SYSTEM includes.
 add_library(wiper_warnings INTERFACE)
 target_compile_options(wiper_warnings INTERFACE

@@ -32,8 +32,8 @@ TEST_GROUP(KernelModel){};
 TEST(KernelModel, IsEquationSixAwayFromTheWrap) {
   const std::array<Kernel, 1> kernel{{{0.1, 15.0 * 0.5, 15.0}}};
   const Model model = Model::create(kernel).value();
-  // Equal up to the documented cutoff: a kernel is dropped beyond exp(−18) of its weight.
-  const double cutoff = 0.1 * std::exp(-18.0);
+  // Equal up to the documented cutoff: a kernel is dropped beyond exp(−½·cutoff²) of its weight.
+  const double cutoff = 0.1 * std::exp(-0.5 * Model::kCutoff * Model::kCutoff);
   for (double phase = 0.1; phase < 0.9; phase += 0.05) {
     DOUBLES_EQUAL(equation_six(kernel[0], phase), model.evaluate(phase), cutoff + 1e-15);
   }
@@ -87,7 +87,7 @@ TEST(KernelModel, WindowedEvaluationEqualsTheFullSum) {
   for (int trial = 0; trial < 20; ++trial) {
     std::array<Kernel, 8> kernels{};
     for (Kernel& k : kernels) {
-      const double width = 12.0 + 60.0 * uniform();
+      const double width = Model::kMinimumWidth + 60.0 * uniform();
       k = {uniform() - 0.5, width * (uniform() - 0.3), width};  // centres beyond [0, 1) too
     }
     const Model model = Model::create(kernels).value();
@@ -116,6 +116,6 @@ TEST(KernelModel, RefusesBadKernels) {
   CHECK_EQUAL(wiper::Status::over_capacity, Model::create(too_many).status());
   const std::array<Kernel, 1> nan{{{std::numeric_limits<double>::quiet_NaN(), 1.0, 20.0}}};
   CHECK_EQUAL(wiper::Status::non_finite_input, Model::create(nan).status());
-  const std::array<Kernel, 1> wide{{{0.1, 1.0, 11.9}}};
+  const std::array<Kernel, 1> wide{{{0.1, 1.0, Model::kMinimumWidth - 0.1}}};
   CHECK_EQUAL(wiper::Status::out_of_range, Model::create(wide).status());
 }

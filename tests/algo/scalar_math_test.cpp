@@ -11,7 +11,8 @@ TEST(ScalarMath, FloatKernelExponentialIsWithinTwoUlps) {
   for (double x = -87.0; x <= 0.0; x += 0.00937) {
     const float xf = static_cast<float>(x);
     const double exact = std::exp(static_cast<double>(xf));
-    const double relative = std::fabs(static_cast<double>(wiper::exp_nonpositive(xf)) - exact) / exact;
+    const double relative =
+        std::fabs(static_cast<double>(wiper::exp_nonpositive(xf)) - exact) / exact;
     worst = std::fmax(worst, relative);
   }
   DOUBLES_EQUAL(0.0, worst, 3e-7);

@@ -24,15 +24,16 @@ struct GaussKernel {
 /// Eq. (6) alone is not periodic: a kernel near φ = 1 would be cut off at the wrap to 0. Here
 /// each kernel sees the nearest periodic image of φ: cᵢ − hᵢ(φ + n) with the integer n that
 /// brings φ + n within half a period of the kernel's centre cᵢ/hᵢ. With hᵢ >= kMinimumWidth a
-/// kernel is below exp(−18) ≈ 1.5e-8 of its weight half a period away (and is dropped past
-/// that), so f and df/dφ are continuous everywhere, across the wrap included.
+/// kernel is dropped (below exp(−12.5) ≈ 3.7e-6 of its weight) before it gets half a period
+/// away, so the model is exactly periodic: f and df/dφ are the same on both sides of the wrap.
 template <typename Scalar, std::size_t MaxKernels>
 class KernelModel {
  public:
-  /// h >= 12 keeps a kernel's far side (half a period away, |h·½| >= 6) under the cutoff.
-  static constexpr double kMinimumWidth = 12.0;
-  /// Kernels with |c − h(φ + n)| above this contribute < exp(−18) of their weight: skipped.
-  static constexpr double kCutoff = 6.0;
+  /// h >= 10 keeps a kernel's far side (half a period away, |h·½| >= 5) under the cutoff.
+  static constexpr double kMinimumWidth = 10.0;
+  /// Kernels with |c − h(φ + n)| above this contribute < exp(−12.5) ≈ 3.7e-6 of their weight:
+  /// skipped (0.4 µm for a 10 cm weight, far below what a torque-controlled arm resolves).
+  static constexpr double kCutoff = 5.0;
 
   /// An empty model (no kernels): evaluates to 0. Use create() for a real one.
   KernelModel() = default;
@@ -104,36 +105,34 @@ class KernelModel {
     if (count_ == 0) {
       return Scalar(0);
     }
+    // The window starts at low = φ − reach (mod 1). Kernels from the first centre >= low to
+    // the end are ahead of it by centre − low; past the end the window wraps to the first
+    // kernels, ahead by centre + 1 − low. centre − φ ≡ ahead − reach (mod 1) and that lies in
+    // [−reach, reach) ⊂ [−½, ½): it already is the circular offset.
     Scalar low = phase - reach_;
     if (low < Scalar(0)) {
       low = low + Scalar(1);
     }
-    const Scalar* centers = center_phases_.data();
-    std::size_t i =
-        static_cast<std::size_t>(std::lower_bound(centers, centers + count_, low) - centers);
-    if (i == count_) {
-      i = 0;
-    }
     const Scalar window = reach_ + reach_;
+    const Scalar* centers = center_phases_.data();
+    const auto first =
+        static_cast<std::size_t>(std::lower_bound(centers, centers + count_, low) - centers);
     Scalar sum = Scalar(0);
-    for (std::size_t visited = 0; visited < count_; ++visited) {
-      Scalar ahead = center_phases_[i] - low;  // how far past the window's start, mod 1
-      if (ahead < Scalar(0)) {
-        ahead = ahead + Scalar(1);
+    std::size_t i = first;
+    for (; i < count_; ++i) {
+      const Scalar ahead = center_phases_[i] - low;
+      if (!(ahead < window)) {
+        return sum;
       }
+      sum = sum + kernel_at(i, ahead);
+    }
+    const Scalar wrapped_low = low - Scalar(1);
+    for (i = 0; i < first; ++i) {
+      const Scalar ahead = center_phases_[i] - wrapped_low;
       if (!(ahead < window)) {
         break;
       }
-      // centre − φ ≡ ahead − reach (mod 1), and ahead − reach is in [−reach, reach) ⊂ [−½, ½):
-      // it already is the circular offset.
-      const Scalar argument = widths_[i] * (ahead - reach_);
-      const Scalar squared = argument * argument;
-      if (squared < Scalar(kCutoff * kCutoff)) {
-        sum = sum + weights_[i] * exp_nonpositive(Scalar(-0.5) * squared);
-      }
-      if (++i == count_) {
-        i = 0;
-      }
+      sum = sum + kernel_at(i, ahead);
     }
     return sum;
   }
@@ -178,6 +177,16 @@ class KernelModel {
   Scalar center_phase(std::size_t i) const {
     WIPER_ASSERT(i < count_);
     return center_phases_[i];
+  }
+
+  /// Kernel i's term at `ahead` = (its centre − window start): w·exp(−½a²), a = h·(ahead − reach).
+  Scalar kernel_at(std::size_t i, Scalar ahead) const {
+    const Scalar argument = widths_[i] * (ahead - reach_);
+    const Scalar squared = argument * argument;
+    if (squared < Scalar(kCutoff * kCutoff)) {
+      return weights_[i] * exp_nonpositive(Scalar(-0.5) * squared);
+    }
+    return Scalar(0);
   }
 
   /// The shortest signed distance μ − φ on the unit circle, in [−½, ½).
