@@ -141,11 +141,7 @@ class KernelModel {
   Scalar evaluate_all(Scalar phase) const {
     Scalar sum = Scalar(0);
     for (std::size_t i = 0; i < count_; ++i) {
-      const Scalar argument = widths_[i] * circular_offset(center_phases_[i], phase);
-      const Scalar squared = argument * argument;
-      if (squared < Scalar(kCutoff * kCutoff)) {
-        sum = sum + weights_[i] * exp_nonpositive(Scalar(-0.5) * squared);
-      }
+      sum = sum + weights_[i] * activation(i, phase).value;
     }
     return sum;
   }
@@ -154,12 +150,9 @@ class KernelModel {
   Scalar derivative(Scalar phase) const {
     Scalar sum = Scalar(0);
     for (std::size_t i = 0; i < count_; ++i) {
-      const Scalar argument = widths_[i] * circular_offset(center_phases_[i], phase);
-      const Scalar squared = argument * argument;
-      if (squared < Scalar(kCutoff * kCutoff)) {
-        // d/dφ of exp(−½a²) with a = h(μ − φ): exp(−½a²)·a·h
-        sum = sum + weights_[i] * exp_nonpositive(Scalar(-0.5) * squared) * argument * widths_[i];
-      }
+      // d/dφ of exp(−½a²) with a = h(μ − φ): exp(−½a²)·a·h
+      const Activation k = activation(i, phase);
+      sum = sum + weights_[i] * k.value * k.argument * widths_[i];
     }
     return sum;
   }
@@ -201,6 +194,20 @@ class KernelModel {
   }
 
  private:
+  struct Activation {
+    Scalar value;     // exp(−½a²), 0 beyond the cutoff
+    Scalar argument;  // a = h·(μ − φ) on the nearest image
+  };
+
+  Activation activation(std::size_t i, Scalar phase) const {
+    const Scalar argument = widths_[i] * circular_offset(center_phases_[i], phase);
+    const Scalar squared = argument * argument;
+    if (squared < Scalar(kCutoff * kCutoff)) {
+      return {exp_nonpositive(Scalar(-0.5) * squared), argument};
+    }
+    return {Scalar(0), argument};
+  }
+
   std::array<Scalar, MaxKernels> weights_{};
   std::array<Scalar, MaxKernels> widths_{};
   std::array<Scalar, MaxKernels> center_phases_{};  // sorted, in [0, 1)

@@ -2,6 +2,7 @@
 
 #include <bit>
 #include <cmath>
+#include <concepts>
 #include <cstdint>
 
 // The few functions the 1 kHz path needs from a scalar, so that algo/ templates run unchanged on
@@ -11,41 +12,29 @@
 
 namespace wiper {
 
-inline float exp(float x) {
+template <std::floating_point T>
+T exp(T x) {
   return std::exp(x);
 }
-inline double exp(double x) {
-  return std::exp(x);
-}
-inline float sqrt(float x) {
+template <std::floating_point T>
+T sqrt(T x) {
   return std::sqrt(x);
 }
-inline double sqrt(double x) {
-  return std::sqrt(x);
-}
-inline float abs(float x) {
+template <std::floating_point T>
+T abs(T x) {
   return std::fabs(x);
 }
-inline double abs(double x) {
-  return std::fabs(x);
-}
-inline bool is_finite(float x) {
+template <std::floating_point T>
+bool is_finite(T x) {
   return std::isfinite(x);
 }
-inline bool is_finite(double x) {
-  return std::isfinite(x);
-}
-inline bool is_nan(float x) {
+template <std::floating_point T>
+bool is_nan(T x) {
   return std::isnan(x);
 }
-inline bool is_nan(double x) {
-  return std::isnan(x);
-}
-inline bool is_positive_infinity(float x) {
-  return std::isinf(x) && x > 0.0f;
-}
-inline bool is_positive_infinity(double x) {
-  return std::isinf(x) && x > 0.0;
+template <std::floating_point T>
+bool is_positive_infinity(T x) {
+  return std::isinf(x) && x > T(0);
 }
 
 /// e^x for x <= 0, as the kernels need it (their argument is −½a², a² < 36). float: x = n·ln2/8
@@ -70,7 +59,7 @@ inline double exp_nonpositive(double x) {
   return std::exp(x);
 }
 template <typename Scalar>
-Scalar exp_nonpositive(Scalar x) {
+requires(!std::floating_point<Scalar>) Scalar exp_nonpositive(Scalar x) {
   return exp(x);
 }
 
