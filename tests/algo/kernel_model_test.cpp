@@ -110,6 +110,20 @@ TEST(KernelModel, WindowedEvaluationEqualsTheFullSum) {
   }
 }
 
+TEST(KernelModel, AWindowHintNeverChangesTheValue) {
+  // The generator keeps a hint per model while the phase steps forward (and sometimes jumps):
+  // the value must be the full sum whatever the hint says.
+  const Model model = three_kernels();
+  std::size_t hint = 12345;  // garbage at first
+  double phase = 0.0;
+  for (int k = 0; k < 3000; ++k) {
+    phase += (k % 700 == 0) ? 0.37 : 0.0011;  // mostly small steps, now and then a jump
+    phase -= std::floor(phase);
+    DOUBLES_EQUAL(model.evaluate_all(phase), model.evaluate(phase, hint), 1e-15);
+    CHECK(hint <= model.size());
+  }
+}
+
 TEST(KernelModel, RefusesBadKernels) {
   CHECK_EQUAL(wiper::Status::empty_input, Model::create({}).status());
   const std::array<Kernel, 9> too_many{};

@@ -18,7 +18,17 @@ TEST(ScalarMath, FloatKernelExponentialIsWithinTwoUlps) {
   DOUBLES_EQUAL(0.0, worst, 3e-7);
   DOUBLES_EQUAL(1.0, static_cast<double>(wiper::exp_nonpositive(0.0f)), 3e-7);
   DOUBLES_EQUAL(0.0, static_cast<double>(wiper::exp_nonpositive(-100.0f)), 0.0);
-  DOUBLES_EQUAL(std::exp(-18.0), wiper::exp_nonpositive(-18.0), 1e-22);  // double: std::exp
+}
+
+TEST(ScalarMath, DoubleKernelExponentialIsWithinFourPartsInAQuadrillion) {
+  double worst = 0.0;
+  for (double x = -700.0; x <= 0.0; x += 0.0731) {
+    const double exact = std::exp(x);
+    worst = std::fmax(worst, std::fabs(wiper::exp_nonpositive(x) - exact) / exact);
+  }
+  DOUBLES_EQUAL(0.0, worst, 4e-15);
+  DOUBLES_EQUAL(1.0, wiper::exp_nonpositive(0.0), 4e-15);
+  DOUBLES_EQUAL(0.0, wiper::exp_nonpositive(-800.0), 0.0);
 }
 
 TEST(ScalarMath, IntegerPowerBySquaringIsRepeatedMultiplication) {

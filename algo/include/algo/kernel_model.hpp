@@ -102,6 +102,14 @@ class KernelModel {
   /// φ can contribute, so the sorted centres are searched for the window [φ − reach, φ + reach]
   /// (wrapping) and only the kernels in it are evaluated.
   Scalar evaluate(Scalar phase) const {
+    std::size_t no_hint = count_ + 1;
+    return evaluate(phase, no_hint);
+  }
+
+  /// evaluate() for a caller that steps the phase forward: `window_hint` (the caller's, one per
+  /// model, any value at first) remembers where the last window started, so the next search
+  /// is one or two comparisons instead of a binary search.
+  Scalar evaluate(Scalar phase, std::size_t& window_hint) const {
     if (count_ == 0) {
       return Scalar(0);
     }
@@ -114,9 +122,8 @@ class KernelModel {
       low = low + Scalar(1);
     }
     const Scalar window = reach_ + reach_;
-    const Scalar* centers = center_phases_.data();
-    const auto first =
-        static_cast<std::size_t>(std::lower_bound(centers, centers + count_, low) - centers);
+    const std::size_t first = window_start(low, window_hint);
+    window_hint = first;
     Scalar sum = Scalar(0);
     std::size_t i = first;
     for (; i < count_; ++i) {
@@ -170,6 +177,19 @@ class KernelModel {
   Scalar center_phase(std::size_t i) const {
     WIPER_ASSERT(i < count_);
     return center_phases_[i];
+  }
+
+  /// The index of the first centre >= low (count_ if none), trying `hint` and hint + 1 first.
+  std::size_t window_start(Scalar low, std::size_t hint) const {
+    for (std::size_t candidate = hint; candidate <= hint + 1 && candidate <= count_; ++candidate) {
+      const bool after_previous = candidate == 0 || center_phases_[candidate - 1] < low;
+      const bool at_or_past = candidate == count_ || !(center_phases_[candidate] < low);
+      if (after_previous && at_or_past) {
+        return candidate;
+      }
+    }
+    const Scalar* centers = center_phases_.data();
+    return static_cast<std::size_t>(std::lower_bound(centers, centers + count_, low) - centers);
   }
 
   /// Kernel i's term at `ahead` = (its centre − window start): w·exp(−½a²), a = h·(ahead − reach).

@@ -41,7 +41,7 @@ bool is_positive_infinity(T x) {
 /// + r with |r| <= ln2/16 (Cody-Waite, ln2/8 split in two), e^x = 2^(n>>3)·2^((n&7)/8)·e^r with
 /// an 8-entry table and a cubic for e^r; relative error below 3e-7 (two float ulps), a third of
 /// the instructions of newlib's expf on Cortex-M4. Values under 2^−126 become 0.
-/// double: std::exp. Other scalars: their own exp (found by ADL).
+/// Other scalars: their own exp (found by ADL).
 inline float exp_nonpositive(float x) {
   static constexpr float kTwoToEighths[8] = {1.0f,        1.09050773f, 1.18920712f, 1.29683955f,
                                              1.41421356f, 1.54221083f, 1.68179283f, 1.83400809f};
@@ -55,8 +55,53 @@ inline float exp_nonpositive(float x) {
   const auto exponent = static_cast<std::uint32_t>((n >> 3) + 127) << 23;  // floor(n/8)
   return p * kTwoToEighths[n & 7] * std::bit_cast<float>(exponent);
 }
+/// double: x = n·ln2/32 + r with |r| <= ln2/64, e^x = 2^(n>>5)·2^((n&31)/32)·e^r with a
+/// 32-entry table and a degree-5 polynomial; relative error below 4e-15 (tested). Values
+/// under 2^−1022 become 0.
 inline double exp_nonpositive(double x) {
-  return std::exp(x);
+  static constexpr double kTwoToThirtySeconds[32] = {1.0,
+                                                     1.0218971486541166,
+                                                     1.0442737824274138,
+                                                     1.0671404006768237,
+                                                     1.0905077326652577,
+                                                     1.1143867425958924,
+                                                     1.1387886347566916,
+                                                     1.1637248587775775,
+                                                     1.189207115002721,
+                                                     1.215247359980469,
+                                                     1.241857812073484,
+                                                     1.2690509571917332,
+                                                     1.2968395546510096,
+                                                     1.3252366431597413,
+                                                     1.3542555469368927,
+                                                     1.383909881963832,
+                                                     1.4142135623730951,
+                                                     1.4451808069770467,
+                                                     1.4768261459394993,
+                                                     1.5091644275934228,
+                                                     1.5422108254079407,
+                                                     1.5759808451078865,
+                                                     1.6104903319492543,
+                                                     1.645755478153965,
+                                                     1.681792830507429,
+                                                     1.718619298122478,
+                                                     1.7562521603732995,
+                                                     1.7947090750031072,
+                                                     1.8340080864093424,
+                                                     1.8741676341103,
+                                                     1.9152065613971474,
+                                                     1.9571441241754002};
+  if (x < -708.0) {
+    return 0.0;
+  }
+  const int n = static_cast<int>(x * 46.16624130844683 - 0.5);  // round(x·32/ln2), x <= 0
+  const double nf = static_cast<double>(n);
+  const double r =
+      (x - nf * 0.021660849219188094) - nf * 1.733101967801894e-10;  // ln2/32 = hi + lo
+  const double p =
+      1.0 + r * (1.0 + r * (0.5 + r * (1.0 / 6.0 + r * (1.0 / 24.0 + r * (1.0 / 120.0)))));
+  const auto exponent = static_cast<std::uint64_t>((n >> 5) + 1023) << 52;  // floor(n/32)
+  return p * kTwoToThirtySeconds[n & 31] * std::bit_cast<double>(exponent);
 }
 template <typename Scalar>
 requires(!std::floating_point<Scalar>) Scalar exp_nonpositive(Scalar x) {

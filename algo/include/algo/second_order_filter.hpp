@@ -19,7 +19,7 @@ struct SecondOrderFilterParameters {
 };
 
 /// ÿ + α_y·ẏ + β_y·(y − f̃) = 0 with α_y = d/m, β_y = k/m (Eqs. (8)-(9)): the set-point y follows
-/// the desired position f̃ smoothly, also when f̃ jumps (a new H at a wrap) or moves.
+/// the desired position f̃ smoothly, also when f̃ jumps (H switched at a wrap) or moves.
 ///
 /// Discretised exactly for f̃ held over each control period (zero-order hold): x' = Φx + Γf̃
 /// with Φ = e^{A·dt}, so the filter is stable for every d, m, k > 0 and every dt. Φ and Γ are

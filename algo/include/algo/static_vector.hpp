@@ -44,7 +44,7 @@ class StaticVector {
     return Status::ok;
   }
 
-  /// Resizes to `count` elements; new elements are `fill`. Over capacity changes nothing.
+  /// Resizes to `count` elements; added elements are `fill`. Over capacity changes nothing.
   Status resize(std::size_t count, const T& fill = T{}) {
     if (count > Capacity) {
       return Status::over_capacity;

@@ -35,8 +35,8 @@ struct GeneratorStep {
 /// The trajectory generator of Fig. 3: one central phase oscillator drives one kernel model
 /// per degree of freedom; the models' output is placed on the table by H (Eq. (7)) and
 /// smoothed by the second-order filter (Eqs. (8)-(9)). The tracking error that brakes the
-/// oscillator is |f̃ − ỹ|, desired against measured, as the paper's footnote 1 chooses: after a
-/// new H the phase waits until the arm has reached the new copy.
+/// oscillator is |f̃ − ỹ|, desired against measured, as the paper's footnote 1 chooses: after an
+/// H switch the phase waits until the arm has reached the next copy.
 template <typename Scalar, int Dofs, std::size_t MaxKernels>
 class TrajectoryGenerator {
  public:
@@ -89,7 +89,12 @@ class TrajectoryGenerator {
       next_transform_pending_ = false;
       switched = true;
     }
-    goal_ = goal_at(phase->phase);
+    Vector f;
+    for (int i = 0; i < Dofs; ++i) {
+      const auto dof = static_cast<std::size_t>(i);
+      f(i) = models_[dof].evaluate(phase->phase, window_hints_[dof]);
+    }
+    goal_ = transform_.apply(f);
     const Status filtered = filter_.step(goal_);
     if (filtered != Status::ok) {
       return filtered;  // only if the models produced a non-finite value
@@ -136,6 +141,7 @@ class TrajectoryGenerator {
   PlanarTransform<Scalar> next_transform_;
   bool next_transform_pending_ = false;
   Vector goal_ = Vector::Zero();
+  std::array<std::size_t, static_cast<std::size_t>(Dofs)> window_hints_{};  // see evaluate()
 };
 
 }  // namespace wiper

@@ -11,7 +11,7 @@ class TickSource {
  public:
   std::uint32_t now() const { return do_now(); }
   std::uint32_t rate_hz() const { return do_rate_hz(); }
-  /// Sleeps (WFI on target) until the count has advanced at least once; returns the new count.
+  /// Sleeps (WFI on target) until the count has advanced at least once; returns the count then.
   std::uint32_t wait_next() { return do_wait_next(); }
 
  protected:
