@@ -28,6 +28,14 @@ const char* to_string(Status status) {
       return "constant_signal";
     case Status::non_increasing_time:
       return "non_increasing_time";
+    case Status::too_few_vertices:
+      return "too_few_vertices";
+    case Status::self_intersecting:
+      return "self_intersecting";
+    case Status::zero_area:
+      return "zero_area";
+    case Status::outside_region:
+      return "outside_region";
   }
   return "unknown_status";
 }

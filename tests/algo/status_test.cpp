@@ -25,6 +25,10 @@ constexpr NamedStatus kAllStatuses[] = {
     {wiper::Status::too_few_cycles, "too_few_cycles"},
     {wiper::Status::constant_signal, "constant_signal"},
     {wiper::Status::non_increasing_time, "non_increasing_time"},
+    {wiper::Status::too_few_vertices, "too_few_vertices"},
+    {wiper::Status::self_intersecting, "self_intersecting"},
+    {wiper::Status::zero_area, "zero_area"},
+    {wiper::Status::outside_region, "outside_region"},
 };
 
 wiper::Status fails_with(wiper::Status status) {

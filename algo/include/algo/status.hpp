@@ -19,6 +19,11 @@ enum class [[nodiscard]] Status : std::uint8_t{
     too_few_cycles,       ///< a rhythmic recording holds less than 1.5 cycles (or none is found)
     constant_signal,      ///< a recording that does not move
     non_increasing_time,  ///< time stamps that do not strictly increase
+    too_few_vertices,     ///< a polygon with fewer than 3 vertices
+    self_intersecting,    ///< a polygon whose edges cross or touch (other than neighbours at their
+                          ///< shared vertex)
+    zero_area,            ///< a polygon (or raster) that encloses nothing
+    outside_region,       ///< something that must lie in the region (a keep-out) does not touch it
 };
 
 /// A stable, human-readable name (the enumerator's name), for logs and the console.
