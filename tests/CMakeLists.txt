@@ -68,6 +68,7 @@ wiper_add_unit_tests(algo_tests
           algo/second_order_filter_test.cpp algo/trajectory_generator_test.cpp
           algo/period_extraction_test.cpp algo/convex_hull_test.cpp algo/fixed_point_test.cpp
           algo/scalar_math_test.cpp algo/polygon_test.cpp algo/convex_raster_test.cpp
+          algo/region_test.cpp
   LIBRARIES wiper_algo)
 
 wiper_add_unit_tests(hal_tests

@@ -37,8 +37,10 @@ bool inside_convex(std::span<const Point> hull, const Point& p) {
 }
 
 bool covers_box(std::span<const Point> hull, const wiper::Box<double>& b) {
-  return inside_convex(hull, Point(b.min_x, b.min_y)) && inside_convex(hull, Point(b.max_x, b.min_y)) &&
-         inside_convex(hull, Point(b.max_x, b.max_y)) && inside_convex(hull, Point(b.min_x, b.max_y));
+  return inside_convex(hull, Point(b.min_x, b.min_y)) &&
+         inside_convex(hull, Point(b.max_x, b.min_y)) &&
+         inside_convex(hull, Point(b.max_x, b.max_y)) &&
+         inside_convex(hull, Point(b.min_x, b.max_y));
 }
 
 // Separating-axis test: the convex polygon and the box share a point unless the box's axes or
@@ -112,7 +114,8 @@ TEST(ConvexRaster, ASquareOnCellBoundariesCoversExactlyItsCells) {
   const auto grid = wiper::GridGeometry<double>::covering({0.0, 0.0, 1.0, 1.0}, 10).value();
   const std::array<Point, 4> square{Point(0.2, 0.3), Point(0.5, 0.3), Point(0.5, 0.7),
                                     Point(0.2, 0.7)};
-  CHECK_EQUAL(wiper::Status::ok, wiper::rasterize_convex(std::span<const Point>(square), grid, g_raster));
+  CHECK_EQUAL(wiper::Status::ok,
+              wiper::rasterize_convex(std::span<const Point>(square), grid, g_raster));
   std::size_t covered = 0;
   for (const wiper::CellSpan& span : g_raster.inner) {
     covered += static_cast<std::size_t>(span.end - span.first);
@@ -126,7 +129,8 @@ TEST(ConvexRaster, ASquareOnCellBoundariesCoversExactlyItsCells) {
 TEST(ConvexRaster, ReportsClippingAndCapacity) {
   const auto grid = wiper::GridGeometry<double>::covering({0.0, 0.0, 1.0, 1.0}, 10).value();
   const std::array<Point, 3> off{Point(0.9, 0.5), Point(1.4, 0.5), Point(1.2, 0.9)};
-  CHECK_EQUAL(wiper::Status::ok, wiper::rasterize_convex(std::span<const Point>(off), grid, g_raster));
+  CHECK_EQUAL(wiper::Status::ok,
+              wiper::rasterize_convex(std::span<const Point>(off), grid, g_raster));
   CHECK(g_raster.clipped);
   const auto fine = wiper::GridGeometry<double>::covering({0.0, 0.0, 1.0, 1.0}, 1000).value();
   const std::array<Point, 3> tall{Point(0.1, 0.0), Point(0.2, 0.0), Point(0.15, 0.9)};

@@ -28,7 +28,7 @@ TEST(Polygon, KeepsACounterClockwiseOutlineAndItsArea) {
 
 TEST(Polygon, ANonConvexOutlineContainsWhatItShould) {
   // An L-shaped worktop.
-  const std::array<Point, 6> l_shape{Point(0, 0), Point(2, 0), Point(2, 0.6),
+  const std::array<Point, 6> l_shape{Point(0, 0),     Point(2, 0),     Point(2, 0.6),
                                      Point(0.6, 0.6), Point(0.6, 1.5), Point(0, 1.5)};
   const Polygon worktop = Polygon::create(l_shape).value();
   DOUBLES_EQUAL(2.0 * 0.6 + 0.6 * 0.9, worktop.signed_area(), 1e-12);

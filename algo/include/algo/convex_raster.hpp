@@ -90,8 +90,7 @@ Status rasterize_convex(std::type_identity_t<std::span<const Point2<Scalar>>> hu
   };
   auto to_column = [&](Scalar x) { return (x - grid.origin_x) / s; };
   auto clamp_column = [&](Scalar c) {
-    return static_cast<std::int16_t>(
-        std::clamp(c, Scalar(0), static_cast<Scalar>(grid.columns)));
+    return static_cast<std::int16_t>(std::clamp(c, Scalar(0), static_cast<Scalar>(grid.columns)));
   };
   for (int row = first; row <= last; ++row) {
     const Scalar y0 = grid.origin_y + s * static_cast<Scalar>(row);

@@ -60,6 +60,9 @@ class Polygon {
     return polygon;
   }
 
+  /// An empty polygon (no vertices), a placeholder to assign a created one to.
+  Polygon() = default;
+
   std::span<const Point> vertices() const { return vertices_.span(); }
   std::size_t size() const { return vertices_.size(); }
   const Point& vertex(std::size_t i) const { return vertices_[i % vertices_.size()]; }
@@ -142,8 +145,6 @@ class Polygon {
   }
 
  private:
-  Polygon() = default;
-
   static Scalar cross(const Point& a, const Point& b, const Point& c) {
     return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
   }
@@ -175,8 +176,7 @@ class Polygon {
           const Point& s = vertex(shared);
           const Point& before = vertex(shared + n - 1);
           const Point& after = vertex(shared + 1);
-          if (cross(before, s, after) == Scalar(0) &&
-              (after - s).dot(before - s) > Scalar(0)) {
+          if (cross(before, s, after) == Scalar(0) && (after - s).dot(before - s) > Scalar(0)) {
             return true;  // the two edges overlap: a spike folding back
           }
           continue;
