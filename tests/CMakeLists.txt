@@ -66,9 +66,13 @@ wiper_add_unit_tests(algo_tests
           algo/phase_oscillator_test.cpp algo/ijspeert_oscillator_test.cpp
           algo/kernel_model_test.cpp algo/kernel_fit_test.cpp algo/planar_transform_test.cpp
           algo/second_order_filter_test.cpp algo/trajectory_generator_test.cpp
-          algo/period_extraction_test.cpp algo/convex_hull_test.cpp algo/fixed_point_test.cpp
-          algo/scalar_math_test.cpp algo/polygon_test.cpp algo/convex_raster_test.cpp
-          algo/region_test.cpp
+          algo/period_extraction_test.cpp algo/fixed_point_test.cpp algo/scalar_math_test.cpp
+  LIBRARIES wiper_algo)
+
+# The planner's pieces: a second image, so each keeps within a test image's RAM budget.
+wiper_add_unit_tests(planner_tests
+  SOURCES algo/convex_hull_test.cpp algo/polygon_test.cpp algo/convex_raster_test.cpp
+          algo/region_test.cpp algo/coverage_map_test.cpp
   LIBRARIES wiper_algo)
 
 wiper_add_unit_tests(hal_tests

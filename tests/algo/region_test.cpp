@@ -64,17 +64,17 @@ TEST(Region, AKeepOutForbidsEveryCellItTouches) {
 }
 
 TEST(Region, TheNotchOfAnLShapedWorktopIsOutsideAndMarginCellsToo) {
-  const std::array<Point, 6> l_shape{Point(0, 0), Point(1.0, 0), Point(1.0, 0.4),
+  const std::array<Point, 6> l_shape{Point(0, 0),     Point(1.0, 0),   Point(1.0, 0.4),
                                      Point(0.4, 0.4), Point(0.4, 1.0), Point(0, 1.0)};
   wiper::RegionOptions<double> options;
   options.cells_along_longer_side = 60;
   options.margin_m = 0.1;  // 1.2 m across with the margin: 20 mm cells, 5 of them margin
   CHECK_EQUAL(wiper::Status::ok, Region::from_polygons(l_shape, {}, options, g_region));
   LONGS_EQUAL(60, g_region.grid().columns);
-  CHECK(g_region.cell(0, 0) == CellClass::outside);      // margin
-  CHECK(g_region.cell(10, 10) == CellClass::inside);     // (0.1, 0.1) m on the worktop
-  CHECK(g_region.cell(45, 45) == CellClass::outside);    // (0.8, 0.8) m: the notch
-  CHECK(g_region.cell(10, 45) == CellClass::inside);     // (0.1, 0.8) m: the arm of the L
+  CHECK(g_region.cell(0, 0) == CellClass::outside);    // margin
+  CHECK(g_region.cell(10, 10) == CellClass::inside);   // (0.1, 0.1) m on the worktop
+  CHECK(g_region.cell(45, 45) == CellClass::outside);  // (0.8, 0.8) m: the notch
+  CHECK(g_region.cell(10, 45) == CellClass::inside);   // (0.1, 0.8) m: the arm of the L
   // The L (0.64 m²) lies on cell borders here: its inside cells are exactly its area.
   DOUBLES_EQUAL(0.64, static_cast<double>(g_region.inside_cells()) * 0.02 * 0.02, 1e-9);
 }
@@ -101,8 +101,7 @@ TEST(Region, RefusesEveryKindOfBadRegionAndKeepsTheOldOne) {
   CHECK_EQUAL(wiper::Status::non_finite_input, Region::from_polygons(nan, {}, {}, g_region));
   const std::array<Point, 4> away{Point(2, 2), Point(3, 2), Point(3, 3), Point(2, 3)};
   const std::array<std::span<const Point>, 1> outside{away};
-  CHECK_EQUAL(wiper::Status::outside_region,
-              Region::from_polygons(kTable, outside, {}, g_region));
+  CHECK_EQUAL(wiper::Status::outside_region, Region::from_polygons(kTable, outside, {}, g_region));
   const std::array<std::span<const Point>, 5> too_many{away, away, away, away, away};
   CHECK_EQUAL(wiper::Status::over_capacity, Region::from_polygons(kTable, too_many, {}, g_region));
   wiper::RegionOptions<double> fine;

@@ -9,7 +9,8 @@ __attribute__((noinline)) int overflow(int value) {
   return value + 1;
 }
 
-__attribute__((noinline)) int read_past(int index) {
+// UBSan's own bounds and object-size checks would catch this first; this probe is ASan's.
+__attribute__((noinline, no_sanitize("undefined"))) int read_past(int index) {
   volatile int values[4] = {1, 2, 3, 4};
   volatile int* through_pointer = values;  // past UBSan's bounds check, for ASan to catch
   return through_pointer[index];

@@ -28,7 +28,8 @@ struct RegionOptions {
 /// The table region on a raster, conservatively: a cell the table reaches into is to be wiped
 /// (so covering every inside cell whole covers the real surface, its edge included), and a
 /// cell a keep-out touches at all, even along its border, is forbidden (so avoiding forbidden
-/// cells avoids the real keep-out). MaxCells bounds the raster; the cell classes live in the object (no heap).
+/// cells avoids the real keep-out). MaxCells bounds the raster; the cell classes live in the object
+/// (no heap).
 template <typename Scalar, std::size_t MaxVertices, std::size_t MaxKeepOuts, std::size_t MaxCells>
 class Region {
  public:

@@ -19,6 +19,24 @@ class StaticVector {
  public:
   using value_type = T;
 
+  StaticVector() = default;
+  // Copies only the elements in use: the rest may be uninitialised (Eigen types do not
+  // zero themselves), and reading them would be undefined.
+  StaticVector(const StaticVector& other) : size_(other.size_) {
+    for (std::size_t i = 0; i < size_; ++i) {
+      items_[i] = other.items_[i];
+    }
+  }
+  StaticVector& operator=(const StaticVector& other) {
+    if (this != &other) {
+      for (std::size_t i = 0; i < other.size_; ++i) {
+        items_[i] = other.items_[i];
+      }
+      size_ = other.size_;
+    }
+    return *this;
+  }
+
   static constexpr std::size_t capacity() { return Capacity; }
   std::size_t size() const { return size_; }
   bool empty() const { return size_ == 0; }

@@ -1,0 +1,152 @@
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "convex_raster.hpp"
+#include "region.hpp"
+
+namespace wiper {
+
+/// The constants of Eq. (10). Integers, so that the running error is exact: an incremental
+/// update and a full recompute agree to the last unit.
+struct ErrorWeights {
+  std::int32_t uncovered_inside = 20;  ///< d₁: an inside cell no copy covers
+  std::int32_t extra_inside = 1;       ///< d₂: per cover of an inside cell beyond the first
+  std::int32_t outside = 5;            ///< d₃: per cover of a cell outside the region
+};
+
+/// The count raster p_ij of the paper (§III-A) with the error of Eqs. (10)-(11) kept current.
+/// Adding or removing one copy touches only that copy's cells; a move is a removal and an
+/// addition, so its cost is the cells of the old and the new footprint, not the raster.
+/// Keep-outs are hard: contacts of copies' touched cells with forbidden cells are counted
+/// apart, and a layout is valid only while that count is 0.
+template <std::size_t MaxCells>
+class CoverageMap {
+ public:
+  /// Starts empty (no copies) on `region`'s raster. out_of_range for negative weights.
+  template <typename Scalar, std::size_t V, std::size_t K>
+  Status reset(const Region<Scalar, V, K, MaxCells>& region, const ErrorWeights& weights = {}) {
+    if (weights.uncovered_inside < 0 || weights.extra_inside < 0 || weights.outside < 0) {
+      return Status::out_of_range;
+    }
+    weights_ = weights;
+    columns_ = region.grid().columns;
+    rows_ = region.grid().rows;
+    cells_ = region.grid().cells();
+    for (int r = 0; r < rows_; ++r) {
+      for (int c = 0; c < columns_; ++c) {
+        const std::size_t i = region.grid().index(c, r);
+        classes_[i] = region.cell(c, r);
+        counts_[i] = 0;
+      }
+    }
+    error_ = static_cast<std::int64_t>(region.inside_cells()) * weights.uncovered_inside;
+    forbidden_contacts_ = 0;
+    return Status::ok;
+  }
+
+  /// Adds one copy. over_capacity (and nothing changed) if a cell would pass 65 535 covers.
+  template <std::size_t Rows>
+  Status add(const ConvexFootprintRaster<Rows>& footprint) {
+    return apply(footprint, +1);
+  }
+  /// Removes a copy added before. invalid_state (and nothing changed) if a cell has no cover
+  /// to remove: the footprint was not added.
+  template <std::size_t Rows>
+  Status remove(const ConvexFootprintRaster<Rows>& footprint) {
+    return apply(footprint, -1);
+  }
+
+  /// ERR, Eq. (11), kept current by add() and remove().
+  std::int64_t error() const { return error_; }
+
+  /// ERR summed over every cell from scratch: what error() must always equal.
+  std::int64_t full_error() const {
+    std::int64_t sum = 0;
+    for (std::size_t i = 0; i < cells_; ++i) {
+      sum += cell_error(classes_[i], counts_[i]);
+    }
+    return sum;
+  }
+
+  /// Touched cells of the copies that are forbidden (summed over copies): 0 for a valid layout.
+  std::int64_t forbidden_contacts() const { return forbidden_contacts_; }
+
+  /// Count of forbidden cells among a footprint's touched cells (to test a move before it).
+  template <std::size_t Rows>
+  std::int64_t forbidden_cells(const ConvexFootprintRaster<Rows>& footprint) const {
+    std::int64_t hits = 0;
+    for (std::size_t k = 0; k < footprint.outer.size(); ++k) {
+      const int row = footprint.first_row + static_cast<int>(k);
+      for (int c = footprint.outer[k].first; c < footprint.outer[k].end; ++c) {
+        hits += classes_[index(c, row)] == CellClass::forbidden ? 1 : 0;
+      }
+    }
+    return hits;
+  }
+
+  std::uint16_t count(int column, int row) const { return counts_[index(column, row)]; }
+
+  /// Eq. (10) for one cell with p covers.
+  std::int64_t cell_error(CellClass kind, std::uint32_t p) const {
+    switch (kind) {
+      case CellClass::inside:
+        return p == 0 ? weights_.uncovered_inside
+                      : static_cast<std::int64_t>(weights_.extra_inside) * (p - 1);
+      case CellClass::outside:
+        return static_cast<std::int64_t>(weights_.outside) * p;
+      case CellClass::forbidden:
+        return 0;  // never covered in a valid layout; contacts are counted apart
+    }
+    return 0;
+  }
+
+ private:
+  std::size_t index(int column, int row) const {
+    return static_cast<std::size_t>(row) * static_cast<std::size_t>(columns_) +
+           static_cast<std::size_t>(column);
+  }
+
+  template <std::size_t Rows>
+  Status apply(const ConvexFootprintRaster<Rows>& footprint, int sign) {
+    // Check first, so a refused update changes nothing.
+    for (std::size_t k = 0; k < footprint.inner.size(); ++k) {
+      const int row = footprint.first_row + static_cast<int>(k);
+      for (int c = footprint.inner[k].first; c < footprint.inner[k].end; ++c) {
+        const std::uint16_t p = counts_[index(c, row)];
+        if (sign < 0 && p == 0) {
+          return Status::invalid_state;
+        }
+        if (sign > 0 && p == 0xFFFF) {
+          return Status::over_capacity;
+        }
+      }
+    }
+    for (std::size_t k = 0; k < footprint.inner.size(); ++k) {
+      const int row = footprint.first_row + static_cast<int>(k);
+      for (int c = footprint.inner[k].first; c < footprint.inner[k].end; ++c) {
+        const std::size_t i = index(c, row);
+        const std::uint16_t before = counts_[i];
+        const auto after = static_cast<std::uint16_t>(before + sign);
+        error_ += cell_error(classes_[i], after) - cell_error(classes_[i], before);
+        counts_[i] = after;
+      }
+    }
+    forbidden_contacts_ += sign * forbidden_cells(footprint);
+    return Status::ok;
+  }
+
+  ErrorWeights weights_{};
+  int columns_ = 0;
+  int rows_ = 0;
+  std::size_t cells_ = 0;
+  std::int64_t error_ = 0;
+  std::int64_t forbidden_contacts_ = 0;
+  std::array<CellClass, MaxCells> classes_{};
+  std::array<std::uint16_t, MaxCells> counts_{};
+};
+
+}  // namespace wiper
