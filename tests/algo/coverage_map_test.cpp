@@ -143,7 +143,8 @@ TEST(CoverageMap, IncrementalErrorEqualsAFullRecomputeAfterManyRandomMoves) {
   for (int i = 0; i < kCopies; ++i) {
     do {
       place(hull, -0.05f + 1.1f * noise.next(), -0.05f + 0.7f * noise.next(),
-            6.2831853f * noise.next(), 0.9f + 0.4f * noise.next(), g_placed[static_cast<std::size_t>(i)]);
+            6.2831853f * noise.next(), 0.9f + 0.4f * noise.next(),
+            g_placed[static_cast<std::size_t>(i)]);
     } while (g_map.forbidden_cells(g_placed[static_cast<std::size_t>(i)]) != 0);
     CHECK_EQUAL(wiper::Status::ok, g_map.add(g_placed[static_cast<std::size_t>(i)]));
     count_into(g_placed[static_cast<std::size_t>(i)], +1);
@@ -211,9 +212,9 @@ TEST(Footprint, GrowingByTheToolRadiusAddsTheSpongesBorderFromInside) {
   const double grown_area = area_of(grown.span());
   const double r = static_cast<double>(radius);
   const double minkowski = area + perimeter * r + 3.14159265358979 * r * r;
-  CHECK(grown_area <= minkowski * (1 + 1e-5));            // never more than the true sum
-  CHECK(grown_area >= area + perimeter * r * 0.98);       // and close to it
-  for (const Point& p : hull) {                           // it contains the stroke's hull
+  CHECK(grown_area <= minkowski * (1 + 1e-5));       // never more than the true sum
+  CHECK(grown_area >= area + perimeter * r * 0.98);  // and close to it
+  for (const Point& p : hull) {                      // it contains the stroke's hull
     for (std::size_t i = 0; i < grown.size(); ++i) {
       CHECK(Turn::cross(grown[i], grown[(i + 1) % grown.size()], p) > 0.0f);
     }
