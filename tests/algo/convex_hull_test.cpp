@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "unit_test.hpp"
+#include "xorshift.hpp"
 
 namespace {
 
@@ -13,16 +14,6 @@ using Hull = wiper::ConvexHull<double, 256>;
 using Point = Hull::Point;
 
 Hull g_hull;  // static: 6 KiB of buffers
-
-struct Noise {
-  std::uint32_t state;
-  double next() {  // xorshift32 → [−1, 1)
-    state ^= state << 13;
-    state ^= state >> 17;
-    state ^= state << 5;
-    return static_cast<double>(state) / 2147483648.0 - 1.0;
-  }
-};
 
 bool contains_point(std::span<const Point> candidates, const Point& p) {
   for (const Point& c : candidates) {
@@ -85,12 +76,12 @@ TEST(ConvexHull, ASquareWithPointsInsideAndOnItsEdges) {
 }
 
 TEST(ConvexHull, RandomCloudsAgainstBruteForce) {
-  Noise noise{2024u};
+  wiper::test::Xorshift32 noise{2024u};
   std::array<Point, 200> points{};
   for (int trial = 0; trial < 20; ++trial) {
     const std::size_t n = 3 + static_cast<std::size_t>(trial) * 9;
     for (std::size_t i = 0; i < n; ++i) {
-      points[i] = Point(noise.next(), 0.4 * noise.next());
+      points[i] = Point(noise.signed_unit(), 0.4 * noise.signed_unit());
     }
     const std::span<const Point> cloud(points.data(), n);
     Hull::Vertices hull;

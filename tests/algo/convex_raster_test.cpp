@@ -6,6 +6,7 @@
 
 #include "algo/convex_hull.hpp"
 #include "unit_test.hpp"
+#include "xorshift.hpp"
 
 namespace {
 
@@ -15,16 +16,6 @@ using Raster = wiper::ConvexFootprintRaster<128>;
 
 Hull g_hull;
 Raster g_raster;
-
-struct Noise {
-  std::uint32_t state;
-  double next() {  // xorshift32 → [0, 1)
-    state ^= state << 13;
-    state ^= state >> 17;
-    state ^= state << 5;
-    return static_cast<double>(state) / 4294967296.0;
-  }
-};
 
 // Independent oracles. A convex polygon contains a box iff it contains its four corners.
 bool inside_convex(std::span<const Point> hull, const Point& p) {
@@ -80,16 +71,16 @@ TEST_GROUP(ConvexRaster){};
 
 TEST(ConvexRaster, RandomPolygonsAgainstBruteForce) {
   const auto grid = wiper::GridGeometry<double>::covering({0.0, 0.0, 1.0, 0.7}, 40).value();
-  Noise noise{777u};
+  wiper::test::Xorshift32 noise{777u};
   std::array<Point, 24> points{};
   for (int trial = 0; trial < 40; ++trial) {
     // Random convex polygons of every size and place, some reaching past the grid.
-    const double cx = -0.2 + 1.4 * noise.next();
-    const double cy = -0.2 + 1.1 * noise.next();
-    const double radius = 0.02 + 0.4 * noise.next();
+    const double cx = -0.2 + 1.4 * noise.unit();
+    const double cy = -0.2 + 1.1 * noise.unit();
+    const double radius = 0.02 + 0.4 * noise.unit();
     const std::size_t n = 3 + static_cast<std::size_t>(trial % 20);
     for (std::size_t i = 0; i < n; ++i) {
-      points[i] = Point(cx + radius * (2 * noise.next() - 1), cy + radius * (2 * noise.next() - 1));
+      points[i] = Point(cx + radius * (2 * noise.unit() - 1), cy + radius * (2 * noise.unit() - 1));
     }
     Hull::Vertices hull;
     if (g_hull.compute(std::span<const Point>(points.data(), n), hull) != wiper::Status::ok) {

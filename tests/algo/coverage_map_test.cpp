@@ -6,6 +6,7 @@
 
 #include "algo/footprint.hpp"
 #include "unit_test.hpp"
+#include "xorshift.hpp"
 
 namespace {
 
@@ -29,16 +30,6 @@ Footprint g_footprint;
 std::array<std::uint16_t, kCells> g_counts;  // the test's own count raster
 std::array<Raster, kCopies> g_placed;
 Raster g_candidate;
-
-struct Noise {
-  std::uint32_t state;
-  float next() {  // xorshift32 → [0, 1)
-    state ^= state << 13;
-    state ^= state >> 17;
-    state ^= state << 5;
-    return static_cast<float>(state >> 8) / 16777216.0f;
-  }
-};
 
 // An elliptic stroke, 0.25 × 0.15 m, as its hull of 32 samples.
 Footprint::Vertices stroke_hull() {
@@ -138,12 +129,12 @@ TEST(CoverageMap, IncrementalErrorEqualsAFullRecomputeAfterManyRandomMoves) {
   CHECK_EQUAL(wiper::Status::ok, g_map.reset(g_region));
   g_counts.fill(0);
   const Footprint::Vertices hull = stroke_hull();
-  Noise noise{31337u};
+  wiper::test::Xorshift32 noise{31337u};
   // Start with copies that avoid the vase, then move them at random.
   for (int i = 0; i < kCopies; ++i) {
     do {
-      place(hull, -0.05f + 1.1f * noise.next(), -0.05f + 0.7f * noise.next(),
-            6.2831853f * noise.next(), 0.9f + 0.4f * noise.next(),
+      place(hull, -0.05f + 1.1f * noise.unit_float(), -0.05f + 0.7f * noise.unit_float(),
+            6.2831853f * noise.unit_float(), 0.9f + 0.4f * noise.unit_float(),
             g_placed[static_cast<std::size_t>(i)]);
     } while (g_map.forbidden_cells(g_placed[static_cast<std::size_t>(i)]) != 0);
     CHECK_EQUAL(wiper::Status::ok, g_map.add(g_placed[static_cast<std::size_t>(i)]));
@@ -151,9 +142,9 @@ TEST(CoverageMap, IncrementalErrorEqualsAFullRecomputeAfterManyRandomMoves) {
   }
   int accepted = 0;
   for (int move = 0; move < kMoves; ++move) {
-    const auto i = static_cast<std::size_t>(noise.next() * kCopies) % kCopies;
-    place(hull, -0.05f + 1.1f * noise.next(), -0.05f + 0.7f * noise.next(),
-          6.2831853f * noise.next(), 0.9f + 0.4f * noise.next(), g_candidate);
+    const auto i = static_cast<std::size_t>(noise.unit_float() * kCopies) % kCopies;
+    place(hull, -0.05f + 1.1f * noise.unit_float(), -0.05f + 0.7f * noise.unit_float(),
+          6.2831853f * noise.unit_float(), 0.9f + 0.4f * noise.unit_float(), g_candidate);
     if (g_map.forbidden_cells(g_candidate) != 0) {
       continue;  // a keep-out is hard: the move is not made
     }

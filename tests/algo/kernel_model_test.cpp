@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "unit_test.hpp"
+#include "xorshift.hpp"
 
 namespace {
 
@@ -77,13 +78,8 @@ TEST(KernelModel, KeepsTheKernelsItWasGiven) {
 TEST(KernelModel, WindowedEvaluationEqualsTheFullSum) {
   // Random kernel sets in random order: evaluate() visits only the kernels near φ, so it must
   // agree with the sum over all of them (and with Eq. (6) on the nearest image).
-  std::uint32_t state = 99u;
-  auto uniform = [&state] {
-    state ^= state << 13;
-    state ^= state >> 17;
-    state ^= state << 5;
-    return static_cast<double>(state) / 4294967296.0;
-  };
+  wiper::test::Xorshift32 noise{99u};
+  auto uniform = [&noise] { return noise.unit(); };
   for (int trial = 0; trial < 20; ++trial) {
     std::array<Kernel, 8> kernels{};
     for (Kernel& k : kernels) {

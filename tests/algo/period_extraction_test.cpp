@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "unit_test.hpp"
+#include "xorshift.hpp"
 
 namespace {
 
@@ -18,17 +19,6 @@ Extractor g_extractor;
 std::array<double, kMaxSamples> g_t;
 std::array<double, kMaxSamples> g_x;
 std::array<double, kMaxSamples> g_y;
-
-// Deterministic noise (xorshift32 → uniform in [−1, 1)), the same on every platform.
-struct Noise {
-  std::uint32_t state;
-  double next() {
-    state ^= state << 13;
-    state ^= state >> 17;
-    state ^= state << 5;
-    return static_cast<double>(state) / 2147483648.0 - 1.0;
-  }
-};
 
 struct Recording {
   std::size_t samples;
@@ -43,14 +33,15 @@ struct Recording {
 
 // A circle of the given period, drifting; the rhythm alone is r·(cos, sin)(2π(t/T + φ₀)).
 void record(const Recording& r) {
-  Noise noise{12345u};
+  wiper::test::Xorshift32 noise{12345u};
   for (std::size_t j = 0; j < r.samples; ++j) {
     const double t = static_cast<double>(j) / r.rate_hz;
     const double angle = 2 * kPi * (t / r.period_s + r.start_phase);
     g_t[j] = t;
     g_x[j] = r.radius_m * std::cos(angle) + r.drift_x_m_per_s * t + r.drift_curve_m_per_s2 * t * t +
-             r.noise_m * noise.next();
-    g_y[j] = r.radius_m * std::sin(angle) + 0.5 * r.drift_x_m_per_s * t + r.noise_m * noise.next();
+             r.noise_m * noise.signed_unit();
+    g_y[j] = r.radius_m * std::sin(angle) + 0.5 * r.drift_x_m_per_s * t +
+             r.noise_m * noise.signed_unit();
   }
 }
 
