@@ -74,6 +74,9 @@ wiper_add_unit_tests(planner_tests
   SOURCES algo/convex_hull_test.cpp algo/polygon_test.cpp algo/convex_raster_test.cpp
           algo/region_test.cpp algo/coverage_map_test.cpp
   LIBRARIES wiper_algo)
+wiper_add_unit_tests(ordering_tests
+  SOURCES algo/ordering_test.cpp
+  LIBRARIES wiper_algo)
 
 wiper_add_unit_tests(hal_tests
   SOURCES hal/console_stream_test.cpp
