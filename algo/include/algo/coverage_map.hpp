@@ -20,7 +20,7 @@ struct ErrorWeights {
 
 /// The count raster p_ij of the paper (§III-A) with the error of Eqs. (10)-(11) kept current.
 /// Adding or removing one copy touches only that copy's cells; a move is a removal and an
-/// addition, so its cost is the cells of the old and the new footprint, not the raster.
+/// addition, so its cost is the cells of the footprint before and after, not the raster.
 /// Keep-outs are hard: contacts of copies' touched cells with forbidden cells are counted
 /// apart, and a layout is valid only while that count is 0.
 template <std::size_t MaxCells>
