@@ -68,6 +68,7 @@ TEST(Ordering, HeldKarpMatchesBruteForceOnSmallInstances) {
 TEST(Ordering, ThePlannersOrderingIsNeverBelowAndOnAverageWithinOnePercentOfExact) {
   wiper::test::Xorshift32 noise{2718u};
   double gap_sum = 0.0;
+  double worst_gap = 0.0;
   const int instances = 100;
   for (int trial = 0; trial < instances; ++trial) {
     const std::size_t n = 4 + static_cast<std::size_t>(trial) % (kExactMax - 3);
@@ -80,10 +81,10 @@ TEST(Ordering, ThePlannersOrderingIsNeverBelowAndOnAverageWithinOnePercentOfExac
     CHECK(heuristic.length >= exact.length - 1e-9);  // exact is exact
     const double gap = heuristic.length / exact.length - 1.0;
     gap_sum += gap;
+    worst_gap = std::fmax(worst_gap, gap);
   }
-  // The test: mean gap <= 1 %. (Its benchmark goal, worst <= 3 %, is not met yet: the
-  // worst of these 100 is 5.1 %; see docs/planner.md.)
-  DOUBLES_EQUAL(0.0, gap_sum / instances, 0.01);
+  DOUBLES_EQUAL(0.0, gap_sum / instances, 0.01);  // mean gap <= 1 %
+  DOUBLES_EQUAL(0.0, worst_gap, 0.03);            // worst <= 3 %
 }
 
 TEST(Ordering, AStarWithAnAdmissibleGammaIsExact) {

@@ -338,9 +338,9 @@ class AStarOrdering {
 };
 
 /// Improves an open path in place by 2-opt (reverse a stretch) and Or-opt (move a run of 1-3
-/// copies elsewhere) until no move shortens it by more than a part in 10⁹. The first copy may
-/// change unless a fixed start pins the path's beginning to it (it never does: the start cost
-/// is part of the length, so the best first copy is found like any other).
+/// copies elsewhere, either way round) until no move shortens it by more than a part in 10⁹. The
+/// first copy may change unless a fixed start pins the path's beginning to it (it never does: the
+/// start cost is part of the length, so the best first copy is found like any other).
 template <typename Scalar, std::size_t MaxNodes>
 void improve_order(const TransitionCosts<Scalar, MaxNodes>& costs, Ordering<MaxNodes>& ordering) {
   auto& order = ordering.order;
@@ -372,38 +372,61 @@ void improve_order(const TransitionCosts<Scalar, MaxNodes>& costs, Ordering<MaxN
         }
       }
     }
-    // Or-opt: move a run of length 1..3 to another gap, if that shortens the path.
+    // Or-opt: move a run of 1..3 copies to another gap, forward or reversed, if that shortens
+    // the path. Scored by the change of the few edges involved: O(n²) per run length.
+    constexpr long kStart = -1;  // the tool's position, before the first copy
+    constexpr long kEnd = -2;    // after the last copy: no edge
+    auto edge = [&](long from, long to) {
+      if (to == kEnd) {
+        return Scalar(0);
+      }
+      return from == kStart
+                 ? costs.start(static_cast<std::size_t>(to))
+                 : costs.distance(static_cast<std::size_t>(from), static_cast<std::size_t>(to));
+    };
     for (std::size_t length = 1; length <= 3 && length < n; ++length) {
       for (std::size_t i = 0; i + length <= n; ++i) {
-        StaticVector<std::uint16_t, MaxNodes> candidate;
+        const long first = order[i];
+        const long last = order[i + length - 1];
+        const long prev = i == 0 ? kStart : static_cast<long>(order[i - 1]);
+        const long next = i + length == n ? kEnd : static_cast<long>(order[i + length]);
+        const Scalar removal = edge(prev, next) - edge(prev, first) - edge(last, next);
+        // Gaps of the remaining sequence S (order without the run): between S[g-1] and S[g].
+        auto remaining = [&](std::size_t k) {
+          return static_cast<long>(k < i ? order[k] : order[k + length]);
+        };
+        Scalar best = Scalar(0);
+        std::size_t best_gap = 0;
+        bool best_reversed = false;
         for (std::size_t gap = 0; gap <= n - length; ++gap) {
           if (gap == i) {
-            continue;
+            continue;  // where the run already is
           }
-          candidate.clear();
-          std::size_t kept = 0;
-          for (std::size_t k = 0; k < n; ++k) {
-            if (k >= i && k < i + length) {
-              continue;
-            }
-            if (kept == gap) {
+          const long a = gap == 0 ? kStart : remaining(gap - 1);
+          const long b = gap == n - length ? kEnd : remaining(gap);
+          const Scalar forward = edge(a, first) + edge(last, b) - edge(a, b);
+          const Scalar reversed = edge(a, last) + edge(first, b) - edge(a, b);
+          const Scalar change = removal + std::min(forward, reversed);
+          if (change < best) {
+            best = change;
+            best_gap = gap;
+            best_reversed = reversed < forward;
+          }
+        }
+        if (best < -Scalar(1e-9) * costs.path_length(order.span())) {
+          StaticVector<std::uint16_t, MaxNodes> moved;
+          for (std::size_t k = 0; k <= n - length; ++k) {
+            if (k == best_gap) {
               for (std::size_t r = 0; r < length; ++r) {
-                (void)candidate.push_back(order[i + r]);
+                (void)moved.push_back(order[best_reversed ? i + length - 1 - r : i + r]);
               }
             }
-            (void)candidate.push_back(order[k]);
-            ++kept;
-          }
-          if (kept == gap) {
-            for (std::size_t r = 0; r < length; ++r) {
-              (void)candidate.push_back(order[i + r]);
+            if (k < n - length) {
+              (void)moved.push_back(static_cast<std::uint16_t>(remaining(k)));
             }
           }
-          if (costs.path_length(candidate.span()) <
-              costs.path_length(order.span()) * (Scalar(1) - Scalar(1e-9))) {
-            order = candidate;
-            improved = true;
-          }
+          order = moved;
+          improved = true;
         }
       }
     }
