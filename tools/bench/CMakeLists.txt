@@ -2,4 +2,4 @@
 add_executable(fit_bench fit_bench.cpp)
 target_link_libraries(fit_bench PRIVATE wiper_algo wiper_tool_support wiper_warnings)
 add_executable(ordering_bench ordering_bench.cpp)
-target_link_libraries(ordering_bench PRIVATE wiper_algo wiper_warnings)
+target_link_libraries(ordering_bench PRIVATE wiper_algo wiper_tool_support wiper_warnings)

@@ -15,13 +15,6 @@
 #include "algo/period_extraction.hpp"
 #include "csv_table.hpp"
 
-namespace wiper {
-[[noreturn]] void assertion_failed(const char* expression, const char* file, int line) {
-  std::fprintf(stderr, "assertion failed: %s at %s:%d\n", expression, file, line);
-  std::exit(3);
-}
-}  // namespace wiper
-
 namespace {
 
 constexpr std::size_t kPoints = 200;  // the cycle resolution `wipe learn` fits

@@ -10,13 +10,6 @@
 
 #include "algo/ordering.hpp"
 
-namespace wiper {
-[[noreturn]] void assertion_failed(const char* expression, const char* file, int line) {
-  std::fprintf(stderr, "assertion failed: %s at %s:%d\n", expression, file, line);
-  std::exit(3);
-}
-}  // namespace wiper
-
 namespace {
 
 template <std::size_t N>

@@ -16,16 +16,6 @@ constexpr const char* kUsage =
 
 }  // namespace
 
-namespace wiper {
-
-// Host tools report a broken invariant like any other fatal error: one line, non-zero exit.
-[[noreturn]] void assertion_failed(const char* expression, const char* file, int line) {
-  std::cerr << "wipe: internal error: " << expression << " at " << file << ':' << line << '\n';
-  std::exit(3);
-}
-
-}  // namespace wiper
-
 int main(int argc, char** argv) {
   const std::vector<std::string> arguments(argv + 1, argv + argc);
   if (arguments.empty() || arguments[0] == "--help" || arguments[0] == "-h") {

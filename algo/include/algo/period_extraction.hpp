@@ -104,10 +104,9 @@ class PeriodExtractor {
     }
     double closure_squared = 0.0;
     const double variability = average_cycles(cycles, closure_squared);
-    report_ = {
+    return PeriodReport{
         period / rate, cycles, variability, std::sqrt(drift_squared), std::sqrt(closure_squared),
         periodicity};
-    return report_;
   }
 
   /// The extracted, closed mean cycle of one axis: CyclePoints values at phases k/CyclePoints,
@@ -115,12 +114,6 @@ class PeriodExtractor {
   std::span<const Scalar> cycle(int axis) const {
     WIPER_ASSERT(axis >= 0 && axis < Dofs);
     return mean_cycle_[static_cast<std::size_t>(axis)];
-  }
-
-  /// Start of each cut cycle on the grid, in seconds from the first sample.
-  double cycle_start_s(std::size_t k) const {
-    WIPER_ASSERT(k <= cycle_count_);
-    return boundaries_[k] / grid_rate_;
   }
 
  private:
@@ -176,7 +169,6 @@ class PeriodExtractor {
   void resample(std::span<const Scalar> time, const Channels& channels, double rate,
                 std::size_t grid_size) {
     grid_size_ = grid_size;
-    grid_rate_ = rate;
     std::size_t source = 0;
     const double t0 = static_cast<double>(time[0]);
     for (std::size_t g = 0; g < grid_size; ++g) {
@@ -346,7 +338,6 @@ class PeriodExtractor {
       }
       boundaries_[++count] = best_start;
     }
-    cycle_count_ = count;
     return count;
   }
 
@@ -410,9 +401,6 @@ class PeriodExtractor {
   std::array<double, MaxGrid + 2> correlation_{};
   std::array<double, MaxGrid + 1> energy_prefix_{};
   std::size_t grid_size_ = 0;
-  std::size_t cycle_count_ = 0;
-  double grid_rate_ = 0.0;  // zero until extract(): keeps a static extractor in .bss
-  PeriodReport report_{};
 };
 
 }  // namespace wiper
