@@ -14,6 +14,9 @@ option(WIPER_SANITIZE "Host build with AddressSanitizer and UndefinedBehaviorSan
 # Nothing reads errno after a math call: let sqrt and friends compile to the instruction alone
 # (no error-path call), on host and target alike.
 add_compile_options(-fno-math-errno)
+# No fused multiply-add contraction: the Cortex-M4F/M7 FPUs have VFMA, x86-64 without -mfma
+# has none, and a plan must come out bit for bit the same on host and target.
+add_compile_options(-ffp-contract=off)
 
 # Warnings for the project's own code. Eigen and CppUTest come in as SYSTEM includes.
 add_library(wiper_warnings INTERFACE)

@@ -36,6 +36,10 @@ const char* to_string(Status status) {
       return "zero_area";
     case Status::outside_region:
       return "outside_region";
+    case Status::unreachable:
+      return "unreachable";
+    case Status::keep_out_contact:
+      return "keep_out_contact";
   }
   return "unknown_status";
 }

@@ -40,3 +40,20 @@ TEST(ScalarMath, IntegerPowerBySquaringIsRepeatedMultiplication) {
     DOUBLES_EQUAL(expected, wiper::integer_power(1.37, n), 1e-12 * expected);
   }
 }
+
+TEST(ScalarMath, SineAndCosineWithoutLibmMatchLibmToAFewUlps) {
+  double worst = 0.0;
+  for (double a = -40.0; a <= 40.0; a += 0.01234567) {
+    double sine = 0.0;
+    double cosine = 0.0;
+    wiper::sin_cos(a, sine, cosine);
+    worst = std::fmax(worst, std::fabs(sine - std::sin(a)));
+    worst = std::fmax(worst, std::fabs(cosine - std::cos(a)));
+  }
+  DOUBLES_EQUAL(0.0, worst, 1e-15);
+  double sine = 1.0;
+  double cosine = 0.0;
+  wiper::sin_cos(0.0, sine, cosine);
+  DOUBLES_EQUAL(0.0, sine, 0.0);
+  DOUBLES_EQUAL(1.0, cosine, 0.0);
+}

@@ -29,6 +29,8 @@ constexpr NamedStatus kAllStatuses[] = {
     {wiper::Status::self_intersecting, "self_intersecting"},
     {wiper::Status::zero_area, "zero_area"},
     {wiper::Status::outside_region, "outside_region"},
+    {wiper::Status::unreachable, "unreachable"},
+    {wiper::Status::keep_out_contact, "keep_out_contact"},
 };
 
 wiper::Status fails_with(wiper::Status status) {

@@ -1,7 +1,9 @@
 #include "command_line.hpp"
 
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
+#include <sstream>
 
 namespace wiper::tools {
 
@@ -53,6 +55,25 @@ long CommandLine::integer(const std::string& name, long fallback, long low, long
   if (errno != 0 || end == value->c_str() || *end != '\0' || parsed < low || parsed > high) {
     throw UsageError("--" + name + " must be an integer from " + std::to_string(low) + " to " +
                      std::to_string(high) + ", got '" + *value + "'");
+  }
+  return parsed;
+}
+
+double CommandLine::number(const std::string& name, double fallback, double low,
+                           double high) const {
+  const auto value = text(name);
+  if (!value) {
+    return fallback;
+  }
+  char* end = nullptr;
+  errno = 0;
+  const double parsed = std::strtod(value->c_str(), &end);
+  if (errno != 0 || end == value->c_str() || *end != '\0' || !std::isfinite(parsed) ||
+      parsed < low || parsed > high) {
+    std::ostringstream range;
+    range << low << " to " << high;
+    throw UsageError("--" + name + " must be a number from " + range.str() + ", got '" + *value +
+                     "'");
   }
   return parsed;
 }

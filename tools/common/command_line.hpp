@@ -29,6 +29,10 @@ class CommandLine {
   std::string required_text(const std::string& name) const;
   /// An integer option within [low, high]; `fallback` when absent. Throws UsageError.
   long integer(const std::string& name, long fallback, long low, long high) const;
+  /// A finite number within [low, high]; `fallback` when absent. Throws UsageError.
+  double number(const std::string& name, double fallback, double low, double high) const;
+  /// Whether the option was given.
+  bool has(const std::string& name) const { return values_.count(name) != 0; }
 
  private:
   std::map<std::string, std::string> values_;

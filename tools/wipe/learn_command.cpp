@@ -2,9 +2,6 @@
 
 #include <array>
 #include <cmath>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -14,6 +11,7 @@
 #include "algo/period_extraction.hpp"
 #include "command_line.hpp"
 #include "csv_table.hpp"
+#include "output_file.hpp"
 
 namespace wiper::tools {
 namespace {
@@ -83,24 +81,6 @@ nlohmann::json kernels_json(const Model& model) {
     kernels.push_back({{"w", k.weight}, {"c", k.center}, {"h", k.width}});
   }
   return kernels;
-}
-
-void write_atomically(const std::string& path, const std::string& text) {
-  const std::string temporary = path + ".partial";
-  {
-    std::ofstream file(temporary);
-    file << text << '\n';
-    if (!file) {
-      std::remove(temporary.c_str());
-      throw InputError("cannot write '" + path + "'");
-    }
-  }
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error) {
-    std::remove(temporary.c_str());
-    throw InputError("cannot write '" + path + "': " + error.message());
-  }
 }
 
 }  // namespace

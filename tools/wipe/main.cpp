@@ -1,4 +1,4 @@
-// wipe: the host command line of wiper. Subcommands: learn (more to come: plan, frame, sim,
+// wipe: the host command line of wiper. Subcommands: learn, plan (more to come: frame, sim,
 // demo). Exit status: 0 done, 1 bad input, 2 usage.
 
 #include <exception>
@@ -8,11 +8,15 @@
 
 #include "command_line.hpp"
 #include "learn_command.hpp"
+#include "plan_command.hpp"
 
 namespace {
 
 constexpr const char* kUsage =
-    "usage: wipe learn --demo DEMO.csv [--kernels N] [--out primitive.json]\n";
+    "usage: wipe learn --demo DEMO.csv [--kernels N] [--out primitive.json]\n"
+    "       wipe plan --region REGION.json --primitive primitive.json [--raster N] [--seed S]\n"
+    "                 [--budget-ms T] [--start X,Y] [--out plan.json] [--tool-radius R]\n"
+    "                 [--coverage C] [--iterations I]\n";
 
 }  // namespace
 
@@ -27,6 +31,9 @@ int main(int argc, char** argv) {
   try {
     if (command == "learn") {
       return wiper::tools::run_learn(rest);
+    }
+    if (command == "plan") {
+      return wiper::tools::run_plan(rest);
     }
     throw wiper::tools::UsageError("unknown command '" + command + "'");
   } catch (const wiper::tools::UsageError& error) {

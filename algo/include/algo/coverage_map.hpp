@@ -18,6 +18,23 @@ struct ErrorWeights {
   std::int32_t outside = 5;            ///< d₃: per cover of a cell outside the region
 };
 
+/// The three sums ERR weighs (Eq. (10)), and from them the plan's metrics (§1 of the notes):
+/// coverage = 1 − uncovered / inside, overlap = extra / inside, spill = outside / inside.
+struct CoverageCounts {
+  std::int64_t inside = 0;          ///< inside cells (the paper's R)
+  std::int64_t uncovered = 0;       ///< inside cells with p = 0
+  std::int64_t extra = 0;           ///< Σ_inside max(p − 1, 0)
+  std::int64_t outside_covers = 0;  ///< Σ_outside p (spill)
+
+  bool operator==(const CoverageCounts&) const = default;
+};
+
+/// What a move would change: ERR and the count of uncovered inside cells.
+struct MoveDelta {
+  std::int64_t error = 0;
+  std::int64_t uncovered = 0;
+};
+
 /// The count raster p_ij of the paper (§III-A) with the error of Eqs. (10)-(11) kept current.
 /// Adding or removing one copy touches only that copy's cells; a move is a removal and an
 /// addition, so its cost is the cells of the footprint before and after, not the raster.
@@ -44,6 +61,8 @@ class CoverageMap {
       }
     }
     error_ = static_cast<std::int64_t>(region.inside_cells()) * weights.uncovered_inside;
+    counts_sum_ = CoverageCounts{static_cast<std::int64_t>(region.inside_cells()),
+                                 static_cast<std::int64_t>(region.inside_cells()), 0, 0};
     forbidden_contacts_ = 0;
     return Status::ok;
   }
@@ -63,6 +82,27 @@ class CoverageMap {
   /// ERR, Eq. (11), kept current by add() and remove().
   std::int64_t error() const { return error_; }
 
+  /// How ERR would change if the copy at `from` moved to `to`, read-only: only the cells in
+  /// one footprint and not the other change (reference notes §6), row by row from the spans.
+  template <std::size_t Rows>
+  MoveDelta move_delta(const ConvexFootprintRaster<Rows>& from,
+                       const ConvexFootprintRaster<Rows>& to) const {
+    MoveDelta delta;
+    const int first = std::min(from.first_row, to.first_row);
+    const int end = std::max(from.first_row + static_cast<int>(from.inner.size()),
+                             to.first_row + static_cast<int>(to.inner.size()));
+    for (int row = first; row < end; ++row) {
+      const CellSpan a = span_at(from, row);
+      const CellSpan b = span_at(to, row);
+      // a ∖ b loses a cover, b ∖ a gains one; a ∩ b is unchanged.
+      span_delta(row, a.first, std::min(a.end, b.first), -1, delta);
+      span_delta(row, std::max(a.first, b.end), a.end, -1, delta);
+      span_delta(row, b.first, std::min(b.end, a.first), +1, delta);
+      span_delta(row, std::max(b.first, a.end), b.end, +1, delta);
+    }
+    return delta;
+  }
+
   /// ERR summed over every cell from scratch: what error() must always equal.
   std::int64_t full_error() const {
     std::int64_t sum = 0;
@@ -71,6 +111,27 @@ class CoverageMap {
     }
     return sum;
   }
+
+  /// The sums behind ERR, kept current like error().
+  const CoverageCounts& counts() const { return counts_sum_; }
+
+  /// The same sums from scratch.
+  CoverageCounts full_counts() const {
+    CoverageCounts sums{};
+    for (std::size_t i = 0; i < cells_; ++i) {
+      const std::uint16_t p = counts_[i];
+      if (classes_[i] == CellClass::inside) {
+        ++sums.inside;
+        sums.uncovered += p == 0 ? 1 : 0;
+        sums.extra += p > 1 ? p - 1 : 0;
+      } else if (classes_[i] == CellClass::outside) {
+        sums.outside_covers += p;
+      }
+    }
+    return sums;
+  }
+
+  const ErrorWeights& weights() const { return weights_; }
 
   /// Touched cells of the copies that are forbidden (summed over copies): 0 for a valid layout.
   std::int64_t forbidden_contacts() const { return forbidden_contacts_; }
@@ -105,6 +166,30 @@ class CoverageMap {
   }
 
  private:
+  template <std::size_t Rows>
+  static CellSpan span_at(const ConvexFootprintRaster<Rows>& raster, int row) {
+    const int k = row - raster.first_row;
+    if (k < 0 || k >= static_cast<int>(raster.inner.size()) ||
+        raster.inner[static_cast<std::size_t>(k)].end <=
+            raster.inner[static_cast<std::size_t>(k)].first) {
+      return {0, 0};
+    }
+    return raster.inner[static_cast<std::size_t>(k)];
+  }
+
+  // Adds the change of one more (sign > 0) or one less cover on columns [first, end) of `row`.
+  void span_delta(int row, int first, int end, int sign, MoveDelta& delta) const {
+    for (int c = first; c < end; ++c) {
+      const std::size_t i = index(c, row);
+      const std::uint32_t p = counts_[i];
+      const std::uint32_t after = sign > 0 ? p + 1 : p - 1;
+      delta.error += cell_error(classes_[i], after) - cell_error(classes_[i], p);
+      if (classes_[i] == CellClass::inside) {
+        delta.uncovered += (after == 0 ? 1 : 0) - (p == 0 ? 1 : 0);
+      }
+    }
+  }
+
   std::size_t index(int column, int row) const {
     return static_cast<std::size_t>(row) * static_cast<std::size_t>(columns_) +
            static_cast<std::size_t>(column);
@@ -133,6 +218,12 @@ class CoverageMap {
         const auto after = static_cast<std::uint16_t>(before + sign);
         error_ += cell_error(classes_[i], after) - cell_error(classes_[i], before);
         counts_[i] = after;
+        if (classes_[i] == CellClass::inside) {
+          counts_sum_.uncovered += (after == 0 ? 1 : 0) - (before == 0 ? 1 : 0);
+          counts_sum_.extra += sign > 0 ? (before > 0 ? 1 : 0) : (after > 0 ? -1 : 0);
+        } else if (classes_[i] == CellClass::outside) {
+          counts_sum_.outside_covers += sign;
+        }
       }
     }
     forbidden_contacts_ += sign * forbidden_cells(footprint);
@@ -145,6 +236,7 @@ class CoverageMap {
   std::size_t cells_ = 0;
   std::int64_t error_ = 0;
   std::int64_t forbidden_contacts_ = 0;
+  CoverageCounts counts_sum_{};
   std::array<CellClass, MaxCells> classes_{};
   std::array<std::uint16_t, MaxCells> counts_{};
 };

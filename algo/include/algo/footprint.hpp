@@ -48,9 +48,11 @@ class Footprint {
       std::size_t count = 0;
       for (const Point& v : hull) {
         for (std::size_t k = 0; k < ArcPoints; ++k) {
-          const double angle = 6.283185307179586 * static_cast<double>(k) / ArcPoints;
-          grown_[count++] = v + Point(static_cast<Scalar>(std::cos(angle)) * tool_radius_m,
-                                      static_cast<Scalar>(std::sin(angle)) * tool_radius_m);
+          double sine = 0.0;
+          double cosine = 0.0;
+          sin_cos(6.283185307179586 * static_cast<double>(k) / ArcPoints, sine, cosine);
+          grown_[count++] = v + Point(static_cast<Scalar>(cosine) * tool_radius_m,
+                                      static_cast<Scalar>(sine) * tool_radius_m);
         }
       }
       WIPER_TRY(hull_.compute(std::span<const Point>(grown_.data(), count), hull));

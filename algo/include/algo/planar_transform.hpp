@@ -17,19 +17,22 @@ class PlanarTransform {
   /// The identity: a stroke where it was taught.
   PlanarTransform() = default;
 
-  /// non_finite_input for NaN/Inf; out_of_range for scale <= 0.
+  /// non_finite_input for NaN/Inf; out_of_range for scale <= 0 or |rotation| >= 1e6 rad.
   static Result<PlanarTransform> create(double translation_x_m, double translation_y_m,
                                         double rotation_rad, double scale) {
     if (!std::isfinite(translation_x_m) || !std::isfinite(translation_y_m) ||
         !std::isfinite(rotation_rad) || !std::isfinite(scale)) {
       return Status::non_finite_input;
     }
-    if (!(scale > 0.0)) {
+    if (!(scale > 0.0) || !(std::fabs(rotation_rad) < 1e6)) {
       return Status::out_of_range;
     }
     PlanarTransform transform;
-    transform.a_ = static_cast<Scalar>(scale * std::cos(rotation_rad));
-    transform.b_ = static_cast<Scalar>(scale * std::sin(rotation_rad));
+    double sine = 0.0;
+    double cosine = 0.0;
+    sin_cos(rotation_rad, sine, cosine);  // not libm: the same H on host and target
+    transform.a_ = static_cast<Scalar>(scale * cosine);
+    transform.b_ = static_cast<Scalar>(scale * sine);
     transform.tx_ = static_cast<Scalar>(translation_x_m);
     transform.ty_ = static_cast<Scalar>(translation_y_m);
     return transform;

@@ -90,18 +90,7 @@ class Polygon {
   }
 
   /// Even-odd rule; points exactly on the boundary may go either way.
-  bool contains(const Point& p) const {
-    bool inside = false;
-    for (std::size_t i = 0, j = size() - 1; i < size(); j = i++) {
-      const Point& a = vertices_[i];
-      const Point& b = vertices_[j];
-      if ((a.y() > p.y()) != (b.y() > p.y()) &&
-          p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x()) {
-        inside = !inside;
-      }
-    }
-    return inside;
-  }
+  bool contains(const Point& p) const { return contains_point(vertices(), p); }
 
   /// True if the polygon and the closed box share any point (conservative at exact contact).
   bool touches(const Box<Scalar>& box) const {
@@ -128,6 +117,80 @@ class Polygon {
       }
     }
     return false;
+  }
+
+  /// Whether the polygon and the closed polygon `other` (any simple polygon, e.g. a placed
+  /// footprint) share a point: an edge of one touches an edge of the other, or one lies inside
+  /// the other.
+  bool touches_polygon(std::span<const Point> other) const {
+    if (other.empty()) {
+      return false;
+    }
+    Scalar min_x = other[0].x(), max_x = other[0].x(), min_y = other[0].y(), max_y = other[0].y();
+    for (const Point& p : other) {
+      min_x = std::min(min_x, p.x());
+      max_x = std::max(max_x, p.x());
+      min_y = std::min(min_y, p.y());
+      max_y = std::max(max_y, p.y());
+    }
+    const Box<Scalar> own = bounds();
+    if (own.max_x < min_x || own.min_x > max_x || own.max_y < min_y || own.min_y > max_y) {
+      return false;
+    }
+    if (contains(other[0]) || contains_point(other, vertex(0))) {
+      return true;
+    }
+    for (std::size_t i = 0; i < size(); ++i) {
+      for (std::size_t k = 0; k < other.size(); ++k) {
+        if (segments_touch(vertex(i), vertex(i + 1), other[k], other[(k + 1) % other.size()])) {
+          return true;
+        }
+      }
+    }
+    return false;
+  }
+
+  /// Squared distance from the closed segment ab to the polygon (its area included): 0 when they
+  /// touch. A transition keeps clear of a keep-out by a tool radius r iff this is >= r².
+  Scalar squared_distance_to_segment(const Point& a, const Point& b) const {
+    if (contains(a) || contains(b)) {
+      return Scalar(0);
+    }
+    Scalar nearest = squared_distance_to_point(a, vertex(0), vertex(1));
+    for (std::size_t i = 0; i < size(); ++i) {
+      const Point& c = vertex(i);
+      const Point& d = vertex(i + 1);
+      if (segments_touch(a, b, c, d)) {
+        return Scalar(0);
+      }
+      nearest =
+          std::min({nearest, squared_distance_to_point(a, c, d), squared_distance_to_point(b, c, d),
+                    squared_distance_to_point(c, a, b), squared_distance_to_point(d, a, b)});
+    }
+    return nearest;
+  }
+
+  /// Squared distance from point p to the closed segment ab.
+  static Scalar squared_distance_to_point(const Point& p, const Point& a, const Point& b) {
+    const Point ab = b - a;
+    const Scalar length2 = ab.squaredNorm();
+    Scalar t = length2 > Scalar(0) ? (p - a).dot(ab) / length2 : Scalar(0);
+    t = std::clamp(t, Scalar(0), Scalar(1));
+    return (a + ab * t - p).squaredNorm();
+  }
+
+  /// Even-odd containment of p in the polygon with `vertices` (any simple polygon).
+  static bool contains_point(std::span<const Point> vertices, const Point& p) {
+    bool inside = false;
+    for (std::size_t i = 0, j = vertices.size() - 1; i < vertices.size(); j = i++) {
+      const Point& a = vertices[i];
+      const Point& b = vertices[j];
+      if ((a.y() > p.y()) != (b.y() > p.y()) &&
+          p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x()) {
+        inside = !inside;
+      }
+    }
+    return inside;
   }
 
   /// Whether closed segments ab and cd share a point.

@@ -21,8 +21,9 @@ enum class CellClass : std::uint8_t {
 /// How a region is rasterised.
 template <typename Scalar>
 struct RegionOptions {
-  int cells_along_longer_side = 100;  ///< the paper's 100×100 raster, on the outline's box
-  Scalar margin_m = Scalar(0);        ///< grid beyond the outline, so spill past the edge counts
+  int cells_along_longer_side =
+      100;                      ///< the paper's 100×100 raster, on the box of outline + keep-outs
+  Scalar margin_m = Scalar(0);  ///< grid beyond the outline, so spill past the edge counts
 };
 
 /// The table region on a raster, conservatively: a cell the table reaches into is to be wiped
@@ -51,6 +52,9 @@ class Region {
     if (keep_outs.size() > MaxKeepOuts) {
       return Status::over_capacity;
     }
+    // The grid spans the outline and every keep-out, so a keep-out reaching past the table's
+    // edge still forbids the cells a spilling copy would touch.
+    Box<Scalar> extent = table->bounds();
     for (std::size_t k = 0; k < keep_outs.size(); ++k) {  // validate all before changing anything
       Result<Outline> obstacle = Outline::create(keep_outs[k]);
       if (!obstacle.ok()) {
@@ -59,9 +63,12 @@ class Region {
       if (!overlap(*table, *obstacle)) {
         return Status::outside_region;
       }
+      const Box<Scalar> box = obstacle->bounds();
+      extent = {std::min(extent.min_x, box.min_x), std::min(extent.min_y, box.min_y),
+                std::max(extent.max_x, box.max_x), std::max(extent.max_y, box.max_y)};
     }
-    Result<GridGeometry<Scalar>> grid = GridGeometry<Scalar>::covering(
-        table->bounds(), options.cells_along_longer_side, options.margin_m);
+    Result<GridGeometry<Scalar>> grid =
+        GridGeometry<Scalar>::covering(extent, options.cells_along_longer_side, options.margin_m);
     if (!grid.ok()) {
       return grid.status();
     }

@@ -125,4 +125,43 @@ Scalar integer_power(Scalar x, int n) {
   return result;
 }
 
+/// sin and cos of `angle` (radians, |angle| < 1e6) from IEEE double arithmetic alone — no libm —
+/// so host and target get the same bits: quadrant reduction by π/2 (split in two for
+/// precision), then Taylor series to x¹⁷ on |r| <= π/4 (truncation below 1e-17).
+inline void sin_cos(double angle, double& sine, double& cosine) {
+  constexpr double kTwoOverPi = 0.63661977236758134308;
+  constexpr double kHalfPiHigh = 1.5707963267341256;  // π/2 = high + low
+  constexpr double kHalfPiLow = 6.077100506506192e-11;
+  const double scaled = angle * kTwoOverPi;
+  const long quadrant = static_cast<long>(scaled + (scaled >= 0.0 ? 0.5 : -0.5));
+  const double q = static_cast<double>(quadrant);
+  const double r = (angle - q * kHalfPiHigh) - q * kHalfPiLow;
+  const double r2 = r * r;
+  double sin_r = 1.0;
+  double cos_r = 1.0;
+  for (int k = 8; k >= 1; --k) {  // Horner: 1 − r²/((2k)(2k+1))·(…)
+    sin_r = 1.0 - r2 / static_cast<double>((2 * k) * (2 * k + 1)) * sin_r;
+    cos_r = 1.0 - r2 / static_cast<double>((2 * k - 1) * (2 * k)) * cos_r;
+  }
+  sin_r *= r;
+  switch (((quadrant % 4) + 4) % 4) {
+    case 0:
+      sine = sin_r;
+      cosine = cos_r;
+      break;
+    case 1:
+      sine = cos_r;
+      cosine = -sin_r;
+      break;
+    case 2:
+      sine = -sin_r;
+      cosine = -cos_r;
+      break;
+    default:
+      sine = -cos_r;
+      cosine = sin_r;
+      break;
+  }
+}
+
 }  // namespace wiper

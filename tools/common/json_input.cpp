@@ -1,0 +1,35 @@
+#include "json_input.hpp"
+
+#include <fstream>
+
+#include "command_line.hpp"
+
+namespace wiper::tools {
+
+nlohmann::json read_json(const std::string& path) {
+  std::ifstream file(path);
+  if (!file) {
+    throw InputError("cannot read '" + path + "'");
+  }
+  try {
+    return nlohmann::json::parse(file);
+  } catch (const nlohmann::json::parse_error& error) {
+    throw InputError("'" + path + "' is not JSON: " + error.what());
+  }
+}
+
+std::vector<Point2<float>> points_from_json(const nlohmann::json& value, const std::string& what) {
+  if (!value.is_array()) {
+    throw InputError(what + " must be a list of [x, y] points");
+  }
+  std::vector<Point2<float>> points;
+  for (const nlohmann::json& point : value) {
+    if (!point.is_array() || point.size() != 2 || !point[0].is_number() || !point[1].is_number()) {
+      throw InputError(what + " must be a list of [x, y] points, got " + point.dump());
+    }
+    points.emplace_back(point[0].get<float>(), point[1].get<float>());
+  }
+  return points;
+}
+
+}  // namespace wiper::tools

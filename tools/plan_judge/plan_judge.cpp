@@ -1,0 +1,225 @@
+// plan_judge: judges a plan.json on the real geometry, independently of the planner (own
+// geometry in double, no raster): the region is sampled on a fine grid of points and every
+// point is tested against the placed hulls. Prints one JSON line:
+//   true_coverage    share of the wipeable area (outline minus keep-outs) under >= 1 hull
+//   true_overlap     Σ over wipeable points of max(covers − 1, 0) / wipeable points
+//   true_spill       Σ over points off the table of covers / wipeable points
+//   keep_out_copies  copies whose hull touches a keep-out (exact polygon test)
+//   keep_out_transitions  transitions (via polyline) that touch a keep-out, or come closer
+//                    than --clearance
+// usage: plan_judge --plan plan.json [--resolution M] [--clearance M]
+// Exit status: 0 judged, 1 bad input, 2 usage.
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "command_line.hpp"
+#include "json_input.hpp"
+
+namespace {
+
+struct Vec {
+  double x, y;
+};
+using Polygon = std::vector<Vec>;
+
+Polygon polygon_of(const nlohmann::json& value) {
+  Polygon polygon;
+  for (const auto& p : value) {
+    polygon.push_back({p.at(0).get<double>(), p.at(1).get<double>()});
+  }
+  return polygon;
+}
+
+bool inside(const Polygon& polygon, Vec p) {
+  bool in = false;
+  for (std::size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
+    const Vec a = polygon[i];
+    const Vec b = polygon[j];
+    if ((a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x) {
+      in = !in;
+    }
+  }
+  return in;
+}
+
+double cross(Vec a, Vec b, Vec c) {
+  return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+}
+
+double point_segment_distance(Vec p, Vec a, Vec b) {
+  const double dx = b.x - a.x;
+  const double dy = b.y - a.y;
+  const double length2 = dx * dx + dy * dy;
+  double t = length2 > 0.0 ? ((p.x - a.x) * dx + (p.y - a.y) * dy) / length2 : 0.0;
+  t = std::clamp(t, 0.0, 1.0);
+  return std::hypot(a.x + t * dx - p.x, a.y + t * dy - p.y);
+}
+
+bool segments_cross(Vec a, Vec b, Vec c, Vec d) {
+  const double d1 = cross(c, d, a);
+  const double d2 = cross(c, d, b);
+  const double d3 = cross(a, b, c);
+  const double d4 = cross(a, b, d);
+  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) {
+    return true;
+  }
+  return point_segment_distance(a, c, d) == 0.0 || point_segment_distance(b, c, d) == 0.0 ||
+         point_segment_distance(c, a, b) == 0.0 || point_segment_distance(d, a, b) == 0.0;
+}
+
+// Distance from segment ab to the polygon (0 when they touch or ab is inside).
+double segment_polygon_distance(Vec a, Vec b, const Polygon& polygon) {
+  if (inside(polygon, a) || inside(polygon, b)) {
+    return 0.0;
+  }
+  double nearest = INFINITY;
+  for (std::size_t i = 0; i < polygon.size(); ++i) {
+    const Vec c = polygon[i];
+    const Vec d = polygon[(i + 1) % polygon.size()];
+    if (segments_cross(a, b, c, d)) {
+      return 0.0;
+    }
+    nearest = std::min({nearest, point_segment_distance(a, c, d), point_segment_distance(b, c, d),
+                        point_segment_distance(c, a, b), point_segment_distance(d, a, b)});
+  }
+  return nearest;
+}
+
+bool polygons_touch(const Polygon& p, const Polygon& q) {
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (segment_polygon_distance(p[i], p[(i + 1) % p.size()], q) == 0.0) {
+      return true;
+    }
+  }
+  return inside(p, q[0]) || inside(q, p[0]);
+}
+
+struct Bounds {
+  double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+  void add(Vec p) {
+    x0 = std::min(x0, p.x);
+    y0 = std::min(y0, p.y);
+    x1 = std::max(x1, p.x);
+    y1 = std::max(y1, p.y);
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using wiper::tools::CommandLine;
+  try {
+    const CommandLine options(std::vector<std::string>(argv + 1, argv + argc),
+                              {"plan", "resolution", "clearance"});
+    const nlohmann::json plan = wiper::tools::read_json(options.required_text("plan"));
+    const double step = options.number("resolution", 0.001, 1e-5, 1.0);
+    const double clearance = options.number("clearance", 0.0, 0.0, 10.0);
+    const nlohmann::json& region = plan.at("region");
+    if (!region.contains("outline")) {
+      throw wiper::tools::InputError("plan_judge needs a polygon region (outline)");
+    }
+    const Polygon outline = polygon_of(region.at("outline"));
+    std::vector<Polygon> keep_outs;
+    if (region.contains("keep_out")) {
+      for (const auto& k : region.at("keep_out")) {
+        keep_outs.push_back(polygon_of(k));
+      }
+    }
+    std::vector<Polygon> hulls;
+    std::vector<Bounds> boxes;
+    Bounds all;
+    for (const Vec p : outline) {
+      all.add(p);
+    }
+    int copies_touching = 0;
+    int transitions_touching = 0;
+    Vec previous{0, 0};
+    bool has_previous = !plan.at("start").is_null();
+    if (has_previous) {
+      previous = {plan["start"][0].get<double>(), plan["start"][1].get<double>()};
+    }
+    for (const auto& placement : plan.at("placements")) {
+      hulls.push_back(polygon_of(placement.at("hull")));
+      Bounds box;
+      for (const Vec p : hulls.back()) {
+        box.add(p);
+        all.add(p);
+      }
+      boxes.push_back(box);
+      bool touching = false;
+      for (const Polygon& k : keep_outs) {
+        touching = touching || polygons_touch(hulls.back(), k);
+      }
+      copies_touching += touching ? 1 : 0;
+      const Vec anchor{placement.at("x").get<double>(), placement.at("y").get<double>()};
+      if (has_previous) {
+        std::vector<Vec> line{previous};
+        for (const auto& v : placement.at("via")) {
+          line.push_back({v.at(0).get<double>(), v.at(1).get<double>()});
+        }
+        line.push_back(anchor);
+        bool blocked = false;
+        for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+          for (const Polygon& k : keep_outs) {
+            const double d = segment_polygon_distance(line[i], line[i + 1], k);
+            blocked = blocked || d == 0.0 || d < clearance;
+          }
+        }
+        transitions_touching += blocked ? 1 : 0;
+      }
+      previous = anchor;
+      has_previous = true;
+    }
+    long wipeable = 0;
+    long covered = 0;
+    long extra = 0;
+    long spill = 0;
+    for (double y = all.y0 + step / 2; y < all.y1; y += step) {
+      for (double x = all.x0 + step / 2; x < all.x1; x += step) {
+        const Vec p{x, y};
+        const bool on_table = inside(outline, p);
+        bool on_keep_out = false;
+        for (const Polygon& k : keep_outs) {
+          on_keep_out = on_keep_out || inside(k, p);
+        }
+        long covers = 0;
+        for (std::size_t h = 0; h < hulls.size(); ++h) {
+          const Bounds& b = boxes[h];
+          if (x >= b.x0 && x <= b.x1 && y >= b.y0 && y <= b.y1 && inside(hulls[h], p)) {
+            ++covers;
+          }
+        }
+        if (on_table && !on_keep_out) {
+          ++wipeable;
+          covered += covers > 0 ? 1 : 0;
+          extra += covers > 1 ? covers - 1 : 0;
+        } else if (!on_table) {
+          spill += covers;
+        }
+      }
+    }
+    const double n = wipeable > 0 ? static_cast<double>(wipeable) : 1.0;
+    const nlohmann::json verdict = {{"true_coverage", static_cast<double>(covered) / n},
+                                    {"true_overlap", static_cast<double>(extra) / n},
+                                    {"true_spill", static_cast<double>(spill) / n},
+                                    {"keep_out_copies", copies_touching},
+                                    {"keep_out_transitions", transitions_touching},
+                                    {"copies", hulls.size()},
+                                    {"resolution_m", step}};
+    std::cout << verdict.dump() << '\n';
+    return 0;
+  } catch (const wiper::tools::UsageError& error) {
+    std::cerr << "plan_judge: " << error.what()
+              << "\nusage: plan_judge --plan plan.json [--resolution M] [--clearance M]\n";
+    return 2;
+  } catch (const std::exception& error) {
+    std::cerr << "plan_judge: " << error.what() << '\n';
+    return 1;
+  }
+}

@@ -1,0 +1,296 @@
+#include "plan_command.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "algo/footprint.hpp"
+#include "algo/hull_simplification.hpp"
+#include "algo/wiping_planner.hpp"
+#include "command_line.hpp"
+#include "json_input.hpp"
+#include "output_file.hpp"
+
+namespace wiper::tools {
+namespace {
+
+// The host planner: float like the board's, so a plan is the same bits on both.
+using Capacity = PlannerCapacity<1u << 17, 256, 256, 16, 128, 128, 256, 4096, 1u << 15>;
+using Planner = WipingPlanner<float, Capacity>;
+using Plan = Planner::Plan;
+using RegionType = Planner::RegionType;
+using Point = Point2<float>;
+// The learnt hull has thousands of vertices (every sample of a smooth stroke is on it); the
+// planner gets a 64-vertex inscribed polygon of it, then grown by the tool's radius.
+constexpr std::size_t kLearntHullVertices = 1u << 14;
+constexpr std::size_t kPlannedHullVertices = 64;
+using Simplifier = HullSimplifier<float, kLearntHullVertices, kPlannedHullVertices>;
+using GrownFootprint = Footprint<float, Capacity::hull_vertices>;
+
+std::string describe(Status status) {
+  switch (status) {
+    case Status::too_few_vertices:
+      return "a polygon has fewer than 3 vertices";
+    case Status::self_intersecting:
+      return "a polygon crosses or touches itself";
+    case Status::zero_area:
+      return "a polygon (or the mask) encloses nothing";
+    case Status::non_finite_input:
+      return "a NaN or infinite value";
+    case Status::outside_region:
+      return "a keep-out lies outside the outline";
+    case Status::over_capacity:
+      return "too large for the planner's capacity (vertices, keep-outs, cells, footprint rows "
+             "or copies; a smaller --raster may help)";
+    case Status::unreachable:
+      return "keep-outs cut the table apart: some copies cannot be reached";
+    case Status::keep_out_contact:
+      return "no copy fits clear of the keep-outs";
+    case Status::out_of_range:
+      return "a value is out of range";
+    default:
+      return "cannot be planned";
+  }
+}
+
+void check(Status status, const std::string& what) {
+  if (status != Status::ok) {
+    throw InputError(what + ": " + describe(status) + " (" + to_string(status) + ")");
+  }
+}
+
+// REGION.json: {"outline": [[x, y], …], "keep_out": [[[x, y], …], …]}, or a raster mask
+// {"mask": {"cell_m": s, "origin": [x, y], "rows": ["0112…", …]}} (row 0 at the origin; 0
+// outside, 1 to wipe, 2 forbidden).
+void load_region(const nlohmann::json& json, const std::string& path, int raster,
+                 RegionType& region) {
+  if (json.contains("mask")) {
+    const nlohmann::json& mask = json["mask"];
+    if (!mask.is_object() || !mask.contains("cell_m") || !mask["cell_m"].is_number() ||
+        !mask.contains("rows") || !mask["rows"].is_array() || mask["rows"].empty()) {
+      throw InputError("'" + path + "': mask needs cell_m and rows");
+    }
+    const auto origin =
+        mask.contains("origin")
+            ? points_from_json(nlohmann::json::array({mask["origin"]}), "mask origin")[0]
+            : Point(0.0f, 0.0f);
+    std::vector<std::uint8_t> cells;
+    std::size_t columns = 0;
+    for (const nlohmann::json& row : mask["rows"]) {
+      if (!row.is_string() || (columns != 0 && row.get<std::string>().size() != columns)) {
+        throw InputError("'" + path + "': mask rows must be strings of equal length");
+      }
+      const std::string text = row.get<std::string>();
+      columns = text.size();
+      for (const char c : text) {
+        if (c < '0' || c > '2') {
+          throw InputError("'" + path + "': mask cells are 0, 1 or 2, got '" + std::string(1, c) +
+                           "'");
+        }
+        cells.push_back(static_cast<std::uint8_t>(c - '0'));
+      }
+    }
+    check(RegionType::from_mask(static_cast<int>(columns), static_cast<int>(mask["rows"].size()),
+                                mask["cell_m"].get<float>(), origin.x(), origin.y(), cells, region),
+          "'" + path + "'");
+    return;
+  }
+  if (!json.contains("outline")) {
+    throw InputError("'" + path + "' has no \"outline\" (or \"mask\")");
+  }
+  const std::vector<Point> outline = points_from_json(json["outline"], "outline");
+  std::vector<std::vector<Point>> keep_outs;
+  if (json.contains("keep_out")) {
+    if (!json["keep_out"].is_array()) {
+      throw InputError("'" + path + "': keep_out must be a list of polygons");
+    }
+    for (const nlohmann::json& polygon : json["keep_out"]) {
+      keep_outs.push_back(points_from_json(polygon, "keep_out"));
+    }
+  }
+  std::vector<std::span<const Point>> spans(keep_outs.begin(), keep_outs.end());
+  RegionOptions<float> options;
+  options.cells_along_longer_side = raster;
+  check(RegionType::from_polygons(outline, spans, options, region), "'" + path + "'");
+}
+
+Point parse_point(const std::string& text, const std::string& option) {
+  std::istringstream in(text);
+  double x = 0.0;
+  double y = 0.0;
+  char comma = 0;
+  if (!(in >> x >> comma >> y) || comma != ',' || !in.eof() || !std::isfinite(x) ||
+      !std::isfinite(y)) {
+    throw UsageError("--" + option + " must be X,Y in metres, got '" + text + "'");
+  }
+  return Point(static_cast<float>(x), static_cast<float>(y));
+}
+
+struct ProgressState {
+  std::chrono::steady_clock::time_point deadline;
+  bool has_deadline = false;
+  bool terminal = false;
+};
+
+bool report_progress(void* context, const SearchProgress& progress) {
+  auto& state = *static_cast<ProgressState*>(context);
+  if (state.terminal) {
+    const int percent = static_cast<int>(100 * progress.iteration / progress.budget);
+    std::fprintf(stderr, "\rplan: %3d %%  %3zu copies  coverage %6.2f %%", percent, progress.copies,
+                 100.0 * progress.coverage);
+  }
+  return !state.has_deadline || std::chrono::steady_clock::now() < state.deadline;
+}
+
+nlohmann::json points_json(std::span<const Point> points) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const Point& p : points) {
+    list.push_back({p.x(), p.y()});
+  }
+  return list;
+}
+
+}  // namespace
+
+int run_plan(const std::vector<std::string>& arguments) {
+  const CommandLine options(arguments, {"region", "primitive", "raster", "seed", "budget-ms",
+                                        "start", "out", "tool-radius", "coverage", "iterations"});
+  const std::string region_path = options.required_text("region");
+  const std::string primitive_path = options.required_text("primitive");
+  const auto raster = static_cast<int>(options.integer("raster", 100, 4, 4096));
+  const auto seed = static_cast<std::uint32_t>(options.integer("seed", 1, 0, 4294967295L));
+  const long budget_ms = options.integer("budget-ms", 0, 0, 86400000L);
+  const auto iterations =
+      static_cast<std::uint64_t>(options.integer("iterations", 500000, 1, 1000000000L));
+  const double coverage = options.number("coverage", 0.995, 1e-6, 1.0);
+  const auto tool_radius = static_cast<float>(options.number("tool-radius", 0.0, 0.0, 10.0));
+  const std::string out = options.text("out").value_or("plan.json");
+
+  PlannerOptions<float> planner_options;
+  planner_options.search.seed = seed;
+  planner_options.search.iterations = iterations;
+  planner_options.search.coverage_target = coverage;
+  planner_options.tool_radius_m = tool_radius;
+  if (const auto start = options.text("start")) {
+    planner_options.has_start = true;
+    planner_options.start = parse_point(*start, "start");
+  }
+
+  const nlohmann::json region_json = read_json(region_path);
+  const auto region = std::make_unique<RegionType>();
+  load_region(region_json, region_path, raster, *region);
+
+  // The stroke: its hull (one period, stroke coordinates) and its phase-0 point, the anchor.
+  const nlohmann::json primitive = read_json(primitive_path);
+  if (!primitive.contains("hull") || !primitive.contains("model") ||
+      !primitive["model"].is_array() || primitive["model"].empty() ||
+      !primitive["model"][0].is_array() || primitive["model"][0].size() != 3) {
+    throw InputError("'" + primitive_path +
+                     "' is not a primitive (no hull or model; write it "
+                     "with wipe learn)");
+  }
+  const std::vector<Point> stroke_hull = points_from_json(primitive["hull"], "hull");
+  const Point anchor(primitive["model"][0][1].get<float>(), primitive["model"][0][2].get<float>());
+  const auto simplifier = std::make_unique<Simplifier>();
+  StaticVector<Point, kPlannedHullVertices> simplified;
+  check(simplifier->simplify(stroke_hull, simplified), "'" + primitive_path + "' hull");
+  const auto grow = std::make_unique<GrownFootprint>();
+  GrownFootprint::Vertices footprint;
+  check(grow->compute(simplified.span(), tool_radius, footprint), "'" + primitive_path + "' hull");
+
+  ProgressState progress;
+  progress.terminal = isatty(STDERR_FILENO) != 0;
+  progress.has_deadline = budget_ms > 0;
+  const auto started = std::chrono::steady_clock::now();
+  progress.deadline = started + std::chrono::milliseconds(budget_ms);
+  planner_options.search.progress = report_progress;
+  planner_options.search.progress_context = &progress;
+
+  const auto planner = std::make_unique<Planner>();
+  const auto plan = std::make_unique<Plan>();
+  const Status planned = planner->plan(*region, footprint.span(), anchor, planner_options, *plan);
+  if (progress.terminal) {
+    std::fprintf(stderr, "\r%60s\r", "");
+  }
+  check(planned, "cannot plan '" + region_path + "'");
+  const double time_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
+
+  nlohmann::json placements = nlohmann::json::array();
+  for (const auto& copy : plan->copies) {
+    double sine = 0.0;
+    double cosine = 0.0;
+    sin_cos(static_cast<double>(copy.rotation_rad), sine, cosine);
+    const double a = static_cast<double>(copy.scale) * cosine;
+    const double b = static_cast<double>(copy.scale) * sine;
+    // Eq. (7): world = s·R(θ)·(f − anchor) + anchor_world = [a −b; b a]·f + t.
+    const Eigen::Vector2d to = copy.anchor.cast<double>();
+    const Eigen::Vector2d from = anchor.cast<double>();
+    const double tx = to.x() - (a * from.x() - b * from.y());
+    const double ty = to.y() - (b * from.x() + a * from.y());
+    std::vector<Point> hull;
+    for (const Point& vertex : footprint) {
+      const Eigen::Vector2d p = vertex.cast<double>();
+      hull.emplace_back(static_cast<float>(a * p.x() - b * p.y() + tx),
+                        static_cast<float>(b * p.x() + a * p.y() + ty));
+    }
+    placements.push_back({{"x", copy.anchor.x()},
+                          {"y", copy.anchor.y()},
+                          {"theta", copy.rotation_rad},
+                          {"scale", copy.scale},
+                          {"h", {{a, -b, tx}, {b, a, ty}}},
+                          {"hull", points_json(hull)},
+                          {"via", points_json(std::span<const Point>(
+                                      plan->via.data() + copy.first_via, copy.via_count))}});
+  }
+  const PlanMetrics& m = plan->metrics;
+  const nlohmann::json metrics = {{"coverage", m.coverage},
+                                  {"overlap", m.overlap},
+                                  {"spill", m.spill},
+                                  {"err", m.err},
+                                  {"path_length_m", m.path_length_m},
+                                  {"iterations", m.iterations},
+                                  {"time_ms", time_ms},
+                                  {"copies", plan->copies.size()},
+                                  {"coverage_target", coverage},
+                                  {"raster_coverage_target", m.raster_target},
+                                  {"reached_target", m.reached_target},
+                                  {"search_stopped", m.search_stopped},
+                                  {"ordering_open_set_full", m.open_set_full}};
+  const auto& grid = region->grid();
+  nlohmann::json document;
+  document["format"] = "wiper.plan/1";
+  document["region"] = region_json;
+  document["primitive"] = primitive_path;
+  document["anchor"] = {anchor.x(), anchor.y()};
+  document["footprint"] = points_json(footprint.span());
+  document["raster"] = {{"cells_along_longer_side", raster},
+                        {"cell_m", grid.cell_m},
+                        {"columns", grid.columns},
+                        {"rows", grid.rows},
+                        {"origin", {grid.origin_x, grid.origin_y}}};
+  document["seed"] = seed;
+  document["start"] = planner_options.has_start
+                          ? nlohmann::json({planner_options.start.x(), planner_options.start.y()})
+                          : nlohmann::json(nullptr);
+  document["placements"] = placements;
+  document["metrics"] = metrics;
+  write_atomically(out, document.dump(1));
+
+  nlohmann::json summary = metrics;
+  summary["out"] = out;
+  std::cout << summary.dump() << '\n';
+  if (!m.reached_target) {
+    std::cerr << "wipe plan: warning: coverage " << m.coverage << " is below the target "
+              << m.raster_target << " (raise --iterations or --budget-ms)\n";
+  }
+  return 0;
+}
+
+}  // namespace wiper::tools
