@@ -74,6 +74,16 @@ wiper_add_unit_tests(planner_tests
   SOURCES algo/convex_hull_test.cpp algo/polygon_test.cpp algo/convex_raster_test.cpp
           algo/region_test.cpp algo/coverage_map_test.cpp
   LIBRARIES wiper_algo)
+wiper_add_unit_tests(layout_tests
+  SOURCES algo/footprint_sprites_test.cpp algo/hull_simplification_test.cpp
+          algo/layout_annealing_test.cpp
+  LIBRARIES wiper_algo)
+wiper_add_unit_tests(route_tests
+  SOURCES algo/transition_routes_test.cpp
+  LIBRARIES wiper_algo)
+wiper_add_unit_tests(wiping_planner_tests
+  SOURCES algo/wiping_planner_test.cpp
+  LIBRARIES wiper_algo)
 wiper_add_unit_tests(ordering_tests
   SOURCES algo/ordering_test.cpp
   LIBRARIES wiper_algo)

@@ -251,6 +251,7 @@ int run_plan(const std::vector<std::string>& arguments) {
   }
   const PlanMetrics& m = plan->metrics;
   const nlohmann::json metrics = {{"coverage", m.coverage},
+                                  {"required_coverage", m.required_coverage},
                                   {"overlap", m.overlap},
                                   {"spill", m.spill},
                                   {"err", m.err},
@@ -287,7 +288,7 @@ int run_plan(const std::vector<std::string>& arguments) {
   summary["out"] = out;
   std::cout << summary.dump() << '\n';
   if (!m.reached_target) {
-    std::cerr << "wipe plan: warning: coverage " << m.coverage << " is below the target "
+    std::cerr << "wipe plan: warning: coverage " << m.required_coverage << " is below the target "
               << m.raster_target << " (raise --iterations or --budget-ms)\n";
   }
   return 0;

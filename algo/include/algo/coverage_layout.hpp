@@ -148,6 +148,9 @@ class CoverageLayout {
     sums.outside_covers += off_grid_;
     return sums;
   }
+  /// Share of the required cells covered (what the coverage target is about), [0, 1].
+  double required_coverage() const { return wiper::required_coverage(map_.counts()); }
+
   /// Share of inside cells covered, [0, 1].
   double coverage() const {
     const CoverageCounts& sums = map_.counts();

@@ -21,19 +21,31 @@ struct ErrorWeights {
 /// The three sums ERR weighs (Eq. (10)), and from them the plan's metrics (§1 of the notes):
 /// coverage = 1 − uncovered / inside, overlap = extra / inside, spill = outside / inside.
 struct CoverageCounts {
-  std::int64_t inside = 0;          ///< inside cells (the paper's R)
-  std::int64_t uncovered = 0;       ///< inside cells with p = 0
-  std::int64_t extra = 0;           ///< Σ_inside max(p − 1, 0)
-  std::int64_t outside_covers = 0;  ///< Σ_outside p (spill)
+  std::int64_t inside = 0;                      ///< inside cells (the paper's R)
+  std::int64_t uncovered = 0;                   ///< inside cells with p = 0
+  std::int64_t next_to_keep_out = 0;            ///< inside cells beside a forbidden cell
+  std::int64_t uncovered_next_to_keep_out = 0;  ///< those of them with p = 0
+  std::int64_t extra = 0;                       ///< Σ_inside max(p − 1, 0)
+  std::int64_t outside_covers = 0;              ///< Σ_outside p (spill)
 
   bool operator==(const CoverageCounts&) const = default;
 };
 
-/// What a move would change: ERR and the count of uncovered inside cells.
+/// What a move would change: ERR and the count of uncovered required cells (inside cells not
+/// next to a keep-out, see CoverageMap).
 struct MoveDelta {
   std::int64_t error = 0;
   std::int64_t uncovered = 0;
 };
+
+/// Share of the required inside cells covered: inside cells beside a keep-out are left out,
+/// since a convex copy may be unable to cover such a cell whole without touching the keep-out
+/// (they still count in ERR, so copies cover them where they can).
+inline double required_coverage(const CoverageCounts& sums) {
+  const std::int64_t required = sums.inside - sums.next_to_keep_out;
+  const std::int64_t uncovered = sums.uncovered - sums.uncovered_next_to_keep_out;
+  return required <= 0 ? 1.0 : 1.0 - static_cast<double>(uncovered) / static_cast<double>(required);
+}
 
 /// The count raster p_ij of the paper (§III-A) with the error of Eqs. (10)-(11) kept current.
 /// Adding or removing one copy touches only that copy's cells; a move is a removal and an
@@ -53,16 +65,36 @@ class CoverageMap {
     columns_ = region.grid().columns;
     rows_ = region.grid().rows;
     cells_ = region.grid().cells();
+    std::int64_t beside = 0;
     for (int r = 0; r < rows_; ++r) {
       for (int c = 0; c < columns_; ++c) {
         const std::size_t i = region.grid().index(c, r);
         classes_[i] = region.cell(c, r);
         counts_[i] = 0;
+        beside_keep_out_[i] = 0;
+        if (classes_[i] != CellClass::inside) {
+          continue;
+        }
+        for (int dr = -1; dr <= 1; ++dr) {
+          for (int dc = -1; dc <= 1; ++dc) {
+            const int nc = c + dc;
+            const int nr = r + dr;
+            if (nc >= 0 && nr >= 0 && nc < columns_ && nr < rows_ &&
+                region.cell(nc, nr) == CellClass::forbidden) {
+              beside_keep_out_[i] = 1;
+            }
+          }
+        }
+        beside += beside_keep_out_[i];
       }
     }
     error_ = static_cast<std::int64_t>(region.inside_cells()) * weights.uncovered_inside;
     counts_sum_ = CoverageCounts{static_cast<std::int64_t>(region.inside_cells()),
-                                 static_cast<std::int64_t>(region.inside_cells()), 0, 0};
+                                 static_cast<std::int64_t>(region.inside_cells()),
+                                 beside,
+                                 beside,
+                                 0,
+                                 0};
     forbidden_contacts_ = 0;
     return Status::ok;
   }
@@ -123,6 +155,8 @@ class CoverageMap {
       if (classes_[i] == CellClass::inside) {
         ++sums.inside;
         sums.uncovered += p == 0 ? 1 : 0;
+        sums.next_to_keep_out += beside_keep_out_[i];
+        sums.uncovered_next_to_keep_out += p == 0 ? beside_keep_out_[i] : 0;
         sums.extra += p > 1 ? p - 1 : 0;
       } else if (classes_[i] == CellClass::outside) {
         sums.outside_covers += p;
@@ -184,7 +218,7 @@ class CoverageMap {
       const std::uint32_t p = counts_[i];
       const std::uint32_t after = sign > 0 ? p + 1 : p - 1;
       delta.error += cell_error(classes_[i], after) - cell_error(classes_[i], p);
-      if (classes_[i] == CellClass::inside) {
+      if (classes_[i] == CellClass::inside && beside_keep_out_[i] == 0) {
         delta.uncovered += (after == 0 ? 1 : 0) - (p == 0 ? 1 : 0);
       }
     }
@@ -219,7 +253,9 @@ class CoverageMap {
         error_ += cell_error(classes_[i], after) - cell_error(classes_[i], before);
         counts_[i] = after;
         if (classes_[i] == CellClass::inside) {
-          counts_sum_.uncovered += (after == 0 ? 1 : 0) - (before == 0 ? 1 : 0);
+          const int change = (after == 0 ? 1 : 0) - (before == 0 ? 1 : 0);
+          counts_sum_.uncovered += change;
+          counts_sum_.uncovered_next_to_keep_out += beside_keep_out_[i] != 0 ? change : 0;
           counts_sum_.extra += sign > 0 ? (before > 0 ? 1 : 0) : (after > 0 ? -1 : 0);
         } else if (classes_[i] == CellClass::outside) {
           counts_sum_.outside_covers += sign;
@@ -239,6 +275,7 @@ class CoverageMap {
   CoverageCounts counts_sum_{};
   std::array<CellClass, MaxCells> classes_{};
   std::array<std::uint16_t, MaxCells> counts_{};
+  std::array<std::uint8_t, MaxCells> beside_keep_out_{};
 };
 
 }  // namespace wiper

@@ -53,8 +53,10 @@ class FootprintSprites {
   static constexpr std::size_t max_vertices = MaxVertices;
 
   /// `hull`: counter-clockwise convex footprint in metres relative to the copy's anchor.
-  /// Errors, nothing changed: empty_input (< 3 vertices), over_capacity (vertices, sprites or
-  /// rows), non_finite_input, out_of_range (counts < 1, scales <= 0 or min > max, cell <= 0).
+  /// Errors in the arguments change nothing: empty_input (< 3 vertices), over_capacity
+  /// (vertices, rotations × scales), non_finite_input, out_of_range (counts < 1, scales <= 0
+  /// or min > max, cell <= 0). over_capacity found while rasterising (a sprite of more than
+  /// MaxSpriteRows rows, a full row pool) leaves no sprites.
   Status build(std::span<const Point> hull, Scalar cell_m, const SpriteOptions<Scalar>& options) {
     if (hull.size() < 3) {
       return Status::empty_input;

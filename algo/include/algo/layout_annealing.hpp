@@ -84,7 +84,9 @@ struct LayoutScore {
 
 template <typename Layout>
 LayoutScore score_of(const Layout& layout, double target) {
-  return {layout.coverage() >= target, layout.size(), layout.counts().uncovered, layout.error()};
+  const CoverageCounts sums = layout.counts();
+  return {layout.required_coverage() >= target, layout.size(),
+          sums.uncovered - sums.uncovered_next_to_keep_out, layout.error()};
 }
 
 /// Places copies at uncovered inside cells (the largest error first is not needed: any gap
@@ -307,8 +309,9 @@ class LayoutAnnealer {
   void anneal(Layout& layout, std::uint64_t moves, float start_temperature, bool keep_target,
               LayoutSearchReport& report) {
     const auto& sprites = layout.sprites();
-    const std::int64_t inside = layout.counts().inside;
-    // The most uncovered cells that still meet the target (coverage = 1 − uncovered / inside).
+    const CoverageCounts sums = layout.counts();
+    const std::int64_t inside = sums.inside - sums.next_to_keep_out;
+    // The most uncovered required cells that still meet the target.
     std::int64_t allowed_uncovered = 0;
     while (allowed_uncovered < inside &&
            1.0 - static_cast<double>(allowed_uncovered + 1) / static_cast<double>(inside) >=
@@ -331,8 +334,10 @@ class LayoutAnnealer {
       const Status tested = layout.move_delta(i, to, delta);
       if (tested == Status::ok) {
         // Polishing keeps the coverage target: it trades overlap and spill, never coverage.
+        const CoverageCounts& now = layout.counts();
         const bool allowed =
-            !keep_target || layout.counts().uncovered + delta.uncovered <= allowed_uncovered;
+            !keep_target ||
+            now.uncovered - now.uncovered_next_to_keep_out + delta.uncovered <= allowed_uncovered;
         const bool accept =
             allowed && (delta.error <= 0 ||
                         (temperature > 0.0f &&
@@ -349,7 +354,7 @@ class LayoutAnnealer {
       ++report.iterations;
       if (report.iterations % options_.progress_interval == 0 && options_.progress != nullptr) {
         const SearchProgress progress{report.iterations, options_.iterations, layout.size(),
-                                      layout.coverage(), layout.error()};
+                                      layout.required_coverage(), layout.error()};
         if (!options_.progress(options_.progress_context, progress)) {
           report.stopped = true;
           return;

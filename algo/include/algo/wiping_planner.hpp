@@ -43,9 +43,12 @@ struct PlannerOptions {
 
 /// The plan's figures (§1 of the notes). coverage, overlap and spill are on the raster:
 /// coverage = inside cells with p >= 1 / inside cells, overlap = Σ_inside max(p − 1, 0) /
-/// inside cells, spill = Σ_outside p / inside cells (off-grid cells included).
+/// inside cells, spill = Σ_outside p / inside cells (off-grid cells included). The coverage
+/// target applies to required_coverage: inside cells beside a keep-out are best effort (a
+/// convex copy may not cover such a cell whole without touching the keep-out).
 struct PlanMetrics {
   double coverage = 0.0;
+  double required_coverage = 0.0;  ///< without the cells beside keep-outs: the target's measure
   double overlap = 0.0;
   double spill = 0.0;
   std::int64_t err = 0;
@@ -188,6 +191,7 @@ class WipingPlanner {
     const CoverageCounts sums = layout_.counts();
     const double inside = sums.inside > 0 ? static_cast<double>(sums.inside) : 1.0;
     out.metrics.coverage = layout_.coverage();
+    out.metrics.required_coverage = layout_.required_coverage();
     out.metrics.overlap = static_cast<double>(sums.extra) / inside;
     out.metrics.spill = static_cast<double>(sums.outside_covers) / inside;
     out.metrics.err = layout_.error();
