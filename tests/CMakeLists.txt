@@ -120,4 +120,8 @@ if(NOT CMAKE_CROSSCOMPILING)
     COMMAND ${WIPER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/wipe_learn_test.py
             $<TARGET_FILE:wipe> ${PROJECT_SOURCE_DIR}/../shared/data)
   set_tests_properties(tools.wipe_learn PROPERTIES LABELS tools TIMEOUT 300)
+  add_test(NAME tools.wipe_plan
+    COMMAND ${WIPER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/wipe_plan_test.py
+            $<TARGET_FILE:wipe> $<TARGET_FILE:plan_judge>)
+  set_tests_properties(tools.wipe_plan PROPERTIES LABELS tools TIMEOUT 600)
 endif()

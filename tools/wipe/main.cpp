@@ -16,7 +16,7 @@ constexpr const char* kUsage =
     "usage: wipe learn --demo DEMO.csv [--kernels N] [--out primitive.json]\n"
     "       wipe plan --region REGION.json --primitive primitive.json [--raster N] [--seed S]\n"
     "                 [--budget-ms T] [--start X,Y] [--out plan.json] [--tool-radius R]\n"
-    "                 [--coverage C] [--iterations I]\n";
+    "                 [--coverage C] [--iterations I] [--copies N] [--optimizer sa|ga]\n";
 
 }  // namespace
 

@@ -133,6 +133,7 @@ Point parse_point(const std::string& text, const std::string& option) {
 }
 
 struct ProgressState {
+  std::chrono::steady_clock::time_point started;
   std::chrono::steady_clock::time_point deadline;
   bool has_deadline = false;
   bool terminal = false;
@@ -140,12 +141,20 @@ struct ProgressState {
 
 bool report_progress(void* context, const SearchProgress& progress) {
   auto& state = *static_cast<ProgressState*>(context);
+  const auto now = std::chrono::steady_clock::now();
   if (state.terminal) {
-    const int percent = static_cast<int>(100 * progress.iteration / progress.budget);
+    const double by_iterations =
+        static_cast<double>(progress.iteration) / static_cast<double>(progress.budget);
+    const double by_time =
+        state.has_deadline
+            ? std::chrono::duration<double>(now - state.started).count() /
+                  std::chrono::duration<double>(state.deadline - state.started).count()
+            : 0.0;
+    const int percent = static_cast<int>(100.0 * std::fmax(by_iterations, by_time));
     std::fprintf(stderr, "\rplan: %3d %%  %3zu copies  coverage %6.2f %%", percent, progress.copies,
                  100.0 * progress.coverage);
   }
-  return !state.has_deadline || std::chrono::steady_clock::now() < state.deadline;
+  return !state.has_deadline || now < state.deadline;
 }
 
 nlohmann::json points_json(std::span<const Point> points) {
@@ -159,24 +168,39 @@ nlohmann::json points_json(std::span<const Point> points) {
 }  // namespace
 
 int run_plan(const std::vector<std::string>& arguments) {
-  const CommandLine options(arguments, {"region", "primitive", "raster", "seed", "budget-ms",
-                                        "start", "out", "tool-radius", "coverage", "iterations"});
+  const CommandLine options(arguments,
+                            {"region", "primitive", "raster", "seed", "budget-ms", "start", "out",
+                             "tool-radius", "coverage", "iterations", "copies", "optimizer"});
   const std::string region_path = options.required_text("region");
   const std::string primitive_path = options.required_text("primitive");
   const auto raster = static_cast<int>(options.integer("raster", 100, 4, 4096));
   const auto seed = static_cast<std::uint32_t>(options.integer("seed", 1, 0, 4294967295L));
   const long budget_ms = options.integer("budget-ms", 0, 0, 86400000L);
+  // Both budgets bind: the iterations set the cooling schedule (and make the plan reproducible
+  // from the seed), the time cuts the search short where it is.
   const auto iterations =
       static_cast<std::uint64_t>(options.integer("iterations", 500000, 1, 1000000000L));
   const double coverage = options.number("coverage", 0.995, 1e-6, 1.0);
   const auto tool_radius = static_cast<float>(options.number("tool-radius", 0.0, 0.0, 10.0));
   const std::string out = options.text("out").value_or("plan.json");
+  const auto copies = static_cast<std::size_t>(
+      options.integer("copies", 0, 0, static_cast<long>(Capacity::copies)));
+  const std::string optimizer = options.text("optimizer").value_or("sa");
+  if (optimizer != "sa" && optimizer != "ga") {
+    throw UsageError("--optimizer must be sa or ga, got '" + optimizer + "'");
+  }
+  if (optimizer == "ga" && copies == 0) {
+    throw UsageError("--optimizer ga needs --copies N (the genetic optimiser has no N search)");
+  }
 
   PlannerOptions<float> planner_options;
   planner_options.search.seed = seed;
   planner_options.search.iterations = iterations;
   planner_options.search.coverage_target = coverage;
   planner_options.tool_radius_m = tool_radius;
+  planner_options.search.fixed_copies = copies;
+  planner_options.optimizer =
+      optimizer == "ga" ? LayoutOptimizer::genetic : LayoutOptimizer::annealing;
   if (const auto start = options.text("start")) {
     planner_options.has_start = true;
     planner_options.start = parse_point(*start, "start");
@@ -208,6 +232,7 @@ int run_plan(const std::vector<std::string>& arguments) {
   progress.terminal = isatty(STDERR_FILENO) != 0;
   progress.has_deadline = budget_ms > 0;
   const auto started = std::chrono::steady_clock::now();
+  progress.started = started;
   progress.deadline = started + std::chrono::milliseconds(budget_ms);
   planner_options.search.progress = report_progress;
   planner_options.search.progress_context = &progress;
@@ -286,6 +311,7 @@ int run_plan(const std::vector<std::string>& arguments) {
 
   nlohmann::json summary = metrics;
   summary["out"] = out;
+  summary["optimizer"] = optimizer;
   std::cout << summary.dump() << '\n';
   if (!m.reached_target) {
     std::cerr << "wipe plan: warning: coverage " << m.required_coverage << " is below the target "

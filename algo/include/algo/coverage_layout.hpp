@@ -20,8 +20,9 @@ struct CopyPlacement {
 
 /// A set of copies on the coverage map, kept valid: a copy that would touch a keep-out is
 /// refused (keep_out_contact) and nothing changes. The test is exact: a copy whose raster
-/// touches no forbidden cell is clear; otherwise its polygon is tested against the keep-out
-/// polygons (so a copy may run right up to a keep-out and cover the cells next to it). For a
+/// touches no forbidden cell is clear (forbidden cells hold everything within the region's
+/// keep-out clearance); otherwise its polygon is tested against the keep-out polygons, so a
+/// copy may run up to the clearance from a keep-out and cover the cells next to it. For a
 /// mask region the forbidden cells are the keep-outs. ERR includes the covered-whole cells that
 /// fall off the grid, counted as spill like any cell outside the region (d₃ each).
 /// The layout the annealer and the genetic optimiser both work on.
@@ -165,11 +166,14 @@ class CoverageLayout {
   const Region& region() const { return *region_; }
   const Sprites& sprites() const { return *sprites_; }
 
-  /// The raster of a placement (for tests and the planner's checks).
+  /// The raster of a placement (for tests and the planner's checks). The anchor may lie off
+  /// the grid by up to the sprites' reach, so a copy can hang over the table's edge to wipe a
+  /// strip between a keep-out and the edge; out_of_range beyond that.
   Status rasterize(const CopyPlacement& copy, Raster& out, std::int32_t& off_grid) const {
     const auto& grid = region_->grid();
-    if (copy.sprite >= sprites_->size() || copy.column < 0 || copy.row < 0 ||
-        copy.column >= grid.columns || copy.row >= grid.rows) {
+    const int reach = sprites_->reach_cells();
+    if (copy.sprite >= sprites_->size() || copy.column < -reach || copy.row < -reach ||
+        copy.column >= grid.columns + reach || copy.row >= grid.rows + reach) {
       return Status::out_of_range;
     }
     return sprites_->place(copy.sprite, copy.column, copy.row, grid, out, off_grid);
@@ -191,8 +195,9 @@ class CoverageLayout {
     if (sprites_->placed_hull(copy.sprite, anchor, hull_) != Status::ok) {
       return true;
     }
+    const auto clearance = region_->keep_out_clearance();
     for (const auto& keep_out : region_->keep_outs()) {
-      if (keep_out.touches_polygon(hull_.span())) {
+      if (keep_out.within(hull_.span(), clearance)) {
         return true;
       }
     }

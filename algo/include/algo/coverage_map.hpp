@@ -23,7 +23,7 @@ struct ErrorWeights {
 struct CoverageCounts {
   std::int64_t inside = 0;                      ///< inside cells (the paper's R)
   std::int64_t uncovered = 0;                   ///< inside cells with p = 0
-  std::int64_t next_to_keep_out = 0;            ///< inside cells beside a forbidden cell
+  std::int64_t next_to_keep_out = 0;            ///< inside cells next to a keep-out (best effort)
   std::int64_t uncovered_next_to_keep_out = 0;  ///< those of them with p = 0
   std::int64_t extra = 0;                       ///< Σ_inside max(p − 1, 0)
   std::int64_t outside_covers = 0;              ///< Σ_outside p (spill)
@@ -71,20 +71,7 @@ class CoverageMap {
         const std::size_t i = region.grid().index(c, r);
         classes_[i] = region.cell(c, r);
         counts_[i] = 0;
-        beside_keep_out_[i] = 0;
-        if (classes_[i] != CellClass::inside) {
-          continue;
-        }
-        for (int dr = -1; dr <= 1; ++dr) {
-          for (int dc = -1; dc <= 1; ++dc) {
-            const int nc = c + dc;
-            const int nr = r + dr;
-            if (nc >= 0 && nr >= 0 && nc < columns_ && nr < rows_ &&
-                region.cell(nc, nr) == CellClass::forbidden) {
-              beside_keep_out_[i] = 1;
-            }
-          }
-        }
+        beside_keep_out_[i] = region.best_effort(c, r) ? 1 : 0;
         beside += beside_keep_out_[i];
       }
     }
@@ -184,6 +171,10 @@ class CoverageMap {
   }
 
   std::uint16_t count(int column, int row) const { return counts_[index(column, row)]; }
+  /// Whether an inside cell is beside a forbidden one (best effort, see required_coverage).
+  bool beside_keep_out(int column, int row) const {
+    return beside_keep_out_[index(column, row)] != 0;
+  }
 
   /// Eq. (10) for one cell with p covers.
   std::int64_t cell_error(CellClass kind, std::uint32_t p) const {

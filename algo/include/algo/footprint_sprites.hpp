@@ -83,6 +83,7 @@ class FootprintSprites {
     sprites_.clear();
     pool_.clear();
     hull_.clear();
+    reach_ = 0;
     for (const Point& p : hull) {
       WIPER_TRY(hull_.push_back(p));
     }
@@ -123,6 +124,14 @@ class FootprintSprites {
   int rotation_of(std::uint16_t id) const { return id / scales_; }
   int scale_of(std::uint16_t id) const { return id % scales_; }
   const Sprite<Scalar>& sprite(std::uint16_t id) const { return sprites_[id]; }
+  /// Row k (0 … rows − 1) of sprite `id`, columns relative to the anchor.
+  const SpriteRow& row(std::uint16_t id, std::uint16_t k) const {
+    return pool_[sprites_[id].first_entry + k];
+  }
+
+  /// The farthest any sprite reaches from its anchor, in cells (rows or columns): a copy
+  /// anchored this far off the grid can still touch it.
+  int reach_cells() const { return reach_; }
   std::int32_t largest_inner_cells() const {
     std::int32_t largest = 0;
     for (const auto& s : sprites_) {
@@ -256,6 +265,9 @@ class FootprintSprites {
                         static_cast<std::int16_t>(span.end + c_lo)};
       };
       sprite.inner_cells += raster_.inner[k].end - raster_.inner[k].first;
+      const int row = sprite.first_row + static_cast<int>(k - begin);
+      reach_ = std::max({reach_, row < 0 ? -row : row, std::abs(raster_.outer[k].first + c_lo),
+                         std::abs(raster_.outer[k].end + c_lo)});
       WIPER_TRY(pool_.push_back(SpriteRow{shift(raster_.inner[k]), shift(raster_.outer[k])}));
     }
     return sprites_.push_back(sprite);
@@ -267,6 +279,7 @@ class FootprintSprites {
   ConvexFootprintRaster<MaxSpriteRows + 2> raster_;
   int rotations_ = 0;
   int scales_ = 0;
+  int reach_ = 0;
   Scalar cell_m_ = Scalar(0);
 };
 

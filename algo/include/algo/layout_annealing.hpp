@@ -89,41 +89,63 @@ LayoutScore score_of(const Layout& layout, double target) {
           sums.uncovered - sums.uncovered_next_to_keep_out, layout.error()};
 }
 
-/// Places copies at uncovered inside cells (the largest error first is not needed: any gap
-/// will do, the annealing sorts it out), each the best of a few random sprites centred there.
-/// Shared by the annealer and the genetic optimiser.
+/// Places copies at gaps: each at an uncovered required cell (any uncovered inside cell when
+/// none is left), the best of a few random sprites laid over it — centred on it, or with a
+/// random one of its covered cells on it, so that a copy may hang over the table's edge to
+/// reach a strip between a keep-out and the edge. Best = most required cells newly covered,
+/// then least ERR. Shared by the annealer and the genetic optimiser.
 template <typename Layout>
 Status add_copies_at_gaps(Layout& layout, std::size_t count, Xorshift32& random) {
   const auto& grid = layout.region().grid();
   const auto& sprites = layout.sprites();
+  const auto& map = layout.map();
   const std::size_t cells = grid.cells();
+  auto required_uncovered = [&layout] {
+    const CoverageCounts& sums = layout.counts();
+    return sums.uncovered - sums.uncovered_next_to_keep_out;
+  };
   for (std::size_t added = 0; added < count; ++added) {
-    // A gap: the first uncovered inside cell from a random start (scan order wraps around).
+    // A gap: the first uncovered cell from a random start (scan order wraps around).
     const std::size_t start = random.below(static_cast<std::uint32_t>(cells));
     int gap_column = -1;
     int gap_row = -1;
-    for (std::size_t k = 0; k < cells; ++k) {
-      const std::size_t i = (start + k) % cells;
-      const int c = static_cast<int>(i % static_cast<std::size_t>(grid.columns));
-      const int r = static_cast<int>(i / static_cast<std::size_t>(grid.columns));
-      if (layout.region().cell(c, r) == CellClass::inside && layout.map().count(c, r) == 0) {
-        gap_column = c;
-        gap_row = r;
-        break;
+    for (int pass = 0; pass < 2 && gap_column < 0; ++pass) {
+      for (std::size_t k = 0; k < cells; ++k) {
+        const std::size_t i = (start + k) % cells;
+        const int c = static_cast<int>(i % static_cast<std::size_t>(grid.columns));
+        const int r = static_cast<int>(i / static_cast<std::size_t>(grid.columns));
+        if (layout.region().cell(c, r) == CellClass::inside && map.count(c, r) == 0 &&
+            (pass == 1 || !map.beside_keep_out(c, r))) {
+          gap_column = c;
+          gap_row = r;
+          break;
+        }
       }
     }
     bool placed = false;
     CopyPlacement best{};
+    std::int64_t best_gain = 0;
     std::int64_t best_error = 0;
-    for (int attempt = 0; attempt < 64 && !(placed && attempt >= 12); ++attempt) {
+    const std::int64_t before = required_uncovered();
+    for (int attempt = 0; attempt < 96 && !(placed && attempt >= 24); ++attempt) {
       const auto id =
           static_cast<std::uint16_t>(random.below(static_cast<std::uint32_t>(sprites.size())));
       const auto& sprite = sprites.sprite(id);
       int c = 0;
       int r = 0;
-      if (gap_column >= 0 && attempt < 32) {
+      if (gap_column >= 0 && attempt < 64) {
         c = gap_column - sprite.centre_column;
         r = gap_row - sprite.centre_row;
+        if (attempt % 2 == 1) {  // a random covered cell of the sprite on the gap
+          const auto k = static_cast<std::uint16_t>(random.below(sprite.rows));
+          const CellSpan inner = sprites.row(id, k).inner;
+          if (inner.end > inner.first) {
+            c = gap_column -
+                (inner.first + static_cast<int>(random.below(
+                                   static_cast<std::uint32_t>(inner.end - inner.first))));
+            r = gap_row - (sprite.first_row + k);
+          }
+        }
       } else {  // no gap, or only keep-out contacts around it: anywhere on the grid
         c = static_cast<int>(random.below(static_cast<std::uint32_t>(grid.columns)));
         r = static_cast<int>(random.below(static_cast<std::uint32_t>(grid.rows)));
@@ -132,11 +154,13 @@ Status add_copies_at_gaps(Layout& layout, std::size_t count, Xorshift32& random)
       if (layout.add(candidate) != Status::ok) {
         continue;
       }
+      const std::int64_t gain = before - required_uncovered();
       const std::int64_t error = layout.error();
       WIPER_TRY(layout.remove(layout.size() - 1));
-      if (!placed || error < best_error) {
+      if (!placed || gain > best_gain || (gain == best_gain && error < best_error)) {
         placed = true;
         best = candidate;
+        best_gain = gain;
         best_error = error;
       }
     }

@@ -150,6 +150,42 @@ class Polygon {
     return false;
   }
 
+  /// Whether the closed polygon `other` comes closer than `distance` to this one (or touches
+  /// it, or either holds the other). Two polygons that do not touch are nearest at a vertex of
+  /// one and an edge of the other, so vertex-to-edge distances decide.
+  bool within(std::span<const Point> other, Scalar distance) const {
+    if (other.empty()) {
+      return false;
+    }
+    Scalar min_x = other[0].x(), max_x = other[0].x(), min_y = other[0].y(), max_y = other[0].y();
+    for (const Point& p : other) {
+      min_x = std::min(min_x, p.x());
+      max_x = std::max(max_x, p.x());
+      min_y = std::min(min_y, p.y());
+      max_y = std::max(max_y, p.y());
+    }
+    const Box<Scalar> own = bounds();
+    if (own.max_x < min_x - distance || own.min_x > max_x + distance ||
+        own.max_y < min_y - distance || own.min_y > max_y + distance) {
+      return false;
+    }
+    if (touches_polygon(other)) {
+      return true;
+    }
+    const Scalar limit = distance * distance;
+    for (std::size_t i = 0; i < size(); ++i) {
+      for (std::size_t k = 0; k < other.size(); ++k) {
+        const Point& a = other[k];
+        const Point& b = other[(k + 1) % other.size()];
+        if (squared_distance_to_point(vertex(i), a, b) < limit ||
+            squared_distance_to_point(a, vertex(i), vertex(i + 1)) < limit) {
+          return true;
+        }
+      }
+    }
+    return false;
+  }
+
   /// Squared distance from the closed segment ab to the polygon (its area included): 0 when they
   /// touch. A transition keeps clear of a keep-out by a tool radius r iff this is >= r².
   Scalar squared_distance_to_segment(const Point& a, const Point& b) const {

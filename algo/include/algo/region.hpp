@@ -21,9 +21,13 @@ enum class CellClass : std::uint8_t {
 /// How a region is rasterised.
 template <typename Scalar>
 struct RegionOptions {
-  int cells_along_longer_side =
-      100;                      ///< the paper's 100×100 raster, on the box of outline + keep-outs
+  /// The paper's 100×100 raster, along the longer side of the outline's and keep-outs' box.
+  int cells_along_longer_side = 100;
   Scalar margin_m = Scalar(0);  ///< grid beyond the outline, so spill past the edge counts
+  /// How far a copy must keep from a keep-out: a cell this close to one is forbidden, and the
+  /// planner's exact test keeps each copy's polygon this far away (a sponge grazing a laptop
+  /// touches it).
+  Scalar keep_out_clearance_m = Scalar(0.001);
 };
 
 /// The table region on a raster, conservatively: a cell the table reaches into is to be wiped
@@ -75,7 +79,14 @@ class Region {
     if (grid->cells() > MaxCells) {
       return Status::over_capacity;
     }
+    if (!is_finite(options.keep_out_clearance_m)) {
+      return Status::non_finite_input;
+    }
+    if (options.keep_out_clearance_m < Scalar(0)) {
+      return Status::out_of_range;
+    }
     region.grid_ = *grid;
+    region.clearance_ = options.keep_out_clearance_m;
     region.outline_ = *table;
     region.keep_outs_.clear();
     for (const std::span<const Point> keep_out : keep_outs) {
@@ -91,12 +102,23 @@ class Region {
         const Box<Scalar> interior{cell.min_x + shrink, cell.min_y + shrink, cell.max_x - shrink,
                                    cell.max_y - shrink};
         CellClass kind = table->touches(interior) ? CellClass::inside : CellClass::outside;
+        const Scalar c = options.keep_out_clearance_m;
+        const Box<Scalar> near{cell.min_x - c, cell.min_y - c, cell.max_x + c, cell.max_y + c};
+        // Best effort: within a cell more, where a convex copy that covers the cell whole and
+        // keeps the clearance may not exist (along a straight keep-out edge, copies of a
+        // rounded stroke leave scallops that only much overlap would close).
+        const Scalar q = c + grid->cell_m;
+        const Box<Scalar> close{cell.min_x - q, cell.min_y - q, cell.max_x + q, cell.max_y + q};
+        bool best_effort = false;
         for (const Outline& obstacle : region.keep_outs_) {
-          if (obstacle.touches(cell)) {
+          if (obstacle.touches(near)) {
             kind = CellClass::forbidden;
           }
+          best_effort = best_effort || obstacle.touches(close);
         }
         region.classes_[grid->index(column, row)] = kind;
+        region.best_effort_[grid->index(column, row)] =
+            kind == CellClass::inside && best_effort ? 1 : 0;
         region.inside_cells_ += kind == CellClass::inside ? 1 : 0;
       }
     }
@@ -136,19 +158,42 @@ class Region {
     region.grid_ = grid;
     region.outline_ = Outline();
     region.keep_outs_.clear();
+    region.clearance_ = Scalar(0);
     region.inside_cells_ = inside;
     for (std::size_t i = 0; i < mask.size(); ++i) {
       region.classes_[i] = static_cast<CellClass>(mask[i]);
+    }
+    // Without polygons, best effort means beside a forbidden cell.
+    for (int r = 0; r < rows; ++r) {
+      for (int c = 0; c < columns; ++c) {
+        bool beside = false;
+        for (int dr = -1; dr <= 1; ++dr) {
+          for (int dc = -1; dc <= 1; ++dc) {
+            const int nc = c + dc;
+            const int nr = r + dr;
+            beside = beside || (nc >= 0 && nr >= 0 && nc < columns && nr < rows &&
+                                mask[grid.index(nc, nr)] == 2);
+          }
+        }
+        region.best_effort_[grid.index(c, r)] = mask[grid.index(c, r)] == 1 && beside ? 1 : 0;
+      }
     }
     return Status::ok;
   }
 
   const GridGeometry<Scalar>& grid() const { return grid_; }
   CellClass cell(int column, int row) const { return classes_[grid_.index(column, row)]; }
+  /// An inside cell so close to a keep-out (its clearance and a cell) that covering it whole
+  /// may be impossible: wiped where the copies can, outside the coverage target.
+  bool best_effort(int column, int row) const {
+    return best_effort_[grid_.index(column, row)] != 0;
+  }
   std::size_t inside_cells() const { return inside_cells_; }
   /// The geometry the raster came from (empty for a region made from a mask).
   const Outline& outline() const { return outline_; }
   std::span<const Outline> keep_outs() const { return keep_outs_.span(); }
+  /// The clearance copies keep from keep-outs (0 for a mask region).
+  Scalar keep_out_clearance() const { return clearance_; }
 
  private:
   // Two simple polygons share a point iff a vertex of one lies in the other or edges touch.
@@ -169,8 +214,10 @@ class Region {
   GridGeometry<Scalar> grid_{};
   Outline outline_;
   StaticVector<Outline, MaxKeepOuts> keep_outs_;
+  Scalar clearance_ = Scalar(0);
   std::size_t inside_cells_ = 0;
   std::array<CellClass, MaxCells> classes_{};
+  std::array<std::uint8_t, MaxCells> best_effort_{};
 };
 
 }  // namespace wiper

@@ -130,8 +130,12 @@ class TransitionRouter {
   // A free cell near p whose centre p sees in the clear: p's own, or one within 3 rings.
   bool entry_cell(const Point& p, int& cell) const {
     const auto& grid = region_->grid();
-    const int pc = static_cast<int>(std::floor((p.x() - grid.origin_x) / grid.cell_m));
-    const int pr = static_cast<int>(std::floor((p.y() - grid.origin_y) / grid.cell_m));
+    // Off the grid (a copy hanging over the table's edge): from the nearest cells on it.
+    const Scalar column = std::floor((p.x() - grid.origin_x) / grid.cell_m);
+    const Scalar row = std::floor((p.y() - grid.origin_y) / grid.cell_m);
+    const int pc =
+        static_cast<int>(std::clamp(column, Scalar(0), static_cast<Scalar>(grid.columns - 1)));
+    const int pr = static_cast<int>(std::clamp(row, Scalar(0), static_cast<Scalar>(grid.rows - 1)));
     Scalar best = kInfinity;
     for (int ring = 0; ring <= 3 && best == kInfinity; ++ring) {
       for (int r = pr - ring; r <= pr + ring; ++r) {

@@ -7,6 +7,7 @@
 #include "coverage_layout.hpp"
 #include "footprint_sprites.hpp"
 #include "layout_annealing.hpp"
+#include "layout_genetic.hpp"
 #include "ordering.hpp"
 #include "region.hpp"
 #include "transition_routes.hpp"
@@ -30,12 +31,17 @@ struct PlannerCapacity {
   static constexpr std::size_t open_set = OpenSet;  ///< the ordering A*'s open set
 };
 
+/// Which optimiser lays the copies out. Annealing is the default: on the same error and time
+/// it reaches lower ERR than the genetic optimiser (docs/planner.md, "SA against GA").
+enum class LayoutOptimizer : std::uint8_t { annealing, genetic };
+
 template <typename Scalar>
 struct PlannerOptions {
+  LayoutOptimizer optimizer = LayoutOptimizer::annealing;  ///< genetic needs search.fixed_copies
   SpriteOptions<Scalar> sprites{};
   LayoutSearchOptions search{};  ///< coverage_target here is on the real surface, see below
   ErrorWeights weights{};
-  Scalar tool_radius_m = Scalar(0);  ///< transitions keep this clear of keep-outs
+  Scalar tool_radius_m = Scalar(0);  ///< the footprint is grown by it; routes keep it clear
   Scalar gamma_m = Scalar(0);        ///< Eq. (12)'s γ; 0: the shortest transition (admissible)
   bool has_start = false;            ///< the tool's position, where the path begins
   Point2<Scalar> start{Scalar(0), Scalar(0)};
@@ -118,12 +124,19 @@ class WipingPlanner {
       WIPER_TRY(relative_.push_back(p - anchor));
     }
     WIPER_TRY(sprites_.build(relative_.span(), region.grid().cell_m, options.sprites));
-    WIPER_TRY(router_.build(region, options.tool_radius_m));
+    // The anchor is on the tool's path, a tool radius inside the footprint, which keeps the
+    // region's clearance from keep-outs: routes keep the radius and half the clearance.
+    WIPER_TRY(
+        router_.build(region, options.tool_radius_m + region.keep_out_clearance() / Scalar(2)));
     WIPER_TRY(layout_.reset(region, sprites_, options.weights));
     LayoutSearchOptions search = options.search;
     search.coverage_target = raster_target(region, options.search.coverage_target);
     LayoutSearchReport report;
-    WIPER_TRY(annealer_.run(layout_, search, report));
+    if (options.optimizer == LayoutOptimizer::genetic) {
+      WIPER_TRY(genetic_.run(layout_, search, report));
+    } else {
+      WIPER_TRY(annealer_.run(layout_, search, report));
+    }
     const std::size_t n = layout_.size();
     if (n == 0) {
       return Status::empty_input;
@@ -237,6 +250,7 @@ class WipingPlanner {
   Sprites sprites_;
   Layout layout_;
   LayoutAnnealer<Layout, Capacity::copies> annealer_;
+  LayoutGenetic<Layout, Capacity::copies> genetic_;
   TransitionRouter<Scalar, Capacity::outline_vertices, Capacity::keep_outs, Capacity::cells>
       router_;
   StaticVector<Point, Capacity::copies> anchors_;

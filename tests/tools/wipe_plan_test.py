@@ -1,0 +1,177 @@
+#!/usr/bin/env python3
+"""Tests of `wipe plan`: the plan.json contract, the plan judged on the real geometry by
+plan_judge (true coverage, keep-outs untouched by copies and transitions), reproducibility, and
+one line on stderr, a non-zero exit and no output file for every kind of bad input.
+
+  wipe_plan_test.py WIPE_BINARY PLAN_JUDGE_BINARY
+"""
+import json
+import os
+import pathlib
+import subprocess
+import sys
+import tempfile
+import unittest
+
+WIPE = None
+JUDGE = None
+DATA = pathlib.Path(__file__).parent / "data"
+PLAIN = DATA / "table_plain.json"
+VASE_LAPTOP = DATA / "table_vase_laptop.json"
+
+
+def run(*args):
+    return subprocess.run([WIPE, *args], capture_output=True, text=True, timeout=300)
+
+
+class PlanContract(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.directory = tempfile.TemporaryDirectory()
+        cls.primitive = os.path.join(cls.directory.name, "primitive.json")
+        learned = run("learn", "--demo", str(DATA / "elliptic_stroke.csv"), "--out", cls.primitive)
+        assert learned.returncode == 0, learned.stderr
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.directory.cleanup()
+
+    def plan(self, region, *extra, name="plan.json"):
+        out = os.path.join(self.directory.name, name)
+        result = run("plan", "--region", str(region), "--primitive", self.primitive, "--out", out,
+                     *extra)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        summary = json.loads(result.stdout.strip().splitlines()[-1])
+        with open(out) as file:
+            plan = json.load(file)
+        return summary, plan, out
+
+    def judge(self, path):
+        result = subprocess.run([JUDGE, "--plan", path], capture_output=True, text=True,
+                                timeout=300)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        return json.loads(result.stdout)
+
+    def test_contract_and_true_coverage_on_the_plain_table(self):
+        summary, plan, path = self.plan(PLAIN, "--seed", "3")
+        for key in ("coverage", "overlap", "spill", "err", "path_length_m", "iterations",
+                    "time_ms"):
+            self.assertIn(key, plan["metrics"])
+            self.assertEqual(summary[key], plan["metrics"][key])
+        self.assertEqual(plan["region"], json.loads(PLAIN.read_text()))
+        self.assertGreaterEqual(len(plan["placements"]), 20)
+        for placement in plan["placements"]:
+            for key in ("x", "y", "theta", "scale", "hull", "via"):
+                self.assertIn(key, placement)
+            self.assertGreaterEqual(placement["scale"], 0.9 - 1e-6)
+            self.assertLessEqual(placement["scale"], 1.3 + 1e-6)
+            self.assertGreaterEqual(len(placement["hull"]), 3)
+            # H of Eq. (7) maps the stroke's phase-0 point (the anchor) to (x, y).
+            (a, b_neg, tx), (b, a2, ty) = placement["h"]
+            ax, ay = plan["anchor"]
+            self.assertAlmostEqual(a * ax + b_neg * ay + tx, placement["x"], places=5)
+            self.assertAlmostEqual(b * ax + a2 * ay + ty, placement["y"], places=5)
+        self.assertTrue(plan["metrics"]["reached_target"])
+        verdict = self.judge(path)
+        self.assertGreaterEqual(verdict["true_coverage"], 0.995)
+        self.assertLessEqual(plan["metrics"]["overlap"], 0.30)
+        # The path length is the sum of the straight transitions (no keep-outs here).
+        length = 0.0
+        previous = None
+        for placement in plan["placements"]:
+            self.assertEqual(placement["via"], [])
+            if previous is not None:
+                length += ((placement["x"] - previous[0]) ** 2 +
+                           (placement["y"] - previous[1]) ** 2) ** 0.5
+            previous = (placement["x"], placement["y"])
+        self.assertAlmostEqual(length, plan["metrics"]["path_length_m"], places=4)
+
+    def test_keep_outs_are_never_touched_and_the_start_is_honoured(self):
+        summary, plan, path = self.plan(VASE_LAPTOP, "--start", "0.05,0.75", name="vase.json")
+        self.assertAlmostEqual(plan["start"][0], 0.05, places=6)
+        self.assertAlmostEqual(plan["start"][1], 0.75, places=6)
+        verdict = self.judge(path)
+        self.assertEqual(verdict["keep_out_copies"], 0)
+        self.assertEqual(verdict["keep_out_transitions"], 0)
+        self.assertTrue(summary["reached_target"])
+        self.assertGreaterEqual(summary["required_coverage"], 0.995)
+
+    def test_same_seed_same_plan_other_seed_other_plan(self):
+        _, first, _ = self.plan(PLAIN, "--seed", "9", "--iterations", "100000", name="a.json")
+        _, again, _ = self.plan(PLAIN, "--seed", "9", "--iterations", "100000", name="b.json")
+        _, other, _ = self.plan(PLAIN, "--seed", "10", "--iterations", "100000", name="c.json")
+        self.assertEqual(first["placements"], again["placements"])
+        self.assertNotEqual(first["placements"], other["placements"])
+
+    def test_time_budget_stops_the_search_with_a_valid_plan(self):
+        summary, plan, path = self.plan(VASE_LAPTOP, "--budget-ms", "50", "--iterations",
+                                        "100000000", name="short.json")
+        self.assertTrue(summary["search_stopped"])
+        self.assertEqual(self.judge(path)["keep_out_copies"], 0)
+
+    def test_genetic_optimiser_with_a_fixed_count(self):
+        summary, plan, path = self.plan(PLAIN, "--optimizer", "ga", "--copies", "30",
+                                        "--iterations", "300", name="ga.json")
+        self.assertEqual(summary["optimizer"], "ga")
+        self.assertEqual(len(plan["placements"]), 30)
+
+    def test_a_mask_region(self):
+        rows = ["0000000000"] + ["0111111110"] * 6 + ["0000000000"]
+        rows[3] = "0111221110"
+        mask = os.path.join(self.directory.name, "mask.json")
+        with open(mask, "w") as file:
+            json.dump({"mask": {"cell_m": 0.1, "origin": [0.0, 0.0], "rows": rows}}, file)
+        summary, plan, _ = self.plan(mask, "--iterations", "50000", name="mask_plan.json")
+        self.assertGreater(len(plan["placements"]), 0)
+
+    def expect_failure(self, region_text, *extra, exit_code=1):
+        with tempfile.TemporaryDirectory() as directory:
+            region = os.path.join(directory, "region.json")
+            with open(region, "w") as file:
+                file.write(region_text)
+            out = os.path.join(directory, "plan.json")
+            result = run("plan", "--region", region, "--primitive", self.primitive, "--out", out,
+                         *extra)
+            self.assertEqual(result.returncode, exit_code, result.stderr)
+            self.assertFalse(os.path.exists(out))
+            self.assertFalse(os.path.exists(out + ".partial"))
+            lines = [line for line in result.stderr.splitlines() if line.strip()]
+            self.assertGreaterEqual(len(lines), 1)
+            return lines[0]
+
+    def test_bad_regions(self):
+        square = [[0, 0], [1, 0], [1, 1], [0, 1]]
+        cases = {
+            "too_few_vertices": {"outline": [[0, 0], [1, 0]]},
+            "self_intersecting": {"outline": [[0, 0], [1, 1], [1, 0], [0, 1]]},
+            "zero_area": {"outline": [[0, 0], [1, 0], [2, 0]]},
+            "outside_region": {"outline": square,
+                               "keep_out": [[[2, 2], [3, 2], [3, 3], [2, 3]]]},
+            "unreachable": {"outline": square,
+                            "keep_out": [[[0.45, -0.1], [0.55, -0.1], [0.55, 1.1], [0.45, 1.1]]]},
+        }
+        for cause, region in cases.items():
+            line = self.expect_failure(json.dumps(region))
+            self.assertIn(cause, line)
+        self.assertIn("not JSON", self.expect_failure("{\"outline\": [[0, NaN]"))
+        self.assertIn("points", self.expect_failure(json.dumps({"outline": [[0, "a"], [1, 0], [1, 1]]})))
+        self.assertIn("outline", self.expect_failure(json.dumps({"keep_out": []})))
+        self.assertIn("non_finite_input",
+                      self.expect_failure(json.dumps({"outline": [[0, 0], [1e300, 0], [1, 1]]})))
+
+    def test_usage_errors(self):
+        square = json.dumps({"outline": [[0, 0], [1, 0], [1, 1], [0, 1]]})
+        self.expect_failure(square, "--raster", "2", exit_code=2)
+        self.expect_failure(square, "--start", "0.5", exit_code=2)
+        self.expect_failure(square, "--optimizer", "ga", exit_code=2)
+        self.expect_failure(square, "--optimizer", "tabu", exit_code=2)
+        self.expect_failure(square, "--frobnicate", "1", exit_code=2)
+        self.expect_failure(square, "--coverage", "1.5", exit_code=2)
+        result = run("plan", "--primitive", self.primitive)
+        self.assertEqual(result.returncode, 2)
+        self.assertIn("--region", result.stderr)
+
+
+if __name__ == "__main__":
+    WIPE, JUDGE = sys.argv[1], sys.argv[2]
+    unittest.main(argv=sys.argv[:1], verbosity=2)
