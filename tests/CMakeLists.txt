@@ -112,6 +112,11 @@ if(NOT CMAKE_CROSSCOMPILING)
 endif()
 wiper_image(generator_bench)
 
+add_executable(planner_bench bench/planner_bench.cpp)
+target_link_libraries(planner_bench PRIVATE wiper_algo wiper_hal wiper_warnings)
+target_include_directories(planner_bench PRIVATE support)
+wiper_image(planner_bench)
+
 # The `wipe` command line (host only): its contracts, on the shared recordings where present
 # (CI lays shared/ beside the clone) and on the fixtures in tools/data.
 if(NOT CMAKE_CROSSCOMPILING)

@@ -179,7 +179,7 @@ int run_plan(const std::vector<std::string>& arguments) {
   // Both budgets bind: the iterations set the cooling schedule (and make the plan reproducible
   // from the seed), the time cuts the search short where it is.
   const auto iterations =
-      static_cast<std::uint64_t>(options.integer("iterations", 500000, 1, 1000000000L));
+      static_cast<std::uint64_t>(options.integer("iterations", 300000, 1, 1000000000L));
   const double coverage = options.number("coverage", 0.995, 1e-6, 1.0);
   const auto tool_radius = static_cast<float>(options.number("tool-radius", 0.0, 0.0, 10.0));
   const std::string out = options.text("out").value_or("plan.json");

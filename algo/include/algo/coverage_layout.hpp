@@ -84,14 +84,57 @@ class CoverageLayout {
     if (i >= copies_.size()) {
       return Status::out_of_range;
     }
-    std::int32_t off_new = 0;
-    WIPER_TRY(rasterize(to, scratch_, off_new));
-    if (touches_keep_out(to, scratch_)) {
-      return Status::keep_out_contact;
+    if (!in_range(to)) {
+      return Status::out_of_range;
     }
-    std::int32_t off_old = 0;
-    WIPER_TRY(rasterize(copies_[i], previous_, off_old));
-    delta = map_.move_delta(previous_, scratch_);
+    const CopyPlacement& from = copies_[i];
+    const auto& grid = region_->grid();
+    const auto& a = sprites_->sprite(from.sprite);
+    const auto& b = sprites_->sprite(to.sprite);
+    // Keep-outs first: the raster test on the touched cells, the exact one only on contact.
+    if (has_keep_outs_) {
+      bool near = false;
+      for (std::uint16_t k = 0; k < b.rows && !near; ++k) {
+        const int row = to.row + b.first_row + k;
+        if (row >= 0 && row < grid.rows) {
+          const CellSpan outer = clip(sprites_->row(to.sprite, k).outer, to.column, grid.columns);
+          near = map_.forbidden_in(row, outer.first, outer.end);
+        }
+      }
+      if (near) {
+        std::int32_t off_grid = 0;
+        WIPER_TRY(rasterize(to, scratch_, off_grid));
+        if (touches_keep_out(to, scratch_)) {
+          return Status::keep_out_contact;
+        }
+      }
+    }
+    // Row by row straight from the two sprites, no raster built (most proposals are refused).
+    delta = MoveDelta{};
+    const int a_first = from.row + a.first_row;
+    const int b_first = to.row + b.first_row;
+    const int first = std::max(0, std::min(a_first, b_first));
+    const int end = std::min(grid.rows, std::max(a_first + a.rows, b_first + b.rows));
+    std::int32_t a_on_grid = 0;
+    std::int32_t b_on_grid = 0;
+    for (int row = first; row < end; ++row) {
+      const int ka = row - a_first;
+      const int kb = row - b_first;
+      const CellSpan sa =
+          ka >= 0 && ka < a.rows
+              ? clip(sprites_->row(from.sprite, static_cast<std::uint16_t>(ka)).inner, from.column,
+                     grid.columns)
+              : CellSpan{0, 0};
+      const CellSpan sb = kb >= 0 && kb < b.rows
+                              ? clip(sprites_->row(to.sprite, static_cast<std::uint16_t>(kb)).inner,
+                                     to.column, grid.columns)
+                              : CellSpan{0, 0};
+      a_on_grid += sa.end - sa.first;
+      b_on_grid += sb.end - sb.first;
+      map_.row_delta(row, sa, sb, delta);
+    }
+    const std::int32_t off_old = a.inner_cells - a_on_grid;
+    const std::int32_t off_new = b.inner_cells - b_on_grid;
     delta.error += static_cast<std::int64_t>(map_.weights().outside) * (off_new - off_old);
     return Status::ok;
   }
@@ -108,8 +151,7 @@ class CoverageLayout {
     }
     std::int32_t off_old = 0;
     WIPER_TRY(rasterize(copies_[i], previous_, off_old));
-    WIPER_TRY(map_.remove(previous_));
-    WIPER_TRY(map_.add(scratch_));
+    WIPER_TRY(map_.move(previous_, scratch_));
     off_grid_ += off_new - off_old;
     copies_[i] = to;
     return Status::ok;
@@ -166,17 +208,23 @@ class CoverageLayout {
   const Region& region() const { return *region_; }
   const Sprites& sprites() const { return *sprites_; }
 
+  /// Whether a placement's anchor is within the sprites' reach of the grid (and its sprite
+  /// exists).
+  bool in_range(const CopyPlacement& copy) const {
+    const auto& grid = region_->grid();
+    const int reach = sprites_->reach_cells();
+    return copy.sprite < sprites_->size() && copy.column >= -reach && copy.row >= -reach &&
+           copy.column < grid.columns + reach && copy.row < grid.rows + reach;
+  }
+
   /// The raster of a placement (for tests and the planner's checks). The anchor may lie off
   /// the grid by up to the sprites' reach, so a copy can hang over the table's edge to wipe a
   /// strip between a keep-out and the edge; out_of_range beyond that.
   Status rasterize(const CopyPlacement& copy, Raster& out, std::int32_t& off_grid) const {
-    const auto& grid = region_->grid();
-    const int reach = sprites_->reach_cells();
-    if (copy.sprite >= sprites_->size() || copy.column < -reach || copy.row < -reach ||
-        copy.column >= grid.columns + reach || copy.row >= grid.rows + reach) {
+    if (!in_range(copy)) {
       return Status::out_of_range;
     }
-    return sprites_->place(copy.sprite, copy.column, copy.row, grid, out, off_grid);
+    return sprites_->place(copy.sprite, copy.column, copy.row, region_->grid(), out, off_grid);
   }
 
   /// Whether the copy at `copy` (rasterised as `raster`) touches a keep-out.
@@ -205,12 +253,20 @@ class CoverageLayout {
   }
 
  private:
+  static CellSpan clip(CellSpan span, int column, int columns) {
+    int first = span.first + column;
+    int end = span.end + column;
+    first = first < 0 ? 0 : (first > columns ? columns : first);
+    end = end > columns ? columns : (end < first ? first : end);
+    return {static_cast<std::int16_t>(first), static_cast<std::int16_t>(end)};
+  }
+
   CoverageMap<MaxCells> map_;
   const Region* region_ = nullptr;
   const Sprites* sprites_ = nullptr;
   StaticVector<CopyPlacement, MaxCopies> copies_;
   std::int64_t off_grid_ = 0;
-  bool has_keep_outs_ = true;  // when no cell is forbidden, moves skip the keep-out test
+  bool has_keep_outs_ = false;  // when no cell is forbidden, moves skip the keep-out test
   Raster scratch_;
   Raster previous_;
   StaticVector<typename Sprites::Point, Sprites::max_vertices> hull_;

@@ -55,10 +55,16 @@ inline double required_coverage(const CoverageCounts& sums) {
 template <std::size_t MaxCells>
 class CoverageMap {
  public:
-  /// Starts empty (no copies) on `region`'s raster. out_of_range for negative weights.
+  /// The largest weight: a row's change of ERR then fits 32 bits (4 096 cells × 65 535).
+  static constexpr std::int32_t kMaxWeight = 65535;
+
+  /// Starts empty (no copies) on `region`'s raster. out_of_range for a weight below 0 or
+  /// above kMaxWeight.
   template <typename Scalar, std::size_t V, std::size_t K>
   Status reset(const Region<Scalar, V, K, MaxCells>& region, const ErrorWeights& weights = {}) {
-    if (weights.uncovered_inside < 0 || weights.extra_inside < 0 || weights.outside < 0) {
+    if (weights.uncovered_inside < 0 || weights.extra_inside < 0 || weights.outside < 0 ||
+        weights.uncovered_inside > kMaxWeight || weights.extra_inside > kMaxWeight ||
+        weights.outside > kMaxWeight) {
       return Status::out_of_range;
     }
     weights_ = weights;
@@ -73,7 +79,26 @@ class CoverageMap {
         counts_[i] = 0;
         beside_keep_out_[i] = region.best_effort(c, r) ? 1 : 0;
         beside += beside_keep_out_[i];
+        kinds_[i] = classes_[i] == CellClass::outside
+                        ? kOutside
+                        : (classes_[i] == CellClass::forbidden
+                               ? kForbidden
+                               : (beside_keep_out_[i] != 0 ? kBestEffort : kRequired));
       }
+    }
+    // Marginal gains by [kind][at the edge]: Eq. (10) for one cover more or less.
+    const std::int32_t d1 = weights.uncovered_inside;
+    const std::int32_t d2 = weights.extra_inside;
+    const std::int32_t d3 = weights.outside;
+    const std::int32_t add_error[8] = {d3, d3, d2, -d1, d2, -d1, 0, 0};
+    const std::int32_t remove_error[8] = {-d3, -d3, -d2, d1, -d2, d1, 0, 0};
+    const std::int32_t add_uncovered[8] = {0, 0, 0, -1, 0, 0, 0, 0};
+    const std::int32_t remove_uncovered[8] = {0, 0, 0, 1, 0, 0, 0, 0};
+    for (int k = 0; k < 8; ++k) {
+      add_error_[k] = add_error[k];
+      remove_error_[k] = remove_error[k];
+      add_uncovered_[k] = add_uncovered[k];
+      remove_uncovered_[k] = remove_uncovered[k];
     }
     error_ = static_cast<std::int64_t>(region.inside_cells()) * weights.uncovered_inside;
     counts_sum_ = CoverageCounts{static_cast<std::int64_t>(region.inside_cells()),
@@ -101,6 +126,42 @@ class CoverageMap {
   /// ERR, Eq. (11), kept current by add() and remove().
   std::int64_t error() const { return error_; }
 
+  /// Moves a copy from `from` to `to` (both as added before): only the cells in one footprint
+  /// and not the other change. invalid_state / over_capacity and nothing changed, as remove()
+  /// and add().
+  template <std::size_t Rows>
+  Status move(const ConvexFootprintRaster<Rows>& from, const ConvexFootprintRaster<Rows>& to) {
+    const int first = std::min(from.first_row, to.first_row);
+    const int end = std::max(from.first_row + static_cast<int>(from.inner.size()),
+                             to.first_row + static_cast<int>(to.inner.size()));
+    for (int pass = 0; pass < 2; ++pass) {  // check, then change
+      for (int row = first; row < end; ++row) {
+        CellSpan a = span_at(from, row);
+        CellSpan b = span_at(to, row);
+        if (a.end <= a.first) {
+          a = {b.first, b.first};
+        }
+        if (b.end <= b.first) {
+          b = {a.first, a.first};
+        }
+        const int spans[4][3] = {{a.first, std::min<int>(a.end, b.first), -1},
+                                 {std::max<int>(a.first, b.end), a.end, -1},
+                                 {b.first, std::min<int>(b.end, a.first), +1},
+                                 {std::max<int>(b.first, a.end), b.end, +1}};
+        for (const auto& span : spans) {
+          if (pass == 0 && !can_change(row, span[0], span[1], span[2])) {
+            return span[2] < 0 ? Status::invalid_state : Status::over_capacity;
+          }
+          if (pass == 1) {
+            change(row, span[0], span[1], span[2]);
+          }
+        }
+      }
+    }
+    forbidden_contacts_ += forbidden_cells(to) - forbidden_cells(from);
+    return Status::ok;
+  }
+
   /// How ERR would change if the copy at `from` moved to `to`, read-only: only the cells in
   /// one footprint and not the other change (reference notes §6), row by row from the spans.
   template <std::size_t Rows>
@@ -111,15 +172,52 @@ class CoverageMap {
     const int end = std::max(from.first_row + static_cast<int>(from.inner.size()),
                              to.first_row + static_cast<int>(to.inner.size()));
     for (int row = first; row < end; ++row) {
-      const CellSpan a = span_at(from, row);
-      const CellSpan b = span_at(to, row);
-      // a ∖ b loses a cover, b ∖ a gains one; a ∩ b is unchanged.
-      span_delta(row, a.first, std::min(a.end, b.first), -1, delta);
-      span_delta(row, std::max(a.first, b.end), a.end, -1, delta);
-      span_delta(row, b.first, std::min(b.end, a.first), +1, delta);
-      span_delta(row, std::max(b.first, a.end), b.end, +1, delta);
+      row_delta(row, span_at(from, row), span_at(to, row), delta);
     }
     return delta;
+  }
+
+  /// Adds to `delta` the change on `row` when the covered-whole cells `from` (clipped to the
+  /// grid) become `to`: a ∖ b loses a cover, b ∖ a gains one, a ∩ b is unchanged.
+  void row_delta(int row, CellSpan a, CellSpan b, MoveDelta& delta) const {
+    if (a.end <= a.first) {
+      a = {b.first, b.first};
+    }
+    if (b.end <= b.first) {
+      b = {a.first, a.first};
+    }
+    const std::size_t base = index(0, row);
+    const std::uint16_t* p = counts_.data() + base;
+    const std::uint8_t* kind = kinds_.data() + base;
+    std::int32_t error = 0;  // fits: a row has at most 4 096 cells, a weight is <= kMaxWeight
+    std::int32_t uncovered = 0;
+    // Branch-free: the gain by kind and by whether the count is at its edge (p = 1 when
+    // removing a cover, p = 0 when adding one).
+    auto sum = [&](int first, int end, const std::int32_t* error_gain,
+                   const std::int32_t* uncovered_gain, std::uint16_t edge) {
+      for (int c = first; c < end; ++c) {
+        const unsigned slot = kind[c] + (p[c] == edge ? 1u : 0u);
+        error += error_gain[slot];
+        uncovered += uncovered_gain[slot];
+      }
+    };
+    sum(a.first, std::min(a.end, b.first), remove_error_, remove_uncovered_, 1);
+    sum(std::max(a.first, b.end), a.end, remove_error_, remove_uncovered_, 1);
+    sum(b.first, std::min(b.end, a.first), add_error_, add_uncovered_, 0);
+    sum(std::max(b.first, a.end), b.end, add_error_, add_uncovered_, 0);
+    delta.error += error;
+    delta.uncovered += uncovered;
+  }
+
+  /// Whether any of columns [first, end) of `row` is forbidden.
+  bool forbidden_in(int row, int first, int end) const {
+    const CellClass* kind = classes_.data() + index(0, row);
+    for (int c = first; c < end; ++c) {
+      if (kind[c] == CellClass::forbidden) {
+        return true;
+      }
+    }
+    return false;
   }
 
   /// ERR summed over every cell from scratch: what error() must always equal.
@@ -202,19 +300,6 @@ class CoverageMap {
     return raster.inner[static_cast<std::size_t>(k)];
   }
 
-  // Adds the change of one more (sign > 0) or one less cover on columns [first, end) of `row`.
-  void span_delta(int row, int first, int end, int sign, MoveDelta& delta) const {
-    for (int c = first; c < end; ++c) {
-      const std::size_t i = index(c, row);
-      const std::uint32_t p = counts_[i];
-      const std::uint32_t after = sign > 0 ? p + 1 : p - 1;
-      delta.error += cell_error(classes_[i], after) - cell_error(classes_[i], p);
-      if (classes_[i] == CellClass::inside && beside_keep_out_[i] == 0) {
-        delta.uncovered += (after == 0 ? 1 : 0) - (p == 0 ? 1 : 0);
-      }
-    }
-  }
-
   std::size_t index(int column, int row) const {
     return static_cast<std::size_t>(row) * static_cast<std::size_t>(columns_) +
            static_cast<std::size_t>(column);
@@ -225,39 +310,48 @@ class CoverageMap {
     // Check first, so a refused update changes nothing.
     for (std::size_t k = 0; k < footprint.inner.size(); ++k) {
       const int row = footprint.first_row + static_cast<int>(k);
-      for (int c = footprint.inner[k].first; c < footprint.inner[k].end; ++c) {
-        const std::uint16_t p = counts_[index(c, row)];
-        if (sign < 0 && p == 0) {
-          return Status::invalid_state;
-        }
-        if (sign > 0 && p == 0xFFFF) {
-          return Status::over_capacity;
-        }
+      if (!can_change(row, footprint.inner[k].first, footprint.inner[k].end, sign)) {
+        return sign < 0 ? Status::invalid_state : Status::over_capacity;
       }
     }
     for (std::size_t k = 0; k < footprint.inner.size(); ++k) {
       const int row = footprint.first_row + static_cast<int>(k);
-      for (int c = footprint.inner[k].first; c < footprint.inner[k].end; ++c) {
-        const std::size_t i = index(c, row);
-        const std::uint16_t before = counts_[i];
-        const auto after = static_cast<std::uint16_t>(before + sign);
-        error_ += cell_error(classes_[i], after) - cell_error(classes_[i], before);
-        counts_[i] = after;
-        if (classes_[i] == CellClass::inside) {
-          const int change = (after == 0 ? 1 : 0) - (before == 0 ? 1 : 0);
-          counts_sum_.uncovered += change;
-          counts_sum_.uncovered_next_to_keep_out += beside_keep_out_[i] != 0 ? change : 0;
-          counts_sum_.extra += sign > 0 ? (before > 0 ? 1 : 0) : (after > 0 ? -1 : 0);
-        } else if (classes_[i] == CellClass::outside) {
-          counts_sum_.outside_covers += sign;
-        }
-      }
+      change(row, footprint.inner[k].first, footprint.inner[k].end, sign);
     }
     forbidden_contacts_ += sign * forbidden_cells(footprint);
     return Status::ok;
   }
 
-  ErrorWeights weights_{};
+  // Whether every cell of [first, end) on `row` can take one cover more (sign > 0) or less.
+  bool can_change(int row, int first, int end, int sign) const {
+    const std::uint16_t limit = sign < 0 ? 0 : 0xFFFF;
+    for (int c = first; c < end; ++c) {
+      if (counts_[index(c, row)] == limit) {
+        return false;
+      }
+    }
+    return true;
+  }
+
+  void change(int row, int first, int end, int sign) {
+    for (int c = first; c < end; ++c) {
+      const std::size_t i = index(c, row);
+      const std::uint16_t before = counts_[i];
+      const auto after = static_cast<std::uint16_t>(before + sign);
+      error_ += cell_error(classes_[i], after) - cell_error(classes_[i], before);
+      counts_[i] = after;
+      if (classes_[i] == CellClass::inside) {
+        const int uncovered = (after == 0 ? 1 : 0) - (before == 0 ? 1 : 0);
+        counts_sum_.uncovered += uncovered;
+        counts_sum_.uncovered_next_to_keep_out += beside_keep_out_[i] != 0 ? uncovered : 0;
+        counts_sum_.extra += sign > 0 ? (before > 0 ? 1 : 0) : (after > 0 ? -1 : 0);
+      } else if (classes_[i] == CellClass::outside) {
+        counts_sum_.outside_covers += sign;
+      }
+    }
+  }
+
+  ErrorWeights weights_{0, 0, 0};  // zero, so a static map stays in .bss
   int columns_ = 0;
   int rows_ = 0;
   std::size_t cells_ = 0;
@@ -267,6 +361,17 @@ class CoverageMap {
   std::array<CellClass, MaxCells> classes_{};
   std::array<std::uint16_t, MaxCells> counts_{};
   std::array<std::uint8_t, MaxCells> beside_keep_out_{};
+  // Per cell, one of four kinds (stored doubled: the first slot of its pair in the gain
+  // tables) for the branch-free move delta.
+  static constexpr std::uint8_t kOutside = 0;
+  static constexpr std::uint8_t kRequired = 2;    // inside, counted by the coverage target
+  static constexpr std::uint8_t kBestEffort = 4;  // inside, next to a keep-out
+  static constexpr std::uint8_t kForbidden = 6;
+  std::array<std::uint8_t, MaxCells> kinds_{};
+  std::int32_t add_error_[8] = {};
+  std::int32_t remove_error_[8] = {};
+  std::int32_t add_uncovered_[8] = {};
+  std::int32_t remove_uncovered_[8] = {};
 };
 
 }  // namespace wiper

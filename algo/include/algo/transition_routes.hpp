@@ -84,28 +84,33 @@ class TransitionRouter {
     }
     WIPER_TRY(search(start, goal));
     // The cell path, goal to start, then pulled taut from a: from each corner, the farthest
-    // later point still in clear sight is the next.
+    // later point still in clear sight is the next. Points: 0 = b, 1 … m = cells (goal first),
+    // m + 1 = a.
     path_.clear();
-    WIPER_TRY(path_.push_back(b));
-    for (int cell = goal; cell != start; cell = parent_[static_cast<std::size_t>(cell)]) {
-      WIPER_TRY(path_.push_back(centre_of(cell)));
+    for (int cell = goal;; cell = parent_of(cell)) {
+      WIPER_TRY(path_.push_back(cell));
+      if (cell == start) {
+        break;
+      }
     }
-    WIPER_TRY(path_.push_back(centre_of(start)));
-    WIPER_TRY(path_.push_back(a));
-    // path_ runs b … a; walk it from the back.
-    std::size_t at = path_.size() - 1;
+    const std::size_t last = path_.size() + 1;
+    auto point_at = [&](std::size_t k) {
+      return k == 0 ? b : (k == last ? a : centre_of(path_[k - 1]));
+    };
+    std::size_t at = last;
     Point from = a;
     length = Scalar(0);
     while (at > 0) {
       std::size_t next = at - 1;
       for (std::size_t k = 0; k + 1 < at; ++k) {  // k = 0 is b, the farthest
-        if (clear(from, path_[k])) {
+        if (clear(from, point_at(k))) {
           next = k;
           break;
         }
       }
-      length += (path_[next] - from).norm();
-      from = path_[next];
+      const Point to = point_at(next);
+      length += (to - from).norm();
+      from = to;
       if (next > 0) {
         WIPER_TRY(via.push_back(from));
       }
@@ -156,8 +161,7 @@ class TransitionRouter {
     return best != kInfinity;
   }
 
-  // A* over free cells, 8-connected, octile heuristic (consistent, so a cell is final when
-  // it leaves the heap).
+  // A* over free cells, 8-connected.
   Status search(int start, int goal) {
     const auto& grid = region_->grid();
     const std::size_t cells = grid.cells();
@@ -166,20 +170,10 @@ class TransitionRouter {
       heap_index_[i] = -1;
     }
     heap_size_ = 0;
-    const int goal_c = goal % grid.columns;
-    const int goal_r = goal / grid.columns;
-    auto heuristic = [&](int cell) {
-      const Scalar dx = abs(static_cast<Scalar>(cell % grid.columns - goal_c));
-      const Scalar dy = abs(static_cast<Scalar>(cell / grid.columns - goal_r));
-      const Scalar lo = dx < dy ? dx : dy;
-      const Scalar hi = dx < dy ? dy : dx;
-      return grid.cell_m * (hi + (Scalar(1.41421356) - Scalar(1)) * lo);
-    };
+    goal_ = goal;
     cost_[static_cast<std::size_t>(start)] = Scalar(0);
-    parent_[static_cast<std::size_t>(start)] = start;
-    push(start, heuristic(start));
-    static constexpr int kDc[8] = {1, -1, 0, 0, 1, 1, -1, -1};
-    static constexpr int kDr[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+    parent_[static_cast<std::size_t>(start)] = kStart;
+    push(start);
     while (heap_size_ > 0) {
       const int cell = pop();
       if (cell == goal) {
@@ -201,18 +195,38 @@ class TransitionRouter {
         const Scalar g = cost_[static_cast<std::size_t>(cell)] + step;
         if (g < cost_[static_cast<std::size_t>(next)]) {
           cost_[static_cast<std::size_t>(next)] = g;
-          parent_[static_cast<std::size_t>(next)] = cell;
-          push(next, g + heuristic(next));
+          parent_[static_cast<std::size_t>(next)] = static_cast<std::uint8_t>(k);
+          push(next);
         }
       }
     }
     return Status::unreachable;
   }
 
-  // Indexed binary min-heap on f, with decrease-key (a cell is in the heap at most once).
-  void push(int cell, Scalar f) {
+  static constexpr int kDc[8] = {1, -1, 0, 0, 1, 1, -1, -1};
+  static constexpr int kDr[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  static constexpr std::uint8_t kStart = 8;
+
+  // The cell a cell was reached from (parents are stored as the step taken, one byte).
+  int parent_of(int cell) const {
+    const std::uint8_t k = parent_[static_cast<std::size_t>(cell)];
+    return cell - kDc[k] - kDr[k] * region_->grid().columns;
+  }
+
+  // The octile distance to the goal: consistent, so a cell is final when it leaves the heap.
+  Scalar heuristic(int cell) const {
+    const auto& grid = region_->grid();
+    const Scalar dx = abs(static_cast<Scalar>(cell % grid.columns - goal_ % grid.columns));
+    const Scalar dy = abs(static_cast<Scalar>(cell / grid.columns - goal_ / grid.columns));
+    const Scalar lo = dx < dy ? dx : dy;
+    const Scalar hi = dx < dy ? dy : dx;
+    return grid.cell_m * (hi + (Scalar(1.41421356) - Scalar(1)) * lo);
+  }
+
+  // Indexed binary min-heap on f = cost + heuristic, with decrease-key (a cell is in the heap
+  // at most once).
+  void push(int cell) {
     const auto c = static_cast<std::size_t>(cell);
-    f_[c] = f;
     std::int32_t at = heap_index_[c];
     if (at < 0) {
       at = heap_size_++;
@@ -232,8 +246,8 @@ class TransitionRouter {
     return top;
   }
   bool before(int a, int b) const {
-    const Scalar fa = f_[static_cast<std::size_t>(a)];
-    const Scalar fb = f_[static_cast<std::size_t>(b)];
+    const Scalar fa = cost_[static_cast<std::size_t>(a)] + heuristic(a);
+    const Scalar fb = cost_[static_cast<std::size_t>(b)] + heuristic(b);
     return fa < fb || (fa == fb && a < b);  // ties by index: deterministic
   }
   void place(std::int32_t at, int cell) {
@@ -276,12 +290,12 @@ class TransitionRouter {
   Scalar clearance_ = Scalar(0);
   std::array<std::uint8_t, MaxCells> free_{};
   std::array<Scalar, MaxCells> cost_{};
-  std::array<Scalar, MaxCells> f_{};
-  std::array<std::int32_t, MaxCells> parent_{};
+  std::array<std::uint8_t, MaxCells> parent_{};
   std::array<std::int32_t, MaxCells> heap_index_{};
   std::array<std::int32_t, MaxCells> heap_{};
   std::int32_t heap_size_ = 0;
-  StaticVector<Point, MaxCells + 2> path_;
+  StaticVector<std::int32_t, MaxCells> path_;
+  int goal_ = 0;
 };
 
 }  // namespace wiper
