@@ -55,6 +55,13 @@ double polyline_clearance(const Point& a, const Via& via, const Point& b) {
   return nearest;
 }
 
+wiper::Status route_across_the_wall(float clearance, const Point& a, const Point& b, Via& via,
+                                    float& length) {
+  make_table(g_wall);
+  WIPER_ASSERT(g_router.build(g_region, clearance) == wiper::Status::ok);
+  return g_router.route(a, b, via, length);
+}
+
 }  // namespace
 
 TEST_GROUP(TransitionRoutes){};
@@ -70,13 +77,11 @@ TEST(TransitionRoutes, AClearTransitionIsTheStraightSegment) {
 }
 
 TEST(TransitionRoutes, ABlockedTransitionGoesRoundTheWallNearlyAsShortAsTheTautString) {
-  make_table(g_wall);
-  CHECK_EQUAL(wiper::Status::ok, g_router.build(g_region, 0.0f));
   const Point a(0.1f, 0.6f);
   const Point b(0.9f, 0.6f);
   Via via;
   float length = 0.0f;
-  CHECK_EQUAL(wiper::Status::ok, g_router.route(a, b, via, length));
+  CHECK_EQUAL(wiper::Status::ok, route_across_the_wall(0.0f, a, b, via, length));
   CHECK(via.size() >= 2);
   CHECK(polyline_clearance(a, via, b) > 0.0);
   DOUBLES_EQUAL(polyline_length(a, via, b), static_cast<double>(length), 1e-5);
@@ -87,13 +92,11 @@ TEST(TransitionRoutes, ABlockedTransitionGoesRoundTheWallNearlyAsShortAsTheTautS
 }
 
 TEST(TransitionRoutes, ARouteKeepsTheToolRadiusFromTheWall) {
-  make_table(g_wall);
-  CHECK_EQUAL(wiper::Status::ok, g_router.build(g_region, 0.04f));
   const Point a(0.1f, 0.6f);
   const Point b(0.9f, 0.6f);
   Via via;
   float length = 0.0f;
-  CHECK_EQUAL(wiper::Status::ok, g_router.route(a, b, via, length));
+  CHECK_EQUAL(wiper::Status::ok, route_across_the_wall(0.04f, a, b, via, length));
   CHECK(polyline_clearance(a, via, b) >= 0.04 - 1e-6);
 }
 

@@ -115,6 +115,12 @@ class PlanContract(unittest.TestCase):
         self.assertEqual(summary["optimizer"], "ga")
         self.assertEqual(len(plan["placements"]), 30)
 
+    def test_capacity_for_256_copies(self):
+        summary, plan, _ = self.plan(PLAIN, "--copies", "256", "--iterations", "20000",
+                                     name="many.json")
+        self.assertEqual(len(plan["placements"]), 256)
+        self.expect_failure(PLAIN.read_text(), "--copies", "257", exit_code=2)
+
     def test_a_mask_region(self):
         rows = ["0000000000"] + ["0111111110"] * 6 + ["0000000000"]
         rows[3] = "0111221110"

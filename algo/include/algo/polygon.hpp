@@ -126,15 +126,7 @@ class Polygon {
     if (other.empty()) {
       return false;
     }
-    Scalar min_x = other[0].x(), max_x = other[0].x(), min_y = other[0].y(), max_y = other[0].y();
-    for (const Point& p : other) {
-      min_x = std::min(min_x, p.x());
-      max_x = std::max(max_x, p.x());
-      min_y = std::min(min_y, p.y());
-      max_y = std::max(max_y, p.y());
-    }
-    const Box<Scalar> own = bounds();
-    if (own.max_x < min_x || own.min_x > max_x || own.max_y < min_y || own.min_y > max_y) {
+    if (!boxes_meet(bounds(), bounds_of(other), Scalar(0))) {
       return false;
     }
     if (contains(other[0]) || contains_point(other, vertex(0))) {
@@ -157,16 +149,7 @@ class Polygon {
     if (other.empty()) {
       return false;
     }
-    Scalar min_x = other[0].x(), max_x = other[0].x(), min_y = other[0].y(), max_y = other[0].y();
-    for (const Point& p : other) {
-      min_x = std::min(min_x, p.x());
-      max_x = std::max(max_x, p.x());
-      min_y = std::min(min_y, p.y());
-      max_y = std::max(max_y, p.y());
-    }
-    const Box<Scalar> own = bounds();
-    if (own.max_x < min_x - distance || own.min_x > max_x + distance ||
-        own.max_y < min_y - distance || own.min_y > max_y + distance) {
+    if (!boxes_meet(bounds(), bounds_of(other), distance)) {
       return false;
     }
     if (touches_polygon(other)) {
@@ -213,6 +196,22 @@ class Polygon {
     Scalar t = length2 > Scalar(0) ? (p - a).dot(ab) / length2 : Scalar(0);
     t = std::clamp(t, Scalar(0), Scalar(1));
     return (a + ab * t - p).squaredNorm();
+  }
+
+  /// The bounding box of a non-empty point list.
+  static Box<Scalar> bounds_of(std::span<const Point> points) {
+    Box<Scalar> box{points[0].x(), points[0].y(), points[0].x(), points[0].y()};
+    for (const Point& p : points) {
+      box = {std::min(box.min_x, p.x()), std::min(box.min_y, p.y()), std::max(box.max_x, p.x()),
+             std::max(box.max_y, p.y())};
+    }
+    return box;
+  }
+
+  /// Whether two boxes come within `gap` of each other.
+  static bool boxes_meet(const Box<Scalar>& a, const Box<Scalar>& b, Scalar gap) {
+    return a.max_x >= b.min_x - gap && a.min_x <= b.max_x + gap && a.max_y >= b.min_y - gap &&
+           a.min_y <= b.max_y + gap;
   }
 
   /// Even-odd containment of p in the polygon with `vertices` (any simple polygon).
