@@ -1,5 +1,9 @@
 # Hardware interfaces. Boards implement them; firmware and tests use them.
 add_library(wiper_hal STATIC
-  src/console_stream.cpp)
+  src/console_stream.cpp
+  src/crc32c.cpp
+  src/cobs.cpp
+  src/frame.cpp
+  src/link_state_machine.cpp)
 target_include_directories(wiper_hal PUBLIC include)
 target_link_libraries(wiper_hal PUBLIC wiper_algo PRIVATE wiper_warnings)

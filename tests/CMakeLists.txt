@@ -89,7 +89,7 @@ wiper_add_unit_tests(ordering_tests
   LIBRARIES wiper_algo)
 
 wiper_add_unit_tests(hal_tests
-  SOURCES hal/console_stream_test.cpp
+  SOURCES hal/console_stream_test.cpp hal/bus_frame_test.cpp hal/bus_link_test.cpp
   LIBRARIES wiper_hal)
 
 wiper_add_unit_tests(board_tests
