@@ -117,6 +117,11 @@ target_link_libraries(planner_bench PRIVATE wiper_algo wiper_hal wiper_warnings)
 target_include_directories(planner_bench PRIVATE support)
 wiper_image(planner_bench)
 
+add_executable(bus_bench bench/bus_bench.cpp)
+target_link_libraries(bus_bench PRIVATE wiper_hal wiper_warnings)
+target_include_directories(bus_bench PRIVATE support)
+wiper_image(bus_bench)
+
 # The `wipe` command line (host only): its contracts, on the shared recordings where present
 # (CI lays shared/ beside the clone) and on the fixtures in tools/data.
 if(NOT CMAKE_CROSSCOMPILING)
@@ -129,4 +134,8 @@ if(NOT CMAKE_CROSSCOMPILING)
     COMMAND ${WIPER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/wipe_plan_test.py
             $<TARGET_FILE:wipe> $<TARGET_FILE:plan_judge>)
   set_tests_properties(tools.wipe_plan PROPERTIES LABELS tools TIMEOUT 600)
+  add_test(NAME tools.wipe_frame
+    COMMAND ${WIPER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/wipe_frame_test.py
+            $<TARGET_FILE:wipe>)
+  set_tests_properties(tools.wipe_frame PROPERTIES LABELS tools TIMEOUT 300)
 endif()

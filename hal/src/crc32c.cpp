@@ -5,26 +5,45 @@
 namespace wiper::hal {
 namespace {
 
-constexpr std::array<std::uint32_t, 256> make_table() {
-  std::array<std::uint32_t, 256> table{};
+// Slicing by 4: table[k][b] is the CRC of byte b followed by k zero bytes, so four bytes are
+// folded in one step (4 KiB of tables in flash; about 2.5 instructions per byte on a
+// Cortex-M4 against 7 byte by byte).
+constexpr std::array<std::array<std::uint32_t, 256>, 4> make_tables() {
+  std::array<std::array<std::uint32_t, 256>, 4> table{};
   for (std::uint32_t i = 0; i < 256; ++i) {
     std::uint32_t c = i;
     for (int bit = 0; bit < 8; ++bit) {
       c = (c & 1u) != 0 ? (c >> 1) ^ 0x82F63B78u : c >> 1;
     }
-    table[i] = c;
+    table[0][i] = c;
+  }
+  for (std::uint32_t i = 0; i < 256; ++i) {
+    for (std::size_t k = 1; k < 4; ++k) {
+      table[k][i] = (table[k - 1][i] >> 8) ^ table[0][table[k - 1][i] & 0xFFu];
+    }
   }
   return table;
 }
 
-constexpr std::array<std::uint32_t, 256> kTable = make_table();
+constexpr auto kTables = make_tables();
+
+std::uint32_t byte_at(std::span<const std::byte> bytes, std::size_t i) {
+  return static_cast<std::uint32_t>(bytes[i]);
+}
 
 }  // namespace
 
 std::uint32_t crc32c(std::span<const std::byte> bytes) {
   std::uint32_t crc = 0xFFFFFFFFu;
-  for (const std::byte b : bytes) {
-    crc = kTable[(crc ^ static_cast<std::uint32_t>(b)) & 0xFFu] ^ (crc >> 8);
+  std::size_t i = 0;
+  for (; i + 4 <= bytes.size(); i += 4) {
+    crc ^= byte_at(bytes, i) | byte_at(bytes, i + 1) << 8 | byte_at(bytes, i + 2) << 16 |
+           byte_at(bytes, i + 3) << 24;
+    crc = kTables[3][crc & 0xFFu] ^ kTables[2][(crc >> 8) & 0xFFu] ^
+          kTables[1][(crc >> 16) & 0xFFu] ^ kTables[0][crc >> 24];
+  }
+  for (; i < bytes.size(); ++i) {
+    crc = kTables[0][(crc ^ byte_at(bytes, i)) & 0xFFu] ^ (crc >> 8);
   }
   return crc ^ 0xFFFFFFFFu;
 }

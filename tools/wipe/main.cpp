@@ -1,4 +1,4 @@
-// wipe: the host command line of wiper. Subcommands: learn, plan (more to come: frame, sim,
+// wipe: the host command line of wiper. Subcommands: learn, plan, frame (more to come: sim,
 // demo). Exit status: 0 done, 1 bad input, 2 usage.
 
 #include <exception>
@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "command_line.hpp"
+#include "frame_command.hpp"
 #include "learn_command.hpp"
 #include "plan_command.hpp"
 
@@ -16,7 +17,9 @@ constexpr const char* kUsage =
     "usage: wipe learn --demo DEMO.csv [--kernels N] [--out primitive.json]\n"
     "       wipe plan --region REGION.json --primitive primitive.json [--raster N] [--seed S]\n"
     "                 [--budget-ms T] [--start X,Y] [--out plan.json] [--tool-radius R]\n"
-    "                 [--coverage C] [--iterations I] [--copies N] [--optimizer sa|ga]\n";
+    "                 [--coverage C] [--iterations I] [--copies N] [--optimizer sa|ga]\n"
+    "       wipe frame decode < FRAME.bin\n"
+    "       wipe frame encode --type cmd|state [--json FILE] > FRAME.bin\n";
 
 }  // namespace
 
@@ -34,6 +37,9 @@ int main(int argc, char** argv) {
     }
     if (command == "plan") {
       return wiper::tools::run_plan(rest);
+    }
+    if (command == "frame") {
+      return wiper::tools::run_frame(rest);
     }
     throw wiper::tools::UsageError("unknown command '" + command + "'");
   } catch (const wiper::tools::UsageError& error) {

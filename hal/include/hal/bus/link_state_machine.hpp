@@ -157,6 +157,7 @@ class LinkStateMachine {
 
   void reset_history() {
     window_ = {};
+    answers_ = 0;
     seen_ = 0;
     head_ = 0;
     missed_ = 0;
@@ -164,23 +165,21 @@ class LinkStateMachine {
     torque_limit_ = 0;
   }
 
+  // The window is a ring of bits with a running count of the set ones (what leaves the
+  // window is subtracted as it is overwritten).
   void record(bool answered) {
     const std::uint32_t word = head_ / 32;
     const std::uint32_t bit = 1u << (head_ % 32);
+    if (seen_ >= parameters_.quality_window && (window_[word] & bit) != 0) {
+      --answers_;
+    }
     window_[word] = answered ? window_[word] | bit : window_[word] & ~bit;
-    head_ = (head_ + 1) % parameters_.quality_window;
+    answers_ += answered ? 1 : 0;
+    head_ = head_ + 1 == parameters_.quality_window ? 0 : head_ + 1;
     seen_ = seen_ < 0xFFFFFFFFu ? seen_ + 1 : seen_;
   }
 
-  std::uint32_t answers_in_window() const {
-    std::uint32_t count = 0;
-    const std::uint32_t seen =
-        seen_ < parameters_.quality_window ? seen_ : parameters_.quality_window;
-    for (std::uint32_t k = 0; k < seen; ++k) {
-      count += (window_[k / 32] >> (k % 32)) & 1u;
-    }
-    return count;
-  }
+  std::uint32_t answers_in_window() const { return answers_; }
 
   bool window_full() const { return seen_ >= parameters_.quality_window; }
 
@@ -194,6 +193,7 @@ class LinkStateMachine {
   LinkState state_ = LinkState::init;
   std::array<std::uint32_t, 4> window_{};
   std::uint32_t head_ = 0;
+  std::uint32_t answers_ = 0;
   std::uint32_t seen_ = 0;
   std::uint32_t missed_ = 0;
   std::uint32_t good_since_hold_ = 0;

@@ -1,0 +1,116 @@
+// The joint-torque bus per 1 kHz cycle (docs/PERFORMANCE.md): the master encodes a command,
+// the arm's receiver decodes and checks it, the arm encodes a state, the master's receiver
+// decodes and checks it, the link state machine steps; plus the frames' sizes on the wire.
+// Prints, asserts nothing.
+//
+//   host:  bus_bench       QEMU: scripts/bench (-icount shift=0: one ns is one instruction)
+
+#include <array>
+
+#include "bench.hpp"
+#include "hal/bus/cobs.hpp"
+#include "hal/bus/link_state_machine.hpp"
+#include "hal/bus/receiver.hpp"
+
+namespace {
+
+using namespace wiper::hal::bus;
+
+JointLimits limits() {
+  JointLimits l;
+  l.position_urad.fill(3000000);
+  l.velocity_urad_s.fill(2000000);
+  l.torque_mnm.fill(200000);
+  return l;
+}
+
+}  // namespace
+
+int main() {
+  wiper::board::init();
+  wiper::hal::ConsoleStream out(wiper::board::console());
+  FrameReceiver<CommandFrame> arm;
+  FrameReceiver<StateFrame> master;
+  arm.configure(0x0101, 0x1234, limits());
+  master.configure(0x0102, 0x1234, limits());
+  LinkStateMachine link;
+  std::array<std::byte, kMaxFrameBytes> wire{};
+  CommandFrame command;
+  command.header = {MessageType::command, 0x0101, 0x1234, 0, 0, 0};
+  command.mode = CommandMode::torque;
+  StateFrame state;
+  state.header = {MessageType::state, 0x0102, 0x1234, 0, 0, 0};
+  state.joint_valid_mask = 0x7F;
+  std::uint32_t cycle = 0;
+  LinkInputs in;
+  in.enable_request = true;
+  out << "bus cycle, on " << wiper::board::info().name << '\n';
+  // The board's share: encode the command, decode and check the state, step the link.
+  std::uint32_t board_cycle = 0;
+  StateFrame incoming = state;
+  std::array<std::byte, kMaxFrameBytes> state_wire{};
+  wiper::bench::measure(out, "  board (encode command, receive state, link step)", 10'000, [&] {
+    ++board_cycle;
+    command.header.sequence = board_cycle;
+    command.torque_mnm[0] = static_cast<std::int32_t>(board_cycle % 1000u);
+    wiper::bench::keep(encode(command, wire));
+    incoming.header.sequence = board_cycle;
+    incoming.sample_counter = board_cycle;
+    const std::size_t n = encode(incoming, state_wire);  // the arm's work: not timed apart
+    StateFrame received;
+    in.answered = master.receive(std::span<const std::byte>(state_wire.data(), n), received) ==
+                  Reception::accepted;
+    wiper::bench::keep(link.step(in));
+  });
+  master.configure(0x0102, 0x1234, limits());
+  wiper::bench::measure(out, "  encoding a command alone", 10'000, [&] {
+    ++command.header.sequence;
+    wiper::bench::keep(encode(command, wire));
+  });
+  wiper::bench::measure(out, "  decoding a state alone (frame checks, no link rules)", 10'000, [&] {
+    StateFrame decoded;
+    wiper::bench::keep(
+        decode(std::span<const std::byte>(state_wire.data(), kStateFrameBytes), decoded));
+  });
+  wiper::bench::measure(out, "  one link step alone", 10'000,
+                        [&] { wiper::bench::keep(link.step(in)); });
+  int nothing = 0;
+  wiper::bench::measure(out, "  an empty measurement (the loop's own cost)", 10'000,
+                        [&] { wiper::bench::keep(++nothing); });
+  wiper::bench::measure(out, "  encoding the arm's state alone (to subtract)", 10'000, [&] {
+    ++board_cycle;
+    incoming.header.sequence = board_cycle;
+    wiper::bench::keep(encode(incoming, state_wire));
+  });
+  wiper::bench::measure(
+      out, "  both ends (command and state each encoded and received)", 10'000, [&] {
+        ++cycle;
+        command.header.sequence = cycle;
+        command.header.time_us = cycle * 1000u;
+        for (std::size_t j = 0; j < kJoints; ++j) {
+          command.torque_mnm[j] = static_cast<std::int32_t>((cycle * 7u + j) % 1000u);
+        }
+        CommandFrame received_command;
+        std::size_t n = encode(command, wire);
+        (void)arm.receive(std::span<const std::byte>(wire.data(), n), received_command);
+        state.header.sequence = cycle;
+        state.header.ack_sequence = arm.last_sequence();
+        state.sample_counter = cycle;
+        state.position_urad[0] = static_cast<std::int32_t>(cycle % 1000u);
+        StateFrame received_state;
+        n = encode(state, wire);
+        in.answered = master.receive(std::span<const std::byte>(wire.data(), n), received_state) ==
+                      Reception::accepted;
+        wiper::bench::keep(link.step(in));
+      });
+  out << "  accepted: commands " << arm.counters().accepted << ", states "
+      << master.counters().accepted << ", link " << to_string(link.state()) << '\n';
+  out << "  frames: command " << static_cast<unsigned>(kCommandFrameBytes) << " B, state "
+      << static_cast<unsigned>(kStateFrameBytes) << " B; on a UART with COBS and a 0x00 "
+      << "delimiter "
+      << static_cast<unsigned>(wiper::hal::cobs_max_encoded_size(kCommandFrameBytes) + 1) << " + "
+      << static_cast<unsigned>(wiper::hal::cobs_max_encoded_size(kStateFrameBytes) + 1)
+      << " B per cycle\n";
+  wiper::board::console().flush();
+  return 0;
+}
