@@ -94,11 +94,13 @@ class LinkStateMachine {
         }
         break;
       case LinkState::hold:
-        good_since_hold_ = in.answered ? good_since_hold_ + 1 : 0;
+        // Recovery: the answer rate good for a whole window since HOLD began (a drop below
+        // starts the count again), the link answering now, the set-point re-synced.
+        good_since_hold_ = good ? good_since_hold_ + 1 : 0;
         if (in.fault_condition || missed_ >= parameters_.fault_after_missed) {
           state_ = LinkState::fault;
-        } else if (good_since_hold_ >= parameters_.quality_window && good && in.setpoint_synced &&
-                   in.enable_request && !in.hold_request) {
+        } else if (good_since_hold_ >= parameters_.quality_window && in.answered && missed_ == 0 &&
+                   in.setpoint_synced && in.enable_request && !in.hold_request) {
           enter_active();  // recovered: a full window of answers and a re-synced set-point
         }
         break;

@@ -29,6 +29,7 @@ struct ReceiveCounters {
 /// What receive() made of a frame.
 enum class Reception : std::uint8_t {
   accepted,
+  none,          ///< no frame arrived
   corrupt,       ///< failed a frame check (length … reserved, value)
   foreign,       ///< another stream (data id) or another session
   old,           ///< a duplicate or an older frame

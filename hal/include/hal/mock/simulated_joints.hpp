@@ -1,0 +1,176 @@
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+
+#include "hal/bus/frame.hpp"
+#include "hal/bus/frame_transport.hpp"
+#include "hal/bus/receiver.hpp"
+
+namespace wiper::hal::mock {
+
+/// Fault codes the simulated joints report.
+enum class JointFault : std::uint8_t { none = 0, communication_loss = 1 };
+
+/// The arm's side of the joint-torque bus, for host tests: it receives command frames, drives
+/// seven simple joints (inertia and viscous friction, q̈ = (τ − b·q̇) / I: the arm-control issue
+/// brings the full dynamics) and answers each step with a state frame. Its own watchdog is
+/// local, as on a real arm: 3 missed commands → joint damping, 20 → brakes and a latched
+/// communication-loss fault, cleared by a fault_reset edge with torque off. It adopts the
+/// session of the first command; a torque-off command of another session (a master that
+/// reconnected) starts that session with torque off, any other frame of another session is
+/// dropped. Exact and clock-free: one step() per cycle of `dt_s`.
+class SimulatedJoints {
+ public:
+  struct Parameters {
+    std::uint16_t command_data_id = 0x0101;
+    std::uint16_t state_data_id = 0x0102;
+    float dt_s = 0.001f;
+    std::array<float, bus::kJoints> inertia_kg_m2{0.5f, 0.5f, 0.3f, 0.3f, 0.1f, 0.1f, 0.05f};
+    std::array<float, bus::kJoints> friction_nm_s{2.0f, 2.0f, 1.0f, 1.0f, 0.5f, 0.5f, 0.2f};
+    float damping_nm_s = 5.0f;        ///< joint-local damping in HOLD_DAMP
+    float max_torque_nm = 176.0f;     ///< the joints' own clamp
+    float max_torque_step_nm = 1.0f;  ///< the joints' own rate limit per cycle
+    std::uint32_t hold_after_missed = 3;
+    std::uint32_t fault_after_missed = 20;
+  };
+
+  SimulatedJoints(bus::FrameTransport& transport, const Parameters& parameters)
+      : transport_(transport), parameters_(parameters) {
+    limits_.torque_mnm.fill(200000);
+    limits_.position_urad.fill(2147483647);
+    limits_.velocity_urad_s.fill(2147483647);
+  }
+
+  /// One cycle: take the commands that arrived, move the joints, send the state.
+  void step() {
+    bool fresh = false;
+    std::array<std::byte, bus::kMaxFrameBytes> bytes{};
+    for (std::size_t n = transport_.receive(bytes); n > 0; n = transport_.receive(bytes)) {
+      fresh = take(std::span<const std::byte>(bytes.data(), n)) || fresh;
+    }
+    missed_ = fresh ? 0 : missed_ + 1;
+    if (missed_ >= parameters_.fault_after_missed && fault_ == JointFault::none && ever_heard_) {
+      fault_ = JointFault::communication_loss;
+    }
+    const bool reset_edge = command_.fault_reset && !reset_level_;
+    reset_level_ = command_.fault_reset;
+    if (fault_ != JointFault::none && reset_edge && command_.mode == bus::CommandMode::torque_off &&
+        missed_ == 0) {
+      fault_ = JointFault::none;
+    }
+    move();
+    send_state();
+  }
+
+  const std::array<float, bus::kJoints>& position_rad() const { return q_; }
+  const std::array<float, bus::kJoints>& applied_torque_nm() const { return applied_; }
+  JointFault fault() const { return fault_; }
+  bool braked() const { return braked_; }
+  bool damping() const { return damping_; }
+  const bus::ReceiveCounters& counters() const { return receiver_.counters(); }
+  /// Pushes a joint from outside (a hand on the arm), N·m for the next step.
+  void push(std::size_t joint, float torque_nm) { external_[joint] = torque_nm; }
+
+ private:
+  bool take(std::span<const std::byte> bytes) {
+    bus::CommandFrame frame;
+    if (bus::decode(bytes, frame) != bus::FrameError::none) {
+      (void)receiver_.receive(bytes, frame);  // counts the cause
+      return false;
+    }
+    // A master (re)connects with torque off: only such a frame opens a new session, so a
+    // replayed frame of an old session cannot command torque (it is counted and dropped).
+    if (!ever_heard_ ||
+        (frame.header.session_id != session_ && frame.mode == bus::CommandMode::torque_off)) {
+      if (ever_heard_) {
+        command_ = bus::CommandFrame{};  // a new session: back to torque off
+      }
+      session_ = frame.header.session_id;
+      receiver_.configure(parameters_.command_data_id, session_, limits_);
+      ever_heard_ = true;
+    }
+    bus::CommandFrame accepted;
+    if (receiver_.receive(bytes, accepted) != bus::Reception::accepted) {
+      return false;
+    }
+    command_ = accepted;
+    last_master_sequence_ = accepted.header.sequence;
+    return true;
+  }
+
+  void move() {
+    const bool comm_hold = missed_ >= parameters_.hold_after_missed;
+    braked_ = fault_ != JointFault::none || command_.mode == bus::CommandMode::brake;
+    damping_ = !braked_ && (comm_hold || command_.mode == bus::CommandMode::hold_damp);
+    for (std::size_t j = 0; j < bus::kJoints; ++j) {
+      float target = 0.0f;
+      if (damping_) {
+        target = -parameters_.damping_nm_s * dq_[j];
+      } else if (!braked_ && command_.mode == bus::CommandMode::torque) {
+        target = static_cast<float>(command_.torque_mnm[j]) * 1e-3f;
+      }
+      target = std::fmax(-parameters_.max_torque_nm, std::fmin(parameters_.max_torque_nm, target));
+      const float step = parameters_.max_torque_step_nm;
+      applied_[j] = std::fmax(applied_[j] - step, std::fmin(applied_[j] + step, target));
+      if (braked_) {
+        applied_[j] = 0.0f;
+        dq_[j] = 0.0f;
+        continue;
+      }
+      const float ddq = (applied_[j] + external_[j] - parameters_.friction_nm_s[j] * dq_[j]) /
+                        parameters_.inertia_kg_m2[j];
+      dq_[j] += ddq * parameters_.dt_s;  // semi-implicit Euler
+      q_[j] += dq_[j] * parameters_.dt_s;
+      external_[j] = 0.0f;
+    }
+  }
+
+  void send_state() {
+    bus::StateFrame frame;
+    frame.header = {bus::MessageType::state,
+                    parameters_.state_data_id,
+                    session_,
+                    ++sequence_,
+                    last_master_sequence_,
+                    cycle_ * 1000u};
+    ++cycle_;
+    frame.sample_counter = cycle_;
+    frame.fault_code = static_cast<std::uint8_t>(fault_);
+    frame.status_flags = static_cast<std::uint16_t>(
+        (braked_ ? 1u : 0u) | (missed_ >= parameters_.hold_after_missed ? 8u : 0u));
+    for (std::size_t j = 0; j < bus::kJoints; ++j) {
+      frame.position_urad[j] = static_cast<std::int32_t>(std::lround(q_[j] * 1e6f));
+      frame.velocity_urad_s[j] = static_cast<std::int32_t>(std::lround(dq_[j] * 1e6f));
+      frame.torque_mnm[j] = static_cast<std::int32_t>(std::lround(applied_[j] * 1e3f));
+      frame.applied_torque_mnm[j] = frame.torque_mnm[j];
+    }
+    frame.joint_valid_mask = 0x7F;
+    std::array<std::byte, bus::kStateFrameBytes> bytes{};
+    const std::size_t n = bus::encode(frame, bytes);
+    (void)transport_.send(std::span<const std::byte>(bytes.data(), n));
+  }
+
+  bus::FrameTransport& transport_;
+  Parameters parameters_;
+  bus::JointLimits limits_{};
+  bus::FrameReceiver<bus::CommandFrame> receiver_;
+  bus::CommandFrame command_{};
+  std::uint32_t session_ = 0;
+  bool ever_heard_ = false;
+  std::uint32_t missed_ = 0;
+  std::uint32_t sequence_ = 0;
+  std::uint32_t last_master_sequence_ = 0;
+  std::uint32_t cycle_ = 0;
+  JointFault fault_ = JointFault::none;
+  bool reset_level_ = false;
+  bool braked_ = false;
+  bool damping_ = false;
+  std::array<float, bus::kJoints> q_{};
+  std::array<float, bus::kJoints> dq_{};
+  std::array<float, bus::kJoints> applied_{};
+  std::array<float, bus::kJoints> external_{};
+};
+
+}  // namespace wiper::hal::mock

@@ -1,0 +1,185 @@
+// The board's bus stack (FramedJointBus + LinkStateMachine) against the simulated joints,
+// closed loop, cycle by cycle on a fake clock, with and without the chaos decorator between
+// them.
+#include <array>
+#include <cmath>
+
+#include "hal/bus/chaos_transport.hpp"
+#include "hal/bus/frame_pipe.hpp"
+#include "hal/bus/joint_bus.hpp"
+#include "hal/bus/link_state_machine.hpp"
+#include "hal/mock/simulated_joints.hpp"
+#include "unit_test.hpp"
+
+namespace {
+
+using namespace wiper::hal::bus;
+using wiper::hal::mock::JointFault;
+using wiper::hal::mock::SimulatedJoints;
+
+JointLimits limits() {
+  JointLimits l;
+  l.position_urad.fill(2147483647);
+  l.velocity_urad_s.fill(2147483647);
+  l.torque_mnm.fill(200000);
+  return l;
+}
+
+// One bench: the pipe, chaos on the board's sending side and on the arm's, the two ends.
+struct Loop {
+  explicit Loop(const ChaosOptions& to_arm = {}, const ChaosOptions& to_board = {})
+      : board_chaos(pipe.first(), to_arm),
+        arm_chaos(pipe.second(), to_board),
+        bus(board_chaos, FramedJointBus::Streams{}, limits()),
+        joints(arm_chaos, SimulatedJoints::Parameters{}) {}
+
+  // One 1 ms cycle: the board sends, the arm steps and answers, the board receives and steps
+  // its link; the controller's torque is clamped to the link's limit.
+  LinkOutputs cycle(float torque_nm, bool enable = true, bool reset = false) {
+    JointCommand command;
+    command.mode = outputs.mode;
+    command.enable_request = enable;
+    command.fault_reset = reset;
+    const float limit = static_cast<float>(outputs.torque_limit_mnm) * 1e-3f;
+    command.torque_nm.fill(outputs.mode == CommandMode::torque
+                               ? std::fmax(-limit, std::fmin(limit, torque_nm))
+                               : 0.0f);
+    WIPER_ASSERT(bus.send(command, time_us) == wiper::Status::ok);
+    joints.step();
+    JointState state;
+    LinkInputs in;
+    in.answered = bus.receive(state) == Reception::accepted;
+    in.enable_request = enable;
+    in.fault_reset = reset;
+    in.setpoint_synced = true;
+    outputs = link.step(in);
+    time_us += 1000;
+    return outputs;
+  }
+
+  FramePipe<8> pipe;
+  ChaosTransport board_chaos;
+  ChaosTransport arm_chaos;
+  FramedJointBus bus;
+  SimulatedJoints joints;
+  LinkStateMachine link;
+  LinkOutputs outputs{};
+  std::uint32_t time_us = 0;
+};
+
+}  // namespace
+
+TEST_GROUP(BusClosedLoop){};
+
+TEST(BusClosedLoop, TheLinkArmsActivatesAndTorqueMovesTheJoints) {
+  static Loop loop;
+  for (int k = 0; k < 100; ++k) {
+    loop.cycle(0.0f, false);
+  }
+  CHECK(loop.link.state() == LinkState::armed);
+  for (int k = 0; k < 300; ++k) {
+    loop.cycle(2.0f);
+  }
+  CHECK(loop.link.state() == LinkState::active);
+  // The ramp limits the first cycles (0, then 2, 3 … N·m·1e-3 steps), then 2 N·m holds: every
+  // joint turns the same way.
+  DOUBLES_EQUAL(2.0, static_cast<double>(loop.joints.applied_torque_nm()[0]), 1e-3);
+  CHECK(loop.joints.position_rad()[6] > 0.0f);
+  UNSIGNED_LONGS_EQUAL(0, loop.bus.counters().crc + loop.bus.counters().lost);
+}
+
+TEST(BusClosedLoop, LosingTheArmsAnswersHoldsTheBoardAtThreeAndFaultsItAtTwenty) {
+  static Loop loop;
+  for (int k = 0; k < 200; ++k) {
+    loop.cycle(1.0f);
+  }
+  CHECK(loop.link.state() == LinkState::active);
+  ChaosOptions cut;
+  cut.drop_per_mille = 1000;
+  loop.arm_chaos.set_options(cut);
+  loop.cycle(1.0f);
+  loop.cycle(1.0f);
+  CHECK(loop.link.state() == LinkState::active);
+  CHECK(loop.cycle(1.0f).state == LinkState::hold);
+  for (int k = 4; k < 20; ++k) {
+    CHECK(loop.cycle(1.0f).state == LinkState::hold);
+  }
+  CHECK(loop.cycle(1.0f).state == LinkState::fault);
+  // Answers again: the board stays latched and sends no torque until a reset edge with
+  // torque off; then it starts over from MONITORING.
+  loop.arm_chaos.set_options({});
+  for (int k = 0; k < 50; ++k) {
+    CHECK(loop.cycle(1.0f).mode == CommandMode::brake);
+  }
+  loop.cycle(0.0f, false, false);
+  CHECK(loop.cycle(0.0f, false, true).state == LinkState::monitoring);
+}
+
+TEST(BusClosedLoop, LosingTheCommandsDampsTheJointsAtThreeAndBrakesThemAtTwenty) {
+  static Loop loop;
+  for (int k = 0; k < 200; ++k) {
+    loop.cycle(1.0f);
+  }
+  ChaosOptions cut;
+  cut.drop_per_mille = 1000;
+  loop.board_chaos.set_options(cut);
+  loop.cycle(1.0f);
+  loop.cycle(1.0f);
+  CHECK(!loop.joints.damping());
+  loop.cycle(1.0f);
+  CHECK(loop.joints.damping());  // the joints' own watchdog, no bus needed
+  for (int k = 4; k < 20; ++k) {
+    loop.cycle(1.0f);
+    CHECK(!loop.joints.braked());
+  }
+  loop.cycle(1.0f);
+  CHECK(loop.joints.braked());
+  CHECK(loop.joints.fault() == JointFault::communication_loss);
+}
+
+TEST(BusClosedLoop, ChaosOnBothWaysIsCountedAndNeverCommandsTorqueOutsideActive) {
+  ChaosOptions to_arm;
+  to_arm.seed = 11;
+  to_arm.drop_per_mille = 5;
+  to_arm.duplicate_per_mille = 5;
+  to_arm.reorder_per_mille = 5;
+  to_arm.flip_per_mille = 5;
+  to_arm.flip_bits = 3;
+  to_arm.truncate_per_mille = 2;
+  ChaosOptions to_board = to_arm;
+  to_board.seed = 12;
+  to_board.delay_per_mille = 2;
+  to_board.burst_per_mille = 1;
+  to_board.replay_per_mille = 5;
+  static Loop loop(to_arm, to_board);
+  std::array<std::byte, kStateFrameBytes> old{};
+  StateFrame stale;
+  stale.header = {MessageType::state, 0x0102, 1, 1, 0, 0};
+  stale.joint_valid_mask = 0x7F;
+  loop.arm_chaos.keep_for_replay(std::span<const std::byte>(old.data(), encode(stale, old)));
+  int active = 0;
+  int holds = 0;
+  LinkState before = LinkState::init;
+  for (int k = 0; k < 5000; ++k) {
+    const LinkOutputs out = loop.cycle(0.5f);
+    active += out.state == LinkState::active ? 1 : 0;
+    holds += out.state == LinkState::hold && before == LinkState::active ? 1 : 0;
+    before = out.state;
+    CHECK(out.mode != CommandMode::torque || out.state == LinkState::active);
+    CHECK(out.state != LinkState::fault);
+  }
+  // About 2 % of cycles missed: bursts and poor windows hold the link a few times (each for
+  // at least a window), and it comes back every time.
+  CHECK(holds >= 2);
+  CHECK(active > 3000);
+  CHECK(loop.link.state() == LinkState::active);
+  const ReceiveCounters& board = loop.bus.counters();
+  const ReceiveCounters& arm = loop.joints.counters();
+  CHECK(board.crc + board.length > 0);
+  CHECK(board.duplicate_or_old > 0);  // replays of the old frame, duplicates, reorders
+  CHECK(board.lost > 0);
+  CHECK(arm.crc + arm.length > 0);
+  CHECK(arm.duplicate_or_old > 0);
+  CHECK(loop.board_chaos.counters().flipped > 0);
+  CHECK(loop.arm_chaos.counters().replayed > 0);
+}
