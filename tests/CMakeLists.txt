@@ -90,12 +90,17 @@ wiper_add_unit_tests(ordering_tests
 
 wiper_add_unit_tests(hal_tests
   SOURCES hal/console_stream_test.cpp hal/bus_frame_test.cpp hal/bus_link_test.cpp
-          hal/bus_closed_loop_test.cpp
+          hal/bus_closed_loop_test.cpp hal/bus_stream_test.cpp hal/ram_flash_test.cpp
   LIBRARIES wiper_hal)
 
 wiper_add_unit_tests(board_tests
   SOURCES board/board_test.cpp
   LIBRARIES wiper_board_interface)
+if(NOT CMAKE_CROSSCOMPILING)
+  wiper_add_unit_tests(pty_tests
+    SOURCES board/pty_transport_test.cpp
+    LIBRARIES wiper_hal)
+endif()
 
 add_subdirectory(platform)
 

@@ -55,6 +55,7 @@ int main() {
     command.torque_mnm[0] = static_cast<std::int32_t>(board_cycle % 1000u);
     wiper::bench::keep(encode(command, wire));
     incoming.header.sequence = board_cycle;
+    incoming.header.time_us = board_cycle * 1000u;
     incoming.sample_counter = board_cycle;
     const std::size_t n = encode(incoming, state_wire);  // the arm's work: not timed apart
     StateFrame received;
@@ -94,6 +95,7 @@ int main() {
         std::size_t n = encode(command, wire);
         (void)arm.receive(std::span<const std::byte>(wire.data(), n), received_command);
         state.header.sequence = cycle;
+        state.header.time_us = cycle * 1000u;
         state.header.ack_sequence = arm.last_sequence();
         state.sample_counter = cycle;
         state.position_urad[0] = static_cast<std::int32_t>(cycle % 1000u);
@@ -104,7 +106,9 @@ int main() {
         wiper::bench::keep(link.step(in));
       });
   out << "  accepted: commands " << arm.counters().accepted << ", states "
-      << master.counters().accepted << ", link " << to_string(link.state()) << '\n';
+      << master.counters().accepted << " (jumps " << master.counters().position_jump << ", stale "
+      << master.counters().stale << ", old " << master.counters().duplicate_or_old << "), link "
+      << to_string(link.state()) << '\n';
   out << "  frames: command " << static_cast<unsigned>(kCommandFrameBytes) << " B, state "
       << static_cast<unsigned>(kStateFrameBytes) << " B; on a UART with COBS and a 0x00 "
       << "delimiter "

@@ -109,6 +109,27 @@ TEST(BusLink, ForeignStreamsOldSessionsStaleAndOutOfRangeSamplesAreCountedApart)
   UNSIGNED_LONGS_EQUAL(1, receiver.counters().crc);
 }
 
+TEST(BusLink, APositionSpikeFasterThanTheVelocityLimitIsASensorGlitch) {
+  FrameReceiver<StateFrame> receiver;
+  receiver.configure(kStateStream, kSession, limits());  // 2 rad/s
+  StateFrame a = state(1, 1);
+  a.header.time_us = 1000;
+  CHECK(deliver(receiver, a) == Reception::accepted);
+  StateFrame b = state(2, 2);
+  b.header.time_us = 2000;
+  b.position_urad[2] = 2000;  // 2 mrad in 1 ms: exactly the limit
+  CHECK(deliver(receiver, b) == Reception::accepted);
+  StateFrame c = state(3, 3);
+  c.header.time_us = 3000;
+  c.position_urad[2] = 2000 + 50000;  // 50 mrad in 1 ms: 50 rad/s
+  CHECK(deliver(receiver, c) == Reception::out_of_range);
+  UNSIGNED_LONGS_EQUAL(1, receiver.counters().position_jump);
+  StateFrame d = state(4, 4);
+  d.header.time_us = 4000;
+  d.position_urad[2] = 4000;  // back on track (2 ms after b)
+  CHECK(deliver(receiver, d) == Reception::accepted);
+}
+
 TEST(BusLink, HoldAfterExactlyThreeMissedCyclesAndFaultAfterTwenty) {
   LinkStateMachine link;
   activate(link);

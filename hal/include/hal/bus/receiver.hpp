@@ -24,6 +24,7 @@ struct ReceiveCounters {
   std::uint32_t lost = 0;              ///< frames skipped over by sequence gaps
   std::uint32_t stale = 0;             ///< a state whose sample counter did not advance
   std::uint32_t out_of_range = 0;      ///< a value beyond the configured limits
+  std::uint32_t position_jump = 0;     ///< q moved faster than the velocity limit allows
 };
 
 /// What receive() made of a frame.
@@ -76,8 +77,9 @@ struct JointLimits {
 
 /// The receiving end of one stream (the master receives states, the arm receives commands):
 /// frame checks (length, magic, version, CRC, type, reserved), then data id, then session,
-/// then sequence, then staleness and ranges; the first failure drops the frame and counts its
-/// cause. Nothing but the counters changes on a drop.
+/// then sequence, then staleness, ranges and (for states) a position jump beyond the velocity
+/// limit; the first failure drops the frame and counts its cause. Nothing but the counters
+/// changes on a drop.
 template <typename Frame>
 class FrameReceiver {
  public:
@@ -116,6 +118,10 @@ class FrameReceiver {
     }
     if (!in_range(frame)) {
       ++counters_.out_of_range;
+      return Reception::out_of_range;
+    }
+    if (jumped(frame)) {
+      ++counters_.position_jump;
       return Reception::out_of_range;
     }
     sequence_.accept(frame.header.sequence);
@@ -186,8 +192,30 @@ class FrameReceiver {
     return true;
   }
 
+  // A position sample further from the last accepted one than the velocity limit allows over
+  // the time between them (with 10 % and 100 µrad of slack): a sensor glitch, not motion.
+  bool jumped(const StateFrame& frame) const {
+    if (!has_sample_) {
+      return false;
+    }
+    // float: the board's FPU is single precision (positions of a few 10⁶ µrad are exact).
+    const float dt_s = static_cast<float>(frame.header.time_us - last_time_us_) * 1e-6f;
+    for (std::size_t j = 0; j < kJoints; ++j) {
+      const float step =
+          static_cast<float>(frame.position_urad[j]) - static_cast<float>(last_position_[j]);
+      const float allowed = 1.1f * static_cast<float>(limits_.velocity_urad_s[j]) * dt_s + 100.0f;
+      if (step > allowed || -step > allowed) {
+        return true;
+      }
+    }
+    return false;
+  }
+  bool jumped(const CommandFrame&) const { return false; }
+
   void note_sample(const StateFrame& frame) {
     last_sample_ = frame.sample_counter;
+    last_time_us_ = frame.header.time_us;
+    last_position_ = frame.position_urad;
     has_sample_ = true;
   }
   void note_sample(const CommandFrame&) {}
@@ -197,6 +225,8 @@ class FrameReceiver {
   JointLimits limits_{};
   SequenceTracker sequence_;
   std::uint32_t last_sample_ = 0;
+  std::uint32_t last_time_us_ = 0;
+  std::array<std::int32_t, kJoints> last_position_{};
   bool has_sample_ = false;
   ReceiveCounters counters_{};
 };

@@ -1,0 +1,43 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "hal/bus/cobs.hpp"
+#include "hal/bus/frame.hpp"
+#include "hal/bus/frame_transport.hpp"
+#include "hal/byte_transport.hpp"
+
+namespace wiper::hal::bus {
+
+/// Frames over a byte stream (the UART): each frame COBS-encoded and ended by a 0x00, so the
+/// receiver finds the next frame after any damage by waiting for the next zero.
+class CobsFrameTransport final : public FrameTransport {
+ public:
+  static constexpr std::size_t kEncodedBytes = cobs_max_encoded_size(kMaxFrameBytes) + 1;
+
+  struct Counters {
+    std::uint32_t frames_sent = 0;
+    std::uint32_t frames_received = 0;
+    std::uint32_t send_overflow = 0;  ///< the stream took only part of a frame
+    std::uint32_t bad_stuffing = 0;   ///< a delimited run that is not valid COBS
+    std::uint32_t overrun = 0;        ///< a run longer than any frame, dropped to the next 0x00
+  };
+
+  explicit CobsFrameTransport(ByteTransport& stream) : stream_(stream) {}
+
+  const Counters& counters() const { return counters_; }
+
+ private:
+  bool do_send(std::span<const std::byte> frame) override;
+  std::size_t do_receive(std::span<std::byte> buffer) override;
+
+  ByteTransport& stream_;
+  std::array<std::byte, kEncodedBytes> out_{};
+  std::array<std::byte, kEncodedBytes> in_{};
+  std::size_t in_size_ = 0;
+  bool discarding_ = false;  // after an overrun, until the next delimiter
+  Counters counters_{};
+};
+
+}  // namespace wiper::hal::bus

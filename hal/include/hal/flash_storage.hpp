@@ -1,0 +1,43 @@
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "algo/status.hpp"
+
+namespace wiper::hal {
+
+/// Non-volatile storage with NOR-flash rules: erased bytes read 0xFF, programming can only
+/// clear bits, erasing works on whole sectors. Persistence (the learnt primitive, the plan)
+/// builds versioned, CRC-checked A/B records on it (the firmware issue).
+class FlashStorage {
+ public:
+  std::size_t size_bytes() const { return do_size(); }
+  std::size_t sector_bytes() const { return do_sector(); }
+  /// out_of_range beyond the end.
+  Status read(std::size_t offset, std::span<std::byte> out) const { return do_read(offset, out); }
+  /// out_of_range beyond the end; degenerate_input if a byte would need a cleared bit set
+  /// (not erased first); timeout if the write did not complete (power lost: the bytes up to
+  /// the cut are programmed).
+  Status program(std::size_t offset, std::span<const std::byte> bytes) {
+    return do_program(offset, bytes);
+  }
+  /// Erases the sector holding `offset`; out_of_range beyond the end.
+  Status erase_sector(std::size_t offset) { return do_erase(offset); }
+
+ protected:
+  FlashStorage() = default;
+  ~FlashStorage() = default;
+  FlashStorage(const FlashStorage&) = delete;
+  FlashStorage& operator=(const FlashStorage&) = delete;
+
+ private:
+  virtual std::size_t do_size() const = 0;
+  virtual std::size_t do_sector() const = 0;
+  virtual Status do_read(std::size_t offset, std::span<std::byte> out) const = 0;
+  virtual Status do_program(std::size_t offset, std::span<const std::byte> bytes) = 0;
+  virtual Status do_erase(std::size_t offset) = 0;
+};
+
+}  // namespace wiper::hal

@@ -1,0 +1,113 @@
+// Frames over a byte stream (COBS + 0x00): through an in-memory null-modem pair, with damage
+// on the wire, and the whole closed loop over it.
+#include <array>
+#include <cstring>
+
+#include "hal/bus/cobs_frame_transport.hpp"
+#include "hal/bus/joint_bus.hpp"
+#include "hal/byte_pipe.hpp"
+#include "hal/mock/simulated_joints.hpp"
+#include "unit_test.hpp"
+#include "xorshift.hpp"
+
+namespace {
+
+using namespace wiper::hal::bus;
+
+std::array<std::byte, kMaxFrameBytes> g_frame;
+std::array<std::byte, kMaxFrameBytes> g_received;
+
+}  // namespace
+
+TEST_GROUP(BusStream){};
+
+TEST(BusStream, FramesCrossTheStreamWholeAndInOrder) {
+  static wiper::hal::BytePipe<2048> pipe;
+  static CobsFrameTransport sender(pipe.first());
+  static CobsFrameTransport receiver(pipe.second());
+  for (std::uint32_t k = 1; k <= 6; ++k) {
+    StateFrame state;
+    state.header.sequence = k;
+    state.sample_counter = k * 3;  // zero bytes inside: stuffed away
+    state.joint_valid_mask = 0x7F;
+    const std::size_t n = encode(state, g_frame);
+    CHECK(sender.send(std::span<const std::byte>(g_frame.data(), n)));
+  }
+  for (std::uint32_t k = 1; k <= 6; ++k) {
+    const std::size_t n = receiver.receive(g_received);
+    UNSIGNED_LONGS_EQUAL(kStateFrameBytes, n);
+    StateFrame back;
+    CHECK(decode(std::span<const std::byte>(g_received.data(), n), back) == FrameError::none);
+    UNSIGNED_LONGS_EQUAL(k, back.header.sequence);
+  }
+  UNSIGNED_LONGS_EQUAL(0, receiver.receive(g_received));
+}
+
+TEST(BusStream, DamageOnTheWireCostsOnlyTheFramesItHits) {
+  static wiper::hal::BytePipe<4096> pipe;
+  static CobsFrameTransport receiver(pipe.second());
+  wiper::test::Xorshift32 random{3u};
+  std::array<std::byte, CobsFrameTransport::kEncodedBytes> wire{};
+  int damaged = 0;
+  int whole = 0;
+  for (std::uint32_t k = 1; k <= 200; ++k) {
+    CommandFrame command;
+    command.header.sequence = k;
+    const std::size_t n = encode(command, g_frame);
+    std::size_t m = wiper::hal::cobs_encode(std::span<const std::byte>(g_frame.data(), n), wire);
+    const std::uint32_t fate = random.below(10);
+    if (fate == 0) {  // a byte flipped (maybe into a zero: the frame splits)
+      wire[random.below(static_cast<std::uint32_t>(m))] ^= std::byte{0x41};
+      ++damaged;
+    } else if (fate == 1) {  // bytes lost
+      m -= 5;
+      ++damaged;
+    } else {
+      ++whole;
+    }
+    wire[m] = std::byte{0};
+    CHECK(pipe.first().write(std::span<const std::byte>(wire.data(), m + 1)) == m + 1);
+    // Receive everything that came: whole frames decode, damaged ones are refused.
+    for (std::size_t got = receiver.receive(g_received); got > 0;
+         got = receiver.receive(g_received)) {
+      CommandFrame back;
+      if (decode(std::span<const std::byte>(g_received.data(), got), back) == FrameError::none) {
+        UNSIGNED_LONGS_EQUAL(k, back.header.sequence);
+        --whole;
+      }
+    }
+  }
+  LONGS_EQUAL(0, whole);  // every undamaged frame arrived
+  CHECK(damaged > 20);
+}
+
+TEST(BusStream, TheClosedLoopRunsOverTheStream) {
+  static wiper::hal::BytePipe<2048> pipe;
+  static CobsFrameTransport board_side(pipe.first());
+  static CobsFrameTransport arm_side(pipe.second());
+  JointLimits limits;
+  limits.position_urad.fill(2147483647);
+  limits.velocity_urad_s.fill(2147483647);
+  limits.torque_mnm.fill(200000);
+  static FramedJointBus bus(board_side, FramedJointBus::Streams{}, limits);
+  static wiper::hal::mock::SimulatedJoints joints(arm_side, {});
+  int answered = 0;
+  for (int k = 0; k < 500; ++k) {
+    JointCommand command;
+    command.mode = CommandMode::torque;
+    command.torque_nm.fill(1.0f);
+    CHECK_EQUAL(wiper::Status::ok, bus.send(command, static_cast<std::uint32_t>(k) * 1000u));
+    joints.step();
+    JointState state;
+    answered += bus.receive(state) == Reception::accepted ? 1 : 0;
+  }
+  LONGS_EQUAL(500, answered);
+  CHECK(joints.position_rad()[0] > 0.0f);
+  // A torque the wire cannot carry is refused at the boundary, nothing sent.
+  JointCommand bad;
+  bad.torque_nm[3] = NAN;
+  CHECK_EQUAL(wiper::Status::non_finite_input, bus.send(bad, 0));
+  bad.torque_nm[3] = 3e6f;
+  CHECK_EQUAL(wiper::Status::out_of_range, bus.send(bad, 0));
+  UNSIGNED_LONGS_EQUAL(500, bus.sent());
+}
