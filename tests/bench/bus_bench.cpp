@@ -17,11 +17,7 @@ namespace {
 using namespace wiper::hal::bus;
 
 JointLimits limits() {
-  JointLimits l;
-  l.position_urad.fill(3000000);
-  l.velocity_urad_s.fill(2000000);
-  l.torque_mnm.fill(200000);
-  return l;
+  return JointLimits::uniform(3000000, 2000000, 200000);
 }
 
 }  // namespace

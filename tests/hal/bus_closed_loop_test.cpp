@@ -18,11 +18,7 @@ using wiper::hal::mock::JointFault;
 using wiper::hal::mock::SimulatedJoints;
 
 JointLimits limits() {
-  JointLimits l;
-  l.position_urad.fill(2147483647);
-  l.velocity_urad_s.fill(2147483647);
-  l.torque_mnm.fill(200000);
-  return l;
+  return JointLimits::uniform(2147483647, 2147483647, 200000);
 }
 
 // One bench: the pipe, chaos on the board's sending side and on the arm's, the two ends.

@@ -12,11 +12,7 @@ constexpr std::uint16_t kStateStream = 0x0102;
 constexpr std::uint32_t kSession = 0x5EC0u;
 
 JointLimits limits() {
-  JointLimits l;
-  l.position_urad.fill(3000000);
-  l.velocity_urad_s.fill(2000000);
-  l.torque_mnm.fill(200000);
-  return l;
+  return JointLimits::uniform(3000000, 2000000, 200000);
 }
 
 StateFrame state(std::uint32_t sequence, std::uint32_t sample) {

@@ -85,11 +85,8 @@ TEST(BusStream, TheClosedLoopRunsOverTheStream) {
   static wiper::hal::BytePipe<2048> pipe;
   static CobsFrameTransport board_side(pipe.first());
   static CobsFrameTransport arm_side(pipe.second());
-  JointLimits limits;
-  limits.position_urad.fill(2147483647);
-  limits.velocity_urad_s.fill(2147483647);
-  limits.torque_mnm.fill(200000);
-  static FramedJointBus bus(board_side, FramedJointBus::Streams{}, limits);
+  static FramedJointBus bus(board_side, FramedJointBus::Streams{},
+                            JointLimits::uniform(2147483647, 2147483647, 200000));
   static wiper::hal::mock::SimulatedJoints joints(arm_side, {});
   int answered = 0;
   for (int k = 0; k < 500; ++k) {

@@ -73,6 +73,16 @@ struct JointLimits {
   std::array<std::int32_t, kJoints> position_urad{};    ///< |q| at most this
   std::array<std::int32_t, kJoints> velocity_urad_s{};  ///< |q̇| at most this
   std::array<std::int32_t, kJoints> torque_mnm{};       ///< |τ| at most this
+
+  /// The same limits on every joint.
+  static JointLimits uniform(std::int32_t position_urad, std::int32_t velocity_urad_s,
+                             std::int32_t torque_mnm) {
+    JointLimits limits;
+    limits.position_urad.fill(position_urad);
+    limits.velocity_urad_s.fill(velocity_urad_s);
+    limits.torque_mnm.fill(torque_mnm);
+    return limits;
+  }
 };
 
 /// The receiving end of one stream (the master receives states, the arm receives commands):

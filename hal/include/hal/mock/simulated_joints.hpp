@@ -37,11 +37,9 @@ class SimulatedJoints {
   };
 
   SimulatedJoints(bus::FrameTransport& transport, const Parameters& parameters)
-      : transport_(transport), parameters_(parameters) {
-    limits_.torque_mnm.fill(200000);
-    limits_.position_urad.fill(2147483647);
-    limits_.velocity_urad_s.fill(2147483647);
-  }
+      : transport_(transport),
+        parameters_(parameters),
+        limits_(bus::JointLimits::uniform(2147483647, 2147483647, 200000)) {}
 
   /// One cycle: take the commands that arrived, move the joints, send the state.
   void step() {
