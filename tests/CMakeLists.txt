@@ -102,6 +102,20 @@ if(NOT CMAKE_CROSSCOMPILING)
     LIBRARIES wiper_hal)
 endif()
 
+# The bus over the board's real UART against the host's simulated joints (QEMU boards only;
+# needs the host preset's arm_sim, which scripts/test builds first).
+if(CMAKE_CROSSCOMPILING)
+  add_executable(bus_uart_probe bus/bus_uart_probe.cpp)
+  target_link_libraries(bus_uart_probe PRIVATE wiper_hal wiper_warnings)
+  wiper_image(bus_uart_probe)
+  find_program(WIPER_HOST_PYTHON python3 REQUIRED)
+  add_test(NAME bus.uart_against_simulated_joints
+    COMMAND ${WIPER_HOST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bus/bus_uart_test.py
+            ${PROJECT_SOURCE_DIR}/build/host/bin/arm_sim $<TARGET_FILE:bus_uart_probe>
+            ${WIPER_QEMU} ${WIPER_QEMU_ARGS})
+  set_tests_properties(bus.uart_against_simulated_joints PROPERTIES LABELS bus TIMEOUT 300)
+endif()
+
 add_subdirectory(platform)
 
 # Benchmarks: built with everything (so they keep compiling), run by scripts/bench, never by ctest.

@@ -13,4 +13,5 @@ target_link_libraries(wiper_tool_support PUBLIC wiper_algo nlohmann_json::nlohma
 
 add_subdirectory(wipe)
 add_subdirectory(plan_judge)
+add_subdirectory(arm_sim)
 add_subdirectory(bench)

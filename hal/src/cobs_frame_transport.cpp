@@ -8,7 +8,10 @@ bool CobsFrameTransport::do_send(std::span<const std::byte> frame) {
     return false;
   }
   out_[n] = std::byte{0};
-  const std::size_t taken = stream_.write(std::span<const std::byte>(out_.data(), n + 1));
+  std::size_t taken = stream_.write(std::span<const std::byte>(out_.data(), n + 1));
+  for (std::uint32_t spin = 0; spin < write_spins_ && taken < n + 1; ++spin) {
+    taken += stream_.write(std::span<const std::byte>(out_.data() + taken, n + 1 - taken));
+  }
   if (taken != n + 1) {
     ++counters_.send_overflow;  // the far end resyncs at the next delimiter
     return false;

@@ -24,7 +24,10 @@ class CobsFrameTransport final : public FrameTransport {
     std::uint32_t overrun = 0;        ///< a run longer than any frame, dropped to the next 0x00
   };
 
-  explicit CobsFrameTransport(ByteTransport& stream) : stream_(stream) {}
+  /// `write_spins`: how many more times to offer the rest of a frame to a stream that took
+  /// only part of it (a UART without a transmit queue takes what its FIFO holds); 0 = never.
+  explicit CobsFrameTransport(ByteTransport& stream, std::uint32_t write_spins = 0)
+      : stream_(stream), write_spins_(write_spins) {}
 
   const Counters& counters() const { return counters_; }
 
@@ -33,6 +36,7 @@ class CobsFrameTransport final : public FrameTransport {
   std::size_t do_receive(std::span<std::byte> buffer) override;
 
   ByteTransport& stream_;
+  std::uint32_t write_spins_ = 0;
   std::array<std::byte, kEncodedBytes> out_{};
   std::array<std::byte, kEncodedBytes> in_{};
   std::size_t in_size_ = 0;

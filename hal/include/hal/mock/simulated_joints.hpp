@@ -42,12 +42,34 @@ class SimulatedJoints {
         limits_(bus::JointLimits::uniform(2147483647, 2147483647, 200000)) {}
 
   /// One cycle: take the commands that arrived, move the joints, send the state.
-  void step() {
+  void step() { cycle(receive_all()); }
+
+  /// Lock-step pacing (a peer whose clock is not ours, e.g. firmware in QEMU): a cycle happens
+  /// only when a command frame has arrived; returns whether one did.
+  bool step_when_commanded() {
+    std::size_t frames = 0;
+    const bool fresh = receive_all(&frames);
+    if (frames == 0) {
+      return false;
+    }
+    cycle(fresh);
+    return true;
+  }
+
+ private:
+  bool receive_all(std::size_t* frames = nullptr) {
     bool fresh = false;
     std::array<std::byte, bus::kMaxFrameBytes> bytes{};
     for (std::size_t n = transport_.receive(bytes); n > 0; n = transport_.receive(bytes)) {
       fresh = take(std::span<const std::byte>(bytes.data(), n)) || fresh;
+      if (frames != nullptr) {
+        ++*frames;
+      }
     }
+    return fresh;
+  }
+
+  void cycle(bool fresh) {
     missed_ = fresh ? 0 : missed_ + 1;
     if (missed_ >= parameters_.fault_after_missed && fault_ == JointFault::none && ever_heard_) {
       fault_ = JointFault::communication_loss;
@@ -62,6 +84,7 @@ class SimulatedJoints {
     send_state();
   }
 
+ public:
   const std::array<float, bus::kJoints>& position_rad() const { return q_; }
   const std::array<float, bus::kJoints>& applied_torque_nm() const { return applied_; }
   JointFault fault() const { return fault_; }
