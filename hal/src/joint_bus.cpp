@@ -60,6 +60,7 @@ Reception FramedJointBus::do_receive(JointState& state) {
   if (!any) {
     return best;
   }
+  round_trip_ = sequence_ - frame.header.ack_sequence;  // wrap-safe
   for (std::size_t j = 0; j < kJoints; ++j) {
     state.position_rad[j] = angle_from_wire(frame.position_urad[j]);
     state.velocity_rad_s[j] = angle_from_wire(frame.velocity_urad_s[j]);

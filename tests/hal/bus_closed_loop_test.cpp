@@ -80,6 +80,7 @@ TEST(BusClosedLoop, TheLinkArmsActivatesAndTorqueMovesTheJoints) {
   // The ramp limits the first cycles (0, then 2, 3 … N·m·1e-3 steps), then 2 N·m holds: every
   // joint turns the same way.
   DOUBLES_EQUAL(2.0, static_cast<double>(loop.joints.applied_torque_nm()[0]), 1e-3);
+  UNSIGNED_LONGS_EQUAL(0, loop.bus.round_trip_frames());  // the arm answered this cycle's command
   CHECK(loop.joints.position_rad()[6] > 0.0f);
   UNSIGNED_LONGS_EQUAL(0, loop.bus.counters().crc + loop.bus.counters().lost);
 }

@@ -83,6 +83,40 @@ TEST(BusFrame, EveryFieldSurvivesARoundTripAtItsDocumentedOffset) {
   CHECK(back == state);
 }
 
+TEST(BusFrame, AFrameBuiltByHandFromTheSpecificationDecodes) {
+  // Byte by byte from docs/bus-protocol.md, independent of the encoder and of the host's byte
+  // order: a command, mode hold_damp, fault_reset, τ₀ = −2 mN·m, τ₆ = 0x01020304 mN·m.
+  std::array<std::byte, kCommandFrameBytes> f{};
+  const unsigned char head[] = {0x4A, 0x54, 1, 1, 0x34, 0x12, 32,   0,    0x78, 0x56, 0x34,
+                                0x12, 0x05, 0, 0, 0,    0x04, 0,    0,    0,    0xE8, 0x03,
+                                0,    0,    2, 2, 0,    0,    0xFE, 0xFF, 0xFF, 0xFF};
+  for (std::size_t k = 0; k < sizeof head; ++k) {
+    f[k] = std::byte{head[k]};
+  }
+  f[52] = std::byte{0x04};
+  f[53] = std::byte{0x03};
+  f[54] = std::byte{0x02};
+  f[55] = std::byte{0x01};
+  const std::uint32_t crc = wiper::hal::crc32c(std::span<const std::byte>(f.data(), 56));
+  for (int k = 0; k < 4; ++k) {
+    f[56 + static_cast<std::size_t>(k)] = std::byte{static_cast<unsigned char>(crc >> (8 * k))};
+  }
+  CommandFrame c;
+  CHECK(decode(f, c) == FrameError::none);
+  UNSIGNED_LONGS_EQUAL(0x1234, c.header.data_id);
+  UNSIGNED_LONGS_EQUAL(0x12345678u, c.header.session_id);
+  UNSIGNED_LONGS_EQUAL(5, c.header.sequence);
+  UNSIGNED_LONGS_EQUAL(4, c.header.ack_sequence);
+  UNSIGNED_LONGS_EQUAL(1000, c.header.time_us);
+  CHECK(c.mode == CommandMode::hold_damp);
+  CHECK(c.fault_reset && !c.enable_request);
+  LONGS_EQUAL(-2, c.torque_mnm[0]);
+  LONGS_EQUAL(0x01020304, c.torque_mnm[6]);
+  // The same fields written big-endian are another frame: its CRC no longer matches.
+  std::swap(f[4], f[5]);
+  CHECK(decode(f, c) == FrameError::crc);
+}
+
 TEST(BusFrame, EverySingleBitFlipAndASampleOfDoubleFlipsAreRejected) {
   for (int type = 0; type < 2; ++type) {
     const std::size_t n =

@@ -75,6 +75,9 @@ class FramedJointBus final : public JointBus {
 
   const ReceiveCounters& counters() const { return receiver_.counters(); }
   std::uint32_t sent() const { return sequence_; }
+  /// Commands sent since the one the newest state acknowledged (its ack_sequence): the round
+  /// trip in cycles, 0 when the arm answered the last command (0xFFFFFFFF before any answer).
+  std::uint32_t round_trip_frames() const { return round_trip_; }
 
  private:
   Status do_send(const JointCommand& command, std::uint32_t time_us) override;
@@ -84,6 +87,7 @@ class FramedJointBus final : public JointBus {
   Streams streams_;
   FrameReceiver<StateFrame> receiver_;
   std::uint32_t sequence_ = 0;
+  std::uint32_t round_trip_ = 0xFFFFFFFFu;
 };
 
 }  // namespace wiper::hal::bus
