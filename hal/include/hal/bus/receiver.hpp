@@ -123,7 +123,7 @@ class FrameReceiver {
     }
     if (is_stale(frame)) {
       ++counters_.stale;
-      sequence_.accept(frame.header.sequence);  // a valid frame, with nothing new in it
+      sequence_.accept(frame.header.sequence);  // a valid frame that carries no fresh sample
       return Reception::stale;
     }
     if (!in_range(frame)) {
