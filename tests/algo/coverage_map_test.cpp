@@ -161,7 +161,6 @@ TEST(CoverageMap, IncrementalErrorEqualsAFullRecomputeAfterManyRandomMoves) {
   CHECK(g_map.full_counts() == g_map.counts());
   const wiper::CoverageCounts& sums = g_map.counts();
   LONGS_EQUAL(g_map.error(), 20 * sums.uncovered + sums.extra + 5 * sums.outside_covers);
-  LONGS_EQUAL(0, g_map.forbidden_contacts());
   for (int r = 0; r < g_region.grid().rows; ++r) {
     for (int c = 0; c < g_region.grid().columns; ++c) {
       UNSIGNED_LONGS_EQUAL(g_counts[g_region.grid().index(c, r)], g_map.count(c, r));

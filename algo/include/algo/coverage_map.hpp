@@ -48,10 +48,9 @@ inline double required_coverage(const CoverageCounts& sums) {
 }
 
 /// The count raster p_ij of the paper (§III-A) with the error of Eqs. (10)-(11) kept current.
-/// Adding or removing one copy touches only that copy's cells; a move is a removal and an
-/// addition, so its cost is the cells of the footprint before and after, not the raster.
-/// Keep-outs are hard: contacts of copies' touched cells with forbidden cells are counted
-/// apart, and a layout is valid only while that count is 0.
+/// Adding or removing one copy touches only that copy's cells; a move touches only the cells
+/// in one footprint and not the other. forbidden_cells() is the raster half of the keep-out
+/// test (CoverageLayout adds the exact half).
 template <std::size_t MaxCells>
 class CoverageMap {
  public:
@@ -107,7 +106,6 @@ class CoverageMap {
                                  beside,
                                  0,
                                  0};
-    forbidden_contacts_ = 0;
     return Status::ok;
   }
 
@@ -158,23 +156,7 @@ class CoverageMap {
         }
       }
     }
-    forbidden_contacts_ += forbidden_cells(to) - forbidden_cells(from);
     return Status::ok;
-  }
-
-  /// How ERR would change if the copy at `from` moved to `to`, read-only: only the cells in
-  /// one footprint and not the other change (reference notes §6), row by row from the spans.
-  template <std::size_t Rows>
-  MoveDelta move_delta(const ConvexFootprintRaster<Rows>& from,
-                       const ConvexFootprintRaster<Rows>& to) const {
-    MoveDelta delta;
-    const int first = std::min(from.first_row, to.first_row);
-    const int end = std::max(from.first_row + static_cast<int>(from.inner.size()),
-                             to.first_row + static_cast<int>(to.inner.size()));
-    for (int row = first; row < end; ++row) {
-      row_delta(row, span_at(from, row), span_at(to, row), delta);
-    }
-    return delta;
   }
 
   /// Adds to `delta` the change on `row` when the covered-whole cells `from` (clipped to the
@@ -252,9 +234,6 @@ class CoverageMap {
 
   const ErrorWeights& weights() const { return weights_; }
 
-  /// Touched cells of the copies that are forbidden (summed over copies): 0 for a valid layout.
-  std::int64_t forbidden_contacts() const { return forbidden_contacts_; }
-
   /// Count of forbidden cells among a footprint's touched cells (to test a move before it).
   template <std::size_t Rows>
   std::int64_t forbidden_cells(const ConvexFootprintRaster<Rows>& footprint) const {
@@ -318,7 +297,6 @@ class CoverageMap {
       const int row = footprint.first_row + static_cast<int>(k);
       change(row, footprint.inner[k].first, footprint.inner[k].end, sign);
     }
-    forbidden_contacts_ += sign * forbidden_cells(footprint);
     return Status::ok;
   }
 
@@ -356,7 +334,6 @@ class CoverageMap {
   int rows_ = 0;
   std::size_t cells_ = 0;
   std::int64_t error_ = 0;
-  std::int64_t forbidden_contacts_ = 0;
   CoverageCounts counts_sum_{};
   std::array<CellClass, MaxCells> classes_{};
   std::array<std::uint16_t, MaxCells> counts_{};
