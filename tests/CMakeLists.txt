@@ -84,6 +84,9 @@ wiper_add_unit_tests(route_tests
 wiper_add_unit_tests(wiping_planner_tests
   SOURCES algo/wiping_planner_test.cpp
   LIBRARIES wiper_algo)
+wiper_add_unit_tests(arm_tests
+  SOURCES algo/kinematic_chain_test.cpp
+  LIBRARIES wiper_algo)
 wiper_add_unit_tests(ordering_tests
   SOURCES algo/ordering_test.cpp
   LIBRARIES wiper_algo)
