@@ -85,7 +85,7 @@ wiper_add_unit_tests(wiping_planner_tests
   SOURCES algo/wiping_planner_test.cpp
   LIBRARIES wiper_algo)
 wiper_add_unit_tests(arm_tests
-  SOURCES algo/kinematic_chain_test.cpp
+  SOURCES algo/kinematic_chain_test.cpp algo/table_frame_test.cpp
   LIBRARIES wiper_algo)
 wiper_add_unit_tests(ordering_tests
   SOURCES algo/ordering_test.cpp
