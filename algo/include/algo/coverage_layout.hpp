@@ -254,11 +254,7 @@ class CoverageLayout {
 
  private:
   static CellSpan clip(CellSpan span, int column, int columns) {
-    int first = span.first + column;
-    int end = span.end + column;
-    first = first < 0 ? 0 : (first > columns ? columns : first);
-    end = end > columns ? columns : (end < first ? first : end);
-    return {static_cast<std::int16_t>(first), static_cast<std::int16_t>(end)};
+    return Sprites::shift_clip(span, column, columns);
   }
 
   CoverageMap<MaxCells> map_;

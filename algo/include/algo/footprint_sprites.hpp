@@ -124,6 +124,15 @@ class FootprintSprites {
   int rotation_of(std::uint16_t id) const { return id / scales_; }
   int scale_of(std::uint16_t id) const { return id % scales_; }
   const Sprite<Scalar>& sprite(std::uint16_t id) const { return sprites_[id]; }
+  /// A sprite row's span moved to anchor column `column` and clipped to [0, columns).
+  static CellSpan shift_clip(CellSpan span, int column, int columns) {
+    int first = span.first + column;
+    int end = span.end + column;
+    first = first < 0 ? 0 : (first > columns ? columns : first);
+    end = end > columns ? columns : (end < first ? first : end);
+    return {static_cast<std::int16_t>(first), static_cast<std::int16_t>(end)};
+  }
+
   /// Row k (0 … rows − 1) of sprite `id`, columns relative to the anchor.
   const SpriteRow& row(std::uint16_t id, std::uint16_t k) const {
     return pool_[sprites_[id].first_entry + k];
@@ -176,8 +185,10 @@ class FootprintSprites {
         started = true;
       }
       const SpriteRow& entry = pool_[s.first_entry + k];
-      const CellSpan inner = shift_clip(entry.inner, column, grid.columns, out.clipped);
-      const CellSpan outer = shift_clip(entry.outer, column, grid.columns, out.clipped);
+      out.clipped = out.clipped || reaches_off(entry.inner, column, grid.columns) ||
+                    reaches_off(entry.outer, column, grid.columns);
+      const CellSpan inner = shift_clip(entry.inner, column, grid.columns);
+      const CellSpan outer = shift_clip(entry.outer, column, grid.columns);
       on_grid += inner.end - inner.first;
       WIPER_TRY(out.inner.push_back(inner));
       WIPER_TRY(out.outer.push_back(outer));
@@ -190,15 +201,8 @@ class FootprintSprites {
   }
 
  private:
-  static CellSpan shift_clip(CellSpan span, int column, int columns, bool& clipped) {
-    int first = span.first + column;
-    int end = span.end + column;
-    if (first < 0 || end > columns) {
-      clipped = clipped || end > first;
-      first = first < 0 ? 0 : (first > columns ? columns : first);
-      end = end > columns ? columns : (end < first ? first : end);
-    }
-    return {static_cast<std::int16_t>(first), static_cast<std::int16_t>(end)};
+  static bool reaches_off(CellSpan span, int column, int columns) {
+    return span.end > span.first && (span.first + column < 0 || span.end + column > columns);
   }
 
   Status add_sprite(std::span<const Point> hull, Scalar angle, Scalar cosine, Scalar sine,
