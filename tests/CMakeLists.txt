@@ -87,6 +87,10 @@ wiper_add_unit_tests(wiping_planner_tests
 wiper_add_unit_tests(arm_tests
   SOURCES algo/kinematic_chain_test.cpp algo/table_frame_test.cpp
   LIBRARIES wiper_algo)
+wiper_add_unit_tests(control_tests
+  SOURCES algo/cartesian_impedance_test.cpp algo/damping_design_test.cpp
+          algo/torque_limiter_test.cpp algo/plan_executor_test.cpp
+  LIBRARIES wiper_algo)
 wiper_add_unit_tests(ordering_tests
   SOURCES algo/ordering_test.cpp
   LIBRARIES wiper_algo)
@@ -127,6 +131,7 @@ target_link_libraries(platform_bench PRIVATE wiper_algo wiper_hal wiper_warnings
 wiper_image(platform_bench)
 add_executable(generator_bench bench/generator_bench.cpp)
 target_link_libraries(generator_bench PRIVATE wiper_algo wiper_hal wiper_warnings)
+target_include_directories(generator_bench PRIVATE support)
 if(NOT CMAKE_CROSSCOMPILING)
   target_sources(generator_bench PRIVATE bench/allocation_counter.cpp)
   target_compile_definitions(generator_bench PRIVATE WIPER_HOST_BENCH)

@@ -28,7 +28,7 @@ using Generator = wiper::TrajectoryGenerator<Scalar, 2, kKernels>;
 
 template <typename Scalar>
 Generator<Scalar> make_generator() {
-  const auto models = wiper::bench::synthetic_stroke_models<Scalar, kKernels>();
+  const auto models = wiper::test::synthetic_stroke_models<Scalar, kKernels>();
   wiper::TrajectoryGeneratorParameters<Scalar> parameters;
   parameters.oscillator.step = Scalar(0.001);
   const wiper::PlanarTransform<Scalar> h;

@@ -6,7 +6,7 @@
 
 #include "algo/kernel_model.hpp"
 
-namespace wiper::bench {
+namespace wiper::test {
 
 /// The synthetic stroke laid out as the fit starts it: N evenly spaced kernels of
 /// width 1.25·N, weights sampled from x = 0.10·cos 2πφ + 0.02·cos 6πφ, y = 0.05·sin 4πφ.
@@ -27,4 +27,4 @@ std::array<KernelModel<Scalar, N>, 2> synthetic_stroke_models() {
   return {KernelModel<Scalar, N>::create(x).value(), KernelModel<Scalar, N>::create(y).value()};
 }
 
-}  // namespace wiper::bench
+}  // namespace wiper::test
