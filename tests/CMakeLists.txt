@@ -85,7 +85,7 @@ wiper_add_unit_tests(wiping_planner_tests
   SOURCES algo/wiping_planner_test.cpp
   LIBRARIES wiper_algo)
 wiper_add_unit_tests(arm_tests
-  SOURCES algo/kinematic_chain_test.cpp algo/table_frame_test.cpp
+  SOURCES algo/kinematic_chain_test.cpp algo/table_frame_test.cpp algo/arm_dynamics_test.cpp
   LIBRARIES wiper_algo)
 wiper_add_unit_tests(control_tests
   SOURCES algo/cartesian_impedance_test.cpp algo/damping_design_test.cpp
@@ -106,6 +106,10 @@ wiper_add_unit_tests(board_tests
 if(NOT CMAKE_CROSSCOMPILING)
   wiper_add_unit_tests(pty_tests
     SOURCES board/pty_transport_test.cpp
+    LIBRARIES wiper_hal)
+  # The rigid-body arm in double with the whole control law: seconds of simulated time.
+  wiper_add_unit_tests(simulated_arm_tests
+    SOURCES hal/simulated_arm_test.cpp
     LIBRARIES wiper_hal)
 endif()
 
@@ -166,4 +170,7 @@ if(NOT CMAKE_CROSSCOMPILING)
     COMMAND ${WIPER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/wipe_frame_test.py
             $<TARGET_FILE:wipe>)
   set_tests_properties(tools.wipe_frame PROPERTIES LABELS tools TIMEOUT 300)
+  add_test(NAME tools.wipe_sim
+    COMMAND ${WIPER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/wipe_sim_test.py $<TARGET_FILE:wipe>)
+  set_tests_properties(tools.wipe_sim PROPERTIES LABELS tools TIMEOUT 600)
 endif()

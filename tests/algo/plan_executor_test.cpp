@@ -52,18 +52,20 @@ TEST(PlanExecutor, OnePeriodPerCopyInOrderWithHSwitchedAtTheWrap) {
   CHECK_EQUAL(Status::ok,
               executor.start(models(), parameters(), copies, {}, stroke_anchor(), start));
   Point measured = start;
+  Point measured_velocity = Point::Zero();
   int wraps = 0;
   int steps = 0;
   std::array<int, 3> steps_on{};
   std::uint16_t last_placement = 0;
   while (executor.state() != ExecutionState::done && steps < 20000) {
-    const auto s = executor.step(measured);
+    const auto s = executor.step(measured, measured_velocity);
     CHECK_EQUAL(Status::ok, s.status());
     CHECK(s->placement >= last_placement);  // in order, never back
     last_placement = s->placement;
     ++steps_on[s->placement];
     wraps += s->wrapped ? 1 : 0;
     measured = s->desired;  // perfect tracking
+    measured_velocity = s->velocity;
     ++steps;
   }
   CHECK_EQUAL(3, wraps);

@@ -100,6 +100,7 @@ TEST(TrajectoryGenerator, ANewTransformTakesEffectAtTheWrapWithinTheFiltersBound
   const auto next = wiper::PlanarTransform<double>::create(0.15, 0.05, 0.3, 1.0).value();
   // The arm follows the set-point exactly (one period late).
   Vector measured = generator.filter().position();
+  Vector measured_velocity = Vector::Zero();
   Vector previous_y = measured;
   Vector previous_v = Vector::Zero();
   Vector previous_goal = generator.goal();
@@ -109,7 +110,7 @@ TEST(TrajectoryGenerator, ANewTransformTakesEffectAtTheWrapWithinTheFiltersBound
     if (k == 100) {
       generator.set_next_transform(next);
     }
-    const auto step = generator.step(measured);
+    const auto step = generator.step(measured, measured_velocity);
     CHECK(step.ok());
     if (step->transform_switched) {
       ++switches;
@@ -136,11 +137,12 @@ TEST(TrajectoryGenerator, ANewTransformTakesEffectAtTheWrapWithinTheFiltersBound
     previous_v = step->velocity;
     previous_goal = step->goal;
     measured = step->desired;
+    measured_velocity = step->velocity;  // an arm on the set-point
   }
   LONGS_EQUAL(1, switches);
   CHECK_FALSE(generator.transform_pending());
   // Arrived: it wipes the new copy at full speed.
-  const auto settled = generator.step(measured);
+  const auto settled = generator.step(measured, measured_velocity);
   CHECK(settled.ok());
   CHECK(settled->braking > 0.9);
 }
@@ -164,4 +166,35 @@ TEST(TrajectoryGenerator, RefusesEmptyModelsAndBadParameters) {
   CHECK_EQUAL(wiper::Status::out_of_range,
               Generator::create(circle_models(), parameters(0.0005), identity, Vector::Zero())
                   .status());  // m = 2 > 1
+}
+
+TEST(TrajectoryGenerator, TheFiltersLagIsNotATrackingErrorWhenTheArmsVelocityIsGiven) {
+  // A fast stroke (0.5 s a turn): the set-point trails f̃ by (d/k)·ẏ ≈ 33 ms · 0.25 m/s. An arm
+  // exactly on the set-point brakes the phase without its velocity, and not with it; an arm held
+  // still 4 cm off brakes it either way.
+  Generator with_velocity = make_generator(0.5);
+  Generator without = make_generator(0.5);
+  double slowest_with = 1.0;
+  double slowest_without = 1.0;
+  Vector y_with = with_velocity.filter().position();
+  Vector v_with = Vector::Zero();
+  Vector y_without = without.filter().position();
+  for (int k = 0; k < 2000; ++k) {
+    const auto a = with_velocity.step(y_with, v_with);
+    const auto b = without.step(y_without);
+    if (k > 500) {
+      slowest_with = std::fmin(slowest_with, a->braking);
+      slowest_without = std::fmin(slowest_without, b->braking);
+    }
+    y_with = a->desired;
+    v_with = a->velocity;
+    y_without = b->desired;
+  }
+  CHECK(slowest_with > 0.999);
+  CHECK(slowest_without < slowest_with);
+  const Vector held = with_velocity.goal() + Vector(0.04, 0.0);
+  const auto pushed = with_velocity.step(held, Vector::Zero());
+  CHECK(pushed->braking < 0.01);
+  const Vector bad(NAN, 0.0);
+  CHECK_EQUAL(wiper::Status::non_finite_input, with_velocity.step(y_with, bad).status());
 }

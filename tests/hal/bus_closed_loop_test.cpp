@@ -27,7 +27,7 @@ struct Loop {
       : board_chaos(pipe.first(), to_arm),
         arm_chaos(pipe.second(), to_board),
         bus(board_chaos, FramedJointBus::Streams{}, limits()),
-        joints(arm_chaos, SimulatedJoints::Parameters{}) {}
+        joints(arm_chaos, plant, SimulatedJoints::Parameters{}) {}
 
   // One 1 ms cycle: the board sends, the arm steps and answers, the board receives and steps
   // its link; the controller's torque is clamped to the link's limit.
@@ -57,6 +57,7 @@ struct Loop {
   ChaosTransport board_chaos;
   ChaosTransport arm_chaos;
   FramedJointBus bus;
+  wiper::hal::mock::IndependentJoints plant;
   SimulatedJoints joints;
   LinkStateMachine link;
   LinkOutputs outputs{};

@@ -87,7 +87,8 @@ TEST(BusStream, TheClosedLoopRunsOverTheStream) {
   static CobsFrameTransport arm_side(pipe.second());
   static FramedJointBus bus(board_side, FramedJointBus::Streams{},
                             JointLimits::uniform(2147483647, 2147483647, 200000));
-  static wiper::hal::mock::SimulatedJoints joints(arm_side, {});
+  static wiper::hal::mock::IndependentJoints plant;
+  static wiper::hal::mock::SimulatedJoints joints(arm_side, plant, {});
   int answered = 0;
   for (int k = 0; k < 500; ++k) {
     JointCommand command;

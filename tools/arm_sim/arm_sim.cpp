@@ -31,7 +31,8 @@ int main(int argc, char** argv) {
       throw wiper::tools::InputError("cannot open '" + tty + "'");
     }
     wiper::hal::bus::CobsFrameTransport frames(line, 100000);
-    wiper::hal::mock::SimulatedJoints joints(frames, {});
+    wiper::hal::mock::IndependentJoints plant;
+    wiper::hal::mock::SimulatedJoints joints(frames, plant, {});
     long served = 0;
     auto last = std::chrono::steady_clock::now();
     while (served < cycles) {

@@ -16,7 +16,7 @@
 namespace wiper::tools {
 namespace {
 
-constexpr std::size_t kMaxKernels = 64;
+constexpr std::size_t kMaxKernels = kMaxLearnKernels;
 constexpr std::size_t kCyclePoints = 200;                // phases of the extracted period
 constexpr std::size_t kMaxGrid = 1u << 18;               // 17 min at 250 Hz
 constexpr std::size_t kHullSamples = 20 * kCyclePoints;  // hull samples: holds every listed phase
@@ -85,22 +85,13 @@ nlohmann::json kernels_json(const Model& model) {
 
 }  // namespace
 
-int run_learn(const std::vector<std::string>& arguments) {
-  const CommandLine options(arguments, {"demo", "kernels", "out"});
-  const std::string demo = options.required_text("demo");
-  const auto kernels =
-      static_cast<std::size_t>(options.integer("kernels", 25, 1, static_cast<long>(kMaxKernels)));
-  const std::string out = options.text("out").value_or("primitive.json");
-
-  const CsvTable table(demo);
-  const std::vector<double>& t = table.column("t");
-  const std::vector<double>& x = table.column("x");
-  const std::vector<double>& y = table.column("y");
-
+nlohmann::json learn_primitive(const std::vector<double>& t, const std::vector<double>& x,
+                               const std::vector<double>& y, std::size_t kernels,
+                               const std::string& source) {
   const auto extractor = std::make_unique<Extractor>();
   const auto period = extractor->extract(t, {x, y});
   if (!period.ok()) {
-    throw InputError("'" + demo + "': " + describe(period.status()) + " (" +
+    throw InputError("'" + source + "': " + describe(period.status()) + " (" +
                      to_string(period.status()) + ")");
   }
   std::array<double, kCyclePoints> phases{};
@@ -126,7 +117,7 @@ int run_learn(const std::vector<std::string>& arguments) {
   const double nrms = std::fmax(fit_x.nrms, fit_y.nrms);
   nlohmann::json primitive;
   primitive["format"] = "wiper.primitive/1";
-  primitive["source"] = demo;
+  primitive["source"] = source;
   primitive["period_s"] = period->period_s;
   primitive["kernels"] = kernels;
   primitive["cycles_found"] = period->cycles;
@@ -156,13 +147,28 @@ int run_learn(const std::vector<std::string>& arguments) {
   }
   primitive["cycle"] = cycle;
   primitive["model"] = model;
-  write_atomically(out, primitive.dump(1));
+  return primitive;
+}
 
-  const nlohmann::json summary = {{"period_s", period->period_s},       {"kernels", kernels},
-                                  {"cycles_found", period->cycles},     {"nrms", nrms},
-                                  {"variability", period->variability}, {"out", out}};
-  std::cout << summary.dump() << '\n';
+int run_learn(const std::vector<std::string>& arguments) {
+  const CommandLine options(arguments, {"demo", "kernels", "out"});
+  const std::string demo = options.required_text("demo");
+  const auto kernels =
+      static_cast<std::size_t>(options.integer("kernels", 25, 1, static_cast<long>(kMaxKernels)));
+  const std::string out = options.text("out").value_or("primitive.json");
+
+  const CsvTable table(demo);
+  const nlohmann::json primitive =
+      learn_primitive(table.column("t"), table.column("x"), table.column("y"), kernels, demo);
+  write_atomically(out, primitive.dump(1));
+  std::cout << learn_summary(primitive, out).dump() << '\n';
   return 0;
+}
+
+nlohmann::json learn_summary(const nlohmann::json& primitive, const std::string& out) {
+  return {{"period_s", primitive["period_s"]},         {"kernels", primitive["kernels"]},
+          {"cycles_found", primitive["cycles_found"]}, {"nrms", primitive["nrms"]},
+          {"variability", primitive["variability"]},   {"out", out}};
 }
 
 }  // namespace wiper::tools

@@ -1,4 +1,4 @@
-// wipe: the host command line of wiper. Subcommands: learn, plan, frame (more to come: sim,
+// wipe: the host command line of wiper. Subcommands: learn, plan, sim, frame (more to come:
 // demo). Exit status: 0 done, 1 bad input, 2 usage.
 
 #include <exception>
@@ -10,6 +10,7 @@
 #include "frame_command.hpp"
 #include "learn_command.hpp"
 #include "plan_command.hpp"
+#include "sim_command.hpp"
 
 namespace {
 
@@ -18,6 +19,10 @@ constexpr const char* kUsage =
     "       wipe plan --region REGION.json --primitive primitive.json [--raster N] [--seed S]\n"
     "                 [--budget-ms T] [--start X,Y] [--out plan.json] [--tool-radius R]\n"
     "                 [--coverage C] [--iterations I] [--copies N] [--optimizer sa|ga]\n"
+    "       wipe sim --primitive primitive.json --plan plan.json [--push T0,T1,DX,DY]\n"
+    "                [--out log.csv] [--force N] [--table-origin X,Y,Z] [--resolution M]\n"
+    "       wipe sim --teach DEMO.csv --out-primitive primitive.json [--kernels N]\n"
+    "                [--table-origin X,Y,Z]\n"
     "       wipe frame decode < FRAME.bin\n"
     "       wipe frame encode --type cmd|state [--json FILE] > FRAME.bin\n";
 
@@ -37,6 +42,9 @@ int main(int argc, char** argv) {
     }
     if (command == "plan") {
       return wiper::tools::run_plan(rest);
+    }
+    if (command == "sim") {
+      return wiper::tools::run_sim(rest);
     }
     if (command == "frame") {
       return wiper::tools::run_frame(rest);

@@ -9,6 +9,7 @@
 #include "kinematic_chain.hpp"
 #include "result.hpp"
 #include "table_frame.hpp"
+#include "tool_point.hpp"
 #include "torque_limiter.hpp"
 
 namespace wiper {
@@ -19,6 +20,9 @@ template <typename Scalar>
 struct CartesianTarget {
   Eigen::Matrix<Scalar, 3, 1> position = Eigen::Matrix<Scalar, 3, 1>::Zero();
   Eigen::Matrix<Scalar, 3, 1> velocity = Eigen::Matrix<Scalar, 3, 1>::Zero();
+  /// Fed forward through Λ(q) (the task inertia), so a moving set-point is followed without a
+  /// spring having to stretch first, and the arm's inertial coupling does not press the table.
+  Eigen::Matrix<Scalar, 3, 1> acceleration = Eigen::Matrix<Scalar, 3, 1>::Zero();
   Eigen::Quaternion<Scalar> orientation = Eigen::Quaternion<Scalar>::Identity();
 };
 
@@ -37,13 +41,14 @@ struct ImpedanceOutput {
 };
 
 /// Cartesian impedance control of a torque-controlled arm (the paper's [1]; notes §1.2):
-///   τ = Jᵀ(K·e + D·(ẋ_d − ẋ) + F_ff) + N·τ₀ + τ_limits + g(q),
+///   τ = Jᵀ(K·e + D·(ẋ_d − ẋ) + Λ·ẍ_d + F_ff) + N·τ₀ + τ_limits + c(q, q̇) + g(q),
 /// e = [p_d − p; 2·vec(q_d·q⁻¹)] (hemisphere-corrected, so q_d and −q_d give the same τ), K and
 /// D from the mode's gains in the table frame, D by double diagonalisation on Λ(q) plus a floor,
 /// N = I − Jᵀ(J·Jᵀ + λ²I)⁻¹J the damped null-space projector of the posture torque τ₀. Gains
 /// are filtered toward the mode's, the error is clipped, joints near a limit are pushed back,
 /// the normal force fades with approach speed, and the torque limiter has the last word.
-/// Allocation-free; g(q) and M(q) come from the caller's dynamics model.
+/// Allocation-free; c + g (the "gravity" argument: the caller's bias torque) and M(q) come from
+/// the caller's dynamics model.
 template <typename Scalar, int Joints>
 class CartesianImpedanceController {
  public:
@@ -120,7 +125,7 @@ class CartesianImpedanceController {
       return Status::invalid_state;
     }
     if (!target.position.allFinite() || !target.velocity.allFinite() ||
-        !target.orientation.coeffs().allFinite()) {
+        !target.acceleration.allFinite() || !target.orientation.coeffs().allFinite()) {
       return Status::non_finite_input;
     }
     const Scalar norm = target.orientation.norm();
@@ -160,25 +165,37 @@ class CartesianImpedanceController {
     WIPER_TRY((DampingDesign<Scalar, 6>::design(stiffness_matrix(), inertia,
                                                 parameters_.damping_ratio, designed)));
     damping_ = designed;
+    inertia_ = inertia;
     return Status::ok;
   }
 
   /// One cycle from the measured q, q̇ and the gravity torque g(q). non_finite_input (nothing
   /// changes, the last torque stands) for NaN/Inf; invalid_state before start().
   Result<Output> step(const Vector& q, const Vector& qd, const Vector& gravity) {
+    if (!q.allFinite()) {
+      return Status::non_finite_input;
+    }
+    Jacobian jacobian;
+    Vector3 position;
+    Matrix3 rotation;
+    tool_kinematics(q, jacobian, position, rotation);
+    return step(q, qd, gravity, jacobian, position, rotation);
+  }
+
+  /// The same with the tool's kinematics at q already computed (tool_kinematics()), so a
+  /// caller that needs them too pays for them once.
+  Result<Output> step(const Vector& q, const Vector& qd, const Vector& gravity,
+                      const Jacobian& jacobian, const Vector3& position, const Matrix3& rotation) {
     if (!started_) {
       return Status::invalid_state;
     }
-    if (!q.allFinite() || !qd.allFinite() || !gravity.allFinite()) {
+    if (!q.allFinite() || !qd.allFinite() || !gravity.allFinite() || !jacobian.allFinite() ||
+        !position.allFinite() || !rotation.allFinite()) {
       return Status::non_finite_input;
     }
     const ImpedanceGains<Scalar> gains_before = gains_;
     gains_.approach(parameters_.gains(mode_), parameters_.gain_filter);
 
-    Jacobian jacobian;
-    Vector3 position;
-    Matrix3 rotation;
-    tool_kinematics(q, jacobian, position, rotation);
     const Vector6 twist = jacobian * qd;
     Output out{};
     out.tool_position = position;
@@ -200,7 +217,8 @@ class CartesianImpedanceController {
     velocity_error.template head<3>() = target_.velocity - twist.template head<3>();
     velocity_error.template tail<3>() = -twist.template tail<3>();
 
-    Vector6 wrench = stiffness_matrix() * error + (damping_ + floor_matrix()) * velocity_error;
+    Vector6 wrench = stiffness_matrix() * error + (damping_ + floor_matrix()) * velocity_error +
+                     inertia_.template leftCols<3>() * target_.acceleration;
     wrench.template head<3>() += pressing_force(position, twist.template head<3>(), out);
 
     // τ₀ = K_n(q_n − q) − D_n·q̇, projected: N·τ₀ = τ₀ − Jᵀ(J·Jᵀ + λ²I)⁻¹·J·τ₀.
@@ -239,18 +257,10 @@ class CartesianImpedanceController {
     return pose;
   }
 
-  /// The task Jacobian at the tool point: J_v,tool = J_v − [r]×·J_ω for r from flange to tool.
+  /// The task Jacobian, position and orientation at the tool point.
   void tool_kinematics(const Vector& q, Jacobian& jacobian, Vector3& position,
                        Matrix3& rotation) const {
-    chain_.jacobian(q, jacobian);
-    const typename Chain::Transform flange = chain_.forward(q);
-    rotation = flange.template block<3, 3>(0, 0);
-    const Vector3 offset = rotation.col(2) * parameters_.tool_length_m;
-    position = flange.template block<3, 1>(0, 3) + offset;
-    for (int i = 0; i < Joints; ++i) {
-      const Vector3 angular = jacobian.template block<3, 1>(3, i);
-      jacobian.template block<3, 1>(0, i) += angular.cross(offset);
-    }
+    tool_point_kinematics(chain_, q, parameters_.tool_length_m, jacobian, position, rotation);
   }
 
   ImpedanceMode mode() const { return mode_; }
@@ -352,6 +362,7 @@ class CartesianImpedanceController {
   ImpedanceMode mode_ = ImpedanceMode::hold;
   ImpedanceGains<Scalar> gains_{};
   Matrix6 damping_ = Matrix6::Zero();
+  Matrix6 inertia_ = Matrix6::Zero();  // Λ of the last damping design
   CartesianTarget<Scalar> target_{};
   Vector posture_ = Vector::Zero();
   Vector3 last_position_ = Vector3::Zero();

@@ -48,8 +48,11 @@ template <typename Scalar, int Joints>
 class KinematicChain {
  public:
   using Vector = Eigen::Matrix<Scalar, Joints, 1>;
+  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
   using Transform = Eigen::Matrix<Scalar, 4, 4>;
   using Jacobian = Eigen::Matrix<Scalar, 6, Joints>;
+  /// One pose per link, in the base frame (see link_frames).
+  using Frames = std::array<Transform, static_cast<std::size_t>(Joints)>;
 
   /// non_finite_input for a NaN/Inf in the table or the limits; out_of_range for a limit
   /// range that is empty or a velocity/torque limit <= 0.
@@ -72,6 +75,11 @@ class KinematicChain {
     }
     KinematicChain chain;
     chain.model_ = model;
+    // The twists are constants of the table: their sines and cosines once, not per call.
+    for (std::size_t k = 0; k < kJoints; ++k) {
+      chain.cos_alpha_[k] = std::cos(model.rows[k].alpha);
+      chain.sin_alpha_[k] = std::sin(model.rows[k].alpha);
+    }
     return chain;
   }
 
@@ -81,50 +89,89 @@ class KinematicChain {
   Transform forward(const Vector& q) const {
     Transform t = Transform::Identity();
     for (int i = 0; i < Joints; ++i) {
-      t = t * link(i, q(i));
+      t = compose(t, link(i, q(i)));
     }
-    return t * flange();
+    return compose(t, flange());
+  }
+
+  /// Every link's pose in the base frame: frames[i] = A_1·…·A_{i+1}, the DH frame that is
+  /// rigidly attached to link i in both conventions (what inertia tables are written in). One
+  /// sine/cosine pair per joint; the products are affine (3×4), not full 4×4.
+  void link_frames(const Vector& q, Frames& frames) const {
+    frames[0] = link(0, q(0));
+    for (std::size_t k = 1; k < kJoints; ++k) {
+      compose_into(frames[k - 1], link(static_cast<int>(k), q(static_cast<int>(k))), frames[k]);
+    }
+  }
+
+  /// Joint i's unit axis and a point on it, in the base frame, read off link_frames' output.
+  /// Standard DH turns joint i about z_{i−1} through o_{i−1} (the base frame's for i = 0);
+  /// modified DH about z_i through o_i.
+  void joint_axis(const Frames& frames, int i, Vector3& axis, Vector3& point) const {
+    if (model_.convention == DhConvention::modified) {
+      const Transform& t = frames[static_cast<std::size_t>(i)];
+      axis = t.template block<3, 1>(0, 2);
+      point = t.template block<3, 1>(0, 3);
+    } else if (i == 0) {
+      axis = Vector3(Scalar(0), Scalar(0), Scalar(1));
+      point = Vector3::Zero();
+    } else {
+      const Transform& t = frames[static_cast<std::size_t>(i - 1)];
+      axis = t.template block<3, 1>(0, 2);
+      point = t.template block<3, 1>(0, 3);
+    }
+  }
+
+  /// The flange pose from link_frames' output (no trigonometry).
+  Transform flange_pose(const Frames& frames) const {
+    return compose(frames[kJoints - 1], flange());
   }
 
   /// The geometric Jacobian at the flange, in the base frame: column i = [z_i × (p − p_i); z_i]
   /// for the axis z_i of joint i and a point p_i on it.
   void jacobian(const Vector& q, Jacobian& out) const {
-    std::array<Eigen::Matrix<Scalar, 3, 1>, static_cast<std::size_t>(Joints)> axes;
-    std::array<Eigen::Matrix<Scalar, 3, 1>, static_cast<std::size_t>(Joints)> origins;
-    Transform t = Transform::Identity();
+    Frames frames;
+    link_frames(q, frames);
+    const Vector3 p = flange_pose(frames).template block<3, 1>(0, 3);
+    Vector3 axis;
+    Vector3 point;
     for (int i = 0; i < Joints; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      if (model_.convention == DhConvention::standard) {
-        // Joint i turns about the z axis of the frame before its link.
-        axes[k] = t.template block<3, 1>(0, 2);
-        origins[k] = t.template block<3, 1>(0, 3);
-        t = t * link(i, q(i));
-      } else {
-        // Modified: about the z axis of its own frame, after RotX·TransX.
-        t = t * link(i, q(i));
-        axes[k] = t.template block<3, 1>(0, 2);
-        origins[k] = t.template block<3, 1>(0, 3);
-      }
-    }
-    t = t * flange();
-    const Eigen::Matrix<Scalar, 3, 1> p = t.template block<3, 1>(0, 3);
-    for (int i = 0; i < Joints; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      out.template block<3, 1>(0, i) = axes[k].cross(p - origins[k]);
-      out.template block<3, 1>(3, i) = axes[k];
+      joint_axis(frames, i, axis, point);
+      out.template block<3, 1>(0, i) = axis.cross(p - point);
+      out.template block<3, 1>(3, i) = axis;
     }
   }
 
  private:
+  static constexpr std::size_t kJoints = static_cast<std::size_t>(Joints);
+
   KinematicChain() = default;
 
+  /// a·b for rigid transforms: the bottom row is (0 0 0 1) in both, so 36 multiplications
+  /// instead of a 4×4 product's 64.
+  static Transform compose(const Transform& a, const Transform& b) {
+    Transform t;
+    compose_into(a, b, t);
+    return t;
+  }
+  /// The same, written straight into `out` (which must not be `a` or `b`).
+  static void compose_into(const Transform& a, const Transform& b, Transform& out) {
+    out.template topLeftCorner<3, 3>().noalias() =
+        a.template topLeftCorner<3, 3>() * b.template topLeftCorner<3, 3>();
+    out.template topRightCorner<3, 1>().noalias() =
+        a.template topLeftCorner<3, 3>() * b.template topRightCorner<3, 1>();
+    out.template topRightCorner<3, 1>() += a.template topRightCorner<3, 1>();
+    out.template bottomRows<1>() << Scalar(0), Scalar(0), Scalar(0), Scalar(1);
+  }
+
   Transform link(int i, Scalar q) const {
-    const DhRow<Scalar>& r = model_.rows[static_cast<std::size_t>(i)];
+    const auto k = static_cast<std::size_t>(i);
+    const DhRow<Scalar>& r = model_.rows[k];
     const Scalar theta = q + r.theta_offset;
     const Scalar ct = std::cos(theta);
     const Scalar st = std::sin(theta);
-    const Scalar ca = std::cos(r.alpha);
-    const Scalar sa = std::sin(r.alpha);
+    const Scalar ca = cos_alpha_[k];
+    const Scalar sa = sin_alpha_[k];
     Transform t;
     if (model_.convention == DhConvention::standard) {
       t << ct, -st * ca, st * sa, r.a * ct,  //
@@ -147,6 +194,8 @@ class KinematicChain {
   }
 
   ArmModel<Scalar, Joints> model_{};
+  std::array<Scalar, kJoints> cos_alpha_{};
+  std::array<Scalar, kJoints> sin_alpha_{};
 };
 
 }  // namespace wiper

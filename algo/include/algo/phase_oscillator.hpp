@@ -11,9 +11,11 @@ struct PhaseOscillatorParameters {
   /// m: phase advance per control step when tracking is perfect, i.e. dt / period; in (0, 1).
   Scalar step;
   /// α_φ [1/m]: tracking errors well below 1/α_φ barely brake (the "low reaction zone").
-  /// Default 40 /m with k_φ = 8, a sharp knee at 2.5 cm: a 1 cm lag (the filter's lag on a fast
-  /// stroke) costs 0.07 % of the speed, 2 cm 14 %, 2.5 cm half, and a 5 cm push leaves 0.4 %.
-  Scalar braking_gain = Scalar(40);
+  /// Default 60 /m with k_φ = 8, a sharp knee at 1.7 cm: a 5 mm tracking error costs 0.07 % of
+  /// the speed, 1 cm 1.7 %, 1.7 cm half, and a push that holds the arm 4 cm off leaves 0.1 %.
+  /// (The generator discounts the filter's own lag when given the arm's velocity; without it a
+  /// fast stroke's 1-2 cm lag would brake, and 40 /m, knee 2.5 cm, is the safer choice.)
+  Scalar braking_gain = Scalar(60);
   /// k_φ: the order of the braking effect, an integer >= 1 (the paper asks k_φ > 1).
   int braking_order = 8;
 };

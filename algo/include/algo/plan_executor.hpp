@@ -35,11 +35,12 @@ enum class ExecutionState : std::uint8_t {
 
 template <typename Scalar>
 struct ExecutionStep {
-  Point2<Scalar> desired;   ///< set-point in the table plane
-  Point2<Scalar> velocity;  ///< its rate
-  Scalar phase;             ///< φ of the current copy (0 in transit)
-  Scalar braking;           ///< Eq. (4)'s factor (also on transits)
-  std::uint16_t placement;  ///< the copy being wiped or approached
+  Point2<Scalar> desired;       ///< set-point in the table plane
+  Point2<Scalar> velocity;      ///< its rate
+  Point2<Scalar> acceleration;  ///< of the stroke's set-point (zero on transits and when done)
+  Scalar phase;                 ///< φ of the current copy (0 in transit)
+  Scalar braking;               ///< Eq. (4)'s factor (also on transits)
+  std::uint16_t placement;      ///< the copy being wiped or approached
   ExecutionState state;
   bool wrapped;  ///< a period ended this step
 };
@@ -124,16 +125,18 @@ class PlanExecutor {
     return Status::ok;
   }
 
-  /// One control period from the measured tool position in the plane. non_finite_input (and
-  /// nothing changes) for NaN/Inf; invalid_state before start().
-  Result<Step> step(const Point& measured) {
-    if (!measured.allFinite()) {
+  /// One control period from the measured tool position (and velocity, see
+  /// TrajectoryGenerator::step) in the plane. non_finite_input (and nothing changes) for
+  /// NaN/Inf; invalid_state before start().
+  Result<Step> step(const Point& measured, const Point& measured_velocity = Point::Zero()) {
+    if (!measured.allFinite() || !measured_velocity.allFinite()) {
       return Status::non_finite_input;
     }
     if (copies_.empty()) {
       return Status::invalid_state;
     }
-    Step out{set_point_, Point::Zero(), Scalar(0), Scalar(1), static_cast<std::uint16_t>(current_),
+    Step out{set_point_, Point::Zero(), Point::Zero(),
+             Scalar(0),  Scalar(1),     static_cast<std::uint16_t>(current_),
              state_,     false};
     if (state_ == ExecutionState::transit) {
       out.braking = transit_brake_->braking_factor((set_point_ - measured).norm());
@@ -151,7 +154,7 @@ class PlanExecutor {
     if (state_ == ExecutionState::done) {
       return out;
     }
-    Result<GeneratorStep<Scalar, 2>> g = generator_->step(measured);
+    Result<GeneratorStep<Scalar, 2>> g = generator_->step(measured, measured_velocity);
     if (!g.ok()) {
       return g.status();
     }
@@ -160,6 +163,14 @@ class PlanExecutor {
     out.wrapped = g->wrapped;
     out.desired = g->desired;
     out.velocity = g->velocity;
+    // The filter's velocity is smooth (Eqs. (8)-(9)): its difference is the acceleration,
+    // except across a stroke's first step (from rest) and an H switch (the goal jumps).
+    if (stroke_steps_ > 0 && !g->transform_switched) {
+      out.acceleration =
+          (g->velocity - stroke_velocity_) / static_cast<Scalar>(parameters_.filter.dt);
+    }
+    stroke_velocity_ = g->velocity;
+    ++stroke_steps_;
     set_point_ = g->desired;
     if (g->wrapped) {
       finish_period(g->desired);  // this step still belongs to the period that ended
@@ -171,6 +182,28 @@ class PlanExecutor {
   std::size_t placement() const { return current_; }
   std::size_t copies() const { return copies_.size(); }
   const Point& set_point() const { return set_point_; }
+
+  /// The period at which a stroke taught with `period_s`, placed at up to `scale_max`, keeps
+  /// its set-point speed within `fraction` of the filter's limit (§III-C): the taught period if
+  /// it is slow enough, else longer. The limit would otherwise cut the stroke's corners and the
+  /// plan's footprints would not be what is wiped. Samples |df/dφ| at 1 000 phases.
+  static Scalar period_within_speed_limit(const typename Generator::Models& models, Scalar period_s,
+                                          Scalar scale_max, double max_speed,
+                                          Scalar fraction = Scalar(0.8)) {
+    constexpr int kSamples = 1000;
+    Scalar peak = Scalar(0);
+    Point previous(models[0].evaluate(Scalar(0)), models[1].evaluate(Scalar(0)));
+    for (int i = 1; i <= kSamples; ++i) {
+      const Scalar phase = static_cast<Scalar>(i % kSamples) / Scalar(kSamples);
+      const Point p(models[0].evaluate(phase), models[1].evaluate(phase));
+      const Scalar step = (p - previous).norm() * Scalar(kSamples);  // |df/dφ|
+      peak = step > peak ? step : peak;
+      previous = p;
+    }
+    const Scalar speed = peak * scale_max / period_s;
+    const Scalar allowed = fraction * static_cast<Scalar>(max_speed);
+    return speed > allowed ? period_s * speed / allowed : period_s;
+  }
 
   /// H of Eq. (7) for a copy: the stroke's anchor goes to the copy's anchor.
   static Result<PlanarTransform<Scalar>> transform_of(const ExecutionCopy<Scalar>& copy,
@@ -232,6 +265,8 @@ class PlanExecutor {
     const PlanarTransform<Scalar> h = transform_of(copies_[copy], stroke_anchor_).value();
     generator_ = Generator::create(models_, parameters_, h, set_point_, Scalar(0)).value();
     state_ = ExecutionState::stroke;
+    stroke_steps_ = 0;
+    stroke_velocity_ = Point::Zero();
     current_ = copy;
     queue_next();
   }
@@ -269,6 +304,8 @@ class PlanExecutor {
   Point set_point_ = Point::Zero();
   Scalar path_length_ = Scalar(0);
   Scalar travelled_ = Scalar(0);
+  Point stroke_velocity_ = Point::Zero();
+  std::uint32_t stroke_steps_ = 0;
 };
 
 }  // namespace wiper

@@ -24,7 +24,8 @@ enum class [[nodiscard]] Status : std::uint8_t{
                           ///< shared vertex)
     zero_area,            ///< a polygon (or raster) that encloses nothing
     outside_region,       ///< something that must lie in the region (a keep-out) does not touch it
-    unreachable,          ///< no route joins two places (keep-outs cut the table apart)
+    unreachable,          ///< no route joins two places (keep-outs cut the table apart), or a
+                          ///< pose is beyond the arm's reach
     keep_out_contact,     ///< a copy or a transition would touch a keep-out
 };
 

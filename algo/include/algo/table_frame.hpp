@@ -62,6 +62,15 @@ class TableFrame {
     return r;
   }
 
+  /// The pressing orientation (tool z into the table) nearest to `current`: the smallest
+  /// rotation that turns current's z axis onto −n, so the turn about the tool's own axis (which
+  /// wiping does not care about) stays where the arm has it.
+  Matrix3 tool_rotation_near(const Matrix3& current) const {
+    const Eigen::Quaternion<Scalar> swing =
+        Eigen::Quaternion<Scalar>::FromTwoVectors(current.col(2), Vector3(-n_));
+    return swing.toRotationMatrix() * current;
+  }
+
   const Vector3& origin() const { return origin_; }
   const Vector3& normal() const { return n_; }
   const Vector3& u() const { return u_; }

@@ -72,13 +72,19 @@ class TrajectoryGenerator {
   /// One control period: brake by |f̃ − ỹ|, advance φ, switch to a queued H at a wrap, evaluate
   /// the models, transform, filter. non_finite_input (and nothing changes) for a NaN/Inf
   /// measurement.
-  Result<GeneratorStep<Scalar, Dofs>> step(const Vector& measured) {
+  ///
+  /// With the arm's measured velocity given, ỹ is taken where the arm will be after the
+  /// filter's lag d/k (ỹ + (d/k)·ẏ_measured): a set-point that follows a moving f̃ trails it by
+  /// (d/k)·ẏ, which is not a tracking error and should not brake a fast stroke; a held arm
+  /// (a push) or one crossing to the next copy still sees the whole distance.
+  Result<GeneratorStep<Scalar, Dofs>> step(const Vector& measured,
+                                           const Vector& measured_velocity = Vector::Zero()) {
     for (int i = 0; i < Dofs; ++i) {
-      if (!is_finite(measured(i))) {
+      if (!is_finite(measured(i)) || !is_finite(measured_velocity(i))) {
         return Status::non_finite_input;
       }
     }
-    const Scalar error = sqrt((goal_ - measured).squaredNorm());
+    const Scalar error = sqrt((goal_ - measured - lag_ * measured_velocity).squaredNorm());
     Result<PhaseStep<Scalar>> phase = oscillator_.step(error);
     if (!phase.ok()) {
       return phase.status();  // cannot happen for a finite, non-negative error
@@ -132,6 +138,7 @@ class TrajectoryGenerator {
                       const PlanarTransform<Scalar>& transform)
       : models_(models), oscillator_(oscillator), filter_(filter), transform_(transform) {
     goal_ = goal_at(oscillator_.phase());
+    lag_ = static_cast<Scalar>(filter.parameters().damping / filter.parameters().stiffness);
   }
 
   Models models_;
@@ -141,6 +148,7 @@ class TrajectoryGenerator {
   PlanarTransform<Scalar> next_transform_;
   bool next_transform_pending_ = false;
   Vector goal_ = Vector::Zero();
+  Scalar lag_ = Scalar(0);  // d/k of the filter: how far behind a moving f̃ the set-point runs
   std::array<std::size_t, static_cast<std::size_t>(Dofs)> window_hints_{};  // see evaluate()
 };
 

@@ -7,6 +7,7 @@
 #include "hal/bus/frame.hpp"
 #include "hal/bus/frame_transport.hpp"
 #include "hal/bus/receiver.hpp"
+#include "hal/mock/joint_plant.hpp"
 
 namespace wiper::hal::mock {
 
@@ -14,8 +15,8 @@ namespace wiper::hal::mock {
 enum class JointFault : std::uint8_t { none = 0, communication_loss = 1 };
 
 /// The arm's side of the joint-torque bus, for host tests: it receives command frames, drives
-/// seven simple joints (inertia and viscous friction, q̈ = (τ − b·q̇) / I: the arm-control issue
-/// brings the full dynamics) and answers each step with a state frame. Its own watchdog is
+/// a JointPlant (IndependentJoints, or the rigid-body SimulatedArm) and answers each step with
+/// a state frame. Its own watchdog is
 /// local, as on a real arm: 3 missed commands → joint damping, 20 → brakes and a latched
 /// communication-loss fault, cleared by a fault_reset edge with torque off. It adopts the
 /// session of the first command; a torque-off command of another session (a master that
@@ -27,17 +28,18 @@ class SimulatedJoints {
     std::uint16_t command_data_id = 0x0101;
     std::uint16_t state_data_id = 0x0102;
     float dt_s = 0.001f;
-    std::array<float, bus::kJoints> inertia_kg_m2{0.5f, 0.5f, 0.3f, 0.3f, 0.1f, 0.1f, 0.05f};
-    std::array<float, bus::kJoints> friction_nm_s{2.0f, 2.0f, 1.0f, 1.0f, 0.5f, 0.5f, 0.2f};
     float damping_nm_s = 5.0f;        ///< joint-local damping in HOLD_DAMP
     float max_torque_nm = 176.0f;     ///< the joints' own clamp
     float max_torque_step_nm = 1.0f;  ///< the joints' own rate limit per cycle
     std::uint32_t hold_after_missed = 3;
     std::uint32_t fault_after_missed = 20;
+    /// Torque off engages the brakes (a real arm's behaviour; the bus tests leave them open).
+    bool brake_when_torque_off = false;
   };
 
-  SimulatedJoints(bus::FrameTransport& transport, const Parameters& parameters)
+  SimulatedJoints(bus::FrameTransport& transport, JointPlant& plant, const Parameters& parameters)
       : transport_(transport),
+        plant_(plant),
         parameters_(parameters),
         limits_(bus::JointLimits::uniform(2147483647, 2147483647, 200000)) {}
 
@@ -85,14 +87,12 @@ class SimulatedJoints {
   }
 
  public:
-  const std::array<float, bus::kJoints>& position_rad() const { return q_; }
+  const std::array<float, bus::kJoints>& position_rad() const { return plant_.position_rad(); }
   const std::array<float, bus::kJoints>& applied_torque_nm() const { return applied_; }
   JointFault fault() const { return fault_; }
   bool braked() const { return braked_; }
   bool damping() const { return damping_; }
   const bus::ReceiveCounters& counters() const { return receiver_.counters(); }
-  /// Pushes a joint from outside (a hand on the arm), N·m for the next step.
-  void push(std::size_t joint, float torque_nm) { external_[joint] = torque_nm; }
 
  private:
   bool take(std::span<const std::byte> bytes) {
@@ -123,12 +123,14 @@ class SimulatedJoints {
 
   void move() {
     const bool comm_hold = missed_ >= parameters_.hold_after_missed;
-    braked_ = fault_ != JointFault::none || command_.mode == bus::CommandMode::brake;
+    braked_ = fault_ != JointFault::none || command_.mode == bus::CommandMode::brake ||
+              (parameters_.brake_when_torque_off && command_.mode == bus::CommandMode::torque_off);
     damping_ = !braked_ && (comm_hold || command_.mode == bus::CommandMode::hold_damp);
+    const JointPlant::Joints& dq = plant_.velocity_rad_s();
     for (std::size_t j = 0; j < bus::kJoints; ++j) {
       float target = 0.0f;
       if (damping_) {
-        target = -parameters_.damping_nm_s * dq_[j];
+        target = -parameters_.damping_nm_s * dq[j];
       } else if (!braked_ && command_.mode == bus::CommandMode::torque) {
         target = static_cast<float>(command_.torque_mnm[j]) * 1e-3f;
       }
@@ -137,14 +139,12 @@ class SimulatedJoints {
       applied_[j] = std::fmax(applied_[j] - step, std::fmin(applied_[j] + step, target));
       if (braked_) {
         applied_[j] = 0.0f;
-        dq_[j] = 0.0f;
-        continue;
       }
-      const float ddq = (applied_[j] + external_[j] - parameters_.friction_nm_s[j] * dq_[j]) /
-                        parameters_.inertia_kg_m2[j];
-      dq_[j] += ddq * parameters_.dt_s;  // semi-implicit Euler
-      q_[j] += dq_[j] * parameters_.dt_s;
-      external_[j] = 0.0f;
+    }
+    if (braked_) {
+      plant_.brake();
+    } else {
+      plant_.advance(applied_, parameters_.dt_s);
     }
   }
 
@@ -161,9 +161,11 @@ class SimulatedJoints {
     frame.fault_code = static_cast<std::uint8_t>(fault_);
     frame.status_flags = static_cast<std::uint16_t>(
         (braked_ ? 1u : 0u) | (missed_ >= parameters_.hold_after_missed ? 8u : 0u));
+    const JointPlant::Joints& q = plant_.position_rad();
+    const JointPlant::Joints& dq = plant_.velocity_rad_s();
     for (std::size_t j = 0; j < bus::kJoints; ++j) {
-      frame.position_urad[j] = static_cast<std::int32_t>(std::lround(q_[j] * 1e6f));
-      frame.velocity_urad_s[j] = static_cast<std::int32_t>(std::lround(dq_[j] * 1e6f));
+      frame.position_urad[j] = static_cast<std::int32_t>(std::lround(q[j] * 1e6f));
+      frame.velocity_urad_s[j] = static_cast<std::int32_t>(std::lround(dq[j] * 1e6f));
       frame.torque_mnm[j] = static_cast<std::int32_t>(std::lround(applied_[j] * 1e3f));
       frame.applied_torque_mnm[j] = frame.torque_mnm[j];
     }
@@ -174,6 +176,7 @@ class SimulatedJoints {
   }
 
   bus::FrameTransport& transport_;
+  JointPlant& plant_;
   Parameters parameters_;
   bus::JointLimits limits_{};
   bus::FrameReceiver<bus::CommandFrame> receiver_;
@@ -188,10 +191,7 @@ class SimulatedJoints {
   bool reset_level_ = false;
   bool braked_ = false;
   bool damping_ = false;
-  std::array<float, bus::kJoints> q_{};
-  std::array<float, bus::kJoints> dq_{};
   std::array<float, bus::kJoints> applied_{};
-  std::array<float, bus::kJoints> external_{};
 };
 
 }  // namespace wiper::hal::mock

@@ -1,0 +1,186 @@
+#!/usr/bin/env python3
+"""Tests of `wipe sim`: a plan executed closed loop on the simulated LWR4 through the bus —
+swept coverage, the pressing force, a 5 cm push that halts the phase and the stroke resuming —
+the log.csv and JSON contracts, teaching by hand, and one line on stderr, a non-zero exit and no
+output file for bad input.
+
+  wipe_sim_test.py WIPE_BINARY
+"""
+import csv
+import json
+import os
+import pathlib
+import subprocess
+import sys
+import tempfile
+import unittest
+
+WIPE = None
+DATA = pathlib.Path(__file__).parent / "data"
+DEMO = DATA / "elliptic_stroke.csv"
+TABLE = DATA / "arm_table.json"
+TABLE_CUP = DATA / "arm_table_cup.json"
+LOG_COLUMNS = ["t", "x_des", "y_des", "x_meas", "y_meas", "phase", "brake", "placement", "force_n"]
+
+
+def run(*args):
+    return subprocess.run([WIPE, *args], capture_output=True, text=True, timeout=600)
+
+
+def last_json(result):
+    return json.loads(result.stdout.strip().splitlines()[-1])
+
+
+def read_log(path):
+    with open(path) as file:
+        rows = list(csv.DictReader(file))
+    return [{k: float(v) for k, v in row.items()} for row in rows]
+
+
+class SimClosedLoop(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.directory = tempfile.TemporaryDirectory()
+        cls.primitive = cls.path("primitive.json")
+        learned = run("learn", "--demo", str(DEMO), "--out", cls.primitive)
+        assert learned.returncode == 0, learned.stderr
+        cls.plans = {}
+        for name, table in (("plain", TABLE), ("cup", TABLE_CUP)):
+            out = cls.path(f"plan_{name}.json")
+            planned = run("plan", "--region", str(table), "--primitive", cls.primitive, "--seed",
+                          "5", "--out", out)
+            assert planned.returncode == 0, planned.stderr
+            cls.plans[name] = out
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.directory.cleanup()
+
+    @classmethod
+    def path(cls, name):
+        return os.path.join(cls.directory.name, name)
+
+    def sim(self, plan, *extra, log="log.csv"):
+        out = self.path(log)
+        result = run("sim", "--primitive", self.primitive, "--plan", plan, "--out", out, *extra)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        return last_json(result), read_log(out)
+
+    def test_a_plan_is_wiped_with_the_force_and_the_contracts_hold(self):
+        summary, log = self.sim(self.plans["plain"])
+        for key in ("swept_coverage", "force_mean_n", "force_rms_err_n", "duration_s",
+                    "phase_advance_during_push"):
+            self.assertIn(key, summary)
+        self.assertTrue(summary["completed"])
+        self.assertGreaterEqual(summary["swept_coverage"], 0.99)
+        self.assertAlmostEqual(summary["force_mean_n"], 10.0, delta=1.0)
+        self.assertLess(summary["force_rms_err_n"], 2.5)
+        self.assertIsNone(summary["phase_advance_during_push"])
+        self.assertEqual(summary["bus_crc_errors"] + summary["bus_lost"], 0)
+        self.assertEqual(list(log[0].keys())[:len(LOG_COLUMNS)], LOG_COLUMNS)
+        # 1 kHz, from t = 0 to the end.
+        self.assertAlmostEqual(log[1]["t"] - log[0]["t"], 0.001, places=6)
+        self.assertAlmostEqual(log[-1]["t"], summary["duration_s"] + 0.5, delta=0.01)
+        # Every copy is wiped, in order.
+        placements = [int(row["placement"]) for row in log]
+        self.assertEqual(placements, sorted(placements))
+        self.assertEqual(max(placements) + 1, summary["copies"])
+        # Same inputs, same run.
+        again = run("sim", "--primitive", self.primitive, "--plan", self.plans["plain"])
+        self.assertEqual(last_json(again)["swept_coverage"], summary["swept_coverage"])
+
+    def test_a_table_with_a_keep_out(self):
+        summary, _ = self.sim(self.plans["cup"], log="cup.csv")
+        self.assertTrue(summary["completed"])
+        self.assertGreaterEqual(summary["swept_coverage"], 0.99)
+
+    def test_a_five_centimetre_push_halts_the_phase_and_the_stroke_resumes(self):
+        _, quiet = self.sim(self.plans["plain"], log="quiet.csv")
+        # Push in the middle of a stroke, for 1 s.
+        strokes = [row for row in quiet if row["t"] > 4.0 and row["phase"] > 0.2]
+        t0 = round(strokes[0]["t"], 3)
+        summary, log = self.sim(self.plans["plain"], "--push", f"{t0},{t0 + 1.0},0.05,0",
+                                log="push.csv")
+        self.assertTrue(summary["completed"])
+        self.assertLessEqual(summary["phase_advance_during_push"], 0.01)
+        self.assertGreaterEqual(summary["phase_advance_during_push"], 0.0)
+        # The tool was really pulled away: 4 cm or more from the set-point.
+        held = [row for row in log if t0 + 0.3 <= row["t"] < t0 + 1.0]
+        worst = min(((r["x_des"] - r["x_meas"]) ** 2 + (r["y_des"] - r["y_meas"]) ** 2) ** 0.5
+                    for r in held)
+        self.assertGreater(worst, 0.03)
+        # After the release the phase moves on within half a second, and every copy is wiped.
+        at = {round(row["t"], 3): row for row in log}
+        before = at[round(t0 + 1.0, 3)]
+        after = at[round(t0 + 1.5, 3)]
+        moved = (after["placement"] - before["placement"]) + (after["phase"] - before["phase"])
+        self.assertGreater(moved, 0.1)
+        self.assertGreaterEqual(summary["swept_coverage"], 0.99)
+        self.assertGreater(summary["duration_s"], last_json(run(
+            "sim", "--primitive", self.primitive, "--plan", self.plans["plain"]))["duration_s"])
+
+
+class SimTeach(unittest.TestCase):
+    def test_teaching_by_hand_learns_what_the_demonstration_shows(self):
+        with tempfile.TemporaryDirectory() as directory:
+            taught = os.path.join(directory, "taught.json")
+            direct = os.path.join(directory, "direct.json")
+            result = run("sim", "--teach", str(DEMO), "--out-primitive", taught)
+            self.assertEqual(result.returncode, 0, result.stderr)
+            summary = last_json(result)
+            self.assertLess(summary["teach_rms_error_m"], 0.02)
+            self.assertEqual(run("learn", "--demo", str(DEMO), "--out", direct).returncode, 0)
+            with open(taught) as file:
+                a = json.load(file)
+            with open(direct) as file:
+                b = json.load(file)
+            self.assertEqual(a["format"], b["format"])
+            self.assertEqual(sorted(a.keys() - {"taught_on"}), sorted(b.keys()))
+            self.assertAlmostEqual(a["period_s"], b["period_s"], delta=0.02 * b["period_s"])
+
+            def extent(primitive, axis):
+                values = [point[axis] for point in primitive["hull"]]
+                return max(values) - min(values)
+
+            for axis in (0, 1):
+                self.assertAlmostEqual(extent(a, axis), extent(b, axis),
+                                       delta=0.1 * extent(b, axis))
+
+
+class SimErrors(unittest.TestCase):
+    def test_bad_input_gives_one_line_a_non_zero_exit_and_no_file(self):
+        with tempfile.TemporaryDirectory() as directory:
+            primitive = os.path.join(directory, "p.json")
+            self.assertEqual(run("learn", "--demo", str(DEMO), "--out", primitive).returncode, 0)
+            far = os.path.join(directory, "far.json")
+            planned = run("plan", "--region", str(DATA / "table_plain.json"), "--primitive",
+                          primitive, "--out", far)
+            self.assertEqual(planned.returncode, 0, planned.stderr)
+            log = os.path.join(directory, "log.csv")
+            cases = [
+                (["--primitive", primitive, "--plan", far, "--out", log], 1, "reach"),
+                (["--primitive", primitive, "--plan", os.path.join(directory, "none.json"),
+                  "--out", log], 1, "none.json"),
+                (["--primitive", primitive, "--plan", primitive, "--out", log], 1, "not a plan"),
+                (["--primitive", far, "--plan", far, "--out", log], 1, "not a primitive"),
+                (["--primitive", primitive, "--plan", far, "--push", "1,0.5,0.05,0"], 2, "--push"),
+                (["--primitive", primitive, "--plan", far, "--push", "1,2,x,0"], 2, "--push"),
+                (["--primitive", primitive, "--plan", far, "--force", "-1"], 2, "--force"),
+                (["--teach", str(DATA / "nan_value.csv"), "--out-primitive", log], 1, "NaN"),
+                (["--teach", str(DEMO)], 2, "out-primitive"),
+                (["--primitive", primitive], 2, "plan"),
+            ]
+            for arguments, status, words in cases:
+                with self.subTest(arguments=arguments):
+                    result = run("sim", *arguments)
+                    self.assertEqual(result.returncode, status, result.stderr)
+                    lines = result.stderr.strip().splitlines()
+                    self.assertIn(words, lines[0])
+                    if status == 1:
+                        self.assertEqual(len(lines), 1, result.stderr)
+                    self.assertFalse(os.path.exists(log))
+
+
+if __name__ == "__main__":
+    WIPE = sys.argv.pop(1)
+    unittest.main()

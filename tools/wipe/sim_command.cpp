@@ -1,0 +1,527 @@
+#include "sim_command.hpp"
+
+#include <unistd.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "algo/arm_models.hpp"
+#include "algo/inverse_kinematics.hpp"
+#include "algo/wiping_controller.hpp"
+#include "command_line.hpp"
+#include "csv_table.hpp"
+#include "hal/mock/guiding_hand.hpp"
+#include "hal/mock/simulated_cell.hpp"
+#include "json_input.hpp"
+#include "learn_command.hpp"
+#include "output_file.hpp"
+#include "swept_coverage.hpp"
+
+namespace wiper::tools {
+namespace {
+
+constexpr std::size_t kKernels = kMaxLearnKernels;
+constexpr std::size_t kCopies = 256;
+constexpr std::size_t kVia = 4096;
+using Controller = WipingController<double, kKernels, kCopies, kVia>;
+using Cell = hal::mock::SimulatedCell<Controller>;
+using Arm = hal::mock::SimulatedArm;
+using Vector = Arm::Vector;
+using V3 = Eigen::Vector3d;
+using Models = Controller::Executor::Generator::Models;
+using Model = KernelModel<double, kKernels>;
+
+constexpr double kDt = 0.001;
+// Where the table's working centre sits in front of the arm by default: the middle of the
+// LWR4's comfortable band with the tool pointing down (elbow far from its limit, arm far from
+// stretched).
+const V3 kWorkingCentre(0.58, 0.0, 0.25);
+constexpr double kHoverM = 0.05;  // the start posture: over the table by this much
+
+void check(Status status, const std::string& what) {
+  if (status != Status::ok) {
+    throw InputError(what + " (" + std::string(to_string(status)) + ")");
+  }
+}
+
+V3 parse_vector3(const std::string& text, const std::string& what) {
+  std::array<double, 3> v{};
+  char c1 = 0;
+  char c2 = 0;
+  std::istringstream in(text);
+  if (!(in >> v[0] >> c1 >> v[1] >> c2 >> v[2]) || c1 != ',' || c2 != ',' || !in.eof() ||
+      !std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2])) {
+    throw UsageError("--" + what + " needs X,Y,Z in metres, got '" + text + "'");
+  }
+  return V3(v[0], v[1], v[2]);
+}
+
+struct Push {
+  bool given = false;
+  double t0 = 0.0;
+  double t1 = 0.0;
+  double dx = 0.0;
+  double dy = 0.0;
+};
+
+Push parse_push(const std::string& text) {
+  Push push;
+  push.given = true;
+  char c1 = 0;
+  char c2 = 0;
+  char c3 = 0;
+  std::istringstream in(text);
+  if (!(in >> push.t0 >> c1 >> push.t1 >> c2 >> push.dx >> c3 >> push.dy) || c1 != ',' ||
+      c2 != ',' || c3 != ',' || !in.eof() || !std::isfinite(push.t0) || !std::isfinite(push.t1) ||
+      !std::isfinite(push.dx) || !std::isfinite(push.dy) || push.t0 < 0.0 || !(push.t1 > push.t0)) {
+    throw UsageError("--push needs T0,T1,DX,DY (seconds, 0 <= T0 < T1, metres), got '" + text +
+                     "'");
+  }
+  return push;
+}
+
+Model model_of(const nlohmann::json& kernels, const std::string& what) {
+  if (!kernels.is_array() || kernels.empty() || kernels.size() > kKernels) {
+    throw InputError(what + ": 1 to " + std::to_string(kKernels) + " kernels expected");
+  }
+  std::vector<GaussKernel<double>> list;
+  for (const nlohmann::json& k : kernels) {
+    if (!k.contains("w") || !k.contains("c") || !k.contains("h") || !k["w"].is_number() ||
+        !k["c"].is_number() || !k["h"].is_number()) {
+      throw InputError(what + ": a kernel needs numbers w, c and h");
+    }
+    list.push_back({k["w"].get<double>(), k["c"].get<double>(), k["h"].get<double>()});
+  }
+  Result<Model> model = Model::create(list);
+  check(model.status(), what + ": not a valid kernel model");
+  return model.value();
+}
+
+struct Primitive {
+  Models models;
+  double period_s = 0.0;
+  Point2<double> anchor;
+};
+
+Primitive load_primitive(const std::string& path) {
+  const nlohmann::json json = read_json(path);
+  if (!json.contains("parameters") || !json["parameters"].contains("x") ||
+      !json["parameters"].contains("y") || !json.contains("period_s") ||
+      !json["period_s"].is_number() || !json.contains("model") || !json["model"].is_array() ||
+      json["model"].empty()) {
+    throw InputError("'" + path + "' is not a primitive (write it with wipe learn)");
+  }
+  Primitive p;
+  p.models = {model_of(json["parameters"]["x"], "'" + path + "' x"),
+              model_of(json["parameters"]["y"], "'" + path + "' y")};
+  p.period_s = json["period_s"].get<double>();
+  if (!(p.period_s > 0.01) || !(p.period_s < 60.0)) {
+    throw InputError("'" + path + "': period_s must be within (0.01, 60) s");
+  }
+  p.anchor = Point2<double>(p.models[0].evaluate(0.0), p.models[1].evaluate(0.0));
+  return p;
+}
+
+struct LoadedPlan {
+  std::vector<ExecutionCopy<double>> copies;
+  std::vector<Point2<double>> via;
+  nlohmann::json region;
+  double cell_m = 0.0;
+  double tool_radius_m = 0.0;
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  std::vector<Eigen::Vector2d> outline;  ///< the table's corners (or the copies' anchors)
+};
+
+LoadedPlan load_plan(const std::string& path) {
+  const nlohmann::json json = read_json(path);
+  if (!json.contains("placements") || !json["placements"].is_array() || !json.contains("region") ||
+      !json.contains("raster")) {
+    throw InputError("'" + path + "' is not a plan (write it with wipe plan)");
+  }
+  LoadedPlan plan;
+  plan.region = json["region"];
+  plan.cell_m = json["raster"].value("cell_m", 0.0);
+  plan.tool_radius_m = json.value("tool_radius_m", 0.0);
+  if (json["placements"].empty() || json["placements"].size() > kCopies) {
+    throw InputError("'" + path + "': 1 to " + std::to_string(kCopies) + " placements expected");
+  }
+  for (const nlohmann::json& p : json["placements"]) {
+    ExecutionCopy<double> copy;
+    copy.anchor = Point2<double>(p.at("x").get<double>(), p.at("y").get<double>());
+    copy.rotation_rad = p.at("theta").get<double>();
+    copy.scale = p.at("scale").get<double>();
+    copy.first_via = static_cast<std::uint16_t>(plan.via.size());
+    for (const Point2<float>& v : points_from_json(p.at("via"), "via")) {
+      plan.via.push_back(v.cast<double>());
+    }
+    if (plan.via.size() > kVia) {
+      throw InputError("'" + path + "': more than " + std::to_string(kVia) + " waypoints");
+    }
+    copy.via_count = static_cast<std::uint16_t>(plan.via.size() - copy.first_via);
+    plan.copies.push_back(copy);
+  }
+  // The region's middle: it goes to the arm's working centre.
+  const nlohmann::json outline =
+      plan.region.contains("outline") ? plan.region["outline"] : nlohmann::json::array();
+  std::vector<Point2<float>> points =
+      outline.empty() ? std::vector<Point2<float>>{} : points_from_json(outline, "outline");
+  if (points.empty()) {
+    for (const auto& c : plan.copies) {
+      points.push_back(c.anchor.cast<float>());
+    }
+  }
+  Eigen::Vector2d low = points[0].cast<double>();
+  Eigen::Vector2d high = low;
+  for (const Point2<float>& p : points) {
+    low = low.cwiseMin(p.cast<double>());
+    high = high.cwiseMax(p.cast<double>());
+  }
+  plan.centre = 0.5 * (low + high);
+  for (const Point2<float>& p : points) {
+    plan.outline.push_back(p.cast<double>());
+  }
+  return plan;
+}
+
+// The table frame's origin that puts plane point `centre` at the working centre (u = base −y,
+// v = base x, see make_setup).
+V3 origin_for(const Eigen::Vector2d& centre) {
+  return kWorkingCentre - V3(0.0, -1.0, 0.0) * centre.x() - V3::UnitX() * centre.y();
+}
+
+// The arm, its table and where the tool starts: over plane point `over`, pointing down.
+struct Setup {
+  Arm::Dynamics dynamics;
+  TableFrame<double> table;
+  Vector start;
+};
+
+Setup make_setup(const V3& table_origin, const Eigen::Vector2d& over,
+                 const std::vector<Eigen::Vector2d>& must_reach) {
+  Result<Arm::Dynamics> dynamics = Arm::Dynamics::create(arm_models::kuka_lwr4<double>(),
+                                                         arm_models::kuka_lwr4_inertia<double>());
+  check(dynamics.status(), "the arm model");
+  check(dynamics->set_rotor_inertia(arm_models::drive_rotor_inertia<double>()), "the drives");
+  // The plane's x axis runs across in front of the arm (base −y), its y axis away from it
+  // (base x): the LWR4's reach with the tool down is a band about 0.35 m deep and wider across.
+  const Result<TableFrame<double>> table =
+      TableFrame<double>::create(table_origin, V3::UnitZ(), V3(0.0, -1.0, 0.0));
+  check(table.status(), "the table frame");
+  InverseKinematics<double, 7> ik;
+  ik.tool_length_m = ImpedanceParameters<double>{}.tool_length_m;
+  Vector seed;
+  seed << 0.0, -0.7, 0.0, 1.6, 0.0, -0.8, 0.0;  // elbow up, tool down
+  Vector start;
+  const Eigen::Matrix3d seed_rotation = dynamics->chain().forward(seed).topLeftCorner<3, 3>();
+  const Status solved = ik.solve(dynamics->chain(), table->to_world(over.x(), over.y(), kHoverM),
+                                 table->tool_rotation_near(seed_rotation), seed, start);
+  if (solved != Status::ok) {
+    throw InputError("the table is beyond the arm's reach (give --table-origin)");
+  }
+  // Every point that must be wiped must be reachable with the tool down on the table.
+  for (const Eigen::Vector2d& p : must_reach) {
+    Vector q;
+    if (ik.solve(dynamics->chain(), table->to_world(p.x(), p.y()),
+                 table->tool_rotation_near(seed_rotation), start, q) != Status::ok) {
+      char where[96];
+      std::snprintf(where, sizeof where, "(%.3f, %.3f)", p.x(), p.y());
+      throw InputError(std::string("the table point ") + where +
+                       " is beyond the LWR4's reach with the tool down (a band about 0.35 m "
+                       "deep in front of the arm; give --table-origin or a smaller region)");
+    }
+  }
+  return {dynamics.value(), table.value(), start};
+}
+
+std::unique_ptr<Cell> make_cell(const Setup& setup, double force_n) {
+  const Result<Arm> arm =
+      Arm::create(setup.dynamics, setup.table.origin(), setup.table.normal(), {}, setup.start);
+  check(arm.status(), "the simulated arm");
+  auto cell = std::make_unique<Cell>(arm.value());
+  ImpedanceParameters<double> parameters;
+  parameters.execute.normal_force_n = force_n;
+  check(cell->controller().configure(setup.dynamics, setup.table, parameters), "the controller");
+  check(cell->power_up(), "the bus did not come up");
+  return cell;
+}
+
+Controller::Tick tick(Cell& cell, const V3& hand_force = V3::Zero()) {
+  const Result<Controller::Tick> t = cell.tick(hand_force);
+  check(t.status(), "the control law refused a state");
+  return t.value();
+}
+
+void progress(bool terminal, double t, const std::string& what) {
+  if (terminal && std::fmod(t, 0.5) < kDt) {
+    std::fprintf(stderr, "\rwipe sim: %6.1f s  %s   ", t, what.c_str());
+  }
+}
+
+int run_teach(const CommandLine& options, bool terminal) {
+  const std::string demo = options.required_text("teach");
+  const std::string out_primitive = options.required_text("out-primitive");
+  const auto kernels =
+      static_cast<std::size_t>(options.integer("kernels", 25, 1, static_cast<long>(kKernels)));
+  const CsvTable table(demo);
+  const std::vector<double>& t = table.column("t");
+  const std::vector<double>& x = table.column("x");
+  const std::vector<double>& y = table.column("y");
+  if (t.size() < 2) {
+    throw InputError("'" + demo + "': fewer than 2 samples");
+  }
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (!std::isfinite(t[i]) || !std::isfinite(x[i]) || !std::isfinite(y[i])) {
+      throw InputError("'" + demo + "': a NaN or infinite value");
+    }
+    if (i > 0 && !(t[i] > t[i - 1])) {
+      throw InputError("'" + demo + "': time stamps do not strictly increase");
+    }
+  }
+  // The demonstration's middle goes to the working centre; the recording is shifted back, so
+  // the primitive is in the demonstration's coordinates, as `wipe learn` writes it.
+  Eigen::Vector2d low(x[0], y[0]);
+  Eigen::Vector2d high = low;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    low = low.cwiseMin(Eigen::Vector2d(x[i], y[i]));
+    high = high.cwiseMax(Eigen::Vector2d(x[i], y[i]));
+  }
+  const Eigen::Vector2d centre = 0.5 * (low + high);
+  const V3 origin = options.has("table-origin")
+                        ? parse_vector3(*options.text("table-origin"), "table-origin")
+                        : origin_for(centre);
+  const Setup setup =
+      make_setup(origin, centre, {low, high, {low.x(), high.y()}, {high.x(), low.y()}});
+  auto cell = make_cell(setup, 0.0);
+  for (int k = 0; k < 500; ++k) {
+    tick(*cell);  // settle in HOLD after the brakes open
+  }
+  check(cell->controller().teach(), "TEACH");
+
+  // The person's hand: 1 s from where the tool hovers to the demonstration's start, 2 cm over
+  // the table, then along the demonstration (linear between its samples).
+  constexpr double kApproach = 1.0;
+  constexpr double kHandHeight = 0.02;
+  const hal::mock::GuidingHand hand;
+  const V3 hover = cell->arm().tool_position();
+  auto demo_at = [&](double time) {
+    const auto it = std::upper_bound(t.begin(), t.end(), t[0] + time);
+    const std::size_t i = std::min<std::size_t>(
+        t.size() - 1, static_cast<std::size_t>(std::max<std::ptrdiff_t>(1, it - t.begin())));
+    const double a = std::clamp((t[0] + time - t[i - 1]) / (t[i] - t[i - 1]), 0.0, 1.0);
+    return Eigen::Vector2d(x[i - 1] + a * (x[i] - x[i - 1]), y[i - 1] + a * (y[i] - y[i - 1]));
+  };
+  auto hand_at = [&](double time) {
+    const Eigen::Vector2d p = demo_at(std::max(0.0, time - kApproach)) - centre;
+    const V3 on_path = setup.table.to_world(p.x(), p.y(), kHandHeight);
+    const double blend = std::clamp(time / kApproach, 0.0, 1.0);
+    return V3((1.0 - blend) * hover + blend * on_path);
+  };
+  const double duration = t.back() - t.front();
+  std::vector<double> rt;
+  std::vector<double> rx;
+  std::vector<double> ry;
+  double error_sum = 0.0;
+  const auto steps = static_cast<long>(std::llround((kApproach + duration) / kDt));
+  for (long k = 0; k <= steps; ++k) {
+    const double time = static_cast<double>(k) * kDt;
+    const V3 target = hand_at(time);
+    const V3 target_velocity = (hand_at(time + kDt) - target) / kDt;
+    const Controller::Tick s =
+        tick(*cell, hand.force(target, target_velocity, cell->arm().tool_position(),
+                               cell->arm().tool_velocity()));
+    if (time >= kApproach) {
+      // The board records what it measures: the tool point in the plane.
+      rt.push_back(time - kApproach);
+      rx.push_back(s.tool_plane.x() + centre.x());
+      ry.push_back(s.tool_plane.y() + centre.y());
+      const Eigen::Vector2d wanted = demo_at(time - kApproach);
+      error_sum += (Eigen::Vector2d(rx.back(), ry.back()) - wanted).squaredNorm();
+    }
+    progress(terminal, time, "teaching");
+  }
+  if (terminal) {
+    std::fprintf(stderr, "\r%60s\r", "");
+  }
+  nlohmann::json primitive = learn_primitive(rt, rx, ry, kernels, demo);
+  primitive["taught_on"] = "wipe sim (simulated LWR4, TEACH mode, recorded at 1 kHz)";
+  write_atomically(out_primitive, primitive.dump(1));
+  nlohmann::json summary = learn_summary(primitive, out_primitive);
+  summary["teach_rms_error_m"] = std::sqrt(error_sum / static_cast<double>(rt.size()));
+  summary["samples_recorded"] = rt.size();
+  std::cout << summary.dump() << '\n';
+  return 0;
+}
+
+int run_plan(const CommandLine& options, bool terminal) {
+  const std::string primitive_path = options.required_text("primitive");
+  const std::string plan_path = options.required_text("plan");
+  const Push push = options.has("push") ? parse_push(*options.text("push")) : Push{};
+  const double force_n = options.number("force", 10.0, 0.0, 50.0);
+  const Primitive primitive = load_primitive(primitive_path);
+  const LoadedPlan plan = load_plan(plan_path);
+  const double band = plan.cell_m > 0.0 ? plan.cell_m : 0.01;
+  SweptCoverage swept(plan.region, band, options.number("resolution", 0.002, 0.0005, 0.05));
+
+  const V3 origin = options.has("table-origin")
+                        ? parse_vector3(*options.text("table-origin"), "table-origin")
+                        : origin_for(plan.centre);
+  const Setup setup = make_setup(origin, plan.centre, plan.outline);
+  auto cell = make_cell(setup, force_n);
+  for (int k = 0; k < 1000; ++k) {
+    tick(*cell);  // settle in HOLD after the brakes open
+  }
+  TrajectoryGeneratorParameters<double> generator;
+  double scale_max = 0.0;
+  for (const auto& c : plan.copies) {
+    scale_max = std::fmax(scale_max, c.scale);
+  }
+  const double period_s = Controller::Executor::period_within_speed_limit(
+      primitive.models, primitive.period_s, scale_max, generator.filter.max_speed);
+  generator.oscillator.step = kDt / period_s;
+  generator.oscillator.braking_gain =
+      options.number("braking-gain", generator.oscillator.braking_gain, 0.0, 1000.0);
+  check(cell->controller().execute(primitive.models, generator, plan.copies, plan.via,
+                                   primitive.anchor),
+        "'" + plan_path + "' cannot be executed");
+
+  // Generous: three periods per copy (braking, the filter's crossings) and a metre of transit
+  // per copy at the transit speed.
+  const double transit_m = static_cast<double>(plan.copies.size());
+  const double time_limit =
+      3.0 * period_s * static_cast<double>(plan.copies.size()) + transit_m / 0.15 + 20.0;
+  std::ostringstream log;
+  const bool logging = options.has("out");
+  if (logging) {
+    log << "t,x_des,y_des,x_meas,y_meas,phase,brake,placement,force_n,state,height_m,"
+           "force_cmd_n,limits,q1,q2,q3,q4,q5,q6,q7\n";
+  }
+  const hal::mock::GuidingHand hand{20000.0, 400.0, 600.0};
+  V3 push_target = V3::Zero();
+  double phase_total = 0.0;  // periods: completed wraps + φ
+  double phase_at_t0 = 0.0;
+  double phase_at_t1 = 0.0;
+  long wraps = 0;
+  double force_sum = 0.0;
+  double force_error_sq = 0.0;
+  long force_samples = 0;
+  double worst_tracking = 0.0;
+  std::vector<Eigen::Vector2d> stroke_points;
+  double time = 0.0;
+  double done_at = -1.0;
+  while (time < time_limit) {
+    V3 hand_force = V3::Zero();
+    const bool pushing = push.given && time >= push.t0 && time < push.t1;
+    if (push.given && time >= push.t0 && time - kDt < push.t0) {
+      push_target =
+          cell->arm().tool_position() + setup.table.u() * push.dx + setup.table.v() * push.dy;
+      phase_at_t0 = phase_total;
+    }
+    if (pushing) {
+      hand_force = hand.force_in_plane(push_target, cell->arm().tool_position(),
+                                       cell->arm().tool_velocity(), setup.table.normal());
+    }
+    const Controller::Tick s = tick(*cell, hand_force);
+    if (s.wrapped) {
+      ++wraps;
+    }
+    phase_total = static_cast<double>(wraps) + s.phase;
+    if (push.given && time >= push.t1 && time - kDt < push.t1) {
+      phase_at_t1 = phase_total;
+    }
+    const double contact = cell->arm().contact_normal_force();
+    const bool stroke = s.execution == ExecutionState::stroke;
+    if (stroke && contact > 0.0) {
+      stroke_points.emplace_back(s.tool_plane.x(), s.tool_plane.y());
+    }
+    if (s.wrapped || (s.execution == ExecutionState::done && !stroke_points.empty())) {
+      swept.add_stroke(stroke_points, plan.tool_radius_m);
+      stroke_points.clear();
+    }
+    const bool disturbed = push.given && time >= push.t0 && time < push.t1 + 1.0;
+    if (stroke && contact > 0.0 && !disturbed) {
+      force_sum += contact;
+      force_error_sq += (contact - force_n) * (contact - force_n);
+      ++force_samples;
+      worst_tracking = std::fmax(worst_tracking, (s.desired - s.tool_plane.head<2>()).norm());
+    }
+    if (logging) {
+      const ImpedanceOutput<double, 7>& law = s.impedance;
+      const unsigned limits =
+          (law.position_error_clipped ? 1u : 0u) | (law.orientation_error_clipped ? 2u : 0u) |
+          (law.joint_limit_active ? 4u : 0u) | (law.normal_guard_active ? 8u : 0u) |
+          (law.limits.magnitude_limited ? 16u : 0u) | (law.limits.rate_limited ? 32u : 0u);
+      char row[256];
+      std::snprintf(row, sizeof row, "%.3f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%u,%.3f,%d,%.5f,%.3f,%u\n",
+                    time, s.desired.x(), s.desired.y(), s.tool_plane.x(), s.tool_plane.y(), s.phase,
+                    s.braking, static_cast<unsigned>(s.placement), contact,
+                    static_cast<int>(s.execution), s.tool_plane.z(), law.normal_force_n, limits);
+      log << row;
+      const Vector& q = cell->arm().q();
+      std::snprintf(row, sizeof row, ",%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", q(0), q(1), q(2),
+                    q(3), q(4), q(5), q(6));
+      log.seekp(-1, std::ios_base::cur);  // continue the row: replace its newline
+      log << row;
+    }
+    progress(terminal, time,
+             "copy " + std::to_string(s.placement + 1) + "/" + std::to_string(plan.copies.size()));
+    time += kDt;
+    if (s.execution == ExecutionState::done && done_at < 0.0) {
+      done_at = time;
+    }
+    if (done_at >= 0.0 && time > done_at + 0.5) {
+      break;
+    }
+  }
+  if (terminal) {
+    std::fprintf(stderr, "\r%60s\r", "");
+  }
+  if (logging) {
+    write_atomically(*options.text("out"), log.str());
+  }
+  const auto& counters = cell->loop().bus().counters();
+  nlohmann::json summary = {
+      {"swept_coverage", swept.coverage()},
+      {"force_mean_n", force_samples > 0 ? force_sum / static_cast<double>(force_samples) : 0.0},
+      {"force_rms_err_n",
+       force_samples > 0 ? std::sqrt(force_error_sq / static_cast<double>(force_samples)) : 0.0},
+      {"duration_s", done_at >= 0.0 ? done_at : time},
+      {"phase_advance_during_push",
+       push.given ? nlohmann::json(phase_at_t1 - phase_at_t0) : nlohmann::json(nullptr)},
+      {"completed", done_at >= 0.0},
+      {"copies", plan.copies.size()},
+      {"periods", wraps},
+      {"force_target_n", force_n},
+      {"period_s", period_s},
+      {"period_taught_s", primitive.period_s},
+      {"tracking_error_max_m", worst_tracking},
+      {"bus_crc_errors", counters.crc},
+      {"bus_lost", counters.lost},
+      {"link_state", static_cast<int>(cell->loop().link().state())},
+      {"wipeable_samples", swept.wipeable_samples()}};
+  if (logging) {
+    summary["out"] = *options.text("out");
+  }
+  std::cout << summary.dump() << '\n';
+  return done_at >= 0.0 ? 0 : 1;
+}
+
+}  // namespace
+
+int run_sim(const std::vector<std::string>& arguments) {
+  const CommandLine options(
+      arguments, {"primitive", "plan", "push", "out", "teach", "out-primitive", "kernels",
+                  "table-origin", "force", "resolution", "braking-gain"});
+  const bool terminal = isatty(STDERR_FILENO) != 0;
+  if (options.has("teach")) {
+    return run_teach(options, terminal);
+  }
+  return run_plan(options, terminal);
+}
+
+}  // namespace wiper::tools
