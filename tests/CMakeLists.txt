@@ -149,6 +149,11 @@ target_link_libraries(planner_bench PRIVATE wiper_algo wiper_hal wiper_warnings)
 target_include_directories(planner_bench PRIVATE support)
 wiper_image(planner_bench)
 
+add_executable(control_bench bench/control_bench.cpp)
+target_link_libraries(control_bench PRIVATE wiper_algo wiper_hal wiper_warnings)
+target_include_directories(control_bench PRIVATE support)
+wiper_image(control_bench)
+
 add_executable(bus_bench bench/bus_bench.cpp)
 target_link_libraries(bus_bench PRIVATE wiper_hal wiper_warnings)
 target_include_directories(bus_bench PRIVATE support)

@@ -8,7 +8,7 @@
 #include "hal/bus/frame_pipe.hpp"
 #include "hal/bus/joint_bus.hpp"
 #include "hal/bus/link_state_machine.hpp"
-#include "hal/mock/simulated_joints.hpp"
+#include "hal/mock/bench_loop.hpp"
 #include "unit_test.hpp"
 
 namespace {
@@ -17,51 +17,23 @@ using namespace wiper::hal::bus;
 using wiper::hal::mock::JointFault;
 using wiper::hal::mock::SimulatedJoints;
 
-JointLimits limits() {
-  return JointLimits::uniform(2147483647, 2147483647, 200000);
-}
-
-// One bench: the pipe, chaos on the board's sending side and on the arm's, the two ends.
+// The bench (hal/mock/bench_loop.hpp) on independent joints, with the brakes open while the
+// torque is off (so a lost link shows in the joints' own reactions), and one torque for all.
 struct Loop {
   explicit Loop(const ChaosOptions& to_arm = {}, const ChaosOptions& to_board = {})
-      : board_chaos(pipe.first(), to_arm),
-        arm_chaos(pipe.second(), to_board),
-        bus(board_chaos, FramedJointBus::Streams{}, limits()),
-        joints(arm_chaos, plant, SimulatedJoints::Parameters{}) {}
-
-  // One 1 ms cycle: the board sends, the arm steps and answers, the board receives and steps
-  // its link; the controller's torque is clamped to the link's limit.
-  LinkOutputs cycle(float torque_nm, bool enable = true, bool reset = false) {
-    JointCommand command;
-    command.mode = outputs.mode;
-    command.enable_request = enable;
-    command.fault_reset = reset;
-    const float limit = static_cast<float>(outputs.torque_limit_mnm) * 1e-3f;
-    command.torque_nm.fill(outputs.mode == CommandMode::torque
-                               ? std::fmax(-limit, std::fmin(limit, torque_nm))
-                               : 0.0f);
-    WIPER_ASSERT(bus.send(command, time_us) == wiper::Status::ok);
-    joints.step();
-    JointState state;
-    LinkInputs in;
-    in.answered = bus.receive(state) == Reception::accepted;
-    in.enable_request = enable;
-    in.fault_reset = reset;
-    in.setpoint_synced = true;
-    outputs = link.step(in);
-    time_us += 1000;
-    return outputs;
+      : bench(plant, SimulatedJoints::Parameters{}) {
+    bench.to_arm().set_options(to_arm);
+    bench.to_board().set_options(to_board);
   }
 
-  FramePipe<8> pipe;
-  ChaosTransport board_chaos;
-  ChaosTransport arm_chaos;
-  FramedJointBus bus;
+  LinkOutputs cycle(float torque_nm, bool enable = true, bool reset = false) {
+    std::array<float, kJoints> torque{};
+    torque.fill(torque_nm);
+    return bench.cycle(torque, enable, false, reset);
+  }
+
   wiper::hal::mock::IndependentJoints plant;
-  SimulatedJoints joints;
-  LinkStateMachine link;
-  LinkOutputs outputs{};
-  std::uint32_t time_us = 0;
+  wiper::hal::mock::BenchLoop bench;
 };
 
 }  // namespace
@@ -73,17 +45,18 @@ TEST(BusClosedLoop, TheLinkArmsActivatesAndTorqueMovesTheJoints) {
   for (int k = 0; k < 100; ++k) {
     loop.cycle(0.0f, false);
   }
-  CHECK(loop.link.state() == LinkState::armed);
+  CHECK(loop.bench.link().state() == LinkState::armed);
   for (int k = 0; k < 300; ++k) {
     loop.cycle(2.0f);
   }
-  CHECK(loop.link.state() == LinkState::active);
+  CHECK(loop.bench.link().state() == LinkState::active);
   // The ramp limits the first cycles (0, then 2, 3 … N·m·1e-3 steps), then 2 N·m holds: every
   // joint turns the same way.
-  DOUBLES_EQUAL(2.0, static_cast<double>(loop.joints.applied_torque_nm()[0]), 1e-3);
-  UNSIGNED_LONGS_EQUAL(0, loop.bus.round_trip_frames());  // the arm answered this cycle's command
-  CHECK(loop.joints.position_rad()[6] > 0.0f);
-  UNSIGNED_LONGS_EQUAL(0, loop.bus.counters().crc + loop.bus.counters().lost);
+  DOUBLES_EQUAL(2.0, static_cast<double>(loop.bench.joints().applied_torque_nm()[0]), 1e-3);
+  UNSIGNED_LONGS_EQUAL(
+      0, loop.bench.bus().round_trip_frames());  // the arm answered this cycle's command
+  CHECK(loop.bench.joints().position_rad()[6] > 0.0f);
+  UNSIGNED_LONGS_EQUAL(0, loop.bench.bus().counters().crc + loop.bench.bus().counters().lost);
 }
 
 TEST(BusClosedLoop, LosingTheArmsAnswersHoldsTheBoardAtThreeAndFaultsItAtTwenty) {
@@ -91,13 +64,13 @@ TEST(BusClosedLoop, LosingTheArmsAnswersHoldsTheBoardAtThreeAndFaultsItAtTwenty)
   for (int k = 0; k < 200; ++k) {
     loop.cycle(1.0f);
   }
-  CHECK(loop.link.state() == LinkState::active);
+  CHECK(loop.bench.link().state() == LinkState::active);
   ChaosOptions cut;
   cut.drop_per_mille = 1000;
-  loop.arm_chaos.set_options(cut);
+  loop.bench.to_board().set_options(cut);
   loop.cycle(1.0f);
   loop.cycle(1.0f);
-  CHECK(loop.link.state() == LinkState::active);
+  CHECK(loop.bench.link().state() == LinkState::active);
   CHECK(loop.cycle(1.0f).state == LinkState::hold);
   for (int k = 4; k < 20; ++k) {
     CHECK(loop.cycle(1.0f).state == LinkState::hold);
@@ -105,7 +78,7 @@ TEST(BusClosedLoop, LosingTheArmsAnswersHoldsTheBoardAtThreeAndFaultsItAtTwenty)
   CHECK(loop.cycle(1.0f).state == LinkState::fault);
   // Answers again: the board stays latched and sends no torque until a reset edge with
   // torque off; then it starts over from MONITORING.
-  loop.arm_chaos.set_options({});
+  loop.bench.to_board().set_options({});
   for (int k = 0; k < 50; ++k) {
     CHECK(loop.cycle(1.0f).mode == CommandMode::brake);
   }
@@ -120,19 +93,19 @@ TEST(BusClosedLoop, LosingTheCommandsDampsTheJointsAtThreeAndBrakesThemAtTwenty)
   }
   ChaosOptions cut;
   cut.drop_per_mille = 1000;
-  loop.board_chaos.set_options(cut);
+  loop.bench.to_arm().set_options(cut);
   loop.cycle(1.0f);
   loop.cycle(1.0f);
-  CHECK(!loop.joints.damping());
+  CHECK(!loop.bench.joints().damping());
   loop.cycle(1.0f);
-  CHECK(loop.joints.damping());  // the joints' own watchdog, no bus needed
+  CHECK(loop.bench.joints().damping());  // the joints' own watchdog, no bus needed
   for (int k = 4; k < 20; ++k) {
     loop.cycle(1.0f);
-    CHECK(!loop.joints.braked());
+    CHECK(!loop.bench.joints().braked());
   }
   loop.cycle(1.0f);
-  CHECK(loop.joints.braked());
-  CHECK(loop.joints.fault() == JointFault::communication_loss);
+  CHECK(loop.bench.joints().braked());
+  CHECK(loop.bench.joints().fault() == JointFault::communication_loss);
 }
 
 TEST(BusClosedLoop, ChaosOnBothWaysIsCountedAndNeverCommandsTorqueOutsideActive) {
@@ -154,7 +127,7 @@ TEST(BusClosedLoop, ChaosOnBothWaysIsCountedAndNeverCommandsTorqueOutsideActive)
   StateFrame stale;
   stale.header = {MessageType::state, 0x0102, 1, 1, 0, 0};
   stale.joint_valid_mask = 0x7F;
-  loop.arm_chaos.keep_for_replay(std::span<const std::byte>(old.data(), encode(stale, old)));
+  loop.bench.to_board().keep_for_replay(std::span<const std::byte>(old.data(), encode(stale, old)));
   int active = 0;
   int holds = 0;
   LinkState before = LinkState::init;
@@ -170,14 +143,14 @@ TEST(BusClosedLoop, ChaosOnBothWaysIsCountedAndNeverCommandsTorqueOutsideActive)
   // at least a window), and it comes back every time.
   CHECK(holds >= 2);
   CHECK(active > 3000);
-  CHECK(loop.link.state() == LinkState::active);
-  const ReceiveCounters& board = loop.bus.counters();
-  const ReceiveCounters& arm = loop.joints.counters();
+  CHECK(loop.bench.link().state() == LinkState::active);
+  const ReceiveCounters& board = loop.bench.bus().counters();
+  const ReceiveCounters& arm = loop.bench.joints().counters();
   CHECK(board.crc + board.length > 0);
   CHECK(board.duplicate_or_old > 0);  // replays of the old frame, duplicates, reorders
   CHECK(board.lost > 0);
   CHECK(arm.crc + arm.length > 0);
   CHECK(arm.duplicate_or_old > 0);
-  CHECK(loop.board_chaos.counters().flipped > 0);
-  CHECK(loop.arm_chaos.counters().replayed > 0);
+  CHECK(loop.bench.to_arm().counters().flipped > 0);
+  CHECK(loop.bench.to_board().counters().replayed > 0);
 }

@@ -153,6 +153,12 @@ class ArmDynamics {
                           const Vector3& gravity_world) const {
     typename Chain::Frames frames;
     chain_.link_frames(q, frames);
+    return inverse_dynamics(frames, qd, qdd, gravity_world);
+  }
+
+  /// The same from the link frames at q already computed (KinematicChain::link_frames).
+  Vector inverse_dynamics(const typename Chain::Frames& frames, const Vector& qd, const Vector& qdd,
+                          const Vector3& gravity_world) const {
     // Outward: each link's angular velocity and acceleration and its centre of mass's linear
     // acceleration give the force and moment its motion needs. The base accelerates at −g,
     // which puts every weight into those inertial forces (no separate gravity term).
@@ -208,6 +214,10 @@ class ArmDynamics {
   /// dynamics (Newton-Euler with q̈ = 0).
   Vector bias(const Vector& q, const Vector& qd, const Vector3& gravity_world) const {
     return inverse_dynamics(q, qd, Vector::Zero(), gravity_world);
+  }
+  Vector bias(const typename Chain::Frames& frames, const Vector& qd,
+              const Vector3& gravity_world) const {
+    return inverse_dynamics(frames, qd, Vector::Zero(), gravity_world);
   }
 
   /// C(q, q̇) q̇ alone (Coriolis and centrifugal torques).

@@ -132,6 +132,12 @@ class KinematicChain {
   void jacobian(const Vector& q, Jacobian& out) const {
     Frames frames;
     link_frames(q, frames);
+    jacobian(frames, out);
+  }
+
+  /// The same from link frames already computed (link_frames), so one forward kinematics
+  /// serves the Jacobian, the pose and the dynamics of a control tick.
+  void jacobian(const Frames& frames, Jacobian& out) const {
     const Vector3 p = flange_pose(frames).template block<3, 1>(0, 3);
     Vector3 axis;
     Vector3 point;

@@ -16,8 +16,20 @@ void tool_point_kinematics(const KinematicChain<Scalar, Joints>& chain,
                            Eigen::Matrix<Scalar, 6, Joints>& jacobian,
                            Eigen::Matrix<Scalar, 3, 1>& position,
                            Eigen::Matrix<Scalar, 3, 3>& rotation) {
-  chain.jacobian(q, jacobian);
-  const typename KinematicChain<Scalar, Joints>::Transform flange = chain.forward(q);
+  typename KinematicChain<Scalar, Joints>::Frames frames;
+  chain.link_frames(q, frames);
+  tool_point_kinematics(chain, frames, tool_length, jacobian, position, rotation);
+}
+
+/// The same from the link frames at q already computed (KinematicChain::link_frames).
+template <typename Scalar, int Joints>
+void tool_point_kinematics(const KinematicChain<Scalar, Joints>& chain,
+                           const typename KinematicChain<Scalar, Joints>::Frames& frames,
+                           Scalar tool_length, Eigen::Matrix<Scalar, 6, Joints>& jacobian,
+                           Eigen::Matrix<Scalar, 3, 1>& position,
+                           Eigen::Matrix<Scalar, 3, 3>& rotation) {
+  chain.jacobian(frames, jacobian);
+  const typename KinematicChain<Scalar, Joints>::Transform flange = chain.flange_pose(frames);
   rotation = flange.template block<3, 3>(0, 0);
   const Eigen::Matrix<Scalar, 3, 1> offset = rotation.col(2) * tool_length;
   position = flange.template block<3, 1>(0, 3) + offset;

@@ -82,6 +82,7 @@ class WipingController {
     dynamics_->mass_matrix(q, mass);
     WIPER_TRY(impedance_->start(q, mass, applied, ImpedanceMode::hold));
     const CartesianTarget<Scalar> pose = impedance_->pose_of(q);
+    last_q_ = q;
     last_plane_ = table_->to_plane(pose.position);
     last_orientation_ = pose.orientation;
     executing_ = false;
@@ -139,10 +140,14 @@ class WipingController {
     if (!q.allFinite() || !qd.allFinite()) {
       return Status::non_finite_input;
     }
+    // One forward kinematics for the tick: the tool's pose and Jacobian and the dynamics.
+    typename Dynamics::Chain::Frames frames;
+    dynamics_->chain().link_frames(q, frames);
     typename Impedance::Jacobian jacobian;
     Vector3 position;
     typename Impedance::Matrix3 rotation;
-    impedance_->tool_kinematics(q, jacobian, position, rotation);
+    tool_point_kinematics(dynamics_->chain(), frames, impedance_->parameters().tool_length_m,
+                          jacobian, position, rotation);
     const Vector3 plane = table_->to_plane(position);
     Tick out{};
     out.tool_plane = plane;
@@ -171,14 +176,8 @@ class WipingController {
       target.orientation = pressing_orientation_;
       WIPER_TRY(impedance_->set_target(target));
     }
-    if (++ticks_ >= damping_period_) {
-      ticks_ = 0;
-      typename Dynamics::MassMatrix mass;
-      dynamics_->mass_matrix(q, mass);
-      (void)impedance_->design_damping(q, mass);  // keeps the last design if this one fails
-    }
     // c(q, q̇)·q̇ + g(q): the arm then moves as if free of its own dynamics.
-    const Vector bias = dynamics_->bias(q, qd, gravity_world_);
+    const Vector bias = dynamics_->bias(frames, qd, gravity_world_);
     Result<ImpedanceOutput<Scalar, 7>> law =
         impedance_->step(q, qd, bias, jacobian, position, rotation);
     if (!law.ok()) {
@@ -186,10 +185,31 @@ class WipingController {
     }
     last_plane_ = plane;
     last_orientation_ = Eigen::Quaternion<Scalar>(rotation);
+    last_q_ = q;
+    if (ticks_ < damping_period_) {
+      ++ticks_;
+    }
     out.impedance = law.value();
     out.torque = law->torque;
     out.mode = impedance_->mode();
     return out;
+  }
+
+  /// Whether `damping_period` ticks have passed since the damping was last designed.
+  bool damping_due() const { return started_ && ticks_ >= damping_period_; }
+
+  /// Redesigns the damping on M(q) at the last tick's q: Λ(q) changes slowly, so this runs at a
+  /// lower rate and outside the 1 ms tick (≈ 40 000 instructions on the M4, four times a
+  /// tick's law); the host simulation calls it every `damping_period` ticks. invalid_state
+  /// before start(); the design's errors pass through (the last design stays).
+  Status redesign_damping() {
+    if (!started_) {
+      return Status::invalid_state;
+    }
+    ticks_ = 0;
+    typename Dynamics::MassMatrix mass;
+    dynamics_->mass_matrix(last_q_, mass);
+    return impedance_->design_damping(last_q_, mass);
   }
 
   bool executing() const { return executing_; }
@@ -204,6 +224,7 @@ class WipingController {
   Executor executor_;
   Vector3 gravity_world_ = Vector3::Zero();
   Vector3 last_plane_ = Vector3::Zero();
+  Vector last_q_ = Vector::Zero();
   Eigen::Quaternion<Scalar> last_orientation_ = Eigen::Quaternion<Scalar>::Identity();
   Eigen::Quaternion<Scalar> pressing_orientation_ = Eigen::Quaternion<Scalar>::Identity();
   int damping_period_ = 10;

@@ -63,6 +63,9 @@ class SimulatedCell {
     }
     arm_.set_external_force(hand_force);
     loop_.cycle(joint_array(t->torque), true);
+    if (controller_.damping_due()) {
+      (void)controller_.redesign_damping();  // between ticks, as the board's background does
+    }
     return t;
   }
 
