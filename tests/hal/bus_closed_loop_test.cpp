@@ -21,10 +21,7 @@ using wiper::hal::mock::SimulatedJoints;
 // torque is off (so a lost link shows in the joints' own reactions), and one torque for all.
 struct Loop {
   explicit Loop(const ChaosOptions& to_arm = {}, const ChaosOptions& to_board = {})
-      : bench(plant, SimulatedJoints::Parameters{}) {
-    bench.to_arm().set_options(to_arm);
-    bench.to_board().set_options(to_board);
-  }
+      : bench(plant, SimulatedJoints::Parameters{}, to_arm, to_board) {}
 
   LinkOutputs cycle(float torque_nm, bool enable = true, bool reset = false) {
     std::array<float, kJoints> torque{};

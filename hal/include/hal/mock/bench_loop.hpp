@@ -17,9 +17,12 @@ namespace wiper::hal::mock {
 /// on a fake clock. The controller reads the state, computes a torque, and calls cycle().
 class BenchLoop {
  public:
-  explicit BenchLoop(JointPlant& plant, const SimulatedJoints::Parameters& joints = arm_joints())
-      : board_chaos_(pipe_.first(), {}),
-        arm_chaos_(pipe_.second(), {}),
+  /// `to_arm` and `to_board` seed and set the chaos decorators of each direction (none by
+  /// default).
+  explicit BenchLoop(JointPlant& plant, const SimulatedJoints::Parameters& joints = arm_joints(),
+                     const bus::ChaosOptions& to_arm = {}, const bus::ChaosOptions& to_board = {})
+      : board_chaos_(pipe_.first(), to_arm),
+        arm_chaos_(pipe_.second(), to_board),
         bus_(board_chaos_, bus::FramedJointBus::Streams{},
              bus::JointLimits::uniform(2147483647, 2147483647, 200000)),
         joints_(arm_chaos_, plant, joints) {}
