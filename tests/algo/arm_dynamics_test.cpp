@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "algo/arm_models.hpp"
+#include "arm_postures.hpp"
 #include "unit_test.hpp"
 #include "xorshift.hpp"
 
@@ -190,16 +191,8 @@ Vector christoffel_coriolis(const Dyn& dyn, const Vector& q, const Vector& qd) {
   return c;
 }
 
-Vector qa() {
-  Vector q;
-  q << 0.1, -0.2, 0.3, -1.2, 0.5, 1.0, -0.4;
-  return q;
-}
-Vector qr() {
-  Vector q;
-  q << 0.0, -kPi / 4, 0.0, -3 * kPi / 4, 0.0, kPi / 2, kPi / 4;
-  return q;
-}
+const auto qa = wiper::test::posture_qa;
+const auto qr = wiper::test::posture_qr;
 Vector q3() {
   Vector q;
   q << 0.7, 0.9, -1.1, -1.3, -0.6, 1.2, 2.0;

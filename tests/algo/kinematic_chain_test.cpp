@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "algo/arm_models.hpp"
+#include "arm_postures.hpp"
 #include "unit_test.hpp"
 
 namespace {
@@ -12,16 +13,8 @@ using Vector = Chain::Vector;
 
 const double kPi = 3.14159265358979323846;
 
-Vector qa() {
-  Vector q;
-  q << 0.1, -0.2, 0.3, -1.2, 0.5, 1.0, -0.4;
-  return q;
-}
-Vector qr() {
-  Vector q;
-  q << 0.0, -kPi / 4, 0.0, -3 * kPi / 4, 0.0, kPi / 2, kPi / 4;
-  return q;
-}
+const auto qa = wiper::test::posture_qa;
+const auto qr = wiper::test::posture_qr;
 
 struct Expected {
   double p[3];

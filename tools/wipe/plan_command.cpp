@@ -296,6 +296,7 @@ int run_plan(const std::vector<std::string>& arguments) {
   document["primitive"] = primitive_path;
   document["anchor"] = {anchor.x(), anchor.y()};
   document["footprint"] = points_json(footprint.span());
+  document["tool_radius_m"] = tool_radius;  // the footprint is the stroke's hull grown by it
   document["raster"] = {{"cells_along_longer_side", raster},
                         {"cell_m", grid.cell_m},
                         {"columns", grid.columns},
