@@ -118,8 +118,8 @@ class CartesianImpedanceController {
     return Status::ok;
   }
 
-  /// A new set-point. non_finite_input / degenerate_input (a quaternion far from unit length)
-  /// and nothing changes; invalid_state in HOLD (it holds) or before start().
+  /// Replaces the set-point. non_finite_input / degenerate_input (a quaternion far from unit
+  /// length) and nothing changes; invalid_state in HOLD (it holds) or before start().
   Status set_target(const CartesianTarget<Scalar>& target) {
     if (!started_ || mode_ == ImpedanceMode::hold) {
       return Status::invalid_state;
