@@ -21,6 +21,7 @@ constexpr const char* kUsage =
     "                 [--coverage C] [--iterations I] [--copies N] [--optimizer sa|ga]\n"
     "       wipe sim --primitive primitive.json --plan plan.json [--push T0,T1,DX,DY]\n"
     "                [--out log.csv] [--force N] [--table-origin X,Y,Z] [--resolution M]\n"
+    "                [--braking-gain A]\n"
     "       wipe sim --teach DEMO.csv --out-primitive primitive.json [--kernels N]\n"
     "                [--table-origin X,Y,Z]\n"
     "       wipe frame decode < FRAME.bin\n"
