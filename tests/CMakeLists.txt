@@ -129,6 +129,13 @@ endif()
 
 add_subdirectory(platform)
 
+# Eigen-heavy units (the arm's dynamics and control law, the simulated cell): line tables only
+# (-g1) — full debug info triples their compile time and memory (see tools/wipe/CMakeLists.txt).
+if(NOT CMAKE_CROSSCOMPILING)
+  set_source_files_properties(hal/simulated_arm_test.cpp algo/cartesian_impedance_test.cpp
+    algo/arm_dynamics_test.cpp bench/control_bench.cpp PROPERTIES COMPILE_OPTIONS -g1)
+endif()
+
 # Benchmarks: built with everything (so they keep compiling), run by scripts/bench, never by ctest.
 add_executable(platform_bench bench/platform_bench.cpp)
 target_link_libraries(platform_bench PRIVATE wiper_algo wiper_hal wiper_warnings)

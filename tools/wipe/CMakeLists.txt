@@ -8,3 +8,7 @@ add_executable(wipe
 target_link_libraries(wipe PRIVATE wiper_algo wiper_hal wiper_tool_support nlohmann_json::nlohmann_json
   wiper_warnings)
 set_target_properties(wipe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# The simulated cell (the whole arm, bus and control law in double) is Eigen-heavy: full debug
+# info makes this one unit 3 GB and 2.5 min to compile; line tables (-g1) keep backtraces and
+# take a third of that.
+set_source_files_properties(sim_command.cpp PROPERTIES COMPILE_OPTIONS -g1)
