@@ -95,7 +95,7 @@ class SimClosedLoop(unittest.TestCase):
         self.assertGreaterEqual(summary["swept_coverage"], 0.99)
 
     def test_a_five_centimetre_push_halts_the_phase_and_the_stroke_resumes(self):
-        _, quiet = self.sim(self.plans["plain"], log="quiet.csv")
+        quiet_summary, quiet = self.sim(self.plans["plain"], log="quiet.csv")
         # Push in the middle of a stroke, for 1 s.
         strokes = [row for row in quiet if row["t"] > 4.0 and row["phase"] > 0.2]
         t0 = round(strokes[0]["t"], 3)
@@ -116,8 +116,7 @@ class SimClosedLoop(unittest.TestCase):
         moved = (after["placement"] - before["placement"]) + (after["phase"] - before["phase"])
         self.assertGreater(moved, 0.1)
         self.assertGreaterEqual(summary["swept_coverage"], 0.99)
-        self.assertGreater(summary["duration_s"], last_json(run(
-            "sim", "--primitive", self.primitive, "--plan", self.plans["plain"]))["duration_s"])
+        self.assertGreater(summary["duration_s"], quiet_summary["duration_s"])
 
 
 class SimTeach(unittest.TestCase):
