@@ -456,16 +456,15 @@ int run_plan(const CommandLine& options, bool terminal) {
           (law.position_error_clipped ? 1u : 0u) | (law.orientation_error_clipped ? 2u : 0u) |
           (law.joint_limit_active ? 4u : 0u) | (law.normal_guard_active ? 8u : 0u) |
           (law.limits.magnitude_limited ? 16u : 0u) | (law.limits.rate_limited ? 32u : 0u);
-      char row[256];
-      std::snprintf(row, sizeof row, "%.3f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%u,%.3f,%d,%.5f,%.3f,%u\n",
+      const Vector& q = cell->arm().q();
+      char row[320];
+      std::snprintf(row, sizeof row,
+                    "%.3f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%u,%.3f,%d,%.5f,%.3f,%u,"
+                    "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n",
                     time, s.desired.x(), s.desired.y(), s.tool_plane.x(), s.tool_plane.y(), s.phase,
                     s.braking, static_cast<unsigned>(s.placement), contact,
-                    static_cast<int>(s.execution), s.tool_plane.z(), law.normal_force_n, limits);
-      log << row;
-      const Vector& q = cell->arm().q();
-      std::snprintf(row, sizeof row, ",%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", q(0), q(1), q(2),
-                    q(3), q(4), q(5), q(6));
-      log.seekp(-1, std::ios_base::cur);  // continue the row: replace its newline
+                    static_cast<int>(s.execution), s.tool_plane.z(), law.normal_force_n, limits,
+                    q(0), q(1), q(2), q(3), q(4), q(5), q(6));
       log << row;
     }
     progress(terminal, time,

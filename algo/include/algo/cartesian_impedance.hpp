@@ -47,7 +47,7 @@ struct ImpedanceOutput {
 /// N = I − Jᵀ(J·Jᵀ + λ²I)⁻¹J the damped null-space projector of the posture torque τ₀. Gains
 /// are filtered toward the mode's, the error is clipped, joints near a limit are pushed back,
 /// the normal force fades with approach speed, and the torque limiter has the last word.
-/// Allocation-free; c + g (the "gravity" argument: the caller's bias torque) and M(q) come from
+/// Allocation-free; the bias c + g and M(q) come from
 /// the caller's dynamics model.
 template <typename Scalar, int Joints>
 class CartesianImpedanceController {
@@ -169,9 +169,9 @@ class CartesianImpedanceController {
     return Status::ok;
   }
 
-  /// One cycle from the measured q, q̇ and the gravity torque g(q). non_finite_input (nothing
+  /// One cycle from the measured q, q̇ and the bias c(q, q̇)·q̇ + g(q). non_finite_input (nothing
   /// changes, the last torque stands) for NaN/Inf; invalid_state before start().
-  Result<Output> step(const Vector& q, const Vector& qd, const Vector& gravity) {
+  Result<Output> step(const Vector& q, const Vector& qd, const Vector& bias) {
     if (!q.allFinite()) {
       return Status::non_finite_input;
     }
@@ -179,17 +179,17 @@ class CartesianImpedanceController {
     Vector3 position;
     Matrix3 rotation;
     tool_kinematics(q, jacobian, position, rotation);
-    return step(q, qd, gravity, jacobian, position, rotation);
+    return step(q, qd, bias, jacobian, position, rotation);
   }
 
   /// The same with the tool's kinematics at q already computed (tool_kinematics()), so a
   /// caller that needs them too pays for them once.
-  Result<Output> step(const Vector& q, const Vector& qd, const Vector& gravity,
+  Result<Output> step(const Vector& q, const Vector& qd, const Vector& bias,
                       const Jacobian& jacobian, const Vector3& position, const Matrix3& rotation) {
     if (!started_) {
       return Status::invalid_state;
     }
-    if (!q.allFinite() || !qd.allFinite() || !gravity.allFinite() || !jacobian.allFinite() ||
+    if (!q.allFinite() || !qd.allFinite() || !bias.allFinite() || !jacobian.allFinite() ||
         !position.allFinite() || !rotation.allFinite()) {
       return Status::non_finite_input;
     }
@@ -235,7 +235,7 @@ class CartesianImpedanceController {
     }
 
     const Vector requested = jacobian.transpose() * wrench + nullspace +
-                             joint_limit_torque(q, out.joint_limit_active) + gravity;
+                             joint_limit_torque(q, out.joint_limit_active) + bias;
     const Status limited = limiter_.limit(requested, out.limits);
     if (limited != Status::ok) {
       gains_ = gains_before;  // a NaN from a degenerate pose: nothing changes
