@@ -6,6 +6,7 @@ add_library(wiper_hal STATIC
   src/frame.cpp
   src/link_state_machine.cpp
   src/joint_bus.cpp
-  src/cobs_frame_transport.cpp)
+  src/cobs_frame_transport.cpp
+  src/record_store.cpp)
 target_include_directories(wiper_hal PUBLIC include)
 target_link_libraries(wiper_hal PUBLIC wiper_algo PRIVATE wiper_warnings)

@@ -98,6 +98,7 @@ wiper_add_unit_tests(ordering_tests
 wiper_add_unit_tests(hal_tests
   SOURCES hal/console_stream_test.cpp hal/bus_frame_test.cpp hal/bus_link_test.cpp
           hal/bus_closed_loop_test.cpp hal/bus_stream_test.cpp hal/ram_flash_test.cpp
+          hal/record_store_test.cpp
   LIBRARIES wiper_hal)
 
 wiper_add_unit_tests(board_tests

@@ -40,6 +40,10 @@ const char* to_string(Status status) {
       return "unreachable";
     case Status::keep_out_contact:
       return "keep_out_contact";
+    case Status::no_record:
+      return "no_record";
+    case Status::incompatible_version:
+      return "incompatible_version";
   }
   return "unknown_status";
 }

@@ -33,8 +33,8 @@ std::uint32_t byte_at(std::span<const std::byte> bytes, std::size_t i) {
 
 }  // namespace
 
-std::uint32_t crc32c(std::span<const std::byte> bytes) {
-  std::uint32_t crc = 0xFFFFFFFFu;
+std::uint32_t crc32c(std::span<const std::byte> bytes, std::uint32_t previous) {
+  std::uint32_t crc = previous ^ 0xFFFFFFFFu;
   std::size_t i = 0;
   for (; i + 4 <= bytes.size(); i += 4) {
     crc ^= byte_at(bytes, i) | byte_at(bytes, i + 1) << 8 | byte_at(bytes, i + 2) << 16 |

@@ -1,6 +1,7 @@
 #include "hal/bus/frame.hpp"
 
 #include "hal/bus/crc32c.hpp"
+#include "hal/little_endian.hpp"
 
 namespace wiper::hal::bus {
 namespace {
@@ -8,59 +9,8 @@ namespace {
 constexpr std::byte kMagic0{0x4A};  // 'J'
 constexpr std::byte kMagic1{0x54};  // 'T'
 
-// Little-endian writer and reader over a byte span (the caller has checked the length). Bytes
-// are assembled by shifts, whatever the host's byte order; compilers merge them into single
-// loads and stores on little-endian cores.
-class Writer {
- public:
-  explicit Writer(std::span<std::byte> out) : out_(out.data()) {}
-  void u8(std::uint8_t v) { out_[at_++] = std::byte{v}; }
-  void u16(std::uint16_t v) {
-    out_[at_] = static_cast<std::byte>(v);
-    out_[at_ + 1] = static_cast<std::byte>(v >> 8);
-    at_ += 2;
-  }
-  void u32(std::uint32_t v) {
-    out_[at_] = static_cast<std::byte>(v);
-    out_[at_ + 1] = static_cast<std::byte>(v >> 8);
-    out_[at_ + 2] = static_cast<std::byte>(v >> 16);
-    out_[at_ + 3] = static_cast<std::byte>(v >> 24);
-    at_ += 4;
-  }
-  void i16(std::int16_t v) { u16(static_cast<std::uint16_t>(v)); }
-  void i32(std::int32_t v) { u32(static_cast<std::uint32_t>(v)); }
-  std::size_t at() const { return at_; }
-
- private:
-  std::byte* out_;
-  std::size_t at_ = 0;
-};
-
-class Reader {
- public:
-  explicit Reader(std::span<const std::byte> in, std::size_t at = 0) : in_(in.data()), at_(at) {}
-  std::uint8_t u8() { return static_cast<std::uint8_t>(in_[at_++]); }
-  std::uint16_t u16() {
-    const auto v = static_cast<std::uint16_t>(static_cast<std::uint32_t>(in_[at_]) |
-                                              static_cast<std::uint32_t>(in_[at_ + 1]) << 8);
-    at_ += 2;
-    return v;
-  }
-  std::uint32_t u32() {
-    const std::uint32_t v = static_cast<std::uint32_t>(in_[at_]) |
-                            static_cast<std::uint32_t>(in_[at_ + 1]) << 8 |
-                            static_cast<std::uint32_t>(in_[at_ + 2]) << 16 |
-                            static_cast<std::uint32_t>(in_[at_ + 3]) << 24;
-    at_ += 4;
-    return v;
-  }
-  std::int16_t i16() { return static_cast<std::int16_t>(u16()); }
-  std::int32_t i32() { return static_cast<std::int32_t>(u32()); }
-
- private:
-  const std::byte* in_;
-  std::size_t at_;
-};
+using Writer = LittleEndianWriter;
+using Reader = LittleEndianReader;
 
 std::size_t payload_bytes(MessageType type) {
   return type == MessageType::command ? kCommandPayloadBytes : kStatePayloadBytes;

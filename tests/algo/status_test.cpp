@@ -31,6 +31,8 @@ constexpr NamedStatus kAllStatuses[] = {
     {wiper::Status::outside_region, "outside_region"},
     {wiper::Status::unreachable, "unreachable"},
     {wiper::Status::keep_out_contact, "keep_out_contact"},
+    {wiper::Status::no_record, "no_record"},
+    {wiper::Status::incompatible_version, "incompatible_version"},
 };
 
 wiper::Status fails_with(wiper::Status status) {

@@ -56,6 +56,17 @@ TEST(BusFrame, Crc32cMatchesItsCheckValue) {
   UNSIGNED_LONGS_EQUAL(0u, wiper::hal::crc32c({}));
 }
 
+TEST(BusFrame, Crc32cChainsPieceByPiece) {
+  const char* text = "123456789";
+  std::array<std::byte, 9> bytes{};
+  std::memcpy(bytes.data(), text, 9);
+  const std::span<const std::byte> all(bytes);
+  for (std::size_t cut = 0; cut <= 9; ++cut) {
+    UNSIGNED_LONGS_EQUAL(0xE3069283u,
+                         wiper::hal::crc32c(all.subspan(cut), wiper::hal::crc32c(all.first(cut))));
+  }
+}
+
 TEST(BusFrame, EveryFieldSurvivesARoundTripAtItsDocumentedOffset) {
   const CommandFrame command = sample_command();
   UNSIGNED_LONGS_EQUAL(60, encode(command, g_bytes));

@@ -8,25 +8,27 @@ namespace wiper {
 /// (or a Result carrying one) and leaves its state unchanged when it is not `ok`.
 enum class [[nodiscard]] Status : std::uint8_t{
     ok = 0,
-    non_finite_input,     ///< a NaN or an infinity where a finite number is needed
-    empty_input,          ///< no data where some is needed
-    out_of_range,         ///< a value outside its documented range
-    over_capacity,        ///< more data than the static capacity chosen at compile time
-    degenerate_input,     ///< finite and in range, but geometrically or numerically degenerate
-    invalid_state,        ///< the call is not allowed in the object's current state
-    timeout,              ///< something did not happen in time
-    too_few_samples,      ///< fewer samples than the method needs
-    too_few_cycles,       ///< a rhythmic recording holds less than 1.5 cycles (or none is found)
-    constant_signal,      ///< a recording that does not move
-    non_increasing_time,  ///< time stamps that do not strictly increase
-    too_few_vertices,     ///< a polygon with fewer than 3 vertices
-    self_intersecting,    ///< a polygon whose edges cross or touch (other than neighbours at their
-                          ///< shared vertex)
-    zero_area,            ///< a polygon (or raster) that encloses nothing
-    outside_region,       ///< something that must lie in the region (a keep-out) does not touch it
-    unreachable,          ///< no route joins two places (keep-outs cut the table apart), or a
-                          ///< pose is beyond the arm's reach
-    keep_out_contact,     ///< a copy or a transition would touch a keep-out
+    non_finite_input,      ///< a NaN or an infinity where a finite number is needed
+    empty_input,           ///< no data where some is needed
+    out_of_range,          ///< a value outside its documented range
+    over_capacity,         ///< more data than the static capacity chosen at compile time
+    degenerate_input,      ///< finite and in range, but geometrically or numerically degenerate
+    invalid_state,         ///< the call is not allowed in the object's current state
+    timeout,               ///< something did not happen in time
+    too_few_samples,       ///< fewer samples than the method needs
+    too_few_cycles,        ///< a rhythmic recording holds less than 1.5 cycles (or none is found)
+    constant_signal,       ///< a recording that does not move
+    non_increasing_time,   ///< time stamps that do not strictly increase
+    too_few_vertices,      ///< a polygon with fewer than 3 vertices
+    self_intersecting,     ///< a polygon whose edges cross or touch (other than neighbours at their
+                           ///< shared vertex)
+    zero_area,             ///< a polygon (or raster) that encloses nothing
+    outside_region,        ///< something that must lie in the region (a keep-out) does not touch it
+    unreachable,           ///< no route joins two places (keep-outs cut the table apart), or a
+                           ///< pose is beyond the arm's reach
+    keep_out_contact,      ///< a copy or a transition would touch a keep-out
+    no_record,             ///< storage holds no valid record of the kind asked for
+    incompatible_version,  ///< a stored record written in another format version
 };
 
 /// A stable, human-readable name (the enumerator's name), for logs and the console.
