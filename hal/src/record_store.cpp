@@ -28,7 +28,8 @@ Result<RecordStore> RecordStore::create(FlashStorage& flash, std::size_t first_b
       first_byte > size || slot_bytes > (size - first_byte) / 2) {
     return Status::out_of_range;
   }
-  if (slot_bytes <= kHeaderBytes) {
+  const std::size_t unit = flash.program_unit_bytes();
+  if (unit == 0 || sector % unit != 0 || slot_bytes <= (kHeaderBytes + unit - 1) / unit * unit) {
     return Status::degenerate_input;
   }
   return RecordStore(flash, first_byte, slot_bytes, kind, version);
@@ -54,7 +55,7 @@ Status RecordStore::read_valid(std::uint8_t slot, SlotHeader& header) const {
   std::uint32_t crc = 0;
   for (std::size_t done = 0; done < found.payload_bytes;) {
     const std::size_t n = std::min(kChunkBytes, found.payload_bytes - done);
-    WIPER_TRY(flash_->read(slot_offset(slot) + kHeaderBytes + done, std::span(chunk).first(n)));
+    WIPER_TRY(flash_->read(slot_offset(slot) + payload_offset_ + done, std::span(chunk).first(n)));
     crc = crc32c(std::span(chunk).first(n), crc);
     done += n;
   }
@@ -97,7 +98,7 @@ Result<StoredRecord> RecordStore::load(std::span<std::byte> payload) const {
     return Status::over_capacity;
   }
   WIPER_TRY(
-      flash_->read(slot_offset(n.slot) + kHeaderBytes, payload.first(n.header.payload_bytes)));
+      flash_->read(slot_offset(n.slot) + payload_offset_, payload.first(n.header.payload_bytes)));
   return StoredRecord{n.header.sequence, n.header.payload_bytes, n.slot};
 }
 
@@ -122,7 +123,7 @@ Result<StoredRecord> RecordStore::save(std::span<const std::byte> payload) {
   const std::uint32_t sequence = n.found ? n.header.sequence + 1 : 1;
 
   WIPER_TRY(erase_slot(target));
-  WIPER_TRY(flash_->program(slot_offset(target) + kHeaderBytes, payload));
+  WIPER_TRY(flash_->program(slot_offset(target) + payload_offset_, payload));
   // The header last: the record exists from its last byte on.
   std::array<std::byte, kHeaderBytes> raw{};
   LittleEndianWriter w(raw);

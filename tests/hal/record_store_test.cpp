@@ -257,3 +257,34 @@ TEST(RecordStore, RandomCutsNeverLoseTheLastCommittedRecord) {
   }
   CHECK(committed);
 }
+
+// STM32H7-like flash: 32-byte words, each programmed once. The header gets a word of its own
+// (sharing one with the payload would program it twice), and the cut campaign still holds.
+TEST(RecordStore, OnThirtyTwoByteFlashWordsTheHeaderHasAWordOfItsOwn) {
+  using WordFlash = wiper::hal::mock::RamFlash<4, 256, 32>;
+  static WordFlash flash;
+  RecordStore store = RecordStore::create(flash, 0, kSlotBytes, kKind, kVersion).value();
+  UNSIGNED_LONGS_EQUAL(32, store.payload_offset());
+  UNSIGNED_LONGS_EQUAL(kSlotBytes - 32, store.capacity_bytes());
+  const Payload old = pattern(1);
+  const Payload fresh = pattern(2);
+  constexpr std::size_t kSize = 100;
+  for (std::size_t cut = 0;; ++cut) {
+    CHECK_EQUAL(Status::ok, store.erase());
+    CHECK_EQUAL(Status::ok, store.save(std::span(old).first(kSize)).status());
+    flash.cut_after(cut);
+    const Status status = store.save(std::span(fresh).first(kSize)).status();
+    flash.restore();
+    if (status == Status::ok) {
+      UNSIGNED_LONGS_EQUAL(2 + kSize + RecordStore::kHeaderBytes, cut);
+      CHECK(loads(store, fresh, kSize));
+      break;
+    }
+    CHECK_EQUAL(Status::timeout, status);
+    CHECK(loads(store, old, kSize));
+  }
+  // A program off a word boundary, or a second one into a programmed word, is refused.
+  const std::array<std::byte, 4> bytes{};
+  CHECK_EQUAL(Status::degenerate_input, flash.program(1000, bytes));
+  CHECK_EQUAL(Status::degenerate_input, flash.program(store.payload_offset(), bytes));
+}

@@ -15,6 +15,10 @@ class FlashStorage {
  public:
   std::size_t size_bytes() const { return do_size(); }
   std::size_t sector_bytes() const { return do_sector(); }
+  /// The smallest unit a program writes (1 on NOR; 32 bytes on the STM32H7, whose ECC flash
+  /// words are programmed once and whole). Programs start on a unit; a unit is programmed once
+  /// between erases; a program's last partial unit is padded with 0xFF.
+  std::size_t program_unit_bytes() const { return do_program_unit(); }
   /// out_of_range beyond the end.
   Status read(std::size_t offset, std::span<std::byte> out) const { return do_read(offset, out); }
   /// out_of_range beyond the end; degenerate_input if a byte would need a cleared bit set
@@ -35,6 +39,7 @@ class FlashStorage {
  private:
   virtual std::size_t do_size() const = 0;
   virtual std::size_t do_sector() const = 0;
+  virtual std::size_t do_program_unit() const { return 1; }
   virtual Status do_read(std::size_t offset, std::span<std::byte> out) const = 0;
   virtual Status do_program(std::size_t offset, std::span<const std::byte> bytes) = 0;
   virtual Status do_erase(std::size_t offset) = 0;

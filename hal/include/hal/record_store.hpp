@@ -18,7 +18,8 @@ struct StoredRecord {
 
 /// A versioned, CRC-checked record kept in two flash slots (A/B) so that a power cut at any
 /// point of a save leaves the previous record or the new one, never a torn one
-/// (docs/persistence.md). Each slot is whole sectors: a 24-byte header, then the payload.
+/// (docs/persistence.md). Each slot is whole sectors: a 24-byte header (padded to the flash's
+/// program unit), then the payload.
 ///
 /// A save erases the slot that does not hold the newest valid record, programs the payload and
 /// only then the header, whose CRC covers itself and whose payload CRC covers the payload: until
@@ -31,14 +32,17 @@ class RecordStore {
 
   /// A store on `flash` at [first_byte, first_byte + 2 · slot_bytes). out_of_range if that
   /// leaves the flash or does not start or end on sector boundaries, degenerate_input if a
-  /// slot cannot hold a header and one payload byte. `kind` tells records apart (a primitive
+  /// slot cannot hold a header and one payload byte or the program unit does not divide the
+  /// sector. `kind` tells records apart (a primitive
   /// from a plan); `version` is the payload's format.
   static Result<RecordStore> create(FlashStorage& flash, std::size_t first_byte,
                                     std::size_t slot_bytes, std::uint16_t kind,
                                     std::uint16_t version);
 
   /// The largest payload a save takes.
-  std::size_t capacity_bytes() const { return slot_bytes_ - kHeaderBytes; }
+  std::size_t capacity_bytes() const { return slot_bytes_ - payload_offset_; }
+  /// Where the payload starts in a slot: the header rounded up to the flash's program unit.
+  std::size_t payload_offset() const { return payload_offset_; }
 
   /// Copies the newest valid record's payload into `payload`. no_record if neither slot holds a
   /// valid record of this kind; incompatible_version if the newest was written in another
@@ -71,6 +75,8 @@ class RecordStore {
       : flash_(&flash),
         first_byte_(first_byte),
         slot_bytes_(slot_bytes),
+        payload_offset_((kHeaderBytes + flash.program_unit_bytes() - 1) /
+                        flash.program_unit_bytes() * flash.program_unit_bytes()),
         kind_(kind),
         version_(version) {}
 
@@ -83,6 +89,7 @@ class RecordStore {
   FlashStorage* flash_;
   std::size_t first_byte_;
   std::size_t slot_bytes_;
+  std::size_t payload_offset_;
   std::uint16_t kind_;
   std::uint16_t version_;
 };

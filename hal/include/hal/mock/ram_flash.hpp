@@ -13,8 +13,12 @@ namespace wiper::hal::mock {
 /// byte programs (or sector erases, each counting as one step) happen and loses power before
 /// the one after, which then half-happens — a program leaves its first bytes, an erase leaves
 /// its sector garbage (0x00) — and every later write fails with timeout until restore().
-template <std::size_t Sectors, std::size_t SectorBytes>
+/// With ProgramUnit > 1 it also keeps the STM32H7's rules: programs start on a unit and each
+/// unit is programmed once between erases (degenerate_input otherwise).
+template <std::size_t Sectors, std::size_t SectorBytes, std::size_t ProgramUnit = 1>
 class RamFlash final : public FlashStorage {
+  static_assert(SectorBytes % ProgramUnit == 0, "sectors hold whole program units");
+
  public:
   RamFlash() { bytes_.fill(std::byte{0xFF}); }
 
@@ -46,6 +50,7 @@ class RamFlash final : public FlashStorage {
 
   std::size_t do_size() const override { return Sectors * SectorBytes; }
   std::size_t do_sector() const override { return SectorBytes; }
+  std::size_t do_program_unit() const override { return ProgramUnit; }
   Status do_read(std::size_t offset, std::span<std::byte> out) const override {
     if (offset > bytes_.size() || out.size() > bytes_.size() - offset) {
       return Status::out_of_range;
@@ -59,9 +64,17 @@ class RamFlash final : public FlashStorage {
     if (offset > bytes_.size() || in.size() > bytes_.size() - offset) {
       return Status::out_of_range;
     }
+    if (offset % ProgramUnit != 0) {
+      return Status::degenerate_input;
+    }
     for (std::size_t k = 0; k < in.size(); ++k) {
       if ((in[k] & ~bytes_[offset + k]) != std::byte{0}) {
         return Status::degenerate_input;  // would set a cleared bit: not erased
+      }
+    }
+    for (std::size_t unit = offset / ProgramUnit; unit * ProgramUnit < offset + in.size(); ++unit) {
+      if (programmed_[unit]) {
+        return Status::degenerate_input;  // a unit is programmed once between erases
       }
     }
     for (std::size_t k = 0; k < in.size(); ++k) {
@@ -69,6 +82,7 @@ class RamFlash final : public FlashStorage {
         return Status::timeout;
       }
       bytes_[offset + k] &= in[k];
+      programmed_[(offset + k) / ProgramUnit] = ProgramUnit > 1;
     }
     return Status::ok;
   }
@@ -77,19 +91,23 @@ class RamFlash final : public FlashStorage {
       return Status::out_of_range;
     }
     const std::size_t first = offset / SectorBytes * SectorBytes;
-    if (!step()) {
-      for (std::size_t k = 0; k < SectorBytes; ++k) {
-        bytes_[first + k] = std::byte{0x00};  // a cut mid-erase leaves neither old nor erased
-      }
-      return Status::timeout;
-    }
+    const bool powered = step();
     for (std::size_t k = 0; k < SectorBytes; ++k) {
-      bytes_[first + k] = std::byte{0xFF};
+      // A cut mid-erase leaves neither the old bytes nor an erased sector.
+      bytes_[first + k] = powered ? std::byte{0xFF} : std::byte{0x00};
+    }
+    for (std::size_t unit = first / ProgramUnit; unit < (first + SectorBytes) / ProgramUnit;
+         ++unit) {
+      programmed_[unit] = !powered && ProgramUnit > 1;
+    }
+    if (!powered) {
+      return Status::timeout;
     }
     return Status::ok;
   }
 
   std::array<std::byte, Sectors * SectorBytes> bytes_{};
+  std::array<bool, Sectors * SectorBytes / ProgramUnit> programmed_{};
   std::size_t steps_left_ = kNoCut;
   std::size_t steps_ = 0;
   bool powered_ = true;
