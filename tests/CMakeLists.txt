@@ -101,6 +101,10 @@ wiper_add_unit_tests(hal_tests
           hal/record_store_test.cpp
   LIBRARIES wiper_hal)
 
+wiper_add_unit_tests(firmware_tests
+  SOURCES firmware/stroke_recorder_test.cpp firmware/stored_data_test.cpp
+  LIBRARIES wiper_firmware_app)
+
 wiper_add_unit_tests(board_tests
   SOURCES board/board_test.cpp
   LIBRARIES wiper_board_interface)

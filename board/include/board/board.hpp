@@ -4,6 +4,7 @@
 
 #include "hal/byte_transport.hpp"
 #include "hal/console.hpp"
+#include "hal/flash_storage.hpp"
 #include "hal/tick_source.hpp"
 
 // The one interface a board offers the firmware. Exactly one board library is linked into an
@@ -49,8 +50,19 @@ hal::Console& console();
 /// The 1 kHz control tick.
 hal::TickSource& ticks();
 
-/// The serial port (CMSDK UART0 on the MPS2 boards).
+/// The serial port to the arm: the joint-torque bus (CMSDK UART0 on the MPS2 boards).
 hal::ByteTransport& serial();
+
+/// The bench's command port (docs/commands.md): CMSDK UART1 on the MPS2 boards.
+hal::ByteTransport& command_port();
+
+/// Non-volatile storage for the application's records (docs/persistence.md).
+hal::FlashStorage& storage();
+
+/// Starts the watchdog (first call) and restarts its count: the application calls it once per
+/// control tick; if it stops, the board resets and the arm, no longer commanded, brakes (the
+/// bus's timeout rule).
+void kick_watchdog();
 
 /// Monotonic nanoseconds since init(), for measurements (not for control: use ticks()). On
 /// Cortex-M it is derived from SysTick (one core clock of resolution, 40 ns at 25 MHz); in QEMU

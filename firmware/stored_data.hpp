@@ -1,0 +1,62 @@
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "algo/kernel_model.hpp"
+#include "algo/plan_executor.hpp"
+#include "algo/result.hpp"
+#include "algo/static_vector.hpp"
+
+namespace wiper::firmware {
+
+// The board's capacities: what one taught stroke and one planned table may hold.
+inline constexpr std::size_t kMaxKernels = 32;       ///< per axis
+inline constexpr std::size_t kMaxHullVertices = 48;  ///< the stroke's simplified footprint
+inline constexpr std::size_t kMaxCopies = 48;
+inline constexpr std::size_t kMaxVia = 256;  ///< transition waypoints of the whole plan
+
+using Model = KernelModel<float, kMaxKernels>;
+
+/// What LEARN produces: the stroke f(φ) per axis (Eq. (6)), its period and its footprint.
+struct Primitive {
+  std::array<Model, 2> models;
+  float period_s = 0.0f;
+  float nrms = 0.0f;  ///< the fit's normalised RMS error, worse axis
+  StaticVector<Point2<float>, kMaxHullVertices> hull;  ///< convex, counter-clockwise
+
+  /// The stroke's phase-0 point: copies are placed (Eq. (7)) and joined by it.
+  Point2<float> anchor() const { return {models[0].evaluate(0.0f), models[1].evaluate(0.0f)}; }
+};
+
+/// What PLAN produces: the copies in execution order with their transition waypoints.
+struct Plan {
+  StaticVector<ExecutionCopy<float>, kMaxCopies> copies;
+  StaticVector<Point2<float>, kMaxVia> via;
+};
+
+/// Flash record payloads (docs/persistence.md, "Payloads"): little-endian, IEEE-754 floats,
+/// decoded field by field and validated as any outside data. The format versions go in the
+/// record header; a change of layout is a new version.
+inline constexpr std::uint16_t kPrimitiveRecordKind = 1;
+inline constexpr std::uint16_t kPrimitiveRecordVersion = 1;
+inline constexpr std::uint16_t kPlanRecordKind = 2;
+inline constexpr std::uint16_t kPlanRecordVersion = 1;
+
+inline constexpr std::size_t kPrimitivePayloadMax =
+    16 + 2 * kMaxKernels * 12 + kMaxHullVertices * 8;
+inline constexpr std::size_t kPlanPayloadMax = 4 + kMaxCopies * 20 + kMaxVia * 8;
+
+/// The payload's length; over_capacity if `out` is too small (the max constants above fit).
+Result<std::size_t> encode(const Primitive& primitive, std::span<std::byte> out);
+Result<std::size_t> encode(const Plan& plan, std::span<std::byte> out);
+
+/// degenerate_input for a length that disagrees with the counts, over_capacity for counts
+/// beyond the board's, non_finite_input / out_of_range for values a primitive or a plan cannot
+/// hold, the kernel model's errors; `out` is untouched then.
+Status decode(std::span<const std::byte> payload, Primitive& out);
+Status decode(std::span<const std::byte> payload, Plan& out);
+
+}  // namespace wiper::firmware
