@@ -1,7 +1,8 @@
 # The application that runs on a board. For now: a banner and a power-on self-check.
 add_library(wiper_firmware_app STATIC
   self_check.cpp
-  stored_data.cpp)
+  stored_data.cpp
+  stroke_learner.cpp)
 target_include_directories(wiper_firmware_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(wiper_firmware_app PUBLIC wiper_algo wiper_hal wiper_board_interface
   PRIVATE wiper_warnings)

@@ -13,7 +13,7 @@
 namespace wiper::firmware {
 
 // The board's capacities: what one taught stroke and one planned table may hold.
-inline constexpr std::size_t kMaxKernels = 32;       ///< per axis
+inline constexpr std::size_t kMaxKernels = 25;       ///< per axis (the paper's N)
 inline constexpr std::size_t kMaxHullVertices = 48;  ///< the stroke's simplified footprint
 inline constexpr std::size_t kMaxCopies = 48;
 inline constexpr std::size_t kMaxVia = 256;  ///< transition waypoints of the whole plan

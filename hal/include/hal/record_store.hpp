@@ -62,7 +62,7 @@ class RecordStore {
   struct SlotHeader {
     std::uint16_t version = 0;
     std::uint32_t sequence = 0;
-    std::uint32_t payload_bytes = 0;
+    std::size_t payload_bytes = 0;
   };
   struct Newest {
     bool found = false;

@@ -1,0 +1,84 @@
+#include "stroke_learner.hpp"
+
+#include <cmath>
+
+#include "stroke_recorder.hpp"
+#include "unit_test.hpp"
+
+namespace {
+
+using wiper::Status;
+using wiper::firmware::Primitive;
+
+constexpr double kTwoPi = 6.283185307179586;
+wiper::firmware::StrokeLearner g_learner;
+wiper::firmware::StrokeRecorder<1536, 10> g_recorder;
+
+// A hand circling an ellipse (semi-axes a, b around (cx, cy)) with period T, sampled at 1 kHz
+// through the recorder as TEACH does, for `seconds`.
+void record_ellipse(double a, double b, double cx, double cy, double period_s, double seconds) {
+  g_recorder.clear();
+  const auto ticks = static_cast<int>(seconds * 1000.0);
+  for (int k = 0; k < ticks; ++k) {
+    const double angle = kTwoPi * 0.001 * k / period_s;
+    WIPER_ASSERT(g_recorder.add(static_cast<float>(cx + a * std::cos(angle)),
+                                static_cast<float>(cy + b * std::sin(angle))) == Status::ok);
+  }
+  g_recorder.finish();
+}
+
+}  // namespace
+
+TEST_GROUP(StrokeLearner){};
+
+TEST(StrokeLearner, LearnsAnEllipsesPeriodShapeAndFootprint) {
+  record_ellipse(0.12, 0.05, 0.3, -0.1, 1.3, 6.0);
+  Primitive p;
+  const wiper::Result<wiper::firmware::LearnReport> report =
+      g_learner.learn(g_recorder.t(), g_recorder.x(), g_recorder.y(), 25, p);
+  CHECK_EQUAL(Status::ok, report.status());
+  DOUBLES_EQUAL(1.3, p.period_s, 0.013);  // within 1 %
+  CHECK(report->period.cycles >= 3);
+  CHECK(p.nrms < 0.01f);
+  // The stroke is centred on the rhythm's mean (the extractor removes the drift), and every
+  // point of it lies on the ellipse: x²/a² + y²/b² = 1.
+  for (int k = 0; k < 40; ++k) {
+    const float phase = static_cast<float>(k) / 40.0f;
+    const double u = static_cast<double>(p.models[0].evaluate(phase)) / 0.12;
+    const double v = static_cast<double>(p.models[1].evaluate(phase)) / 0.05;
+    DOUBLES_EQUAL(1.0, std::sqrt(u * u + v * v), 0.03);
+  }
+  // The footprint is the ellipse's hull: its extent is the ellipse's box.
+  float low_x = 1e9f;
+  float high_x = -1e9f;
+  float low_y = 1e9f;
+  float high_y = -1e9f;
+  for (const wiper::Point2<float>& v : p.hull) {
+    low_x = std::fmin(low_x, v.x());
+    high_x = std::fmax(high_x, v.x());
+    low_y = std::fmin(low_y, v.y());
+    high_y = std::fmax(high_y, v.y());
+  }
+  CHECK(p.hull.size() >= 6);
+  DOUBLES_EQUAL(0.24, high_x - low_x, 0.01);
+  DOUBLES_EQUAL(0.10, high_y - low_y, 0.01);
+}
+
+TEST(StrokeLearner, ARecordingWithoutARhythmIsRefusedAndNothingWritten) {
+  g_recorder.clear();
+  for (int k = 0; k < 5000; ++k) {
+    WIPER_ASSERT(g_recorder.add(0.2f, 0.1f) == Status::ok);  // the hand rests
+  }
+  g_recorder.finish();
+  Primitive p;
+  p.period_s = 9.0f;
+  CHECK_EQUAL(Status::constant_signal,
+              g_learner.learn(g_recorder.t(), g_recorder.x(), g_recorder.y(), 25, p).status());
+  DOUBLES_EQUAL(9.0, p.period_s, 0.0);
+  // Less than 1.5 cycles.
+  record_ellipse(0.1, 0.05, 0.0, 0.0, 2.0, 2.5);
+  CHECK_EQUAL(Status::too_few_cycles,
+              g_learner.learn(g_recorder.t(), g_recorder.x(), g_recorder.y(), 25, p).status());
+  CHECK_EQUAL(Status::over_capacity,
+              g_learner.learn(g_recorder.t(), g_recorder.x(), g_recorder.y(), 26, p).status());
+}
