@@ -2,7 +2,10 @@
 add_library(wiper_firmware_app STATIC
   self_check.cpp
   stored_data.cpp
-  stroke_learner.cpp)
+  stroke_learner.cpp
+  table_planner.cpp
+  console_command.cpp
+  application.cpp)
 target_include_directories(wiper_firmware_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(wiper_firmware_app PUBLIC wiper_algo wiper_hal wiper_board_interface
   PRIVATE wiper_warnings)

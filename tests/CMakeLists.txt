@@ -39,10 +39,12 @@ function(wiper_add_unit_tests name)
   add_executable(${name} ${arg_SOURCES})
   target_link_libraries(${name} PRIVATE ${arg_LIBRARIES} wiper_test_main wiper_warnings)
   wiper_image(${name})
-  if(CMAKE_CROSSCOMPILING)
+  if(NOT CMAKE_CROSSCOMPILING)
+    add_test(NAME ${name} COMMAND ${name} -v)
+  elseif(WIPER_RUN_IN_QEMU)
     add_test(NAME ${name} COMMAND ${name})
   else()
-    add_test(NAME ${name} COMMAND ${name} -v)
+    return()  # a board QEMU cannot run: the image is built and budget-checked only
   endif()
   set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS unit)
 endfunction()
@@ -113,6 +115,10 @@ if(NOT CMAKE_CROSSCOMPILING)
   wiper_add_unit_tests(pty_tests
     SOURCES board/pty_transport_test.cpp
     LIBRARIES wiper_hal)
+  # The board application against the simulated arm, over the command protocol.
+  wiper_add_unit_tests(application_tests
+    SOURCES firmware/application_test.cpp
+    LIBRARIES wiper_firmware_app)
   # The rigid-body arm in double with the whole control law: seconds of simulated time.
   wiper_add_unit_tests(simulated_arm_tests
     SOURCES hal/simulated_arm_test.cpp
@@ -125,6 +131,8 @@ if(CMAKE_CROSSCOMPILING)
   add_executable(bus_uart_probe bus/bus_uart_probe.cpp)
   target_link_libraries(bus_uart_probe PRIVATE wiper_hal wiper_warnings)
   wiper_image(bus_uart_probe)
+endif()
+if(WIPER_RUN_IN_QEMU)
   find_program(WIPER_HOST_PYTHON python3 REQUIRED)
   add_test(NAME bus.uart_against_simulated_joints
     COMMAND ${WIPER_HOST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bus/bus_uart_test.py
@@ -138,7 +146,7 @@ add_subdirectory(platform)
 # Eigen-heavy units (the arm's dynamics and control law, the simulated cell): line tables only
 # (-g1) — full debug info triples their compile time and memory (see tools/wipe/CMakeLists.txt).
 if(NOT CMAKE_CROSSCOMPILING)
-  set_source_files_properties(hal/simulated_arm_test.cpp algo/cartesian_impedance_test.cpp
+  set_source_files_properties(hal/simulated_arm_test.cpp firmware/application_test.cpp algo/cartesian_impedance_test.cpp
     algo/arm_dynamics_test.cpp bench/control_bench.cpp PROPERTIES COMPILE_OPTIONS -g1)
 endif()
 

@@ -1,0 +1,157 @@
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+
+#include "algo/wiping_controller.hpp"
+#include "console_command.hpp"
+#include "hal/bus/joint_bus.hpp"
+#include "hal/bus/link_state_machine.hpp"
+#include "hal/console_stream.hpp"
+#include "hal/flash_storage.hpp"
+#include "hal/record_store.hpp"
+#include "stored_data.hpp"
+#include "stroke_learner.hpp"
+#include "stroke_recorder.hpp"
+#include "table_planner.hpp"
+
+namespace wiper::firmware {
+
+/// The application's states (docs/commands.md, "States").
+enum class AppState : std::uint8_t {
+  idle,     ///< HOLD at the measured pose; waiting for a command
+  teach,    ///< gravity-compensated, recording the hand's stroke at 1 kHz
+  learn,    ///< HOLD; the background fits the primitive
+  plan,     ///< HOLD; the background plans the table
+  execute,  ///< wiping the plan copy by copy
+  done,     ///< HOLD where the last stroke ended
+  fault,    ///< torque off or joint-local HOLD per the bus rules until `reset`
+};
+
+const char* to_string(AppState state);
+
+/// The board application: a 1 ms control tick (bus receive → kinematics → generator →
+/// impedance → bus send) and a background that serves the bench's commands, learns, plans and
+/// keeps the records. The tick runs in the tick interrupt, the background in the main loop;
+/// they share only the atomics below and hand work over by request (docs/firmware.md).
+/// Allocation-free; make it static (it is large).
+class Application {
+ public:
+  using Controller = WipingController<float, kMaxKernels, kMaxCopies, kMaxVia>;
+  using Recorder = StrokeRecorder<1536, 10>;  ///< 15 s at 100 Hz (1 kHz averaged)
+
+  struct Ports {
+    hal::bus::FrameTransport* bus = nullptr;  ///< to the arm's joints
+    hal::ByteTransport* commands = nullptr;   ///< the bench
+    hal::FlashStorage* storage = nullptr;     ///< the records (optional)
+  };
+
+  /// Counters for the console (written by the tick, read anywhere).
+  struct Counters {
+    std::atomic<std::uint32_t> ticks{0};
+    std::atomic<std::uint32_t> overruns{0};
+    std::atomic<std::uint32_t> bus_missed{0};
+    std::atomic<std::uint32_t> law_errors{0};
+  };
+
+  /// Repeated overruns after which the tick asks for HOLD.
+  static constexpr std::uint32_t kOverrunsToHold = 3;
+
+  /// Sets up the arm model (KUKA LWR4), the default table frame and the bus; loads the stored
+  /// primitive and plan if there are valid ones. invalid_state without a bus or command port.
+  Status init(const Ports& ports);
+
+  /// One 1 ms control tick. `previous_overran`: the caller saw the last tick miss its deadline.
+  /// Bounded time, never waits.
+  void control_tick(bool previous_overran = false);
+
+  /// The background: one command, or one long job (LEARN, PLAN) to its end. Call in a loop.
+  void background();
+
+  AppState state() const { return state_.load(); }
+  const Counters& counters() const { return counters_; }
+  const hal::bus::LinkStateMachine& link() const { return link_; }
+  const Controller& controller() const { return controller_; }
+  const Primitive* primitive() const { return has_primitive_ ? &primitive_ : nullptr; }
+  const Plan* plan() const { return has_plan_ ? &plan_ : nullptr; }
+  /// The last tick's result (EXECUTE's set-point, phase, braking; the measured tool point).
+  const Controller::Tick& last_tick() const { return last_tick_; }
+  std::uint32_t periods_completed() const { return periods_.load(); }
+
+ private:
+  enum class Request : std::uint8_t { none, teach, stop_teaching, hold, execute, fault_reset };
+  union Workspace {
+    Workspace() {}
+    ~Workspace() {}
+    struct Teaching {
+      Recorder recorder;
+      StrokeLearner learner;
+    } teaching;
+    TablePlanner planner;
+  };
+  enum class WorkspaceUse : std::uint8_t { none, teaching, planning };
+
+  void handle(const ConsoleCommand& command);
+  void reply_error(std::string_view verb, Status status, std::string_view why);
+  void command_status();
+  void command_teach();
+  void command_learn(const ConsoleCommand& command);
+  void command_table(const ConsoleCommand& command);
+  void command_keep_out(const ConsoleCommand& command);
+  void command_plan(const ConsoleCommand& command);
+  void command_wipe(const ConsoleCommand& command);
+  void command_stop();
+  void command_reset();
+  void command_save();
+  void command_erase();
+  void run_learning();
+  void run_planning();
+  Status start_execution();
+  void use_workspace(WorkspaceUse use);
+  void save_records();
+  void load_records();
+  bool transition(AppState from, AppState to) { return state_.compare_exchange_strong(from, to); }
+  void enter_fault();
+  void report_changes();
+  Recorder& recorder() { return workspace_.teaching.recorder; }
+
+  std::optional<hal::bus::FramedJointBus> bus_;
+  hal::bus::LinkStateMachine link_;
+  hal::bus::JointState joints_{};
+  Controller controller_;
+  Controller::Tick last_tick_{};
+  Counters counters_;
+  std::atomic<AppState> state_{AppState::idle};
+  std::atomic<Request> request_{Request::none};
+  std::atomic<std::uint32_t> periods_{0};
+  std::atomic<bool> controller_started_{false};
+  std::atomic<hal::bus::LinkState> link_state_{hal::bus::LinkState::init};
+  std::atomic<Status> request_error_{Status::ok};
+  std::atomic<float> tool_x_{0.0f};
+  std::atomic<float> tool_y_{0.0f};
+  bool setpoint_synced_ = false;
+  AppState reported_state_ = AppState::idle;
+  std::uint32_t consecutive_overruns_ = 0;
+  std::uint32_t time_us_ = 0;
+  bool hold_requested_ = false;
+  bool fault_reset_ = false;
+
+  Workspace workspace_;
+  WorkspaceUse workspace_use_ = WorkspaceUse::none;
+  std::size_t kernels_ = 25;
+  Primitive primitive_;
+  bool has_primitive_ = false;
+  Plan plan_;
+  bool has_plan_ = false;
+  TableRequest table_;
+  float force_n_ = 10.0f;
+  TrajectoryGeneratorParameters<float> generator_{};
+
+  std::optional<CommandReader> reader_;
+  std::optional<PortConsole> reply_port_;
+  std::optional<hal::RecordStore> primitive_store_;
+  std::optional<hal::RecordStore> plan_store_;
+  std::array<std::byte, kPlanPayloadMax> record_buffer_{};
+};
+
+}  // namespace wiper::firmware

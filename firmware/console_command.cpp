@@ -1,0 +1,173 @@
+#include "console_command.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+namespace wiper::firmware {
+namespace {
+
+bool is_digit(char c) {
+  return c >= '0' && c <= '9';
+}
+
+// A decimal number: [sign] digits [. digits] [e [sign] digits]. Parsed by hand (strtof is not
+// in the heap-free runtime) in double, which holds every float's decimal exactly enough.
+Status parse_decimal(std::string_view text, double& out) {
+  std::size_t i = 0;
+  double sign = 1.0;
+  if (i < text.size() && (text[i] == '-' || text[i] == '+')) {
+    sign = text[i] == '-' ? -1.0 : 1.0;
+    ++i;
+  }
+  double value = 0.0;
+  std::size_t digits = 0;
+  for (; i < text.size() && is_digit(text[i]); ++i, ++digits) {
+    value = value * 10.0 + (text[i] - '0');
+  }
+  if (i < text.size() && text[i] == '.') {
+    double scale = 0.1;
+    for (++i; i < text.size() && is_digit(text[i]); ++i, ++digits) {
+      value += (text[i] - '0') * scale;
+      scale *= 0.1;
+    }
+  }
+  if (digits == 0) {
+    return Status::degenerate_input;
+  }
+  if (i < text.size() && (text[i] == 'e' || text[i] == 'E')) {
+    ++i;
+    int exponent_sign = 1;
+    if (i < text.size() && (text[i] == '-' || text[i] == '+')) {
+      exponent_sign = text[i] == '-' ? -1 : 1;
+      ++i;
+    }
+    int exponent = 0;
+    std::size_t exponent_digits = 0;
+    for (; i < text.size() && is_digit(text[i]) && exponent < 1000; ++i, ++exponent_digits) {
+      exponent = exponent * 10 + (text[i] - '0');
+    }
+    if (exponent_digits == 0) {
+      return Status::degenerate_input;
+    }
+    value *= std::pow(10.0, exponent_sign * exponent);
+  }
+  if (i != text.size()) {
+    return Status::degenerate_input;
+  }
+  out = sign * value;
+  return Status::ok;
+}
+
+}  // namespace
+
+Status CommandReader::poll(ConsoleCommand& out) {
+  for (;;) {
+    // One byte at a time from the chunk, so that the bytes after a line stay for the next call.
+    if (pending_ == consumed_) {
+      pending_ = port_.read(chunk_);
+      consumed_ = 0;
+      if (pending_ == 0) {
+        return Status::empty_input;
+      }
+    }
+    const char c = static_cast<char>(chunk_[consumed_++]);
+    if (c == '\r') {
+      continue;
+    }
+    if (c != '\n') {
+      if (length_ < line_.size()) {
+        line_[length_++] = c;
+      } else {
+        overflowed_ = true;
+      }
+      continue;
+    }
+    const bool overflowed = overflowed_;
+    const std::size_t length = length_;
+    length_ = 0;
+    overflowed_ = false;
+    if (overflowed) {
+      return Status::over_capacity;
+    }
+    ConsoleCommand command;
+    std::size_t at = 0;
+    bool first = true;
+    while (at < length) {
+      while (at < length && line_[at] == ' ') {
+        ++at;
+      }
+      const std::size_t start = at;
+      while (at < length && line_[at] != ' ') {
+        ++at;
+      }
+      if (at == start) {
+        break;
+      }
+      const std::string_view word(line_.data() + start, at - start);
+      if (first) {
+        command.verb = word;
+        first = false;
+      } else if (command.count < ConsoleCommand::kMaxArguments) {
+        command.arguments[command.count++] = word;
+      } else {
+        return Status::over_capacity;
+      }
+    }
+    if (first) {
+      continue;  // a blank line
+    }
+    out = command;
+    return Status::ok;
+  }
+}
+
+Status parse_number(std::string_view text, float& out) {
+  double value = 0.0;
+  WIPER_TRY(parse_decimal(text, value));
+  if (!std::isfinite(value) ||
+      std::fabs(value) > static_cast<double>(std::numeric_limits<float>::max())) {
+    return Status::non_finite_input;
+  }
+  out = static_cast<float>(value);
+  return Status::ok;
+}
+
+Status parse_unsigned(std::string_view text, std::uint32_t& out) {
+  if (text.empty() || text.size() > 10) {
+    return text.empty() ? Status::degenerate_input : Status::out_of_range;
+  }
+  std::uint64_t value = 0;
+  for (const char c : text) {
+    if (!is_digit(c)) {
+      return Status::degenerate_input;
+    }
+    value = value * 10u + static_cast<std::uint64_t>(c - '0');
+  }
+  if (value > std::numeric_limits<std::uint32_t>::max()) {
+    return Status::out_of_range;
+  }
+  out = static_cast<std::uint32_t>(value);
+  return Status::ok;
+}
+
+Status parse_point(std::string_view text, Point2<float>& out) {
+  const std::size_t comma = text.find(',');
+  if (comma == std::string_view::npos) {
+    return Status::degenerate_input;
+  }
+  float x = 0.0f;
+  float y = 0.0f;
+  WIPER_TRY(parse_number(text.substr(0, comma), x));
+  WIPER_TRY(parse_number(text.substr(comma + 1), y));
+  out = Point2<float>(x, y);
+  return Status::ok;
+}
+
+void PortConsole::do_write(const char* text, std::size_t length) {
+  const auto* bytes = reinterpret_cast<const std::byte*>(text);
+  const std::size_t written = port_.write(std::span<const std::byte>(bytes, length));
+  dropped_ += static_cast<std::uint32_t>(length - written);
+}
+
+}  // namespace wiper::firmware

@@ -1,0 +1,96 @@
+#include "table_planner.hpp"
+
+#include <array>
+#include <cmath>
+
+namespace wiper::firmware {
+
+int TablePlanner::cells_along_longer_side(float width_m, float height_m, float stroke_m) {
+  const float longer = std::fmax(width_m, height_m);
+  const float shorter = std::fmin(width_m, height_m);
+  if (!(shorter > 0.0f)) {
+    return 1;
+  }
+  // A copy, at any rotation and the largest scale, must span at most sprite_rows − 2 rows.
+  const float smallest_cell = stroke_m * kMaxScale / static_cast<float>(Capacity::sprite_rows - 2);
+  // n along the longer side gives about n · (n · shorter / longer + 1) cells.
+  auto fits = [&](int n) {
+    const auto cells = static_cast<float>(n);
+    return longer / cells >= smallest_cell &&
+           cells * (std::ceil(cells * shorter / longer) + 1.0f) <= static_cast<float>(kMaxCells);
+  };
+  int n = 100;
+  while (n > 4 && !fits(n)) {
+    --n;
+  }
+  return n;
+}
+
+Result<TablePlanReport> TablePlanner::plan(const TableRequest& table, const Primitive& primitive,
+                                           const Point2<float>& start, Plan& out) {
+  if (primitive.hull.size() < 3) {
+    return Status::empty_input;
+  }
+  Point2<float> low = table.outline.empty() ? Point2<float>::Zero() : table.outline[0];
+  Point2<float> high = low;
+  for (const Point2<float>& p : table.outline) {
+    low = low.cwiseMin(p);
+    high = high.cwiseMax(p);
+  }
+  for (const auto& keep_out : table.keep_outs) {
+    for (const Point2<float>& p : keep_out) {
+      low = low.cwiseMin(p);
+      high = high.cwiseMax(p);
+    }
+  }
+  // The stroke's diameter: the longest distance between two footprint vertices.
+  float stroke_m = 0.0f;
+  for (const Point2<float>& a : primitive.hull) {
+    for (const Point2<float>& b : primitive.hull) {
+      stroke_m = std::fmax(stroke_m, (a - b).norm());
+    }
+  }
+  stroke_m += 2.0f * table.tool_radius_m;
+  RegionOptions<float> region_options;
+  region_options.cells_along_longer_side =
+      cells_along_longer_side(high.x() - low.x(), high.y() - low.y(), stroke_m);
+  std::array<std::span<const Point2<float>>, kMaxKeepOuts> keep_outs{};
+  for (std::size_t i = 0; i < table.keep_outs.size(); ++i) {
+    keep_outs[i] = table.keep_outs[i].span();
+  }
+  WIPER_TRY(Planner::RegionType::from_polygons(
+      table.outline.span(),
+      std::span<const std::span<const Point2<float>>>(keep_outs.data(), table.keep_outs.size()),
+      region_options, region_));
+  WIPER_TRY(grow_.compute(primitive.hull.span(), table.tool_radius_m, footprint_));
+
+  PlannerOptions<float> options;
+  options.sprites.rotations = 12;  // 12 × 3 sprites: the board's sprite capacity
+  options.sprites.scales = 3;
+  options.sprites.max_scale = kMaxScale;
+  options.sprites.max_scale = kMaxScale;
+  options.search.seed = table.seed;
+  options.search.iterations = table.iterations;
+  options.search.coverage_target = static_cast<double>(table.coverage);
+  options.tool_radius_m = table.tool_radius_m;
+  options.has_start = true;
+  options.start = start;
+  WIPER_TRY(planner_.plan(region_, footprint_.span(), primitive.anchor(), options, result_));
+
+  Plan plan;
+  for (const PlannedCopy<float>& copy : result_.copies) {
+    ExecutionCopy<float> execution;
+    execution.anchor = copy.anchor;
+    execution.rotation_rad = copy.rotation_rad;
+    execution.scale = copy.scale;
+    execution.first_via = copy.first_via;
+    execution.via_count = copy.via_count;
+    WIPER_TRY(plan.copies.push_back(execution));
+  }
+  WIPER_TRY(plan.via.assign(result_.via.span()));
+  out = plan;
+  const GridGeometry<float>& grid = region_.grid();
+  return TablePlanReport{result_.metrics, grid.columns, grid.rows, grid.cell_m};
+}
+
+}  // namespace wiper::firmware

@@ -1,0 +1,68 @@
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "algo/footprint.hpp"
+#include "algo/wiping_planner.hpp"
+#include "stored_data.hpp"
+
+namespace wiper::firmware {
+
+inline constexpr std::size_t kMaxOutlineVertices = 16;
+inline constexpr std::size_t kMaxKeepOuts = 2;
+inline constexpr std::size_t kMaxKeepOutVertices = 16;
+/// The board's raster: at most this many cells (a 1.2 m × 0.8 m table at 3 cm), so that the
+/// planner fits the board's RAM beside the controller (docs/firmware.md, "Memory").
+inline constexpr std::size_t kMaxCells = 1200;
+/// The footprint after growing by the tool radius (arcs add vertices).
+inline constexpr std::size_t kMaxFootprintVertices = 64;
+
+/// A table to plan, as the bench sends it (table-plane metres).
+struct TableRequest {
+  using Polygon = StaticVector<Point2<float>, kMaxKeepOutVertices>;
+  StaticVector<Point2<float>, kMaxOutlineVertices> outline;
+  StaticVector<Polygon, kMaxKeepOuts> keep_outs;
+  std::uint32_t seed = 1;
+  std::uint32_t iterations = 300000;
+  float coverage = 0.995f;
+  float tool_radius_m = 0.0f;
+};
+
+struct TablePlanReport {
+  PlanMetrics metrics{};
+  int columns = 0;
+  int rows = 0;
+  float cell_m = 0.0f;
+};
+
+/// PLAN (§III-A/B) on the board: the region rastered within kMaxCells, the stroke's footprint
+/// grown by the tool radius, the planner's layout, routes and order, copied into a Plan. Every
+/// buffer is a member (about 70 KiB): one static planner, run from the background.
+class TablePlanner {
+ public:
+  using Capacity = PlannerCapacity<kMaxCells, kMaxCopies, kMaxOutlineVertices, kMaxKeepOuts,
+                                   kMaxFootprintVertices, 16, 36, kMaxVia, 512>;
+  using Planner = WipingPlanner<float, Capacity>;
+
+  /// The region's and the planner's errors pass through (the region's polygon errors,
+  /// outside_region, unreachable, keep_out_contact, over_capacity); `out` is written only on ok.
+  /// `start`: where the tool is (the path begins there).
+  Result<TablePlanReport> plan(const TableRequest& table, const Primitive& primitive,
+                               const Point2<float>& start, Plan& out);
+
+  /// The cells along the longer side that keep a w × h box within kMaxCells and a stroke of
+  /// diameter `stroke_m` within the sprites' rows (the paper's 100 at most).
+  static int cells_along_longer_side(float width_m, float height_m, float stroke_m);
+  static constexpr float kMaxScale = 1.3f;  ///< the paper's s ∈ [0.9, 1.3]
+
+ private:
+  using GrownFootprint = Footprint<float, kMaxFootprintVertices>;
+  Planner::RegionType region_;
+  Planner planner_;
+  Planner::Plan result_;
+  GrownFootprint grow_;
+  GrownFootprint::Vertices footprint_;
+};
+
+}  // namespace wiper::firmware

@@ -1,0 +1,265 @@
+// The board application on the host, against the simulated LWR4 behind the bus: the bench's
+// command protocol drives teach → learn → plan → wipe, as the firmware-in-the-loop test does in
+// QEMU. Host only (the arm is simulated in double).
+#include "application.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "algo/arm_models.hpp"
+#include "algo/inverse_kinematics.hpp"
+#include "hal/bus/frame_pipe.hpp"
+#include "hal/byte_pipe.hpp"
+#include "hal/mock/bench_loop.hpp"
+#include "hal/mock/guiding_hand.hpp"
+#include "hal/mock/ram_flash.hpp"
+#include "hal/mock/simulated_arm.hpp"
+#include "hal/mock/simulated_joints.hpp"
+#include "unit_test.hpp"
+
+namespace {
+
+using wiper::Status;
+using wiper::firmware::AppState;
+using Arm = wiper::hal::mock::SimulatedArm;
+using V3 = Eigen::Vector3d;
+constexpr double kPi = 3.14159265358979323846;
+
+Arm::Dynamics lwr4() {
+  Arm::Dynamics dynamics = Arm::Dynamics::create(wiper::arm_models::kuka_lwr4<double>(),
+                                                 wiper::arm_models::kuka_lwr4_inertia<double>())
+                               .value();
+  CHECK_EQUAL(Status::ok,
+              dynamics.set_rotor_inertia(wiper::arm_models::drive_rotor_inertia<double>()));
+  return dynamics;
+}
+
+// The firmware's default table frame, built here in double from its documented definition.
+const V3 kTableOrigin(0.58, 0.0, 0.25);
+wiper::TableFrame<double> table() {
+  return wiper::TableFrame<double>::create(kTableOrigin, V3::UnitZ(), V3(0.0, -1.0, 0.0)).value();
+}
+
+Arm::Vector start_posture() {
+  wiper::InverseKinematics<double, 7> ik;
+  ik.tool_length_m = wiper::ImpedanceParameters<double>{}.tool_length_m;
+  Arm::Vector seed;
+  seed << 0.0, -0.7, 0.0, 1.6, 0.0, -0.8, 0.0;
+  Arm::Vector q;
+  const Eigen::Matrix3d seed_rotation = lwr4().chain().forward(seed).topLeftCorner<3, 3>();
+  CHECK_EQUAL(Status::ok, ik.solve(lwr4().chain(), table().to_world(0.0, 0.0, 0.05),
+                                   table().tool_rotation_near(seed_rotation), seed, q));
+  return q;
+}
+
+// The bench: the arm behind the bus, a command line, the board's flash.
+struct Bench {
+  Bench()
+      : arm(Arm::create(lwr4(), kTableOrigin, V3::UnitZ(), {}, start_posture()).value()),
+        joints(frames.second(), arm, wiper::hal::mock::BenchLoop::arm_joints()) {}
+
+  Status start() {
+    wiper::firmware::Application::Ports ports;
+    ports.bus = &frames.first();
+    ports.commands = &commands.first();
+    ports.storage = &flash;
+    return app.init(ports);
+  }
+
+  // One millisecond: the board's tick, the arm's step under `hand`, the board's background.
+  void tick(const V3& hand = V3::Zero()) {
+    app.control_tick();
+    arm.set_external_force(hand);
+    joints.step();
+    app.background();
+    collect();
+  }
+
+  void send(const std::string& line) {
+    const std::string text = line + "\n";
+    CHECK_EQUAL(text.size(), commands.second().write(std::span(
+                                 reinterpret_cast<const std::byte*>(text.data()), text.size())));
+  }
+
+  void collect() {
+    std::array<std::byte, 256> chunk{};
+    for (std::size_t n; (n = commands.second().read(chunk)) > 0;) {
+      for (std::size_t i = 0; i < n; ++i) {
+        const char c = static_cast<char>(chunk[i]);
+        if (c == '\n') {
+          lines.push_back(partial);
+          partial.clear();
+        } else {
+          partial += c;
+        }
+      }
+    }
+  }
+
+  // Ticks until a reply line starting with `prefix` arrives (returned) or `max_ticks` pass ("").
+  std::string await(const std::string& prefix, int max_ticks = 1000) {
+    for (int k = 0; k <= max_ticks; ++k) {
+      for (std::size_t i = seen; i < lines.size(); ++i) {
+        if (lines[i].rfind(prefix, 0) == 0) {
+          seen = i + 1;
+          return lines[i];
+        }
+      }
+      tick();
+    }
+    return "";
+  }
+
+  // The number after `key=` in a reply line.
+  static double field(const std::string& line, const std::string& key) {
+    const std::size_t at = line.find(" " + key + "=");
+    return at == std::string::npos ? std::nan("") : std::stod(line.substr(at + key.size() + 2));
+  }
+
+  wiper::hal::bus::FramePipe<8> frames;
+  wiper::hal::BytePipe<4096> commands;
+  wiper::hal::mock::RamFlash<8, 4096> flash;
+  Arm arm;
+  wiper::hal::mock::SimulatedJoints joints;
+  wiper::firmware::Application app;
+  std::vector<std::string> lines;
+  std::string partial;
+  std::size_t seen = 0;
+};
+
+// The board restarted on the same flash: its stroke and plan load.
+void check_restart_keeps_the_records(Bench& bench) {
+  const auto restarted_owned = std::make_unique<wiper::firmware::Application>();
+  wiper::firmware::Application& restarted = *restarted_owned;
+  wiper::hal::BytePipe<4096> commands;
+  wiper::hal::bus::FramePipe<8> frames;
+  wiper::firmware::Application::Ports ports;
+  ports.bus = &frames.first();
+  ports.commands = &commands.first();
+  ports.storage = &bench.flash;
+  CHECK_EQUAL(Status::ok, restarted.init(ports));
+  const wiper::firmware::Primitive* before = bench.app.primitive();
+  const wiper::firmware::Primitive* after = restarted.primitive();
+  const wiper::firmware::Plan* planned = bench.app.plan();
+  const wiper::firmware::Plan* loaded = restarted.plan();
+  if (before == nullptr || after == nullptr || planned == nullptr || loaded == nullptr) {
+    FAIL("the stroke and the plan are stored and load after a restart");
+    return;
+  }
+  DOUBLES_EQUAL(before->period_s, after->period_s, 0.0);
+  UNSIGNED_LONGS_EQUAL(planned->copies.size(), loaded->copies.size());
+}
+
+}  // namespace
+
+TEST_GROUP(Application){};
+
+TEST(Application, TeachLearnPlanAndWipeOverTheCommandProtocol) {
+  // On the heap and freed by the end of the test (CppUTest checks for leaks per test).
+  const auto owned = std::make_unique<Bench>();
+  Bench& bench = *owned;
+  CHECK_EQUAL(Status::ok, bench.start());
+  CHECK(!bench.await("event ready").empty());
+  for (int k = 0; k < 800; ++k) {
+    bench.tick();  // the link comes up, the brakes open, HOLD settles
+  }
+  bench.send("status");
+  const std::string status = bench.await("ok status");
+  CHECK_TEXT(status.find("state=idle link=active") != std::string::npos, status.c_str());
+
+  // Commands out of order are refused with their cause.
+  bench.send("wipe");
+  CHECK(!bench.await("error wipe no_record").empty());
+  bench.send("learn");
+  CHECK(!bench.await("error learn invalid_state").empty());
+  bench.send("polish");
+  CHECK(!bench.await("error polish").empty());
+
+  // TEACH: the hand draws an ellipse 20 × 10 cm at 1.5 s a turn, 2 cm over the table, for 7 s
+  // after a second's approach from where the tool hovers.
+  bench.send("teach");
+  CHECK(!bench.await("ok teach").empty());
+  CHECK(!bench.await("event state teach").empty());
+  wiper::hal::mock::GuidingHand hand;
+  hand.felt_mass_kg = 4.0;
+  const V3 hover = bench.arm.tool_position();
+  const wiper::TableFrame<double> frame = table();
+  const double w = 2 * kPi / 1.5;
+  auto on_ellipse = [&](double t) {
+    return frame.to_world(0.10 * std::sin(w * t), 0.05 * (1 - std::cos(w * t)), 0.02);
+  };
+  for (int k = 0; k < 8000; ++k) {
+    const double t = 0.001 * k;
+    const double blend = std::fmin(1.0, t);
+    const V3 target = (1 - blend) * hover + blend * on_ellipse(t);
+    const V3 velocity = (((1 - blend) * hover + blend * on_ellipse(t + 0.001)) - target) / 0.001;
+    bench.tick(hand.force(target, velocity, bench.arm.tool_position(), bench.arm.tool_velocity()));
+  }
+  bench.send("learn 25");
+  CHECK(!bench.await("ok learn").empty());
+  const std::string learned = bench.await("event learned", 100);
+  CHECK_TEXT(!learned.empty(), "learning ends");
+  DOUBLES_EQUAL(1.5, Bench::field(learned, "period_s"), 0.03);
+  CHECK(Bench::field(learned, "nrms") < 0.05);
+  CHECK(!bench.await("event state idle").empty());
+
+  // PLAN: a 0.5 m × 0.3 m table, seeded.
+  bench.send("table -0.25,-0.15 0.25,-0.15 0.25,0.15 -0.25,0.15");
+  CHECK(!bench.await("ok table vertices=4").empty());
+  bench.send("plan 3 100000");
+  const std::string planned = bench.await("event planned", 100);
+  CHECK_TEXT(!planned.empty(), bench.lines.back().c_str());
+  const double copies = Bench::field(planned, "copies");
+  CHECK(copies >= 4 && copies <= 48);
+  CHECK(Bench::field(planned, "required_coverage") >= 0.99);
+
+  // EXECUTE to the end: every copy is one period, the force is held on the table. Five
+  // seconds in, a person pushes the tool 5 cm aside for a second: the phase halts (Eq. (4)'s
+  // braking) and the stroke resumes when they let go.
+  bench.send("wipe");
+  CHECK(!bench.await("ok wipe").empty());
+  CHECK(!bench.await("event state execute").empty());
+  const wiper::hal::mock::GuidingHand pusher{20000.0, 400.0, 600.0};
+  auto progress = [&] {
+    return static_cast<double>(bench.app.periods_completed()) +
+           static_cast<double>(bench.app.last_tick().phase);
+  };
+  double force_sum = 0.0;
+  int pressed = 0;
+  double progress_at_push = 0.0;
+  double progress_at_release = 0.0;
+  V3 push_to = V3::Zero();
+  for (int k = 0; k < 200000 && bench.app.state() == AppState::execute; ++k) {
+    const bool pushing = k >= 5000 && k < 6000;
+    if (k == 5000) {
+      push_to = bench.arm.tool_position() + frame.u() * 0.05;
+      progress_at_push = progress();
+    }
+    bench.tick(pushing ? pusher.force_in_plane(push_to, bench.arm.tool_position(),
+                                               bench.arm.tool_velocity(), frame.normal())
+                       : V3::Zero());
+    if (k == 5999) {
+      progress_at_release = progress();
+    }
+    const auto& t = bench.app.last_tick();
+    const bool settled = k < 5000 || k > 7000;
+    if (settled && t.execution == wiper::ExecutionState::stroke &&
+        bench.arm.contact_normal_force() > 0.0) {
+      force_sum += bench.arm.contact_normal_force();
+      ++pressed;
+    }
+  }
+  // Unbraked, a second is 1 / 1.5 s ≈ 0.67 of a period.
+  CHECK_TEXT(progress_at_release - progress_at_push < 0.2, "the push halts the phase");
+  CHECK_TEXT(bench.app.state() == AppState::done, wiper::firmware::to_string(bench.app.state()));
+  const std::string done = bench.await("event state done");
+  CHECK(Bench::field(done, "periods") >= copies);
+  CHECK(pressed > 1000);
+  DOUBLES_EQUAL(10.0, force_sum / pressed, 1.0);
+  UNSIGNED_LONGS_EQUAL(0, bench.app.counters().law_errors.load());
+  CHECK(bench.app.link().state() == wiper::hal::bus::LinkState::active);
+  check_restart_keeps_the_records(bench);
+}
