@@ -57,7 +57,16 @@ if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${WIPER_BOARD}/board.cmake)
 endif()
 include(${WIPER_BOARD}/board.cmake)
 
-if(CMAKE_CROSSCOMPILING)
+# A board QEMU emulates names its machine (WIPER_QEMU_MACHINE) in board.cmake, and ctest runs its
+# images there. A board without one (real hardware) builds every image, and tests register only
+# what needs no board to run on: WIPER_RUN_IN_QEMU tells them which.
+set(WIPER_RUN_IN_QEMU FALSE)
+if(CMAKE_CROSSCOMPILING AND WIPER_QEMU_MACHINE)
+  set(WIPER_RUN_IN_QEMU TRUE)
+endif()
+set(WIPER_RUN_IN_QEMU ${WIPER_RUN_IN_QEMU} PARENT_SCOPE)
+
+if(WIPER_RUN_IN_QEMU)
   # ctest runs every target executable inside QEMU; the exit status is the image's main() return
   # value, carried out by semihosting SYS_EXIT_EXTENDED. CMake appends the image after -kernel.
   find_program(WIPER_QEMU qemu-system-arm REQUIRED)
