@@ -36,6 +36,7 @@ function(wiper_add_mps2_board board_dir)
   set(common ${CMAKE_CURRENT_FUNCTION_LIST_DIR})
   add_library(wiper_board STATIC
     ${common}/cortex-m/startup.cpp
+    ${common}/cortex-m/faults.cpp
     ${common}/cortex-m/runtime.cpp
     ${common}/cortex-m/semihosting.cpp
     ${common}/cortex-m/semihosting_console.cpp

@@ -1,11 +1,18 @@
 #pragma once
 
+#include <cstdint>
+
 #include "board/board.hpp"
 
 // Reset, the vector table, fault reporting and the stack watermark, common to every Cortex-M
 // board. The board's own code supplies console() (used to report faults) and core setup.
+// faults.cpp has the fault handlers and the watermark; each board supplies its vector table,
+// Reset_Handler and fatal_exit (startup.cpp here, for the MPS2 boards).
 
 namespace wiper::board::cortex_m {
+
+/// What Reset_Handler paints the free stack with ("WIPR"), for the high-water mark.
+inline constexpr std::uint32_t kStackPaint = 0x57495052u;
 
 /// Bytes of the main stack touched since reset (the stack is painted by Reset_Handler).
 StackUsage stack_usage();
@@ -13,7 +20,15 @@ StackUsage stack_usage();
 /// True if the lowest stack word no longer holds the paint: the stack has overflowed.
 bool stack_overflowed();
 
-/// Flushes the console and exits through semihosting with `code`.
+/// Flushes the console and ends the program with `code`: through semihosting on the QEMU
+/// boards, as the board documents on hardware.
 [[noreturn]] void fatal_exit(ExitCode code);
 
 }  // namespace wiper::board::cortex_m
+
+// Handlers every Cortex-M vector table names.
+extern "C" {
+void HardFault_Handler();             // faults.cpp
+[[noreturn]] void Default_Handler();  // faults.cpp
+void SysTick_Handler();               // systick.cpp
+}
