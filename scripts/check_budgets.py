@@ -15,7 +15,8 @@ import sys
 
 FLASH_SECTIONS = {".isr_vector", ".text", ".ARM.extab", ".ARM.exidx", ".preinit_array",
                   ".init_array", ".fini_array", ".data"}
-RAM_SECTIONS = {".stack", ".data", ".bss"}
+# .bss_axi: statics the stm32h743 spills from its DTCM into AXI SRAM (board/stm32h743/memory.ld).
+RAM_SECTIONS = {".stack", ".data", ".bss", ".bss_axi"}
 # Symbols that must never be linked into a target image: the heap, exceptions, newlib stdio
 # and newlib's assert (which pulls stdio and the heap).
 FORBIDDEN_SYMBOLS = {"malloc", "_malloc_r", "free", "_free_r", "_sbrk", "_sbrk_r", "_Znwj",

@@ -2,7 +2,7 @@
 # handlers and the no-heap gate are each shown to fail the way they must; the budgets hold.
 
 set(firmware $<TARGET_FILE:wiper-firmware>)
-if(CMAKE_CROSSCOMPILING)
+if(WIPER_RUN_IN_QEMU)
   set(qemu ${WIPER_QEMU} ${WIPER_QEMU_ARGS})
   wiper_add_expect_test(firmware.self_check
     COMMAND ${qemu} -serial none -kernel ${firmware}
@@ -11,7 +11,7 @@ if(CMAKE_CROSSCOMPILING)
   wiper_add_expect_test(firmware.uart_output
     COMMAND ${qemu} -serial stdio -kernel ${firmware}
     EXIT 0 OUTPUT "wiper: serial port up")
-else()
+elseif(NOT CMAKE_CROSSCOMPILING)
   wiper_add_expect_test(firmware.self_check
     COMMAND ${firmware} EXIT 0 OUTPUT "on host" "self-check passed")
 endif()
@@ -41,29 +41,30 @@ endif()
 add_executable(harness_failure_probe harness_failure_probe.cpp)
 target_link_libraries(harness_failure_probe PRIVATE wiper_test_main wiper_warnings)
 wiper_image(harness_failure_probe)
-wiper_add_expect_test(platform.harness_reports_failures
-  COMMAND ${qemu} -serial none -kernel $<TARGET_FILE:harness_failure_probe>
-  EXIT 3
-  OUTPUT "ok   Probe.Passes" "FAIL Probe.FailingCheck\n[^\n]*CHECK\\(two == 3\\) failed"
-         "LONGS_EQUAL\\(2, 3\\)\n +expected <2> but was <3>" "FAIL Probe.FailingDoubles"
-         "\n1 passed, 3 failed\n")
-
 add_executable(hard_fault_probe hard_fault_probe.cpp)
 target_link_libraries(hard_fault_probe PRIVATE wiper_warnings)
 wiper_image(hard_fault_probe)
-wiper_add_expect_test(platform.hard_fault_is_reported
-  COMMAND ${qemu} -serial none -kernel $<TARGET_FILE:hard_fault_probe>
-  EXIT 101
-  OUTPUT "\\*\\*\\* HardFault" "CFSR  = 0x00010000"  # UFSR.UNDEFINSTR
-         "HFSR  = 0x40000000"  # FORCED: escalated from UsageFault
-         "PC    = 0x[0-9a-f]+")
-
 add_executable(assert_probe assert_probe.cpp)
 target_link_libraries(assert_probe PRIVATE wiper_algo wiper_warnings)
 wiper_image(assert_probe)
-wiper_add_expect_test(platform.assertion_is_reported
-  COMMAND ${qemu} -serial none -kernel $<TARGET_FILE:assert_probe>
-  EXIT 100 OUTPUT "assertion failed: two == 3" "assert_probe.cpp:[0-9]+")
+# On a board QEMU cannot run, the probes are built (and budget-checked) but not run.
+if(WIPER_RUN_IN_QEMU)
+  wiper_add_expect_test(platform.harness_reports_failures
+    COMMAND ${qemu} -serial none -kernel $<TARGET_FILE:harness_failure_probe>
+    EXIT 3
+    OUTPUT "ok   Probe.Passes" "FAIL Probe.FailingCheck\n[^\n]*CHECK\\(two == 3\\) failed"
+           "LONGS_EQUAL\\(2, 3\\)\n +expected <2> but was <3>" "FAIL Probe.FailingDoubles"
+           "\n1 passed, 3 failed\n")
+  wiper_add_expect_test(platform.hard_fault_is_reported
+    COMMAND ${qemu} -serial none -kernel $<TARGET_FILE:hard_fault_probe>
+    EXIT 101
+    OUTPUT "\\*\\*\\* HardFault" "CFSR  = 0x00010000"  # UFSR.UNDEFINSTR
+           "HFSR  = 0x40000000"  # FORCED: escalated from UsageFault
+           "PC    = 0x[0-9a-f]+")
+  wiper_add_expect_test(platform.assertion_is_reported
+    COMMAND ${qemu} -serial none -kernel $<TARGET_FILE:assert_probe>
+    EXIT 100 OUTPUT "assertion failed: two == 3" "assert_probe.cpp:[0-9]+")
+endif()
 
 # The no-heap gate must refuse an image that allocates. EXCLUDE_FROM_ALL: only this test
 # builds it, and the build is expected to fail at link time.
