@@ -5,11 +5,28 @@
 namespace {
 // Written only by the SysTick exception; a 32-bit aligned read is atomic on ARMv7-M.
 volatile std::uint32_t g_tick_count = 0;
+// The application's control tick, run in the SysTick exception (set before it matters), and
+// whether its last run overran: the next SysTick came due before it returned.
+void (*volatile g_tick_handler)(bool) = nullptr;
+bool g_overran = false;
 }  // namespace
 
 extern "C" void SysTick_Handler() {
   g_tick_count = g_tick_count + 1u;
+  if (auto* handler = g_tick_handler) {
+    handler(g_overran);
+    g_overran = (wiper::board::cortex_m::reg(wiper::board::cortex_m::kScbIcsr) &
+                 wiper::board::cortex_m::kIcsrPendStSet) != 0;
+  }
 }
+
+namespace wiper::board {
+
+void set_systick_handler(void (*handler)(bool previous_overran)) {
+  g_tick_handler = handler;
+}
+
+}  // namespace wiper::board
 
 namespace wiper::board {
 

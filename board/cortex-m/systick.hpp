@@ -6,6 +6,11 @@
 
 namespace wiper::board {
 
+/// Runs `handler` in the SysTick exception after each count (nullptr: none). The exception is
+/// above thread mode, so the handler preempts the main loop; it must not block. Its argument
+/// says whether its previous run overran (SysTick came due again before it returned).
+void set_systick_handler(void (*handler)(bool previous_overran));
+
 /// The control tick from the core's SysTick timer, clocked by the core clock.
 class SysTickSource final : public hal::TickSource {
  public:

@@ -1,4 +1,6 @@
+#include <poll.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstddef>
@@ -7,6 +9,7 @@
 
 #include "algo/assert.hpp"
 #include "board/board.hpp"
+#include "hal/mock/ram_flash.hpp"
 
 namespace wiper::board {
 namespace {
@@ -79,7 +82,27 @@ class LoopbackSerial final : public hal::ByteTransport {
   std::size_t count_ = 0;
 };
 
+/// The command port on the host: stdin (never waits: polled) and stdout.
+class StdioPort final : public hal::ByteTransport {
+ private:
+  std::size_t do_write(std::span<const std::byte> bytes) override {
+    const std::size_t written = std::fwrite(bytes.data(), 1, bytes.size(), stdout);
+    std::fflush(stdout);
+    return written;
+  }
+  std::size_t do_read(std::span<std::byte> out) override {
+    pollfd in{STDIN_FILENO, POLLIN, 0};
+    if (out.empty() || ::poll(&in, 1, 0) <= 0 || (in.revents & POLLIN) == 0) {
+      return 0;
+    }
+    const ssize_t n = ::read(STDIN_FILENO, out.data(), out.size());
+    return n > 0 ? static_cast<std::size_t>(n) : 0;
+  }
+};
+
 StdoutConsole g_console;
+StdioPort g_command_port;
+hal::mock::RamFlash<16, 4096> g_storage;  // records live as long as the process
 MonotonicTicks g_ticks;
 LoopbackSerial g_serial;
 
@@ -101,6 +124,16 @@ hal::TickSource& ticks() {
 }
 hal::ByteTransport& serial() {
   return g_serial;
+}
+hal::ByteTransport& command_port() {
+  return g_command_port;
+}
+hal::FlashStorage& storage() {
+  return g_storage;
+}
+void kick_watchdog() {}  // the operating system supervises a host process
+bool set_tick_handler(void (*)(bool)) {
+  return false;  // no tick interrupt: the caller polls ticks()
 }
 StackUsage stack_usage() {
   return {0, 0};

@@ -5,11 +5,17 @@
 #include "board/board.hpp"
 #include "board_config.hpp"
 #include "cmsdk_uart.hpp"
+#include "cmsdk_watchdog.hpp"
+#include "emulated_flash.hpp"
 #include "hal/console_stream.hpp"
 #include "semihosting.hpp"
 #include "semihosting_console.hpp"
 #include "startup.hpp"
 #include "systick.hpp"
+
+// The emulated flash's bounds (memory.ld).
+extern "C" std::byte __wiper_storage_start[];
+extern "C" std::byte __wiper_storage_end[];
 
 namespace wiper::board {
 namespace {
@@ -20,8 +26,14 @@ constexpr std::uint32_t kUartBaudDivisor = 217;  // 25 MHz / 217 = 115200 baud
 constinit SemihostingConsole g_console;
 constinit SysTickSource g_ticks;
 constinit CmsdkUart g_uart{config::kUart0Base};
+constinit CmsdkUart g_command_uart{config::kUart1Base};
+constinit CmsdkWatchdog g_watchdog{config::kWatchdogBase};
 
 constexpr BoardInfo kInfo{config::kName, config::kCpu, config::kFpu, config::kCoreHz};
+
+// QEMU's virtual clock follows the host's: a generous timeout, so a stalled CI host does not
+// reset a healthy board.
+constexpr std::uint32_t kWatchdogTimeoutMs = 1000;
 
 }  // namespace
 
@@ -31,6 +43,8 @@ void init() {
   WIPER_ASSERT(ticks_started);
   const bool uart_started = g_uart.start(kUartBaudDivisor);
   WIPER_ASSERT(uart_started);
+  const bool command_uart_started = g_command_uart.start(kUartBaudDivisor);
+  WIPER_ASSERT(command_uart_started);
 }
 
 const BoardInfo& info() {
@@ -44,6 +58,23 @@ hal::TickSource& ticks() {
 }
 hal::ByteTransport& serial() {
   return g_uart;
+}
+hal::ByteTransport& command_port() {
+  return g_command_uart;
+}
+hal::FlashStorage& storage() {
+  static EmulatedFlash flash(
+      std::span<std::byte>(__wiper_storage_start,
+                           static_cast<std::size_t>(__wiper_storage_end - __wiper_storage_start)),
+      config::kStorageSectorBytes);
+  return flash;
+}
+void kick_watchdog() {
+  g_watchdog.kick(config::kCoreHz / 1000u * kWatchdogTimeoutMs);
+}
+bool set_tick_handler(void (*handler)(bool)) {
+  set_systick_handler(handler);
+  return true;
 }
 StackUsage stack_usage() {
   return cortex_m::stack_usage();

@@ -149,6 +149,10 @@ hal::Console& console() {
 hal::TickSource& ticks() {
   return g_ticks;
 }
+bool set_tick_handler(void (*handler)(bool previous_overran)) {
+  set_systick_handler(handler);
+  return true;
+}
 hal::ByteTransport& serial() {
   return g_bus;
 }

@@ -50,6 +50,12 @@ hal::Console& console();
 /// The 1 kHz control tick.
 hal::TickSource& ticks();
 
+/// Runs `handler` from the tick interrupt at every tick, above the main loop (nullptr stops
+/// it); its argument says whether its previous run overran its period. False where the board
+/// has no tick interrupt (the host): the caller then polls ticks().wait_next() and runs the
+/// handler itself.
+bool set_tick_handler(void (*handler)(bool previous_overran));
+
 /// The serial port to the arm: the joint-torque bus (CMSDK UART0 on the MPS2 boards).
 hal::ByteTransport& serial();
 
