@@ -1,4 +1,5 @@
-# The application that runs on a board. For now: a banner and a power-on self-check.
+# The application that runs on a board: self-check, then teach → learn → plan → wipe driven by
+# the bench's commands (docs/commands.md).
 add_library(wiper_firmware_app STATIC
   self_check.cpp
   stored_data.cpp
@@ -13,4 +14,9 @@ target_link_libraries(wiper_firmware_app PUBLIC wiper_algo wiper_hal wiper_board
 add_executable(wiper-firmware main.cpp)
 target_compile_definitions(wiper-firmware PRIVATE WIPER_VERSION="${PROJECT_VERSION}")
 target_link_libraries(wiper-firmware PRIVATE wiper_firmware_app wiper_warnings)
+if(CMAKE_CROSSCOMPILING)
+  # Measured high-water mark 10 KiB or less (the banner prints it); 16 KiB keeps RAM + stack
+  # within the 96 KiB budget.
+  target_link_options(wiper-firmware PRIVATE -Wl,--defsym=WIPER_STACK_SIZE=16384)
+endif()
 wiper_image(wiper-firmware)

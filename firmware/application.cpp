@@ -182,6 +182,7 @@ void Application::control_tick(bool previous_overran) {
       last_tick_ = tick.value();
       tool_x_.store(last_tick_.tool_plane.x());
       tool_y_.store(last_tick_.tool_plane.y());
+      phase_.store(last_tick_.phase);
       const float limit = static_cast<float>(link.torque_limit_mnm) * 1e-3f;
       for (std::size_t j = 0; j < hal::bus::kJoints; ++j) {
         const float torque = last_tick_.torque(static_cast<Eigen::Index>(j));
@@ -193,6 +194,8 @@ void Application::control_tick(bool previous_overran) {
       }
       if (state_.load() == AppState::execute) {
         if (last_tick_.wrapped) {
+          wrap_time_us_.store(time_us_.load());
+          wrap_copy_.store(last_tick_.placement);
           periods_.fetch_add(1);
         }
         if (last_tick_.execution == ExecutionState::done) {
@@ -208,8 +211,8 @@ void Application::control_tick(bool previous_overran) {
       command.mode = hal::bus::CommandMode::torque_off;
     }
   }
-  (void)bus_->send(command, time_us_);
-  time_us_ += 1000;
+  (void)bus_->send(command, time_us_.load());
+  time_us_.fetch_add(1000);
   // After the command is out: Λ(q) changes slowly, so the damping follows every 10 ticks.
   if (controller_started_.load() && controller_.damping_due()) {
     (void)controller_.redesign_damping();
@@ -243,6 +246,14 @@ void Application::report_changes() {
   const Status error = request_error_.exchange(Status::ok);
   if (error != Status::ok) {
     out << "event error " << wiper::to_string(error) << "\n";
+  }
+  const std::uint32_t periods = periods_.load();
+  if (periods != reported_periods_) {
+    if (periods > reported_periods_) {
+      out << "event wrap periods=" << periods << " copy=" << wrap_copy_.load()
+          << " time_us=" << wrap_time_us_.load() << "\n";
+    }
+    reported_periods_ = periods;
   }
   const AppState now = state_.load();
   if (now != reported_state_) {
@@ -300,13 +311,12 @@ void Application::run_learning() {
 
 void Application::run_planning() {
   use_workspace(WorkspaceUse::planning);
-  Plan planned;
   const Point2<float> start(tool_x_.load(), tool_y_.load());
-  const Result<TablePlanReport> report =
-      workspace_.planner.plan(table_, primitive_, start, planned);
+  // The tick does not read the plan outside EXECUTE: the planner writes it in place (and
+  // only on success).
+  const Result<TablePlanReport> report = workspace_.planner.plan(table_, primitive_, start, plan_);
   hal::ConsoleStream out(*reply_port_);
   if (report.ok()) {
-    plan_ = planned;
     has_plan_ = true;
     const PlanMetrics& m = report->metrics;
     out << "event planned copies=" << plan_.copies.size()
@@ -352,6 +362,9 @@ void Application::handle(const ConsoleCommand& command) {
     command_save();
   } else if (verb == "erase") {
     command_erase();
+  } else if (verb == "exit") {
+    exit_requested_ = true;
+    hal::ConsoleStream(*reply_port_) << "ok exit\n";
   } else {
     reply_error(verb, Status::invalid_state, "unknown command (see docs/commands.md)");
   }
@@ -363,8 +376,9 @@ void Application::command_status() {
       << " link=" << hal::bus::to_string(link_state_.load()) << " ticks=" << counters_.ticks.load()
       << " overruns=" << counters_.overruns.load() << " missed=" << counters_.bus_missed.load()
       << " primitive=" << (has_primitive_ ? 1 : 0) << " plan=" << plan_.copies.size()
-      << " periods=" << periods_.load() << " tool=" << hal::Decimal{tool_x_.load(), 5} << ","
-      << hal::Decimal{tool_y_.load(), 5} << "\n";
+      << " periods=" << periods_.load() << " phase=" << hal::Decimal{phase_.load(), 4}
+      << " tool=" << hal::Decimal{tool_x_.load(), 5} << "," << hal::Decimal{tool_y_.load(), 5}
+      << " time_us=" << time_us_.load() << "\n";
 }
 
 void Application::command_teach() {

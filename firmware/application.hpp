@@ -38,7 +38,7 @@ const char* to_string(AppState state);
 class Application {
  public:
   using Controller = WipingController<float, kMaxKernels, kMaxCopies, kMaxVia>;
-  using Recorder = StrokeRecorder<1536, 10>;  ///< 15 s at 100 Hz (1 kHz averaged)
+  using Recorder = StrokeRecorder<1200, 10>;  ///< 12 s at 100 Hz (1 kHz averaged)
 
   struct Ports {
     hal::bus::FrameTransport* bus = nullptr;  ///< to the arm's joints
@@ -77,6 +77,9 @@ class Application {
   /// The last tick's result (EXECUTE's set-point, phase, braking; the measured tool point).
   const Controller::Tick& last_tick() const { return last_tick_; }
   std::uint32_t periods_completed() const { return periods_.load(); }
+  /// The bench sent `exit`: the main loop stops the tick and ends (QEMU exits; a real board
+  /// resets). The arm, no longer commanded, brakes by the bus's timeout rule.
+  bool exit_requested() const { return exit_requested_; }
 
  private:
   enum class Request : std::uint8_t { none, teach, stop_teaching, hold, execute, fault_reset };
@@ -124,16 +127,23 @@ class Application {
   std::atomic<AppState> state_{AppState::idle};
   std::atomic<Request> request_{Request::none};
   std::atomic<std::uint32_t> periods_{0};
+  // The last phase wrap in EXECUTE, for `event wrap` (the bench cuts the measured motion into
+  // strokes by it): the tick's bus time and the copy that ended.
+  std::atomic<std::uint32_t> wrap_time_us_{0};
+  std::atomic<std::uint16_t> wrap_copy_{0};
+  std::uint32_t reported_periods_ = 0;
   std::atomic<bool> controller_started_{false};
   std::atomic<hal::bus::LinkState> link_state_{hal::bus::LinkState::init};
   std::atomic<Status> request_error_{Status::ok};
   std::atomic<float> tool_x_{0.0f};
   std::atomic<float> tool_y_{0.0f};
+  std::atomic<float> phase_{0.0f};
   bool setpoint_synced_ = false;
   AppState reported_state_ = AppState::idle;
   std::uint32_t consecutive_overruns_ = 0;
-  std::uint32_t time_us_ = 0;
+  std::atomic<std::uint32_t> time_us_{0};  ///< the bus clock: 1000 per tick
   bool hold_requested_ = false;
+  bool exit_requested_ = false;
   bool fault_reset_ = false;
 
   Workspace workspace_;

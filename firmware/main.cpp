@@ -1,8 +1,23 @@
-// wiper firmware entry point: bring the board up, greet, self-check.
+// wiper firmware entry point: bring the board up, self-check, then run the application — the
+// control tick in the board's tick interrupt, the background (commands, learning, planning) in
+// the main loop — until the bench sends `exit`.
 
+#include "application.hpp"
 #include "board/board.hpp"
+#include "hal/bus/cobs_frame_transport.hpp"
 #include "hal/console_stream.hpp"
 #include "self_check.hpp"
+
+namespace {
+
+wiper::firmware::Application g_application;
+
+void control_tick(bool previous_overran) {
+  g_application.control_tick(previous_overran);
+  wiper::board::kick_watchdog();
+}
+
+}  // namespace
 
 int main() {
   using namespace wiper;
@@ -12,12 +27,49 @@ int main() {
   out << "wiper " << WIPER_VERSION << " on " << info.name << " (" << info.cpu << ", FPU "
       << info.fpu << ")\n";
 
-  const bool passed = firmware::run_self_check(board::console(), board::ticks(), board::serial());
+  if (!firmware::run_self_check(board::console(), board::ticks(), board::serial())) {
+    board::console().flush();
+    return 1;
+  }
+
+  // The bus: COBS-framed JTB v1 on the serial port (docs/bus-protocol.md).
+  static hal::bus::CobsFrameTransport bus(board::serial());
+  firmware::Application::Ports ports;
+  ports.bus = &bus;
+  ports.commands = &board::command_port();
+  ports.storage = &board::storage();
+  const Status started = g_application.init(ports);
+  if (started != Status::ok) {
+    out << "application: " << to_string(started) << "\n";
+    board::console().flush();
+    return 1;
+  }
+  out << "application: ready (commands on the command port, docs/commands.md)\n";
+  board::console().flush();
+
+  if (board::set_tick_handler(&control_tick)) {
+    while (!g_application.exit_requested()) {
+      g_application.background();
+    }
+    (void)board::set_tick_handler(nullptr);
+  } else {
+    bool overran = false;
+    std::uint32_t last = board::ticks().now();
+    while (!g_application.exit_requested()) {
+      const std::uint32_t now = board::ticks().wait_next();
+      overran = now - last > 1;
+      last = now;
+      control_tick(overran);
+      g_application.background();
+    }
+  }
 
   const board::StackUsage stack = board::stack_usage();
   if (stack.size_bytes > 0) {
     out << "stack: " << stack.used_bytes << " of " << stack.size_bytes << " bytes used\n";
   }
+  out << "application: " << g_application.counters().ticks.load() << " ticks, "
+      << g_application.counters().overruns.load() << " overruns\n";
   board::console().flush();
-  return passed ? 0 : 1;
+  return 0;
 }

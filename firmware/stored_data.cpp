@@ -153,35 +153,45 @@ Status decode(std::span<const std::byte> payload, Plan& out) {
   if (copies == 0) {
     return Status::empty_input;
   }
-  Plan decoded;
-  std::size_t next_via = 0;  // the waypoints are listed copy by copy, in order
-  for (std::size_t i = 0; i < copies; ++i) {
-    ExecutionCopy<float> copy;
-    copy.anchor = read_point(r);
-    copy.rotation_rad = r.f32();
-    copy.scale = r.f32();
-    copy.first_via = r.u16();
-    copy.via_count = r.u16();
-    if (!finite(copy.anchor) || !is_finite(copy.rotation_rad) || !is_finite(copy.scale)) {
-      return Status::non_finite_input;
+  // Two passes, so that no plan-sized copy sits on the stack: check everything, then write.
+  for (const bool write : {false, true}) {
+    hal::LittleEndianReader fields(payload, kPlanHeaderBytes);
+    if (write) {
+      out.copies.clear();
+      out.via.clear();
     }
-    if (!(copy.scale > 0.0f) || copy.first_via != next_via || copy.via_count > via - next_via) {
-      return Status::out_of_range;
+    std::size_t next_via = 0;  // the waypoints are listed copy by copy, in order
+    for (std::size_t i = 0; i < copies; ++i) {
+      ExecutionCopy<float> copy;
+      copy.anchor = read_point(fields);
+      copy.rotation_rad = fields.f32();
+      copy.scale = fields.f32();
+      copy.first_via = fields.u16();
+      copy.via_count = fields.u16();
+      if (!finite(copy.anchor) || !is_finite(copy.rotation_rad) || !is_finite(copy.scale)) {
+        return Status::non_finite_input;
+      }
+      if (!(copy.scale > 0.0f) || copy.first_via != next_via || copy.via_count > via - next_via) {
+        return Status::out_of_range;
+      }
+      next_via += copy.via_count;
+      if (write) {
+        (void)out.copies.push_back(copy);
+      }
     }
-    next_via += copy.via_count;
-    WIPER_TRY(decoded.copies.push_back(copy));
-  }
-  if (next_via != via) {
-    return Status::degenerate_input;
-  }
-  for (std::size_t i = 0; i < via; ++i) {
-    const Point2<float> p = read_point(r);
-    if (!finite(p)) {
-      return Status::non_finite_input;
+    if (next_via != via) {
+      return Status::degenerate_input;
     }
-    WIPER_TRY(decoded.via.push_back(p));
+    for (std::size_t i = 0; i < via; ++i) {
+      const Point2<float> p = read_point(fields);
+      if (!finite(p)) {
+        return Status::non_finite_input;
+      }
+      if (write) {
+        (void)out.via.push_back(p);
+      }
+    }
   }
-  out = decoded;
   return Status::ok;
 }
 

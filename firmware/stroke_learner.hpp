@@ -20,14 +20,14 @@ struct LearnReport {
 
 /// LEARN (§II): one period cut out of the demonstration and averaged (PeriodExtractor), a
 /// kernel model fitted per axis (Eq. (6), KernelFit), and the stroke's convex footprint,
-/// simplified for the planner. Every buffer is a member (about 50 KiB): one static learner,
+/// simplified for the planner. Every buffer is a member (about 40 KiB): one static learner,
 /// run from the background, never inside the control tick.
 class StrokeLearner {
  public:
-  static constexpr std::size_t kMaxGrid = 1024;     ///< resampled points: 20 s at 50 Hz
+  static constexpr std::size_t kMaxGrid = 640;      ///< resampled points: 12.8 s at 50 Hz
   static constexpr std::size_t kCyclePoints = 200;  ///< phases of the averaged period
   static constexpr double kGridRateHz = 50.0;
-  static constexpr std::size_t kFootprintSamples = 400;  ///< phases the hull is taken over
+  static constexpr std::size_t kFootprintSamples = 256;  ///< phases the hull is taken over
 
   /// `t`, `x`, `y`: the recording (the recorder's, time-ordered, table plane metres).
   /// `kernels` per axis, 1 … kMaxKernels. The extractor's and the fit's errors pass through

@@ -50,7 +50,6 @@ Result<TablePlanReport> TablePlanner::plan(const TableRequest& table, const Prim
       stroke_m = std::fmax(stroke_m, (a - b).norm());
     }
   }
-  stroke_m += 2.0f * table.tool_radius_m;
   RegionOptions<float> region_options;
   region_options.cells_along_longer_side =
       cells_along_longer_side(high.x() - low.x(), high.y() - low.y(), stroke_m);
@@ -62,7 +61,6 @@ Result<TablePlanReport> TablePlanner::plan(const TableRequest& table, const Prim
       table.outline.span(),
       std::span<const std::span<const Point2<float>>>(keep_outs.data(), table.keep_outs.size()),
       region_options, region_));
-  WIPER_TRY(grow_.compute(primitive.hull.span(), table.tool_radius_m, footprint_));
 
   PlannerOptions<float> options;
   options.sprites.rotations = 12;  // 12 × 3 sprites: the board's sprite capacity
@@ -72,12 +70,13 @@ Result<TablePlanReport> TablePlanner::plan(const TableRequest& table, const Prim
   options.search.seed = table.seed;
   options.search.iterations = table.iterations;
   options.search.coverage_target = static_cast<double>(table.coverage);
-  options.tool_radius_m = table.tool_radius_m;
   options.has_start = true;
   options.start = start;
-  WIPER_TRY(planner_.plan(region_, footprint_.span(), primitive.anchor(), options, result_));
+  WIPER_TRY(planner_.plan(region_, primitive.hull.span(), primitive.anchor(), options, result_));
 
-  Plan plan;
+  // Nothing below can fail (the capacities are the plan's): `out` is written only now.
+  static_assert(Capacity::copies == kMaxCopies && Capacity::via == kMaxVia);
+  out.copies.clear();
   for (const PlannedCopy<float>& copy : result_.copies) {
     ExecutionCopy<float> execution;
     execution.anchor = copy.anchor;
@@ -85,10 +84,9 @@ Result<TablePlanReport> TablePlanner::plan(const TableRequest& table, const Prim
     execution.scale = copy.scale;
     execution.first_via = copy.first_via;
     execution.via_count = copy.via_count;
-    WIPER_TRY(plan.copies.push_back(execution));
+    (void)out.copies.push_back(execution);
   }
-  WIPER_TRY(plan.via.assign(result_.via.span()));
-  out = plan;
+  (void)out.via.assign(result_.via.span());
   const GridGeometry<float>& grid = region_.grid();
   return TablePlanReport{result_.metrics, grid.columns, grid.rows, grid.cell_m};
 }

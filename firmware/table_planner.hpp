@@ -3,7 +3,6 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "algo/footprint.hpp"
 #include "algo/wiping_planner.hpp"
 #include "stored_data.hpp"
 
@@ -12,11 +11,9 @@ namespace wiper::firmware {
 inline constexpr std::size_t kMaxOutlineVertices = 16;
 inline constexpr std::size_t kMaxKeepOuts = 2;
 inline constexpr std::size_t kMaxKeepOutVertices = 16;
-/// The board's raster: at most this many cells (a 1.2 m × 0.8 m table at 3 cm), so that the
+/// The board's raster: at most this many cells (a 1.2 m × 0.8 m table at 3.3 cm), so that the
 /// planner fits the board's RAM beside the controller (docs/firmware.md, "Memory").
-inline constexpr std::size_t kMaxCells = 1200;
-/// The footprint after growing by the tool radius (arcs add vertices).
-inline constexpr std::size_t kMaxFootprintVertices = 64;
+inline constexpr std::size_t kMaxCells = 1000;
 
 /// A table to plan, as the bench sends it (table-plane metres).
 struct TableRequest {
@@ -26,7 +23,6 @@ struct TableRequest {
   std::uint32_t seed = 1;
   std::uint32_t iterations = 300000;
   float coverage = 0.995f;
-  float tool_radius_m = 0.0f;
 };
 
 struct TablePlanReport {
@@ -36,13 +32,14 @@ struct TablePlanReport {
   float cell_m = 0.0f;
 };
 
-/// PLAN (§III-A/B) on the board: the region rastered within kMaxCells, the stroke's footprint
-/// grown by the tool radius, the planner's layout, routes and order, copied into a Plan. Every
-/// buffer is a member (about 70 KiB): one static planner, run from the background.
+/// PLAN (§III-A/B) on the board: the region rastered within kMaxCells, the planner's layout,
+/// routes and order for the stroke's footprint (the tool point's hull over one period, as in
+/// the paper; `wipe plan` on the host can grow it by a tool radius), copied into a Plan. Every
+/// buffer is a member (about 60 KiB): one static planner, run from the background.
 class TablePlanner {
  public:
   using Capacity = PlannerCapacity<kMaxCells, kMaxCopies, kMaxOutlineVertices, kMaxKeepOuts,
-                                   kMaxFootprintVertices, 16, 36, kMaxVia, 512>;
+                                   kMaxHullVertices, 16, 36, kMaxVia, 256>;
   using Planner = WipingPlanner<float, Capacity>;
 
   /// The region's and the planner's errors pass through (the region's polygon errors,
@@ -57,12 +54,9 @@ class TablePlanner {
   static constexpr float kMaxScale = 1.3f;  ///< the paper's s ∈ [0.9, 1.3]
 
  private:
-  using GrownFootprint = Footprint<float, kMaxFootprintVertices>;
   Planner::RegionType region_;
   Planner planner_;
   Planner::Plan result_;
-  GrownFootprint grow_;
-  GrownFootprint::Vertices footprint_;
 };
 
 }  // namespace wiper::firmware

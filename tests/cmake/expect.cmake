@@ -2,12 +2,15 @@
 # fails in a specific way (a failing harness, a HardFault, a link refused by the no-heap gate).
 #
 #   cmake -DCOMMAND="prog|arg1|arg2" -DEXPECT_EXIT=<n|nonzero> -DEXPECT_OUTPUT_1=<regex>
-#         [-DEXPECT_OUTPUT_2=<regex> ...] -P expect.cmake
+#         [-DEXPECT_OUTPUT_2=<regex> ...] [-DINPUT=<file for stdin>] -P expect.cmake
 #
 # COMMAND's arguments are separated by '|' (a ';' would be split by ctest first).
 
 string(REPLACE "|" ";" command "${COMMAND}")
-execute_process(COMMAND ${command} RESULT_VARIABLE exit_code OUTPUT_VARIABLE output
+if(DEFINED INPUT)
+  set(input INPUT_FILE ${INPUT})
+endif()
+execute_process(COMMAND ${command} ${input} RESULT_VARIABLE exit_code OUTPUT_VARIABLE output
                 ERROR_VARIABLE output TIMEOUT 300)
 message("${output}")
 

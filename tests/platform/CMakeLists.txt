@@ -2,18 +2,24 @@
 # handlers and the no-heap gate are each shown to fail the way they must; the budgets hold.
 
 set(firmware $<TARGET_FILE:wiper-firmware>)
+# The firmware runs its application after the self-check until the command port says `exit`:
+# the commands come from a file on stdin (QEMU: wired to UART1, the command port).
+set(exit_commands ${CMAKE_CURRENT_SOURCE_DIR}/exit_commands.txt)
 if(WIPER_RUN_IN_QEMU)
   set(qemu ${WIPER_QEMU} ${WIPER_QEMU_ARGS})
   wiper_add_expect_test(firmware.self_check
-    COMMAND ${qemu} -serial none -kernel ${firmware}
-    EXIT 0 OUTPUT "on ${WIPER_BOARD}" "self-check passed" "stack: [0-9]+ of [0-9]+ bytes used")
+    COMMAND ${qemu} -serial none -serial stdio -kernel ${firmware} INPUT ${exit_commands}
+    EXIT 0 OUTPUT "on ${WIPER_BOARD}" "self-check passed" "application: ready"
+                  "ok status state=idle" "ok exit" "stack: [0-9]+ of [0-9]+ bytes used")
   # The UART driver, seen from outside: QEMU's UART0 is wired to stdout here.
   wiper_add_expect_test(firmware.uart_output
-    COMMAND ${qemu} -serial stdio -kernel ${firmware}
+    COMMAND ${qemu} -serial file:/dev/stdout -serial stdio -kernel ${firmware}
+            INPUT ${exit_commands}
     EXIT 0 OUTPUT "wiper: serial port up")
 elseif(NOT CMAKE_CROSSCOMPILING)
   wiper_add_expect_test(firmware.self_check
-    COMMAND ${firmware} EXIT 0 OUTPUT "on host" "self-check passed")
+    COMMAND ${firmware} INPUT ${exit_commands}
+    EXIT 0 OUTPUT "on host" "self-check passed" "ok status state=idle" "ok exit")
 endif()
 
 if(NOT CMAKE_CROSSCOMPILING)
