@@ -6,6 +6,7 @@ add_library(wiper_tool_support STATIC
   common/csv_table.cpp
   common/output_file.cpp
   common/json_input.cpp
+  common/swept_coverage.cpp
   common/host_assert.cpp)
 target_include_directories(wiper_tool_support PUBLIC common)
 target_link_libraries(wiper_tool_support PUBLIC wiper_algo nlohmann_json::nlohmann_json

@@ -2,28 +2,116 @@
 // (hal/mock) answering a board whose UART is on the other end of a pseudo-terminal (firmware in
 // QEMU). Lock-step: one joint cycle per command frame received, so the pacing is the board's.
 // Ends after --cycles cycles or when no command came for --idle-timeout-ms; prints one JSON
-// line. Exit status: 0 served, 1 could not open the device, 2 usage.
+// line. Exit status: 0 served, 1 could not open the device or a bad bench line, 2 usage.
 //
-//   arm_sim --tty /dev/pts/N [--cycles N] [--idle-timeout-ms T]
+//   arm_sim --tty /dev/pts/N [--plant joints|lwr4] [--cycles N] [--idle-timeout-ms T]
+//
+// --plant joints (default): seven independent joints. --plant lwr4: the rigid-body KUKA LWR4
+// over the firmware's default table (docs/commands.md), the tool hovering 5 cm over the
+// table's origin; a scripted person at the bench takes lines on stdin (BenchPerson: demo,
+// push, measure, stroke-end, report) and answers on stdout, one line each.
+
+#include <poll.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <exception>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "algo/arm_models.hpp"
+#include "algo/impedance_parameters.hpp"
+#include "algo/inverse_kinematics.hpp"
+#include "bench_person.hpp"
 #include "command_line.hpp"
 #include "hal/bus/cobs_frame_transport.hpp"
+#include "hal/mock/bench_loop.hpp"
+#include "hal/mock/simulated_arm.hpp"
 #include "hal/mock/simulated_joints.hpp"
 #include "pty_transport.hpp"
+
+namespace {
+
+using wiper::hal::mock::SimulatedArm;
+using V3 = Eigen::Vector3d;
+constexpr double kDt = 0.001;
+
+// The firmware's default table frame (firmware/application.cpp, docs/commands.md).
+const V3 kTableOrigin(0.58, 0.0, 0.25);
+wiper::TableFrame<double> default_table() {
+  return wiper::TableFrame<double>::create(kTableOrigin, V3::UnitZ(), V3(0.0, -1.0, 0.0)).value();
+}
+
+SimulatedArm make_lwr4() {
+  using wiper::tools::InputError;
+  auto dynamics = SimulatedArm::Dynamics::create(wiper::arm_models::kuka_lwr4<double>(),
+                                                 wiper::arm_models::kuka_lwr4_inertia<double>());
+  if (!dynamics.ok() ||
+      dynamics->set_rotor_inertia(wiper::arm_models::drive_rotor_inertia<double>()) !=
+          wiper::Status::ok) {
+    throw InputError("the LWR4 model");
+  }
+  wiper::InverseKinematics<double, 7> ik;
+  ik.tool_length_m = wiper::ImpedanceParameters<double>{}.tool_length_m;
+  SimulatedArm::Vector seed;
+  seed << 0.0, -0.7, 0.0, 1.6, 0.0, -0.8, 0.0;  // elbow up, tool down
+  SimulatedArm::Vector q;
+  const wiper::TableFrame<double> table = default_table();
+  const Eigen::Matrix3d seed_rotation = dynamics->chain().forward(seed).topLeftCorner<3, 3>();
+  if (ik.solve(dynamics->chain(), table.to_world(0.0, 0.0, 0.05),
+               table.tool_rotation_near(seed_rotation), seed, q) != wiper::Status::ok) {
+    throw InputError("no start posture over the table");
+  }
+  auto arm = SimulatedArm::create(dynamics.value(), table.origin(), table.normal(), {}, q);
+  if (!arm.ok()) {
+    throw InputError("the simulated arm");
+  }
+  return arm.value();
+}
+
+// Lines from stdin without blocking (the bench's script).
+class StdinLines {
+ public:
+  bool next(std::string& line) {
+    pollfd in{STDIN_FILENO, POLLIN, 0};
+    while (!closed_ && ::poll(&in, 1, 0) > 0 && (in.revents & (POLLIN | POLLHUP)) != 0) {
+      char buffer[256];
+      const ssize_t n = ::read(STDIN_FILENO, buffer, sizeof buffer);
+      if (n <= 0) {
+        closed_ = true;
+        break;
+      }
+      pending_.append(buffer, static_cast<std::size_t>(n));
+    }
+    const std::size_t end = pending_.find('\n');
+    if (end == std::string::npos) {
+      return false;
+    }
+    line = pending_.substr(0, end);
+    pending_.erase(0, end + 1);
+    return true;
+  }
+
+ private:
+  std::string pending_;
+  bool closed_ = false;
+};
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using wiper::tools::CommandLine;
   try {
     const CommandLine options(std::vector<std::string>(argv + 1, argv + argc),
-                              {"tty", "cycles", "idle-timeout-ms"});
+                              {"tty", "plant", "cycles", "idle-timeout-ms"});
     const std::string tty = options.required_text("tty");
+    const std::string plant_name = options.text("plant").value_or("joints");
+    if (plant_name != "joints" && plant_name != "lwr4") {
+      throw wiper::tools::UsageError("--plant must be joints or lwr4, got '" + plant_name + "'");
+    }
     const long cycles = options.integer("cycles", 1000000000L, 1, 1000000000L);
     const long idle_ms = options.integer("idle-timeout-ms", 5000, 1, 3600000);
     wiper::board::PtyTransport line(tty);
@@ -31,14 +119,40 @@ int main(int argc, char** argv) {
       throw wiper::tools::InputError("cannot open '" + tty + "'");
     }
     wiper::hal::bus::CobsFrameTransport frames(line, 100000);
-    wiper::hal::mock::IndependentJoints plant;
-    wiper::hal::mock::SimulatedJoints joints(frames, plant, {});
+    const bool arm_plant = plant_name == "lwr4";
+    wiper::hal::mock::IndependentJoints independent;
+    std::unique_ptr<SimulatedArm> arm;
+    std::unique_ptr<wiper::tools::BenchPerson> person;
+    if (arm_plant) {
+      arm = std::make_unique<SimulatedArm>(make_lwr4());
+      person = std::make_unique<wiper::tools::BenchPerson>(default_table(), kDt);
+    }
+    wiper::hal::mock::JointPlant& plant =
+        arm ? static_cast<wiper::hal::mock::JointPlant&>(*arm) : independent;
+    wiper::hal::mock::SimulatedJoints joints(frames, plant,
+                                             arm_plant
+                                                 ? wiper::hal::mock::BenchLoop::arm_joints()
+                                                 : wiper::hal::mock::SimulatedJoints::Parameters{});
+    StdinLines script;
     long served = 0;
     auto last = std::chrono::steady_clock::now();
     while (served < cycles) {
+      if (person) {
+        std::string request;
+        while (script.next(request)) {
+          std::cout << person->command(request, *arm) << std::endl;
+        }
+        arm->set_external_force(person->force(static_cast<double>(served) * kDt, *arm));
+      }
       if (joints.step_when_commanded()) {
         ++served;
         last = std::chrono::steady_clock::now();
+        if (person) {
+          person->observe(*arm, joints.command_time_us());
+          for (const std::string& event : person->take_events()) {
+            std::cout << event << std::endl;
+          }
+        }
       } else if (std::chrono::steady_clock::now() - last > std::chrono::milliseconds(idle_ms)) {
         break;
       }
@@ -52,12 +166,14 @@ int main(int argc, char** argv) {
                                     {"lost", c.lost},
                                     {"session", c.session},
                                     {"bad_stuffing", frames.counters().bad_stuffing},
-                                    {"position_rad_0", joints.position_rad()[0]}};
-    std::cout << summary.dump() << '\n';
+                                    {"position_rad_0", joints.position_rad()[0]},
+                                    {"joint_fault", static_cast<int>(joints.fault())}};
+    std::cout << summary.dump() << std::endl;
     return 0;
   } catch (const wiper::tools::UsageError& error) {
     std::cerr << "arm_sim: " << error.what()
-              << "\nusage: arm_sim --tty /dev/pts/N [--cycles N] [--idle-timeout-ms T]\n";
+              << "\nusage: arm_sim --tty /dev/pts/N [--plant joints|lwr4] [--cycles N] "
+                 "[--idle-timeout-ms T]\n";
     return 2;
   } catch (const std::exception& error) {
     std::cerr << "arm_sim: " << error.what() << '\n';

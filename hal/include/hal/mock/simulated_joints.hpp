@@ -93,6 +93,8 @@ class SimulatedJoints {
   bool braked() const { return braked_; }
   bool damping() const { return damping_; }
   const bus::ReceiveCounters& counters() const { return receiver_.counters(); }
+  /// The board's clock in the last command accepted (its 1 ms tick count × 1000 on the board).
+  std::uint32_t command_time_us() const { return command_.header.time_us; }
 
  private:
   bool take(std::span<const std::byte> bytes) {
