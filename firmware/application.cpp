@@ -99,7 +99,8 @@ void Application::control_tick(bool previous_overran) {
   } else {
     consecutive_overruns_ = 0;
   }
-  const bool answered = bus_->receive(joints_) == hal::bus::Reception::accepted;
+  const bool answered = answer_pending_ || bus_->receive(joints_) == hal::bus::Reception::accepted;
+  answer_pending_ = false;
   if (!answered) {
     counters_.bus_missed.fetch_add(1);
   }
@@ -217,6 +218,24 @@ void Application::control_tick(bool previous_overran) {
   if (controller_started_.load() && controller_.damping_due()) {
     (void)controller_.redesign_damping();
   }
+}
+
+bool Application::background_pending() {
+  const AppState now = state_.load();
+  return now == AppState::learn || now == AppState::plan || reader_->has_pending() ||
+         request_error_.load() != Status::ok || now != reported_state_ ||
+         periods_.load() != reported_periods_;
+}
+
+bool Application::poll_answer() {
+  if (!answer_pending_) {
+    hal::bus::JointState state;
+    if (bus_->receive(state) == hal::bus::Reception::accepted) {
+      joints_ = state;
+      answer_pending_ = true;
+    }
+  }
+  return answer_pending_;
 }
 
 Status Application::start_execution() {
@@ -362,6 +381,15 @@ void Application::handle(const ConsoleCommand& command) {
     command_save();
   } else if (verb == "erase") {
     command_erase();
+  } else if (verb == "pace") {
+    const bool lockstep = command.count == 1 && command.arguments[0] == "lockstep";
+    if (!lockstep && !(command.count == 1 && command.arguments[0] == "interrupt")) {
+      reply_error("pace", Status::degenerate_input, "pace lockstep|interrupt");
+    } else {
+      lockstep_.store(lockstep);
+      hal::ConsoleStream(*reply_port_)
+          << "ok pace " << (lockstep ? "lockstep" : "interrupt") << "\n";
+    }
   } else if (verb == "exit") {
     exit_requested_ = true;
     hal::ConsoleStream(*reply_port_) << "ok exit\n";

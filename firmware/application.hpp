@@ -77,6 +77,14 @@ class Application {
   /// The last tick's result (EXECUTE's set-point, phase, braking; the measured tool point).
   const Controller::Tick& last_tick() const { return last_tick_; }
   std::uint32_t periods_completed() const { return periods_.load(); }
+  /// Lock-step pacing (`pace lockstep`, for a simulated arm, docs/firmware.md): the main loop
+  /// runs a tick when the arm's answer to the last command has arrived, instead of the tick
+  /// interrupt. poll_answer() receives it (true once it is in; the next tick uses it).
+  bool lockstep() const { return lockstep_.load(); }
+  /// Whether background() has work now (a long job, or command bytes waiting).
+  bool background_pending();
+  bool poll_answer();
+
   /// The bench sent `exit`: the main loop stops the tick and ends (QEMU exits; a real board
   /// resets). The arm, no longer commanded, brakes by the bus's timeout rule.
   bool exit_requested() const { return exit_requested_; }
@@ -144,6 +152,8 @@ class Application {
   std::atomic<std::uint32_t> time_us_{0};  ///< the bus clock: 1000 per tick
   bool hold_requested_ = false;
   bool exit_requested_ = false;
+  bool answer_pending_ = false;
+  std::atomic<bool> lockstep_{false};
   bool fault_reset_ = false;
 
   Workspace workspace_;

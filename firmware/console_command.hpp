@@ -35,6 +35,8 @@ class CommandReader {
   /// ok and `out` filled when a whole non-empty line has arrived; empty_input when none has
   /// (yet); over_capacity for a line that was too long or had too many arguments.
   Status poll(ConsoleCommand& out);
+  /// Bytes already taken from the port and not yet used (a poll() may finish a line from them).
+  bool has_pending() const { return consumed_ < pending_; }
 
  private:
   hal::ByteTransport& port_;

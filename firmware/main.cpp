@@ -17,6 +17,30 @@ void control_tick(bool previous_overran) {
   wiper::board::kick_watchdog();
 }
 
+// Under lock-step pacing the tick interrupt only keeps the watchdog fed: the main loop ticks.
+void watchdog_only(bool /*previous_overran*/) {
+  wiper::board::kick_watchdog();
+}
+
+// Lock-step: a tick once the arm has answered the last command (or after 20 ms of silence, so
+// the link still steps without an arm), then one piece of background work. A long job (learn,
+// plan) holds the next tick back: the simulated arm's time stands still meanwhile.
+void run_lockstep(bool& interrupt_paced) {
+  constexpr std::uint64_t kSilenceNs = 20'000'000;
+  std::uint64_t last_tick_ns = wiper::board::now_ns();
+  while (g_application.lockstep() && !g_application.exit_requested()) {
+    const bool answered = g_application.poll_answer();
+    if (answered || wiper::board::now_ns() - last_tick_ns > kSilenceNs) {
+      g_application.control_tick(false);
+      last_tick_ns = wiper::board::now_ns();
+    } else if (!g_application.background_pending()) {
+      wiper::board::wait_for_interrupt();  // a received byte or the tick wakes it
+    }
+    g_application.background();
+  }
+  interrupt_paced = wiper::board::set_tick_handler(&control_tick);
+}
+
 }  // namespace
 
 int main() {
@@ -47,8 +71,14 @@ int main() {
   out << "application: ready (commands on the command port, docs/commands.md)\n";
   board::console().flush();
 
-  if (board::set_tick_handler(&control_tick)) {
+  bool interrupt_paced = board::set_tick_handler(&control_tick);
+  if (interrupt_paced) {
     while (!g_application.exit_requested()) {
+      if (g_application.lockstep()) {
+        (void)board::set_tick_handler(&watchdog_only);
+        run_lockstep(interrupt_paced);
+        continue;
+      }
       g_application.background();
     }
     (void)board::set_tick_handler(nullptr);

@@ -16,7 +16,7 @@ namespace wiper::firmware {
 inline constexpr std::size_t kMaxKernels = 25;       ///< per axis (the paper's N)
 inline constexpr std::size_t kMaxHullVertices = 48;  ///< the stroke's simplified footprint
 inline constexpr std::size_t kMaxCopies = 48;
-inline constexpr std::size_t kMaxVia = 256;  ///< transition waypoints of the whole plan
+inline constexpr std::size_t kMaxVia = 192;  ///< transition waypoints of the whole plan
 
 using Model = KernelModel<float, kMaxKernels>;
 

@@ -13,6 +13,9 @@ constexpr std::uint32_t kStateRxFull = 1u << 1;
 constexpr std::uint32_t kStateRxOverrun = 1u << 3;
 constexpr std::uint32_t kCtrlTxEnable = 1u << 0;
 constexpr std::uint32_t kCtrlRxEnable = 1u << 1;
+constexpr std::uintptr_t kIntStatus = 0x0C;  // write-one-to-clear
+constexpr std::uint32_t kCtrlRxInterruptEnable = 1u << 3;
+constexpr std::uint32_t kIntRx = 1u << 1;
 constexpr std::uint32_t kMinimumBaudDivisor = 16;
 
 }  // namespace
@@ -38,7 +41,37 @@ std::size_t CmsdkUart::do_write(std::span<const std::byte> bytes) {
   return written;
 }
 
+void CmsdkUart::use_receive_interrupt() {
+  interrupt_driven_ = true;
+  reg(kCtrl) = reg(kCtrl) | kCtrlRxInterruptEnable;
+}
+
+void CmsdkUart::on_receive_interrupt() {
+  reg(kIntStatus) = kIntRx;
+  while ((reg(kState) & kStateRxFull) != 0) {
+    const auto byte = static_cast<std::byte>(reg(kData) & 0xFFu);
+    const std::uint32_t head = ring_head_;
+    if (head - ring_tail_ < kRingBytes) {
+      ring_[head % kRingBytes] = byte;
+      ring_head_ = head + 1;
+    } else {
+      ++rx_overruns_;
+    }
+  }
+}
+
 std::size_t CmsdkUart::do_read(std::span<std::byte> buffer) {
+  if (interrupt_driven_) {
+    std::size_t count = 0;
+    std::uint32_t tail = ring_tail_;
+    const std::uint32_t head = ring_head_;
+    while (count < buffer.size() && tail != head) {
+      buffer[count++] = ring_[tail % kRingBytes];
+      ++tail;
+    }
+    ring_tail_ = tail;
+    return count;
+  }
   const std::uint32_t state = reg(kState);
   if ((state & kStateRxOverrun) != 0) {
     ++rx_overruns_;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -21,6 +22,14 @@ class CmsdkUart final : public hal::ByteTransport {
   /// Bytes a sender overran (RX overrun) since start; the UART has no room to keep them.
   std::uint32_t rx_overruns() const { return rx_overruns_; }
 
+  /// From now on received bytes are taken by on_receive_interrupt() (the board wires the
+  /// UART's RX interrupt to it) into a ring that read() empties: the one-byte data register
+  /// no longer limits a read to what arrived since the last one.
+  void use_receive_interrupt();
+  /// The RX interrupt: moves every received byte into the ring (dropping, and counting as
+  /// overruns, what does not fit).
+  void on_receive_interrupt();
+
  private:
   std::size_t do_write(std::span<const std::byte> bytes) override;
   std::size_t do_read(std::span<std::byte> buffer) override;
@@ -31,6 +40,13 @@ class CmsdkUart final : public hal::ByteTransport {
 
   std::uintptr_t base_;
   std::uint32_t rx_overruns_ = 0;
+  // Single producer (the interrupt) and single consumer (read()): each index is written by
+  // one side only, and a 32-bit store is atomic on ARMv7-M.
+  static constexpr std::uint32_t kRingBytes = 512;  ///< three state frames
+  std::array<std::byte, kRingBytes> ring_{};
+  volatile std::uint32_t ring_head_ = 0;  ///< next write (interrupt)
+  volatile std::uint32_t ring_tail_ = 0;  ///< next read (read())
+  bool interrupt_driven_ = false;
 };
 
 }  // namespace wiper::board

@@ -22,6 +22,9 @@ constexpr std::uint32_t kSystRvrMax = 0x00FFFFFFu;
 
 // System control block
 constexpr std::uintptr_t kScbIcsr = 0xE000ED04u;    // interrupt control and state
+constexpr std::uintptr_t kScbShpr3 = 0xE000ED20u;   // SysTick (bits 31:24) and PendSV priority
+constexpr std::uintptr_t kNvicIser0 = 0xE000E100u;  // interrupt set-enable, IRQs 0-31
+constexpr std::uintptr_t kNvicIpr0 = 0xE000E400u;   // interrupt priorities, a byte per IRQ
 constexpr std::uint32_t kIcsrPendStSet = 1u << 26;  // SysTick exception pending
 constexpr std::uintptr_t kScbCpacr = 0xE000ED88u;   // coprocessor access (CP10/CP11 = FPU)
 constexpr std::uintptr_t kScbCfsr = 0xE000ED28u;    // configurable fault status (MMFSR|BFSR|UFSR)

@@ -74,6 +74,11 @@ extern "C" [[noreturn]] void Reset_Handler() {
   wiper::board::exit(wiper_application_main());
 }
 
+// A board that takes UART0's receive interrupt defines this; unexpected otherwise.
+extern "C" __attribute__((weak)) void Uart0Rx_IRQHandler() {
+  Default_Handler();
+}
+
 namespace {
 
 using Handler = void (*)();
@@ -90,6 +95,7 @@ constexpr std::array<Handler, kExternalInterrupts> all_default_handlers() {
   for (Handler& handler : handlers) {
     handler = Default_Handler;
   }
+  handlers[0] = Uart0Rx_IRQHandler;  // the MPS2's UART0 receive line (QEMU hw/arm/mps2.c)
   return handlers;
 }
 

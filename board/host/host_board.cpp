@@ -131,7 +131,8 @@ hal::ByteTransport& command_port() {
 hal::FlashStorage& storage() {
   return g_storage;
 }
-void kick_watchdog() {}  // the operating system supervises a host process
+void kick_watchdog() {}
+void wait_for_interrupt() {}  // the operating system supervises a host process
 bool set_tick_handler(void (*)(bool)) {
   return false;  // no tick interrupt: the caller polls ticks()
 }

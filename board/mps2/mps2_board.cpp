@@ -6,6 +6,7 @@
 #include "board_config.hpp"
 #include "cmsdk_uart.hpp"
 #include "cmsdk_watchdog.hpp"
+#include "cortex_m_registers.hpp"
 #include "emulated_flash.hpp"
 #include "hal/console_stream.hpp"
 #include "semihosting.hpp"
@@ -37,6 +38,14 @@ constexpr std::uint32_t kWatchdogTimeoutMs = 1000;
 
 }  // namespace
 
+}  // namespace wiper::board
+
+extern "C" void Uart0Rx_IRQHandler() {
+  wiper::board::g_uart.on_receive_interrupt();
+}
+
+namespace wiper::board {
+
 void init() {
   // Both only fail for constants chosen wrongly above: an invariant, not an input.
   const bool ticks_started = g_ticks.start(config::kCoreHz, kControlRateHz);
@@ -45,6 +54,13 @@ void init() {
   WIPER_ASSERT(uart_started);
   const bool command_uart_started = g_command_uart.start(kUartBaudDivisor);
   WIPER_ASSERT(command_uart_started);
+  // The bus is received in UART0's interrupt, above the control tick (SysTick): a state frame
+  // arrives whole while the tick runs.
+  cortex_m::reg(cortex_m::kNvicIpr0) = (cortex_m::reg(cortex_m::kNvicIpr0) & ~0xFFu) | 0x40u;
+  cortex_m::reg(cortex_m::kScbShpr3) =
+      (cortex_m::reg(cortex_m::kScbShpr3) & 0x00FFFFFFu) | (0x80u << 24);
+  g_uart.use_receive_interrupt();
+  cortex_m::reg(cortex_m::kNvicIser0) = 1u << 0;  // IRQ 0: UART0 RX
 }
 
 const BoardInfo& info() {
@@ -71,6 +87,9 @@ hal::FlashStorage& storage() {
 }
 void kick_watchdog() {
   g_watchdog.kick(config::kCoreHz / 1000u * kWatchdogTimeoutMs);
+}
+void wait_for_interrupt() {
+  asm volatile("wfi");
 }
 bool set_tick_handler(void (*handler)(bool)) {
   set_systick_handler(handler);

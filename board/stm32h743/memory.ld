@@ -14,7 +14,8 @@ MEMORY
   AXI_SRAM (rwx) : ORIGIN = 0x24000000, LENGTH = 512K
 }
 
-WIPER_STACK_SIZE = 32K;
+/* An image may set its own (the firmware: -Wl,--defsym=WIPER_STACK_SIZE=...). */
+WIPER_STACK_SIZE = DEFINED(WIPER_STACK_SIZE) ? WIPER_STACK_SIZE : 32K;
 
 INCLUDE sections.ld
 

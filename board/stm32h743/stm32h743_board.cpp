@@ -39,10 +39,10 @@ constexpr std::uint32_t kWatchdogUpdatePolls = 100'000;
 
 // Ring sizes: the bus moves up to 400 bytes per 1 ms control tick; the command port's transmit
 // ring also carries the console's text.
-constinit std::array<std::byte, 2048> g_bus_rx{};
+constinit std::array<std::byte, 1024> g_bus_rx{};
 constinit std::array<std::byte, 1024> g_bus_tx{};
 constinit std::array<std::byte, 256> g_command_rx{};
-constinit std::array<std::byte, 2048> g_command_tx{};
+constinit std::array<std::byte, 1024> g_command_tx{};
 constinit Usart g_bus{kUsart1, kIrqUsart1, g_bus_rx, g_bus_tx};
 constinit Usart g_command{kUsart3, kIrqUsart3, g_command_rx, g_command_tx};
 constinit UsartConsole g_console{g_command};
@@ -148,6 +148,9 @@ hal::Console& console() {
 }
 hal::TickSource& ticks() {
   return g_ticks;
+}
+void wait_for_interrupt() {
+  asm volatile("wfi");
 }
 bool set_tick_handler(void (*handler)(bool previous_overran)) {
   set_systick_handler(handler);

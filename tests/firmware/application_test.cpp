@@ -18,6 +18,7 @@
 #include "hal/mock/ram_flash.hpp"
 #include "hal/mock/simulated_arm.hpp"
 #include "hal/mock/simulated_joints.hpp"
+#include "lwr4_setup.hpp"
 #include "unit_test.hpp"
 
 namespace {
@@ -29,12 +30,7 @@ using V3 = Eigen::Vector3d;
 constexpr double kPi = 3.14159265358979323846;
 
 Arm::Dynamics lwr4() {
-  Arm::Dynamics dynamics = Arm::Dynamics::create(wiper::arm_models::kuka_lwr4<double>(),
-                                                 wiper::arm_models::kuka_lwr4_inertia<double>())
-                               .value();
-  CHECK_EQUAL(Status::ok,
-              dynamics.set_rotor_inertia(wiper::arm_models::drive_rotor_inertia<double>()));
-  return dynamics;
+  return wiper::test::lwr4_dynamics();
 }
 
 // The firmware's default table frame, built here in double from its documented definition.
@@ -44,15 +40,7 @@ wiper::TableFrame<double> table() {
 }
 
 Arm::Vector start_posture() {
-  wiper::InverseKinematics<double, 7> ik;
-  ik.tool_length_m = wiper::ImpedanceParameters<double>{}.tool_length_m;
-  Arm::Vector seed;
-  seed << 0.0, -0.7, 0.0, 1.6, 0.0, -0.8, 0.0;
-  Arm::Vector q;
-  const Eigen::Matrix3d seed_rotation = lwr4().chain().forward(seed).topLeftCorner<3, 3>();
-  CHECK_EQUAL(Status::ok, ik.solve(lwr4().chain(), table().to_world(0.0, 0.0, 0.05),
-                                   table().tool_rotation_near(seed_rotation), seed, q));
-  return q;
+  return wiper::test::tool_down_posture(table(), 0.0, 0.0, 0.05);
 }
 
 // The bench: the arm behind the bus, a command line, the board's flash.

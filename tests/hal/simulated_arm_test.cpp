@@ -10,6 +10,7 @@
 #include "algo/wiping_controller.hpp"
 #include "hal/mock/guiding_hand.hpp"
 #include "hal/mock/simulated_cell.hpp"
+#include "lwr4_setup.hpp"
 #include "stroke_models.hpp"
 #include "unit_test.hpp"
 
@@ -24,12 +25,7 @@ using Controller = wiper::WipingController<double, kKernels, 8, 8>;
 constexpr double kPi = 3.14159265358979323846;
 
 Arm::Dynamics lwr4() {
-  Arm::Dynamics dynamics = Arm::Dynamics::create(wiper::arm_models::kuka_lwr4<double>(),
-                                                 wiper::arm_models::kuka_lwr4_inertia<double>())
-                               .value();
-  CHECK_EQUAL(Status::ok,
-              dynamics.set_rotor_inertia(wiper::arm_models::drive_rotor_inertia<double>()));
-  return dynamics;
+  return wiper::test::lwr4_dynamics();
 }
 
 const V3 kTableOrigin(0.58, 0.0, 0.25);  // the middle of the LWR4's band with the tool down
@@ -40,15 +36,7 @@ wiper::TableFrame<double> table() {
 
 // The tool pointing down 5 cm over the table frame's origin (elbow up).
 Vector start_posture() {
-  wiper::InverseKinematics<double, 7> ik;
-  ik.tool_length_m = wiper::ImpedanceParameters<double>{}.tool_length_m;
-  Vector seed;
-  seed << 0.0, -0.7, 0.0, 1.6, 0.0, -0.8, 0.0;
-  Vector q;
-  const Eigen::Matrix3d seed_rotation = lwr4().chain().forward(seed).topLeftCorner<3, 3>();
-  CHECK_EQUAL(Status::ok, ik.solve(lwr4().chain(), table().to_world(0.0, 0.0, 0.05),
-                                   table().tool_rotation_near(seed_rotation), seed, q));
-  return q;
+  return wiper::test::tool_down_posture(table(), 0.0, 0.0, 0.05);
 }
 
 using wiper::hal::mock::joint_array;

@@ -11,12 +11,13 @@ push) runs on the arm's time.
 
     sil_test.py ARM_SIM IMAGE PRESET DEMO_CSV
 
-Status (2026-12-17): not yet passing, so not yet registered in ctest. With the control tick in
-the SysTick interrupt the m4 image in QEMU misses 97 % of the arm's answers: the MPS2 bus UART
-is polled once per tick and QEMU hands the guest one received byte per read of the data
-register, so a 164-byte state frame takes 164 ticks. Next: an interrupt-driven UART0 receive
-ring on the MPS2 boards (as the stm32h743 board has), and lock-step pacing for QEMU (the
-tick waits for the arm's answer, or -icount), since the float law also overruns 1 ms in TCG.
+Status (2026-12-17): not yet passing in reasonable time, so not yet registered in ctest. The
+board now receives the bus in UART0's interrupt and paces itself by the arm's answers
+(`pace lockstep`, docs/firmware.md): the link comes up and TEACH runs. But QEMU hands the
+emulated UART one byte per main-loop iteration from the pty: about 30 bus cycles a second, so
+the tens of thousands of ticks of a teach and a wipe take far too long. Next: carry the bus in
+the simulation over semihosting on two host FIFOs (bulk reads, a blocking read is the
+lock-step), keeping the UART path for hardware.
 """
 import json
 import os
@@ -101,6 +102,8 @@ def run(arm_sim, image, preset, demo):
             arm.stdin.flush()
 
         board.wait_for("event ready", 30)
+        send("pace lockstep")
+        board.wait_for("ok pace lockstep", 10)
         for _ in range(200):  # the link comes up once arm_sim answers
             send("status")
             status = board.wait_for("ok status", 10)

@@ -70,6 +70,10 @@ hal::FlashStorage& storage();
 /// bus's timeout rule).
 void kick_watchdog();
 
+/// Sleeps until the next interrupt (WFI on Cortex-M; returns at once on the host). For a loop
+/// that waits on an interrupt-fed input: in QEMU it also lets the emulator's I/O run.
+void wait_for_interrupt();
+
 /// Monotonic nanoseconds since init(), for measurements (not for control: use ticks()). On
 /// Cortex-M it is derived from SysTick (one core clock of resolution, 40 ns at 25 MHz); in QEMU
 /// it is virtual time, which under `-icount shift=0` advances exactly 1 ns per instruction.
