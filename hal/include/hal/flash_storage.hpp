@@ -19,7 +19,8 @@ class FlashStorage {
   /// words are programmed once and whole). Programs start on a unit; a unit is programmed once
   /// between erases; a program's last partial unit is padded with 0xFF.
   std::size_t program_unit_bytes() const { return do_program_unit(); }
-  /// out_of_range beyond the end.
+  /// out_of_range beyond the end; no_record where the part cannot return the bytes (an ECC
+  /// word torn by a power cut on the STM32H7): a record there is treated as absent.
   Status read(std::size_t offset, std::span<std::byte> out) const { return do_read(offset, out); }
   /// out_of_range beyond the end; degenerate_input if a byte would need a cleared bit set
   /// (not erased first); timeout if the write did not complete (power lost: the bytes up to
