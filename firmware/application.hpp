@@ -81,6 +81,7 @@ class Application {
   /// runs a tick when the arm's answer to the last command has arrived, instead of the tick
   /// interrupt. poll_answer() receives it (true once it is in; the next tick uses it).
   bool lockstep() const { return lockstep_.load(); }
+  void use_lockstep() { lockstep_.store(true); }
   /// Whether background() has work now (a long job, or command bytes waiting).
   bool background_pending();
   bool poll_answer();

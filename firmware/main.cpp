@@ -56,8 +56,10 @@ int main() {
     return 1;
   }
 
-  // The bus: COBS-framed JTB v1 on the serial port (docs/bus-protocol.md).
-  static hal::bus::CobsFrameTransport bus(board::serial());
+  // The bus: COBS-framed JTB v1 on the serial port (docs/bus-protocol.md), or on the
+  // emulator's simulation bus, which is lock-step by nature.
+  hal::ByteTransport* const simulated = board::simulation_bus();
+  static hal::bus::CobsFrameTransport bus(simulated != nullptr ? *simulated : board::serial());
   firmware::Application::Ports ports;
   ports.bus = &bus;
   ports.commands = &board::command_port();
@@ -67,6 +69,10 @@ int main() {
     out << "application: " << to_string(started) << "\n";
     board::console().flush();
     return 1;
+  }
+  if (simulated != nullptr) {
+    g_application.use_lockstep();
+    out << "application: bus to a simulated arm (semihosting FIFOs, lock-step)\n";
   }
   out << "application: ready (commands on the command port, docs/commands.md)\n";
   board::console().flush();

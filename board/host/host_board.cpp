@@ -132,6 +132,9 @@ hal::FlashStorage& storage() {
   return g_storage;
 }
 void kick_watchdog() {}
+hal::ByteTransport* simulation_bus() {
+  return nullptr;  // the host runs the simulated arm in-process (tests, wipe sim)
+}
 void wait_for_interrupt() {}  // the operating system supervises a host process
 bool set_tick_handler(void (*)(bool)) {
   return false;  // no tick interrupt: the caller polls ticks()

@@ -1,6 +1,9 @@
 // The board interface for the QEMU-emulated Arm MPS2 boards (AN385, AN386, AN500). They share
 // the peripherals used here; what differs (name, CPU, FPU) comes from the board's board.cmake.
 
+#include <array>
+#include <string_view>
+
 #include "algo/assert.hpp"
 #include "board/board.hpp"
 #include "board_config.hpp"
@@ -11,6 +14,7 @@
 #include "hal/console_stream.hpp"
 #include "semihosting.hpp"
 #include "semihosting_console.hpp"
+#include "semihosting_pipe.hpp"
 #include "startup.hpp"
 #include "systick.hpp"
 
@@ -74,6 +78,37 @@ hal::TickSource& ticks() {
 }
 hal::ByteTransport& serial() {
   return g_uart;
+}
+hal::ByteTransport* simulation_bus() {
+  static SemihostingPipe pipe;
+  static bool opened = [] {
+    std::array<char, 256> line{};
+    if (!semihosting::command_line(line)) {
+      return false;
+    }
+    // "bus=TO_ARM,FROM_ARM" anywhere on the line, paths without spaces.
+    const std::string_view text(line.data());
+    const std::size_t at = text.find("bus=");
+    if (at == std::string_view::npos) {
+      return false;
+    }
+    std::array<char, 256> to_arm{};
+    std::array<char, 256> from_arm{};
+    std::size_t i = at + 4;
+    std::size_t n = 0;
+    for (; i < text.size() && text[i] != ',' && text[i] != ' ' && n + 1 < to_arm.size(); ++i) {
+      to_arm[n++] = text[i];
+    }
+    if (i >= text.size() || text[i] != ',') {
+      return false;
+    }
+    n = 0;
+    for (++i; i < text.size() && text[i] != ' ' && n + 1 < from_arm.size(); ++i) {
+      from_arm[n++] = text[i];
+    }
+    return pipe.open(to_arm.data(), from_arm.data());
+  }();
+  return opened ? &pipe : nullptr;
 }
 hal::ByteTransport& command_port() {
   return g_command_uart;

@@ -149,6 +149,9 @@ hal::Console& console() {
 hal::TickSource& ticks() {
   return g_ticks;
 }
+hal::ByteTransport* simulation_bus() {
+  return nullptr;  // real hardware: the arm is on USART1
+}
 void wait_for_interrupt() {
   asm volatile("wfi");
 }

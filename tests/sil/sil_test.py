@@ -11,13 +11,11 @@ push) runs on the arm's time.
 
     sil_test.py ARM_SIM IMAGE PRESET DEMO_CSV
 
-Status (2026-12-17): not yet passing in reasonable time, so not yet registered in ctest. The
-board now receives the bus in UART0's interrupt and paces itself by the arm's answers
-(`pace lockstep`, docs/firmware.md): the link comes up and TEACH runs. But QEMU hands the
-emulated UART one byte per main-loop iteration from the pty: about 30 bus cycles a second, so
-the tens of thousands of ticks of a teach and a wipe take far too long. Next: carry the bus in
-the simulation over semihosting on two host FIFOs (bulk reads, a blocking read is the
-lock-step), keeping the UART path for hardware.
+Status (2026-12-17): not yet passing, so not yet registered in ctest. The bus to the simulated
+arm runs over semihosting on two host FIFOs (board::simulation_bus, arm_sim --fifo): teach,
+learn and plan, and the first periods of the wipe with the push, run in about a minute of wall
+time. Then the run stalls with the board blocked in its read of the arm's answer while arm_sim
+is inside its write of it (seen once, under gdb); the watchdog then fires. To find next.
 """
 import json
 import os
@@ -37,6 +35,20 @@ TABLE = [(-0.25, -0.15), (0.25, -0.15), (0.25, 0.15), (-0.25, 0.15)]
 
 class Failure(Exception):
     pass
+
+
+class SimulationSession(QemuSession):
+    """QemuSession whose semihosting carries `argument` as the image's command line."""
+
+    def __init__(self, image, preset, argument, output):
+        super().__init__(image, preset=preset, output=output)
+        self.argument = argument
+
+    def command(self):
+        argv = super().command()
+        at = argv.index("-semihosting-config") + 1
+        argv[at] += ",arg=firmware,arg=" + self.argument.replace(",", ",,")
+        return argv
 
 
 class Lines:
@@ -82,10 +94,15 @@ def field(line, key):
 def run(arm_sim, image, preset, demo):
     log = lambda text: print(text, flush=True)  # noqa: E731
     started = time.monotonic()
-    with QemuSession(image, preset=preset, output=lambda line: log("qemu: " + line.rstrip())) \
-            as session:
+    # The simulation bus: two FIFOs the firmware opens by semihosting (-append-like argument).
+    fifo_dir = tempfile.mkdtemp(prefix="wiper-sil-")
+    to_arm, from_arm = os.path.join(fifo_dir, "to_arm"), os.path.join(fifo_dir, "from_arm")
+    os.mkfifo(to_arm)
+    os.mkfifo(from_arm)
+    with SimulationSession(image, preset, f"bus={to_arm},{from_arm}",
+                           output=lambda line: log("qemu: " + line.rstrip())) as session:
         bus, command = session.start()
-        arm = subprocess.Popen([arm_sim, "--tty", bus, "--plant", "lwr4",
+        arm = subprocess.Popen([arm_sim, "--fifo", f"{to_arm},{from_arm}", "--plant", "lwr4",
                                 "--idle-timeout-ms", "60000"],
                                stdin=subprocess.PIPE, stdout=subprocess.PIPE, bufsize=0)
         session._peers.append(arm)
@@ -102,8 +119,6 @@ def run(arm_sim, image, preset, demo):
             arm.stdin.flush()
 
         board.wait_for("event ready", 30)
-        send("pace lockstep")
-        board.wait_for("ok pace lockstep", 10)
         for _ in range(200):  # the link comes up once arm_sim answers
             send("status")
             status = board.wait_for("ok status", 10)
@@ -137,6 +152,7 @@ def run(arm_sim, image, preset, demo):
             json.dump({"outline": [list(p) for p in TABLE]}, region)
         script(f"measure {region.name} {cell_m} {FORCE_N}")
         bench.wait_for("measuring", 10)
+        board.queue.clear()  # the events of teach, learn and plan, already seen
         send("wipe")
         board.wait_for("event state execute", 10)
         pushed = None

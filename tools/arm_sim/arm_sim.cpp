@@ -5,6 +5,8 @@
 // line. Exit status: 0 served, 1 could not open the device or a bad bench line, 2 usage.
 //
 //   arm_sim --tty /dev/pts/N [--plant joints|lwr4] [--cycles N] [--idle-timeout-ms T]
+//   arm_sim --fifo TO_ARM,FROM_ARM ...   (the simulation bus of firmware started with
+//                                         -append bus=TO_ARM,FROM_ARM: docs/firmware.md)
 //
 // --plant joints (default): seven independent joints. --plant lwr4: the rigid-body KUKA LWR4
 // over the firmware's default table (docs/commands.md), the tool hovering 5 cm over the
@@ -19,6 +21,7 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,6 +30,7 @@
 #include "algo/inverse_kinematics.hpp"
 #include "bench_person.hpp"
 #include "command_line.hpp"
+#include "fifo_transport.hpp"
 #include "hal/bus/cobs_frame_transport.hpp"
 #include "hal/mock/bench_loop.hpp"
 #include "hal/mock/simulated_arm.hpp"
@@ -106,19 +110,39 @@ int main(int argc, char** argv) {
   using wiper::tools::CommandLine;
   try {
     const CommandLine options(std::vector<std::string>(argv + 1, argv + argc),
-                              {"tty", "plant", "cycles", "idle-timeout-ms"});
-    const std::string tty = options.required_text("tty");
+                              {"tty", "fifo", "plant", "cycles", "idle-timeout-ms"});
+    const std::string tty = options.text("tty").value_or("");
+    const std::string fifo = options.text("fifo").value_or("");
+    if (tty.empty() == fifo.empty()) {
+      throw wiper::tools::UsageError("give one of --tty PATH and --fifo TO_ARM,FROM_ARM");
+    }
     const std::string plant_name = options.text("plant").value_or("joints");
     if (plant_name != "joints" && plant_name != "lwr4") {
       throw wiper::tools::UsageError("--plant must be joints or lwr4, got '" + plant_name + "'");
     }
     const long cycles = options.integer("cycles", 1000000000L, 1, 1000000000L);
     const long idle_ms = options.integer("idle-timeout-ms", 5000, 1, 3600000);
-    wiper::board::PtyTransport line(tty);
-    if (!line.ok()) {
-      throw wiper::tools::InputError("cannot open '" + tty + "'");
+    std::optional<wiper::board::PtyTransport> pty;
+    std::optional<wiper::tools::FifoTransport> pipes;
+    wiper::hal::ByteTransport* line = nullptr;
+    if (!tty.empty()) {
+      pty.emplace(tty);
+      if (!pty->ok()) {
+        throw wiper::tools::InputError("cannot open '" + tty + "'");
+      }
+      line = &*pty;
+    } else {
+      const std::size_t comma = fifo.find(',');
+      if (comma == std::string::npos) {
+        throw wiper::tools::UsageError("--fifo needs TO_ARM,FROM_ARM");
+      }
+      pipes.emplace(fifo.substr(0, comma), fifo.substr(comma + 1));
+      if (!pipes->ok()) {
+        throw wiper::tools::InputError("cannot open the FIFOs '" + fifo + "'");
+      }
+      line = &*pipes;
     }
-    wiper::hal::bus::CobsFrameTransport frames(line, 100000);
+    wiper::hal::bus::CobsFrameTransport frames(*line, 100000);
     const bool arm_plant = plant_name == "lwr4";
     wiper::hal::mock::IndependentJoints independent;
     std::unique_ptr<SimulatedArm> arm;
@@ -172,8 +196,8 @@ int main(int argc, char** argv) {
     return 0;
   } catch (const wiper::tools::UsageError& error) {
     std::cerr << "arm_sim: " << error.what()
-              << "\nusage: arm_sim --tty /dev/pts/N [--plant joints|lwr4] [--cycles N] "
-                 "[--idle-timeout-ms T]\n";
+              << "\nusage: arm_sim (--tty /dev/pts/N | --fifo TO_ARM,FROM_ARM) "
+                 "[--plant joints|lwr4] [--cycles N] [--idle-timeout-ms T]\n";
     return 2;
   } catch (const std::exception& error) {
     std::cerr << "arm_sim: " << error.what() << '\n';

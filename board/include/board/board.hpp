@@ -59,6 +59,11 @@ bool set_tick_handler(void (*handler)(bool previous_overran));
 /// The serial port to the arm: the joint-torque bus (CMSDK UART0 on the MPS2 boards).
 hal::ByteTransport& serial();
 
+/// The bus to a simulated arm, where the emulator offers one: an MPS2 image started by QEMU
+/// with `-append bus=TO_ARM,FROM_ARM` talks to `arm_sim --fifo` through those host FIFOs by
+/// semihosting, in lock-step (docs/firmware.md). nullptr otherwise, and on hardware.
+hal::ByteTransport* simulation_bus();
+
 /// The bench's command port (docs/commands.md): CMSDK UART1 on the MPS2 boards.
 hal::ByteTransport& command_port();
 
