@@ -39,7 +39,7 @@ struct Plan {
 
 /// Flash record payloads (docs/persistence.md, "Payloads"): little-endian, IEEE-754 floats,
 /// decoded field by field and validated as any outside data. The format versions go in the
-/// record header; a change of layout is a new version.
+/// record header; a change of layout is another version.
 inline constexpr std::uint16_t kPrimitiveRecordKind = 1;
 inline constexpr std::uint16_t kPrimitiveRecordVersion = 1;
 inline constexpr std::uint16_t kPlanRecordKind = 2;

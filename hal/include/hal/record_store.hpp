@@ -17,13 +17,13 @@ struct StoredRecord {
 };
 
 /// A versioned, CRC-checked record kept in two flash slots (A/B) so that a power cut at any
-/// point of a save leaves the previous record or the new one, never a torn one
+/// point of a save leaves the previous record or the saved one, never a torn one
 /// (docs/persistence.md). Each slot is whole sectors: a 24-byte header (padded to the flash's
 /// program unit), then the payload.
 ///
 /// A save erases the slot that does not hold the newest valid record, programs the payload and
 /// only then the header, whose CRC covers itself and whose payload CRC covers the payload: until
-/// the header's last byte is programmed the new slot does not validate, and the old slot is
+/// the header's last byte is programmed the target slot does not validate, and the old slot is
 /// never touched. Load picks the valid slot with the later sequence number.
 class RecordStore {
  public:
@@ -52,7 +52,7 @@ class RecordStore {
 
   /// Stores `payload` as the newest record. empty_input for no bytes, over_capacity beyond
   /// capacity_bytes(); the flash's error (timeout for a power cut) if a write fails — the
-  /// previous record then still loads. On ok the new record has been read back and checked.
+  /// previous record then still loads. On ok the saved record has been read back and checked.
   Result<StoredRecord> save(std::span<const std::byte> payload);
 
   /// Erases both slots (a factory reset): load() answers no_record afterwards.
