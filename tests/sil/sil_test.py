@@ -11,11 +11,13 @@ push) runs on the arm's time.
 
     sil_test.py ARM_SIM IMAGE PRESET DEMO_CSV
 
-Status (2026-12-17): not yet passing, so not yet registered in ctest. The bus to the simulated
-arm runs over semihosting on two host FIFOs (board::simulation_bus, arm_sim --fifo): teach,
-learn and plan, and the first periods of the wipe with the push, run in about a minute of wall
-time. Then the run stalls with the board blocked in its read of the arm's answer while arm_sim
-is inside its write of it (seen once, under gdb); the watchdog then fires. To find next.
+Status (2026-12-17): runs end to end in about 35 s of wall time over the semihosting
+simulation bus (board::simulation_bus, arm_sim --fifo): teach, learn (T = 1.21 s), plan (10
+copies), wipe at the speed-limited 2.73 s with a 1 s push. Swept coverage 0.998, the phase
+stands still through the push (0.000 of an unbraked 0.369 period), every copy is wiped after
+it, and the bus is clean (48 211 cycles, 0 CRC errors, 0 lost, 1 missed at start-up). It fails
+on the force: mean 11.1 N against 10 N (RMS error 2.7 N), where `wipe sim`'s double law holds
+9.9 N on the same stroke. Not registered in ctest until that is understood.
 """
 import json
 import os
@@ -103,7 +105,7 @@ def run(arm_sim, image, preset, demo):
                            output=lambda line: log("qemu: " + line.rstrip())) as session:
         bus, command = session.start()
         arm = subprocess.Popen([arm_sim, "--fifo", f"{to_arm},{from_arm}", "--plant", "lwr4",
-                                "--idle-timeout-ms", "60000"],
+                                "--idle-timeout-ms", "600000"],
                                stdin=subprocess.PIPE, stdout=subprocess.PIPE, bufsize=0)
         session._peers.append(arm)
         board = Lines(open_raw(command), "board", log)
@@ -154,6 +156,7 @@ def run(arm_sim, image, preset, demo):
         bench.wait_for("measuring", 10)
         board.queue.clear()  # the events of teach, learn and plan, already seen
         send("wipe")
+        wiping = board.wait_for("ok wipe", 10)
         board.wait_for("event state execute", 10)
         pushed = None
         done = None
@@ -166,9 +169,10 @@ def run(arm_sim, image, preset, demo):
                     before = board.wait_for("ok status", 10)
                     script("push 0.05,0 1.0")
                     bench.wait_for("push started", 10)
-                    bench.wait_for("push done", 120)  # 1 s pushed, 1 s settling
+                    bench.wait_for("push released", 120)
                     send("status")
                     after = board.wait_for("ok status", 10)
+                    bench.wait_for("push done", 120)  # and a second to settle
                     pushed = (before, after)
             elif line.startswith("event state done"):
                 done = line
@@ -185,16 +189,19 @@ def run(arm_sim, image, preset, demo):
         arm.stdin.close()
         summary = json.loads(bench.wait_for('{"bad_stuffing"', 90))
 
-    # The push: phase advance from just before to 2 s later (1 s pushed, 1 s settling).
+    # The push: phase advance over the second it lasted (the status replies come a few ticks
+    # after the bench's events), against the period the wipe runs at.
     progress = lambda s: field(s, "periods") + field(s, "phase")  # noqa: E731
     advance = progress(pushed[1]) - progress(pushed[0])
-    period = field(learned, "period_s")
+    period = field(wiping, "period_s")
+    pushed_s = (field(pushed[1], "time_us") - field(pushed[0], "time_us")) * 1e-6
     figures = {
         "period_s": period, "nrms": field(learned, "nrms"), "copies": copies,
         "raster_coverage": field(planned, "coverage"),
         "swept_coverage": report["swept_coverage"], "force_mean_n": report["force_mean_n"],
         "force_rms_err_n": report["force_rms_err_n"], "periods": field(done, "periods"),
-        "phase_advance_during_push": advance, "unbraked_advance": 2.0 / period,
+        "phase_advance_during_push": advance, "pushed_s": pushed_s,
+        "unbraked_advance": pushed_s / period, "period_taught_s": field(learned, "period_s"),
         "board_ticks": field(final, "ticks"), "overruns": field(final, "overruns"),
         "bus_missed": field(final, "missed"), "arm_cycles": summary["cycles"],
         "bus_crc_errors": summary["crc"], "bus_lost": summary["lost"],
@@ -204,7 +211,7 @@ def run(arm_sim, image, preset, demo):
     checks = [
         (figures["swept_coverage"] >= 0.99, "swept coverage >= 99 %"),
         (abs(figures["force_mean_n"] - FORCE_N) <= 0.1 * FORCE_N, "mean force within 10 %"),
-        (advance < 0.5 * figures["unbraked_advance"], "the push halts the phase"),
+        (advance < 0.25 * figures["unbraked_advance"], "the push halts the phase"),
         (figures["periods"] >= copies, "every copy wiped after the push (the stroke resumed)"),
         ("link=active" in final and "state=done" in final, "no bus fault, wipe done"),
         (summary["joint_fault"] == 0 and summary["crc"] == 0, "the joints saw no fault"),

@@ -11,7 +11,8 @@
 // --plant joints (default): seven independent joints. --plant lwr4: the rigid-body KUKA LWR4
 // over the firmware's default table (docs/commands.md), the tool hovering 5 cm over the
 // table's origin; a scripted person at the bench takes lines on stdin (BenchPerson: demo,
-// push, measure, stroke-end, report) and answers on stdout, one line each.
+// push, measure, stroke-end, report) and answers on stdout, one line each; the end of stdin
+// ends the session.
 
 #include <poll.h>
 #include <unistd.h>
@@ -98,6 +99,7 @@ class StdinLines {
     pending_.erase(0, end + 1);
     return true;
   }
+  bool closed() const { return closed_; }
 
  private:
   std::string pending_;
@@ -165,6 +167,9 @@ int main(int argc, char** argv) {
         std::string request;
         while (script.next(request)) {
           std::cout << person->command(request, *arm) << std::endl;
+        }
+        if (script.closed()) {
+          break;  // the bench's script ended: so does the session
         }
         arm->set_external_force(person->force(static_cast<double>(served) * kDt, *arm));
       }

@@ -147,6 +147,10 @@ Eigen::Vector3d BenchPerson::force(double time_s, const hal::mock::SimulatedArm&
   }
   if (push_) {
     if (time_s >= push_->end_s) {
+      if (!push_->released) {
+        push_->released = true;
+        events_.push_back("push released");
+      }
       if (time_s >= push_->end_s + kSettleAfterPushS) {
         push_.reset();
         events_.push_back("push done");

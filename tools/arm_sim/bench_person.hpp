@@ -31,7 +31,7 @@ class BenchPerson {
   /// After a step: what the tool did, stamped with the board's bus time of the command.
   void observe(const hal::mock::SimulatedArm& arm, std::uint32_t command_time_us);
 
-  /// Lines to print when a scripted action ends ("demo done", "push done").
+  /// Lines to print when a scripted action ends ("demo done", "push released", "push done").
   std::vector<std::string> take_events();
 
  private:
@@ -45,6 +45,7 @@ class BenchPerson {
     double start_s = -1.0;
     double end_s = -1.0;
     Eigen::Vector3d to = Eigen::Vector3d::Zero();
+    bool released = false;
   };
   struct Sample {
     Eigen::Vector2d p;
