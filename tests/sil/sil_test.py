@@ -17,7 +17,10 @@ copies), wipe at the speed-limited 2.73 s with a 1 s push. Swept coverage 0.998,
 stands still through the push (0.000 of an unbraked 0.369 period), every copy is wiped after
 it, and the bus is clean (48 211 cycles, 0 CRC errors, 0 lost, 1 missed at start-up). It fails
 on the force: mean 11.1 N against 10 N (RMS error 2.7 N), where `wipe sim`'s double law holds
-9.9 N on the same stroke. Not registered in ctest until that is understood.
+9.9 N on the same stroke. A second run learnt a slightly different stroke (the teach command
+and the demonstration start are a wall-clock moment apart, so the recording window differs),
+wiped for 90 645 ticks instead of 48 211 and pressed 13.4 N on average: the force, and this
+coupling to wall time, are what to understand next. Not registered in ctest until then.
 """
 import json
 import os
