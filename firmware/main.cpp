@@ -25,7 +25,7 @@ void watchdog_only(bool /*previous_overran*/) {
 // Lock-step: a tick once the arm has answered the last command (or after 20 ms of silence, so
 // the link still steps without an arm), then one piece of background work. A long job (learn,
 // plan) holds the next tick back: the simulated arm's time stands still meanwhile.
-void run_lockstep(bool& interrupt_paced) {
+void run_lockstep() {
   constexpr std::uint64_t kSilenceNs = 20'000'000;
   std::uint64_t last_tick_ns = wiper::board::now_ns();
   while (g_application.lockstep() && !g_application.exit_requested()) {
@@ -38,7 +38,7 @@ void run_lockstep(bool& interrupt_paced) {
     }
     g_application.background();
   }
-  interrupt_paced = wiper::board::set_tick_handler(&control_tick);
+  (void)wiper::board::set_tick_handler(&control_tick);  // back to the tick interrupt
 }
 
 }  // namespace
@@ -77,12 +77,11 @@ int main() {
   out << "application: ready (commands on the command port, docs/commands.md)\n";
   board::console().flush();
 
-  bool interrupt_paced = board::set_tick_handler(&control_tick);
-  if (interrupt_paced) {
+  if (board::set_tick_handler(&control_tick)) {
     while (!g_application.exit_requested()) {
       if (g_application.lockstep()) {
         (void)board::set_tick_handler(&watchdog_only);
-        run_lockstep(interrupt_paced);
+        run_lockstep();
         continue;
       }
       g_application.background();
