@@ -60,6 +60,13 @@ Status Application::init(const Ports& ports) {
   ImpedanceParameters<float> parameters;
   parameters.execute.normal_force_n = force_n_;
   WIPER_TRY(controller_.configure(dynamics.value(), table.value(), parameters));
+  ReachLimits<float> reach_limits;
+  reach_limits.joint_margin_rad = parameters.joint_limit_zone_rad;
+  const Result<TablePlanner::Reach> reach =
+      TablePlanner::Reach::create(dynamics->chain(), table.value(), parameters.tool_length_m,
+                                  arm_models::kuka_lwr4_tool_down<float>(), reach_limits);
+  WIPER_TRY(reach.status());
+  reach_.emplace(reach.value());
   bus_.emplace(*ports.bus, hal::bus::FramedJointBus::Streams{},
                hal::bus::JointLimits::uniform(2147483647, 2147483647, 200000));
   reader_.emplace(*ports.commands);
@@ -166,6 +173,7 @@ void Application::control_tick(bool previous_overran) {
         applied = start_execution();
         if (applied == Status::ok) {
           periods_.store(0);
+          in_stroke_ = false;
           state_.store(AppState::execute);
         }
         break;
@@ -194,8 +202,15 @@ void Application::control_tick(bool previous_overran) {
         (void)recorder().add(last_tick_.tool_plane.x(), last_tick_.tool_plane.y());
       }
       if (state_.load() == AppState::execute) {
+        const bool stroke = last_tick_.execution == ExecutionState::stroke;
+        if (stroke && !in_stroke_) {
+          stroke_begin_us_ = time_us_.load();
+        }
+        in_stroke_ = stroke;
         if (last_tick_.wrapped) {
           wrap_time_us_.store(time_us_.load());
+          wrap_begin_us_.store(stroke_begin_us_);
+          stroke_begin_us_ = time_us_.load();  // a copy's next period, if it has one
           wrap_copy_.store(last_tick_.placement);
           periods_.fetch_add(1);
         }
@@ -270,7 +285,7 @@ void Application::report_changes() {
   if (periods != reported_periods_) {
     if (periods > reported_periods_) {
       out << "event wrap periods=" << periods << " copy=" << wrap_copy_.load()
-          << " time_us=" << wrap_time_us_.load() << "\n";
+          << " time_us=" << wrap_time_us_.load() << " begin_us=" << wrap_begin_us_.load() << "\n";
     }
     reported_periods_ = periods;
   }
@@ -333,7 +348,8 @@ void Application::run_planning() {
   const Point2<float> start(tool_x_.load(), tool_y_.load());
   // The tick does not read the plan outside EXECUTE: the planner writes it in place (and
   // only on success).
-  const Result<TablePlanReport> report = workspace_.planner.plan(table_, primitive_, start, plan_);
+  const Result<TablePlanReport> report =
+      workspace_.planner.plan(table_, primitive_, start, *reach_, plan_);
   hal::ConsoleStream out(*reply_port_);
   if (report.ok()) {
     has_plan_ = true;
@@ -346,6 +362,11 @@ void Application::run_planning() {
         << " raster=" << report->columns << "x" << report->rows
         << " cell_m=" << hal::Decimal{report->cell_m, 4} << "\n";
     save_records();
+  } else if (report.status() == Status::unreachable) {
+    // Beyond the arm, or too near a joint limit or a singularity (ReachLimits).
+    const Point2<float>& at = workspace_.planner.unreachable_at();
+    out << "event error plan unreachable at=" << hal::Decimal{at.x(), 4} << ","
+        << hal::Decimal{at.y(), 4} << "\n";
   } else {
     out << "event error plan " << wiper::to_string(report.status()) << "\n";
   }

@@ -131,14 +131,19 @@ class Application {
   hal::bus::LinkStateMachine link_;
   hal::bus::JointState joints_{};
   Controller controller_;
+  std::optional<TablePlanner::Reach> reach_;  // what a plan must keep within (set by init)
   Controller::Tick last_tick_{};
   Counters counters_;
   std::atomic<AppState> state_{AppState::idle};
   std::atomic<Request> request_{Request::none};
   std::atomic<std::uint32_t> periods_{0};
   // The last phase wrap in EXECUTE, for `event wrap` (the bench cuts the measured motion into
-  // strokes by it): the tick's bus time and the copy that ended.
+  // strokes by it): the tick's bus time, when that period of the stroke began, and the copy
+  // that ended. The begin lets the bench leave out the transits between copies.
   std::atomic<std::uint32_t> wrap_time_us_{0};
+  std::atomic<std::uint32_t> wrap_begin_us_{0};
+  std::uint32_t stroke_begin_us_ = 0;  // the tick's own: when the running period began
+  bool in_stroke_ = false;
   std::atomic<std::uint16_t> wrap_copy_{0};
   std::uint32_t reported_periods_ = 0;
   std::atomic<bool> controller_started_{false};

@@ -3,6 +3,8 @@
 #include <array>
 #include <cmath>
 
+#include "algo/plan_executor.hpp"
+
 namespace wiper::firmware {
 
 int TablePlanner::cells_along_longer_side(float width_m, float height_m, float stroke_m) {
@@ -27,7 +29,8 @@ int TablePlanner::cells_along_longer_side(float width_m, float height_m, float s
 }
 
 Result<TablePlanReport> TablePlanner::plan(const TableRequest& table, const Primitive& primitive,
-                                           const Point2<float>& start, Plan& out) {
+                                           const Point2<float>& start, const Reach& reach,
+                                           Plan& out) {
   if (primitive.hull.size() < 3) {
     return Status::empty_input;
   }
@@ -73,6 +76,40 @@ Result<TablePlanReport> TablePlanner::plan(const TableRequest& table, const Prim
   options.has_start = true;
   options.start = start;
   WIPER_TRY(planner_.plan(region_, primitive.hull.span(), primitive.anchor(), options, result_));
+
+  // The path the arm will follow, point by point from the posture at the one before (the hull
+  // vertices are the stroke's extremes; between them the reach changes by millimetres).
+  Reach::Vector posture = reach.seed();
+  Reach::Reach found;
+  auto reachable = [&](const Point2<float>& p) {
+    const Status status = reach.at(p, posture, found);
+    if (status != Status::ok) {
+      unreachable_at_ = p;
+      return false;
+    }
+    posture = found.q;
+    return true;
+  };
+  for (const PlannedCopy<float>& copy : result_.copies) {
+    for (std::size_t i = copy.first_via; i < copy.first_via + copy.via_count; ++i) {
+      if (!reachable(result_.via[i])) {
+        return Status::unreachable;
+      }
+    }
+    ExecutionCopy<float> execution;
+    execution.anchor = copy.anchor;
+    execution.rotation_rad = copy.rotation_rad;
+    execution.scale = copy.scale;
+    const Result<PlanarTransform<float>> h =
+        PlanExecutor<float, kMaxKernels, kMaxCopies, kMaxVia>::transform_of(execution,
+                                                                            primitive.anchor());
+    WIPER_TRY(h.status());
+    for (const Point2<float>& vertex : primitive.hull) {
+      if (!reachable(h->apply(vertex))) {
+        return Status::unreachable;
+      }
+    }
+  }
 
   // Nothing below can fail (the capacities are the plan's): `out` is written only now.
   static_assert(Capacity::copies == kMaxCopies && Capacity::via == kMaxVia);

@@ -3,6 +3,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "algo/reach_check.hpp"
 #include "algo/wiping_planner.hpp"
 #include "stored_data.hpp"
 
@@ -42,11 +43,18 @@ class TablePlanner {
                                    kMaxHullVertices, 16, 36, kMaxVia, 256>;
   using Planner = WipingPlanner<float, Capacity>;
 
+  using Reach = ReachCheck<float, 7>;
+
   /// The region's and the planner's errors pass through (the region's polygon errors,
   /// outside_region, unreachable, keep_out_contact, over_capacity); `out` is written only on ok.
-  /// `start`: where the tool is (the path begins there).
+  /// `start`: where the tool is (the path begins there). Then the arm must reach what it will
+  /// follow, in order: each transit's waypoints and each copy's footprint vertices; else
+  /// unreachable, and unreachable_at() tells the first point it could not.
   Result<TablePlanReport> plan(const TableRequest& table, const Primitive& primitive,
-                               const Point2<float>& start, Plan& out);
+                               const Point2<float>& start, const Reach& reach, Plan& out);
+
+  /// After `plan` failed with unreachable on the arm's reach: the table point.
+  const Point2<float>& unreachable_at() const { return unreachable_at_; }
 
   /// The cells along the longer side that keep a w × h box within kMaxCells and a stroke of
   /// diameter `stroke_m` within the sprites' rows (the paper's 100 at most).
@@ -57,6 +65,7 @@ class TablePlanner {
   Planner::RegionType region_;
   Planner planner_;
   Planner::Plan result_;
+  Point2<float> unreachable_at_ = Point2<float>::Zero();
 };
 
 }  // namespace wiper::firmware

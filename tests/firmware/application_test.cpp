@@ -194,8 +194,18 @@ TEST(Application, TeachLearnPlanAndWipeOverTheCommandProtocol) {
   CHECK(Bench::field(learned, "nrms") < 0.05);
   CHECK(!bench.await("event state idle").empty());
 
-  // PLAN: a 0.5 m × 0.3 m table, seeded.
+  // PLAN: a 0.5 m × 0.3 m table reaches the LWR4's stretched corners and its elbow limit
+  // (ReachLimits): refused, naming a point beyond reach. A 0.4 m × 0.2 m one is planned.
   bench.send("table -0.25,-0.15 0.25,-0.15 0.25,0.15 -0.25,0.15");
+  CHECK(!bench.await("ok table vertices=4").empty());
+  bench.send("plan 3 100000");
+  const std::string refused = bench.await("event error plan unreachable at=", 100);
+  CHECK_TEXT(!refused.empty(), bench.lines.back().c_str());
+  CHECK(!bench.await("event state idle").empty());
+  bench.send("status");
+  CHECK(!bench.await("ok status state=idle link=active").empty());
+  CHECK(bench.lines.back().find(" plan=0 ") != std::string::npos);  // nothing was planned
+  bench.send("table -0.2,-0.1 0.2,-0.1 0.2,0.1 -0.2,0.1");
   CHECK(!bench.await("ok table vertices=4").empty());
   bench.send("plan 3 100000");
   const std::string planned = bench.await("event planned", 100);

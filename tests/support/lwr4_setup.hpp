@@ -26,8 +26,7 @@ inline hal::mock::SimulatedArm::Vector tool_down_posture(const TableFrame<double
   const hal::mock::SimulatedArm::Dynamics dynamics = lwr4_dynamics();
   InverseKinematics<double, 7> ik;
   ik.tool_length_m = ImpedanceParameters<double>{}.tool_length_m;
-  hal::mock::SimulatedArm::Vector seed;
-  seed << 0.0, -0.7, 0.0, 1.6, 0.0, -0.8, 0.0;
+  const hal::mock::SimulatedArm::Vector seed = arm_models::kuka_lwr4_tool_down<double>();
   hal::mock::SimulatedArm::Vector q;
   const Eigen::Matrix3d seed_rotation = dynamics.chain().forward(seed).topLeftCorner<3, 3>();
   CHECK_EQUAL(Status::ok, ik.solve(dynamics.chain(), table.to_world(x, y, height_m),

@@ -5,6 +5,7 @@
 // line. Exit status: 0 served, 1 could not open the device or a bad bench line, 2 usage.
 //
 //   arm_sim --tty /dev/pts/N [--plant joints|lwr4] [--cycles N] [--idle-timeout-ms T]
+//           [--trace CSV]
 //   arm_sim --fifo TO_ARM,FROM_ARM ...   (the simulation bus of firmware started with
 //                                         -append bus=TO_ARM,FROM_ARM: docs/firmware.md)
 //
@@ -12,12 +13,15 @@
 // over the firmware's default table (docs/commands.md), the tool hovering 5 cm over the
 // table's origin; a scripted person at the bench takes lines on stdin (BenchPerson: demo,
 // push, measure, stroke-end, report) and answers on stdout, one line each; the end of stdin
-// ends the session.
+// ends the session. --trace (lwr4) writes one row per cycle: t_s (arm time), bus_time_us (the
+// board's stamp on the command), x_m, y_m, height_m (the tool in the table frame), contact_n
+// (the table's normal force on the tool), hand_n (the person's force's size).
 
 #include <poll.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <exception>
 #include <iostream>
 #include <memory>
@@ -36,6 +40,7 @@
 #include "hal/mock/bench_loop.hpp"
 #include "hal/mock/simulated_arm.hpp"
 #include "hal/mock/simulated_joints.hpp"
+#include "output_file.hpp"
 #include "pty_transport.hpp"
 
 namespace {
@@ -61,8 +66,7 @@ SimulatedArm make_lwr4() {
   }
   wiper::InverseKinematics<double, 7> ik;
   ik.tool_length_m = wiper::ImpedanceParameters<double>{}.tool_length_m;
-  SimulatedArm::Vector seed;
-  seed << 0.0, -0.7, 0.0, 1.6, 0.0, -0.8, 0.0;  // elbow up, tool down
+  const SimulatedArm::Vector seed = wiper::arm_models::kuka_lwr4_tool_down<double>();
   SimulatedArm::Vector q;
   const wiper::TableFrame<double> table = default_table();
   const Eigen::Matrix3d seed_rotation = dynamics->chain().forward(seed).topLeftCorner<3, 3>();
@@ -112,7 +116,7 @@ int main(int argc, char** argv) {
   using wiper::tools::CommandLine;
   try {
     const CommandLine options(std::vector<std::string>(argv + 1, argv + argc),
-                              {"tty", "fifo", "plant", "cycles", "idle-timeout-ms"});
+                              {"tty", "fifo", "plant", "cycles", "idle-timeout-ms", "trace"});
     const std::string tty = options.text("tty").value_or("");
     const std::string fifo = options.text("fifo").value_or("");
     if (tty.empty() == fifo.empty()) {
@@ -159,6 +163,16 @@ int main(int argc, char** argv) {
                                              arm_plant
                                                  ? wiper::hal::mock::BenchLoop::arm_joints()
                                                  : wiper::hal::mock::SimulatedJoints::Parameters{});
+    const std::string trace_path = options.text("trace").value_or("");
+    if (!trace_path.empty() && !arm_plant) {
+      throw wiper::tools::UsageError("--trace needs --plant lwr4");
+    }
+    std::optional<std::string> trace;  // written when the session ends, whole or not at all
+    if (!trace_path.empty()) {
+      trace.emplace("t_s,bus_time_us,x_m,y_m,height_m,contact_n,hand_n\n");
+    }
+    const wiper::TableFrame<double> table = default_table();
+    Eigen::Vector3d hand = Eigen::Vector3d::Zero();
     StdinLines script;
     long served = 0;
     auto last = std::chrono::steady_clock::now();
@@ -171,11 +185,21 @@ int main(int argc, char** argv) {
         if (script.closed()) {
           break;  // the bench's script ended: so does the session
         }
-        arm->set_external_force(person->force(static_cast<double>(served) * kDt, *arm));
+        hand = person->force(static_cast<double>(served) * kDt, *arm);
+        arm->set_external_force(hand);
       }
       if (joints.step_when_commanded()) {
         ++served;
         last = std::chrono::steady_clock::now();
+        if (trace) {
+          const Eigen::Vector3d p = table.to_plane(arm->tool_position());
+          char row[160];
+          std::snprintf(row, sizeof row, "%.3f,%u,%.6f,%.6f,%.6f,%.4f,%.4f\n",
+                        static_cast<double>(served - 1) * kDt,
+                        static_cast<unsigned>(joints.command_time_us()), p.x(), p.y(), p.z(),
+                        arm->contact_normal_force(), hand.norm());
+          trace->append(row);
+        }
         if (person) {
           person->observe(*arm, joints.command_time_us());
           for (const std::string& event : person->take_events()) {
@@ -197,12 +221,16 @@ int main(int argc, char** argv) {
                                     {"bad_stuffing", frames.counters().bad_stuffing},
                                     {"position_rad_0", joints.position_rad()[0]},
                                     {"joint_fault", static_cast<int>(joints.fault())}};
+    if (trace) {
+      trace->pop_back();  // write_atomically ends the text with the newline
+      wiper::tools::write_atomically(trace_path, *trace);
+    }
     std::cout << summary.dump() << std::endl;
     return 0;
   } catch (const wiper::tools::UsageError& error) {
     std::cerr << "arm_sim: " << error.what()
               << "\nusage: arm_sim (--tty /dev/pts/N | --fifo TO_ARM,FROM_ARM) "
-                 "[--plant joints|lwr4] [--cycles N] [--idle-timeout-ms T]\n";
+                 "[--plant joints|lwr4] [--cycles N] [--idle-timeout-ms T] [--trace CSV]\n";
     return 2;
   } catch (const std::exception& error) {
     std::cerr << "arm_sim: " << error.what() << '\n';

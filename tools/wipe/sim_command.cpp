@@ -215,8 +215,7 @@ Setup make_setup(const V3& table_origin, const Eigen::Vector2d& over,
   check(table.status(), "the table frame");
   InverseKinematics<double, 7> ik;
   ik.tool_length_m = ImpedanceParameters<double>{}.tool_length_m;
-  Vector seed;
-  seed << 0.0, -0.7, 0.0, 1.6, 0.0, -0.8, 0.0;  // elbow up, tool down
+  const Vector seed = wiper::arm_models::kuka_lwr4_tool_down<double>();
   Vector start;
   const Eigen::Matrix3d seed_rotation = dynamics->chain().forward(seed).topLeftCorner<3, 3>();
   const Status solved = ik.solve(dynamics->chain(), table->to_world(over.x(), over.y(), kHoverM),

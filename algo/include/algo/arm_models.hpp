@@ -37,6 +37,15 @@ ArmModel<Scalar, 7> kuka_lwr4() {
           {s(176), s(176), s(100), s(100), s(100), s(38), s(38)}};
 }
 
+/// The LWR4 elbow up with the tool pointing down in front of it: the seed from which inverse
+/// kinematics finds the postures over a table (the start posture, the reach of a plan).
+template <typename Scalar>
+Eigen::Matrix<Scalar, 7, 1> kuka_lwr4_tool_down() {
+  Eigen::Matrix<Scalar, 7, 1> q;
+  q << Scalar(0), Scalar(-0.7), Scalar(0), Scalar(1.6), Scalar(0), Scalar(-0.8), Scalar(0);
+  return q;
+}
+
 /// KUKA LBR iiwa 7 R800, standard DH from the lbr_fri_ros2 URDF (flange includes the 0.035 ee
 /// joint). Limits ±170/±120/±175° (joint_limits.yaml), 98/98/100/130/140/180/180 °/s;
 /// torques 176/176/110/110/110/40/40 N·m (KUKA datasheet, unverified in the notes).
