@@ -77,7 +77,9 @@ int main() {
   out << "application: ready (commands on the command port, docs/commands.md)\n";
   board::console().flush();
 
-  if (board::set_tick_handler(&control_tick)) {
+  // Lock-step from the start installs the watchdog-only handler at once: a tick interrupt
+  // between here and the loop would run the law on wall time and count overruns.
+  if (board::set_tick_handler(g_application.lockstep() ? &watchdog_only : &control_tick)) {
     while (!g_application.exit_requested()) {
       if (g_application.lockstep()) {
         (void)board::set_tick_handler(&watchdog_only);

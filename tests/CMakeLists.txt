@@ -91,6 +91,7 @@ wiper_add_unit_tests(wiping_planner_tests
   LIBRARIES wiper_algo)
 wiper_add_unit_tests(arm_tests
   SOURCES algo/kinematic_chain_test.cpp algo/table_frame_test.cpp algo/arm_dynamics_test.cpp
+          algo/reach_check_test.cpp
   LIBRARIES wiper_algo)
 wiper_add_unit_tests(control_tests
   SOURCES algo/cartesian_impedance_test.cpp algo/damping_design_test.cpp
@@ -142,6 +143,17 @@ if(WIPER_RUN_IN_QEMU)
             ${PROJECT_SOURCE_DIR}/build/host/bin/arm_sim $<TARGET_FILE:bus_uart_probe>
             ${WIPER_QEMU} ${WIPER_QEMU_ARGS})
   set_tests_properties(bus.uart_against_simulated_joints PROPERTIES LABELS bus TIMEOUT 300)
+endif()
+
+# Firmware in the loop (issue 7): the application image in QEMU against the host's simulated
+# LWR4 with a scripted person, over the command protocol (tests/sil/sil_test.py). On the m4
+# only: one board is enough for the whole pipeline, and the others run the same code.
+if(WIPER_RUN_IN_QEMU AND WIPER_BOARD STREQUAL "mps2-an386")
+  add_test(NAME sil.teach_learn_plan_wipe
+    COMMAND ${WIPER_HOST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sil/sil_test.py
+            ${PROJECT_SOURCE_DIR}/build/host/bin/arm_sim $<TARGET_FILE:wiper-firmware> m4
+            ${CMAKE_CURRENT_SOURCE_DIR}/tools/data/elliptic_stroke.csv)
+  set_tests_properties(sil.teach_learn_plan_wipe PROPERTIES LABELS sil TIMEOUT 600)
 endif()
 
 add_subdirectory(platform)

@@ -34,8 +34,10 @@ sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "scripts"
 from qemu_session import QemuSession, open_raw  # noqa: E402
 
 FORCE_N = 10.0  # the firmware's default normal force
-# A 0.5 m × 0.3 m table, centred on the table frame's origin (table-plane metres).
-TABLE = [(-0.25, -0.15), (0.25, -0.15), (0.25, 0.15), (-0.25, 0.15)]
+# A 0.4 m × 0.2 m table, centred on the table frame's origin (table-plane metres): within the
+# LWR4's reach with the tool down (the board refuses a 0.5 m × 0.3 m one: its corners stretch
+# the arm).
+TABLE = [(-0.2, -0.1), (0.2, -0.1), (0.2, 0.1), (-0.2, 0.1)]
 
 
 class Failure(Exception):
@@ -104,11 +106,13 @@ def run(arm_sim, image, preset, demo):
     to_arm, from_arm = os.path.join(fifo_dir, "to_arm"), os.path.join(fifo_dir, "from_arm")
     os.mkfifo(to_arm)
     os.mkfifo(from_arm)
+    # WIPER_SIL_TRACE=PATH keeps the arm's per-cycle trace (arm_sim --trace) for a look.
+    trace = ["--trace", os.environ["WIPER_SIL_TRACE"]] if os.environ.get("WIPER_SIL_TRACE") else []
     with SimulationSession(image, preset, f"bus={to_arm},{from_arm}",
                            output=lambda line: log("qemu: " + line.rstrip())) as session:
         bus, command = session.start()
         arm = subprocess.Popen([arm_sim, "--fifo", f"{to_arm},{from_arm}", "--plant", "lwr4",
-                                "--idle-timeout-ms", "600000"],
+                                "--idle-timeout-ms", "600000"] + trace,
                                stdin=subprocess.PIPE, stdout=subprocess.PIPE, bufsize=0)
         session._peers.append(arm)
         board = Lines(open_raw(command), "board", log)
@@ -166,7 +170,7 @@ def run(arm_sim, image, preset, demo):
         while done is None:
             line = board.wait_for("event", 900)
             if line.startswith("event wrap"):
-                script(f"stroke-end {int(field(line, 'time_us'))}")
+                script(f"stroke-end {int(field(line, 'time_us'))} {int(field(line, 'begin_us'))}")
                 if pushed is None and field(line, "periods") >= 3:
                     send("status")
                     before = board.wait_for("ok status", 10)

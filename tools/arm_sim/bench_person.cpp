@@ -94,16 +94,26 @@ std::string BenchPerson::command(const std::string& line, const hal::mock::Simul
     return "measuring";
   }
   if (verb == "stroke-end") {
-    std::uint32_t up_to = 0;
-    in >> up_to;
-    flush_stroke(up_to);
+    std::int64_t end = -1;
+    std::int64_t begin = -1;
+    in >> end;
+    if (!(in >> begin)) {
+      begin = -1;
+    }
+    if (end < 0 || end > 0xFFFFFFFFLL || begin > 0xFFFFFFFFLL) {
+      throw InputError("stroke-end needs TIME_US [BEGIN_US], bus microseconds");
+    }
+    // Without a begin, the stroke is all the contact since the previous stroke's end.
+    flush_stroke(begin < 0 ? static_cast<std::uint32_t>(end) - 0x7FFFFFFFu
+                           : static_cast<std::uint32_t>(begin),
+                 static_cast<std::uint32_t>(end));
     return "stroke " + std::to_string(strokes_);
   }
   if (verb == "report") {
     if (!swept_) {
       throw InputError("report before measure");
     }
-    flush_stroke(0xFFFFFFFFu);
+    stroke_.clear();  // contact after the last stroke the board reported: not a stroke
     const double n = static_cast<double>(std::max<long>(force_samples_, 1));
     const nlohmann::json report = {
         {"swept_coverage", swept_->coverage()}, {"strokes", strokes_},
@@ -172,21 +182,24 @@ void BenchPerson::observe(const hal::mock::SimulatedArm& arm, std::uint32_t comm
     return;
   }
   const Eigen::Vector3d plane = table_.to_plane(arm.tool_position());
-  stroke_.push_back({plane.head<2>(), command_time_us});
-  if (!push_) {  // the force is judged on the quiet table, not while pushed or settling
-    force_sum_ += contact;
-    force_error_sq_ += (contact - force_target_n_) * (contact - force_target_n_);
-    ++force_samples_;
-  }
+  stroke_.push_back({plane.head<2>(), contact, !push_.has_value(), command_time_us});
 }
 
-void BenchPerson::flush_stroke(std::uint32_t up_to_us) {
+void BenchPerson::flush_stroke(std::uint32_t begin_us, std::uint32_t end_us) {
   std::vector<Eigen::Vector2d> points;
   std::size_t kept = 0;
   for (const Sample& s : stroke_) {
     // Serial order on the 32-bit bus clock: at or before the stroke's end.
-    if (static_cast<std::int32_t>(s.time_us - up_to_us) <= 0) {
+    if (static_cast<std::int32_t>(s.time_us - end_us) <= 0) {
+      if (static_cast<std::int32_t>(s.time_us - begin_us) < 0) {
+        continue;  // before the stroke began: the transit to it
+      }
       points.push_back(s.p);
+      if (s.judged) {
+        force_sum_ += s.contact_n;
+        force_error_sq_ += (s.contact_n - force_target_n_) * (s.contact_n - force_target_n_);
+        ++force_samples_;
+      }
     } else {
       stroke_[kept++] = s;
     }

@@ -21,7 +21,10 @@ class BenchPerson {
   BenchPerson(const TableFrame<double>& table, double dt_s) : table_(table), dt_s_(dt_s) {}
 
   /// One control line: `demo PATH`, `push DX,DY SECONDS`, `measure REGION_JSON BAND_M FORCE_N`,
-  /// `stroke-end TIME_US`, `report`. Returns the reply line (a JSON object for report).
+  /// `stroke-end TIME_US [BEGIN_US]`, `report`. Returns the reply line (a JSON object for
+  /// report). A stroke is the contact between BEGIN_US (default: the previous stroke's end) and
+  /// TIME_US on the board's bus clock; only strokes count toward coverage and force, so the
+  /// transits between copies and the rest after the last one are left out.
   /// Throws InputError for a line it cannot use.
   std::string command(const std::string& line, const hal::mock::SimulatedArm& arm);
 
@@ -49,12 +52,14 @@ class BenchPerson {
   };
   struct Sample {
     Eigen::Vector2d p;
+    double contact_n;
+    bool judged;  ///< false while pushed or settling: the force is judged on the quiet table
     std::uint32_t time_us;
   };
 
   Eigen::Vector2d demo_at(double since_start_s) const;
   Eigen::Vector3d hand_at(double time_s) const;
-  void flush_stroke(std::uint32_t up_to_us);
+  void flush_stroke(std::uint32_t begin_us, std::uint32_t end_us);
 
   TableFrame<double> table_;
   double dt_s_;
