@@ -1,6 +1,9 @@
 #!/usr/bin/env python3
-"""Firmware in the loop: the board's image in QEMU, its UART0 (the joint-torque bus) on a pty to
-the host's simulated LWR4 (arm_sim --plant lwr4), its UART1 (the command port) driven here over
+"""Firmware in the loop: the board's image in QEMU, its joint-torque bus on the emulator's
+simulation bus (two host FIFOs opened by semihosting: board::simulation_bus, arm_sim --fifo;
+QEMU 7.2 feeds the emulated UART one byte per main-loop turn, about 30 bus cycles/s, so the
+UART path has its own slower test, bus.uart_against_simulated_joints) to the host's simulated
+LWR4 (arm_sim --plant lwr4), its UART1 (the command port) on a pty, driven here over
 docs/commands.md: teach from a recorded demonstration, learn, plan a table, wipe with a push in
 the middle. Checks swept coverage >= 99 %, the mean normal force within 10 % of the target, that
 the push halts the phase and the stroke resumes, and no bus fault.
@@ -11,16 +14,17 @@ push) runs on the arm's time.
 
     sil_test.py ARM_SIM IMAGE PRESET DEMO_CSV
 
-Status (2026-12-17): runs end to end in about 35 s of wall time over the semihosting
-simulation bus (board::simulation_bus, arm_sim --fifo): teach, learn (T = 1.21 s), plan (10
-copies), wipe at the speed-limited 2.73 s with a 1 s push. Swept coverage 0.998, the phase
-stands still through the push (0.000 of an unbraked 0.369 period), every copy is wiped after
-it, and the bus is clean (48 211 cycles, 0 CRC errors, 0 lost, 1 missed at start-up). It fails
-on the force: mean 11.1 N against 10 N (RMS error 2.7 N), where `wipe sim`'s double law holds
-9.9 N on the same stroke. A second run learnt a slightly different stroke (the teach command
-and the demonstration start are a wall-clock moment apart, so the recording window differs),
-wiped for 90 645 ticks instead of 48 211 and pressed 13.4 N on average: the force, and this
-coupling to wall time, are what to understand next. Not registered in ctest until then.
+Coverage and force are judged on the board's strokes only: each `event wrap` gives the
+period's begin and end on the bus clock (the transits to a copy are before the begin).
+
+Measured (2026-12-18, five runs, 8-12 s of wall time each): learnt period 1.2118 s, 6-7
+copies on the 0.4 m x 0.2 m table, wipe at the speed-limited 2.73 s, swept coverage 1.000,
+mean force 9.88-10.00 N (RMS error 1.1-1.9 N), phase advance 0.000 over the 1 s push (0.37
+unbraked), no bus errors. The copies differ between runs because the teach window does: the
+`teach` command and the demonstration's start, and the demonstration's end and `learn`, are a
+wall-clock moment apart while the board keeps ticking.
+
+WIPER_SIL_TRACE=PATH keeps arm_sim's per-cycle trace (arm_sim --trace).
 """
 import json
 import os
