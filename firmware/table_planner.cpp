@@ -21,11 +21,45 @@ int TablePlanner::cells_along_longer_side(float width_m, float height_m, float s
     return longer / cells >= smallest_cell &&
            cells * (std::ceil(cells * shorter / longer) + 1.0f) <= static_cast<float>(kMaxCells);
   };
-  int n = 100;
+  int n = static_cast<int>(kMaxGridColumns);
   while (n > 4 && !fits(n)) {
     --n;
   }
   return n;
+}
+
+Status TablePlanner::forbid_unreachable_cells(const Reach& reach) {
+  const GridGeometry<float>& grid = region_.grid();
+  if (grid.columns + 1 > static_cast<int>(kMaxGridColumns + 1)) {
+    return Status::over_capacity;
+  }
+  // The reach at the cells' corners, row of corners by row; a cell is forbidden if any corner
+  // is unreachable.
+  std::array<bool, kMaxGridColumns + 1> below{};
+  std::array<bool, kMaxGridColumns + 1> here{};
+  Reach::Reach found;
+  for (int row = 0; row <= grid.rows; ++row) {
+    for (int column = 0; column <= grid.columns; ++column) {
+      const Point2<float> corner(grid.origin_x + static_cast<float>(column) * grid.cell_m,
+                                 grid.origin_y + static_cast<float>(row) * grid.cell_m);
+      const Status status = reach.at(corner, found);
+      if (status == Status::non_finite_input) {
+        return status;
+      }
+      here[static_cast<std::size_t>(column)] = status == Status::ok;
+      if (status != Status::ok) {
+        unreachable_at_ = corner;
+      }
+    }
+    for (int column = 0; row > 0 && column < grid.columns; ++column) {
+      const auto c = static_cast<std::size_t>(column);
+      if (!(below[c] && below[c + 1] && here[c] && here[c + 1])) {
+        WIPER_TRY(region_.forbid(column, row - 1));
+      }
+    }
+    below = here;
+  }
+  return Status::ok;
 }
 
 Result<TablePlanReport> TablePlanner::plan(const TableRequest& table, const Primitive& primitive,
@@ -53,9 +87,13 @@ Result<TablePlanReport> TablePlanner::plan(const TableRequest& table, const Prim
       stroke_m = std::fmax(stroke_m, (a - b).norm());
     }
   }
+  // The raster reaches past the outline by the largest copy's radius, so what spills over the
+  // edge is on it, and cells the arm cannot reach there are forbidden like a keep-out.
   RegionOptions<float> region_options;
+  region_options.margin_m = 0.5f * stroke_m * kMaxScale;
   region_options.cells_along_longer_side =
-      cells_along_longer_side(high.x() - low.x(), high.y() - low.y(), stroke_m);
+      cells_along_longer_side(high.x() - low.x() + 2.0f * region_options.margin_m,
+                              high.y() - low.y() + 2.0f * region_options.margin_m, stroke_m);
   std::array<std::span<const Point2<float>>, kMaxKeepOuts> keep_outs{};
   for (std::size_t i = 0; i < table.keep_outs.size(); ++i) {
     keep_outs[i] = table.keep_outs[i].span();
@@ -64,6 +102,11 @@ Result<TablePlanReport> TablePlanner::plan(const TableRequest& table, const Prim
       table.outline.span(),
       std::span<const std::span<const Point2<float>>>(keep_outs.data(), table.keep_outs.size()),
       region_options, region_));
+  const std::size_t inside_cells = region_.inside_cells();
+  WIPER_TRY(forbid_unreachable_cells(reach));
+  if (region_.inside_cells() == 0) {
+    return Status::unreachable;  // unreachable_at_: a corner of the region's cells
+  }
 
   PlannerOptions<float> options;
   options.sprites.rotations = 12;  // 12 × 3 sprites: the board's sprite capacity
@@ -77,17 +120,14 @@ Result<TablePlanReport> TablePlanner::plan(const TableRequest& table, const Prim
   options.start = start;
   WIPER_TRY(planner_.plan(region_, primitive.hull.span(), primitive.anchor(), options, result_));
 
-  // The path the arm will follow, point by point from the posture at the one before (the hull
-  // vertices are the stroke's extremes; between them the reach changes by millimetres).
-  Reach::Vector posture = reach.seed();
+  // The path the arm will follow, point by point (the hull vertices are the stroke's extremes;
+  // between them the reach changes by millimetres).
   Reach::Reach found;
   auto reachable = [&](const Point2<float>& p) {
-    const Status status = reach.at(p, posture, found);
-    if (status != Status::ok) {
+    if (reach.at(p, found) != Status::ok) {
       unreachable_at_ = p;
       return false;
     }
-    posture = found.q;
     return true;
   };
   for (const PlannedCopy<float>& copy : result_.copies) {
@@ -125,7 +165,9 @@ Result<TablePlanReport> TablePlanner::plan(const TableRequest& table, const Prim
   }
   (void)out.via.assign(result_.via.span());
   const GridGeometry<float>& grid = region_.grid();
-  return TablePlanReport{result_.metrics, grid.columns, grid.rows, grid.cell_m};
+  const float unreachable =
+      static_cast<float>(inside_cells - region_.inside_cells()) / static_cast<float>(inside_cells);
+  return TablePlanReport{result_.metrics, grid.columns, grid.rows, grid.cell_m, unreachable};
 }
 
 }  // namespace wiper::firmware

@@ -31,6 +31,7 @@ struct TablePlanReport {
   int columns = 0;
   int rows = 0;
   float cell_m = 0.0f;
+  float unreachable = 0.0f;  ///< the fraction of the region's cells beyond the arm's reach
 };
 
 /// PLAN (§III-A/B) on the board: the region rastered within kMaxCells, the planner's layout,
@@ -47,9 +48,11 @@ class TablePlanner {
 
   /// The region's and the planner's errors pass through (the region's polygon errors,
   /// outside_region, unreachable, keep_out_contact, over_capacity); `out` is written only on ok.
-  /// `start`: where the tool is (the path begins there). Then the arm must reach what it will
-  /// follow, in order: each transit's waypoints and each copy's footprint vertices; else
-  /// unreachable, and unreachable_at() tells the first point it could not.
+  /// `start`: where the tool is (the path begins there). The raster's cells the arm cannot
+  /// reach (`reach`, at their corners) are forbidden like a keep-out: the rest of the region is
+  /// planned and the report says how much was beyond reach; unreachable if all of it is. Then
+  /// the arm must reach what it will follow, in order: each transit's waypoints and each copy's
+  /// footprint vertices; else unreachable. unreachable_at() tells a point it could not reach.
   Result<TablePlanReport> plan(const TableRequest& table, const Primitive& primitive,
                                const Point2<float>& start, const Reach& reach, Plan& out);
 
@@ -59,9 +62,12 @@ class TablePlanner {
   /// The cells along the longer side that keep a w × h box within kMaxCells and a stroke of
   /// diameter `stroke_m` within the sprites' rows (the paper's 100 at most).
   static int cells_along_longer_side(float width_m, float height_m, float stroke_m);
-  static constexpr float kMaxScale = 1.3f;  ///< the paper's s ∈ [0.9, 1.3]
+  static constexpr float kMaxScale = 1.3f;             ///< the paper's s ∈ [0.9, 1.3]
+  static constexpr std::size_t kMaxGridColumns = 100;  ///< cells_along_longer_side's most
 
  private:
+  Status forbid_unreachable_cells(const Reach& reach);
+
   Planner::RegionType region_;
   Planner planner_;
   Planner::Plan result_;

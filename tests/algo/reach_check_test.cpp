@@ -70,7 +70,7 @@ TEST_GROUP(ReachCheck){};
 TEST(ReachCheck, TheTableMiddleIsReachedWithTheToolDownAndItsFiguresMatchAnSvd) {
   const Check<double> reach = check<double>();
   Check<double>::Reach found{};
-  CHECK_EQUAL(Status::ok, reach.at(Point<double>(0.05, -0.02), reach.seed(), found));
+  CHECK_EQUAL(Status::ok, reach.at(Point<double>(0.05, -0.02), found));
   const Reference expected = reference_at(found.q);
   CHECK((expected.tool - table<double>().to_world(0.05, -0.02)).norm() < 1e-4);
   CHECK((expected.tool_z + Eigen::Vector3d::UnitZ()).norm() < 1e-3);  // pointing down
@@ -82,7 +82,7 @@ TEST(ReachCheck, TheTableMiddleIsReachedWithTheToolDownAndItsFiguresMatchAnSvd) 
 TEST(ReachCheck, FloatAgreesWithDouble) {
   const Check<float> reach = check<float>();
   Check<float>::Reach found{};
-  CHECK_EQUAL(Status::ok, reach.at(Point<float>(-0.15f, 0.08f), reach.seed(), found));
+  CHECK_EQUAL(Status::ok, reach.at(Point<float>(-0.15f, 0.08f), found));
   const Reference expected = reference_at(found.q.cast<double>());
   DOUBLES_EQUAL(expected.singular_value, found.smallest_singular_value, 1e-3);
   DOUBLES_EQUAL(expected.margin_rad, found.joint_margin_rad, 1e-5);
@@ -92,7 +92,7 @@ TEST(ReachCheck, AStretchedArmIsRefusedForItsConditioningNotItsJoints) {
   // 0.2 m further out than the origin: the elbow nearly straight.
   const Check<double> reach = check<double>();
   Check<double>::Reach found{};
-  CHECK_EQUAL(Status::unreachable, reach.at(Point<double>(0.0, 0.2), reach.seed(), found));
+  CHECK_EQUAL(Status::unreachable, reach.at(Point<double>(0.0, 0.2), found));
   const Reference expected = reference_at(found.q);
   DOUBLES_EQUAL(expected.singular_value, found.smallest_singular_value, 1e-6);
   CHECK(found.smallest_singular_value < 0.1);
@@ -100,27 +100,26 @@ TEST(ReachCheck, AStretchedArmIsRefusedForItsConditioningNotItsJoints) {
   // Without the conditioning limit it is a pose the arm can take.
   wiper::ReachLimits<double> lenient;
   lenient.min_singular_value = 0.0;
-  CHECK_EQUAL(Status::ok, check<double>(lenient).at(Point<double>(0.0, 0.2), reach.seed(), found));
+  CHECK_EQUAL(Status::ok, check<double>(lenient).at(Point<double>(0.0, 0.2), found));
 }
 
 TEST(ReachCheck, AFoldedElbowIsRefusedForItsJointMargin) {
   // 0.17 m nearer the arm: the elbow within the law's joint-limit zone of its 120° limit.
   const Check<double> reach = check<double>();
   Check<double>::Reach found{};
-  CHECK_EQUAL(Status::unreachable, reach.at(Point<double>(0.0, -0.17), reach.seed(), found));
+  CHECK_EQUAL(Status::unreachable, reach.at(Point<double>(0.0, -0.17), found));
   DOUBLES_EQUAL(reference_at(found.q).margin_rad, found.joint_margin_rad, 1e-12);
   CHECK(found.joint_margin_rad < 0.15);
   wiper::ReachLimits<double> lenient;
   lenient.joint_margin_rad = 0.0;
-  CHECK_EQUAL(Status::ok,
-              check<double>(lenient).at(Point<double>(0.0, -0.17), reach.seed(), found));
+  CHECK_EQUAL(Status::ok, check<double>(lenient).at(Point<double>(0.0, -0.17), found));
 }
 
 TEST(ReachCheck, BeyondTheArmIsUnreachableAndBadInputIsRefused) {
   const Check<double> reach = check<double>();
   Check<double>::Reach found{};
-  CHECK_EQUAL(Status::unreachable, reach.at(Point<double>(0.3, 0.25), reach.seed(), found));
-  CHECK_EQUAL(Status::non_finite_input, reach.at(Point<double>(NAN, 0.0), reach.seed(), found));
+  CHECK_EQUAL(Status::unreachable, reach.at(Point<double>(0.3, 0.25), found));
+  CHECK_EQUAL(Status::non_finite_input, reach.at(Point<double>(NAN, 0.0), found));
   wiper::ReachLimits<double> negative;
   negative.joint_margin_rad = -0.1;
   CHECK_EQUAL(Status::out_of_range,

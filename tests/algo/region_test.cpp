@@ -40,6 +40,28 @@ TEST(Region, ATableOnTheDefaultRaster) {
   UNSIGNED_LONGS_EQUAL(100 * 67, g_region.inside_cells());  // every cell the table touches
 }
 
+TEST(Region, ACellForbiddenAfterTheFactLeavesWhatIsToBeWipedAndItsNeighboursBestEffort) {
+  CHECK_EQUAL(wiper::Status::ok, Region::from_polygons(kTable, {}, {}, g_region));
+  CHECK_EQUAL(wiper::Status::ok, g_region.forbid(10, 20));
+  CHECK_EQUAL(wiper::Status::ok, g_region.forbid(10, 20));  // twice: counted once
+  CHECK(g_region.cell(10, 20) == CellClass::forbidden);
+  UNSIGNED_LONGS_EQUAL(100 * 67 - 1, g_region.inside_cells());
+  UNSIGNED_LONGS_EQUAL(1, count(CellClass::forbidden));
+  std::size_t best_effort = 0;
+  for (int r = 0; r < g_region.grid().rows; ++r) {
+    for (int c = 0; c < g_region.grid().columns; ++c) {
+      best_effort += g_region.best_effort(c, r) ? 1u : 0u;
+    }
+  }
+  UNSIGNED_LONGS_EQUAL(8, best_effort);  // the ring of eight around it
+  CHECK(g_region.best_effort(9, 19) && g_region.best_effort(11, 21) &&
+        !g_region.best_effort(10, 20));
+  // Off the grid: refused, nothing changed.
+  CHECK_EQUAL(wiper::Status::out_of_range, g_region.forbid(100, 0));
+  CHECK_EQUAL(wiper::Status::out_of_range, g_region.forbid(0, -1));
+  UNSIGNED_LONGS_EQUAL(100 * 67 - 1, g_region.inside_cells());
+}
+
 TEST(Region, AKeepOutForbidsEveryCellItTouches) {
   // A laptop, 0.30 × 0.20 m at (0.5, 0.3): it touches cells whose closed box meets it.
   const std::array<Point, 4> laptop{Point(0.5, 0.3), Point(0.8, 0.3), Point(0.8, 0.5),

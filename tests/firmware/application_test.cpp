@@ -194,25 +194,26 @@ TEST(Application, TeachLearnPlanAndWipeOverTheCommandProtocol) {
   CHECK(Bench::field(learned, "nrms") < 0.05);
   CHECK(!bench.await("event state idle").empty());
 
-  // PLAN: a 0.5 m × 0.3 m table reaches the LWR4's stretched corners and its elbow limit
-  // (ReachLimits): refused, naming a point beyond reach. A 0.4 m × 0.2 m one is planned.
+  // PLAN: a 0.5 m × 0.3 m table reaches past the LWR4's stretched corners and its elbow limit
+  // (ReachLimits): what is beyond reach is left out like a keep-out, and said.
   bench.send("table -0.25,-0.15 0.25,-0.15 0.25,0.15 -0.25,0.15");
   CHECK(!bench.await("ok table vertices=4").empty());
   bench.send("plan 3 100000");
-  const std::string refused = bench.await("event error plan unreachable at=", 100);
-  CHECK_TEXT(!refused.empty(), bench.lines.back().c_str());
+  const std::string partly = bench.await("event planned", 100);
+  CHECK_TEXT(!partly.empty(), bench.lines.back().c_str());
+  CHECK(Bench::field(partly, "unreachable") > 0.05);  // the far corners and the near edge
+  CHECK(Bench::field(partly, "copies") >= 4);
   CHECK(!bench.await("event state idle").empty());
-  bench.send("status");
-  CHECK(!bench.await("ok status state=idle link=active").empty());
-  CHECK(bench.lines.back().find(" plan=0 ") != std::string::npos);  // nothing was planned
+  // A 0.4 m × 0.2 m one is within reach.
   bench.send("table -0.2,-0.1 0.2,-0.1 0.2,0.1 -0.2,0.1");
   CHECK(!bench.await("ok table vertices=4").empty());
   bench.send("plan 3 100000");
   const std::string planned = bench.await("event planned", 100);
-  CHECK_TEXT(!planned.empty(), bench.lines.back().c_str());
+  CHECK_TEXT(!planned.empty(), bench.lines[bench.lines.size() - 2].c_str());
   const double copies = Bench::field(planned, "copies");
   CHECK(copies >= 4 && copies <= 48);
   CHECK(Bench::field(planned, "required_coverage") >= 0.99);
+  DOUBLES_EQUAL(0.0, Bench::field(planned, "unreachable"), 1e-9);
 
   // EXECUTE to the end: every copy is one period, the force is held on the table. Five
   // seconds in, a person pushes the tool 5 cm aside for a second: the phase halts (Eq. (4)'s

@@ -59,16 +59,17 @@ class ReachCheck {
     return ReachCheck(chain, table, tool_length_m, seed, limits);
   }
 
-  /// The reach at table point p (on the table plane), the IK pulled toward `seed`.
-  /// non_finite_input for NaN/Inf; unreachable if no pose is found or it is too near a limit or
-  /// a singularity (the Reach found is still returned through `found` when there is one).
-  Status at(const Point2<Scalar>& p, const Vector& seed, Reach& found) const {
-    if (!p.allFinite() || !seed.allFinite()) {
+  /// The reach at table point p (on the table plane), solved from seed() every time: the
+  /// posture is the one the point has, not one that depends on the way there (the redundancy
+  /// is pulled toward the seed). non_finite_input for NaN/Inf; unreachable if no pose is
+  /// found, or it is too near a limit or a singularity (then `found` still holds it).
+  Status at(const Point2<Scalar>& p, Reach& found) const {
+    if (!p.allFinite()) {
       return Status::non_finite_input;
     }
     Vector q;
     const Status solved =
-        ik_.solve(chain_, table_.to_world(p.x(), p.y(), Scalar(0)), tool_rotation_, seed, q);
+        ik_.solve(chain_, table_.to_world(p.x(), p.y(), Scalar(0)), tool_rotation_, seed_, q);
     if (solved != Status::ok) {
       return solved;
     }

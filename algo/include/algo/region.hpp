@@ -181,6 +181,30 @@ class Region {
     return Status::ok;
   }
 
+  /// Forbids a cell after the fact (the arm cannot reach it, say): no copy may touch it, an
+  /// inside cell leaves what is to be wiped, and the inside cells beside it become best effort.
+  /// out_of_range (nothing changed) for a cell off the grid.
+  Status forbid(int column, int row) {
+    if (column < 0 || row < 0 || column >= grid_.columns || row >= grid_.rows) {
+      return Status::out_of_range;
+    }
+    const std::size_t at = grid_.index(column, row);
+    if (classes_[at] == CellClass::inside) {
+      --inside_cells_;
+    }
+    classes_[at] = CellClass::forbidden;
+    best_effort_[at] = 0;
+    for (int r = row - 1; r <= row + 1; ++r) {
+      for (int c = column - 1; c <= column + 1; ++c) {
+        if (c >= 0 && r >= 0 && c < grid_.columns && r < grid_.rows &&
+            classes_[grid_.index(c, r)] == CellClass::inside) {
+          best_effort_[grid_.index(c, r)] = 1;
+        }
+      }
+    }
+    return Status::ok;
+  }
+
   const GridGeometry<Scalar>& grid() const { return grid_; }
   CellClass cell(int column, int row) const { return classes_[grid_.index(column, row)]; }
   /// An inside cell so close to a keep-out (its clearance and a cell) that covering it whole
