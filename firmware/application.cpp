@@ -235,6 +235,16 @@ void Application::control_tick(bool previous_overran) {
   }
 }
 
+void Application::note_tick_duration(std::uint64_t ns) {
+  const auto clipped = static_cast<std::uint32_t>(ns < 0xFFFFFFFFu ? ns : 0xFFFFFFFFu);
+  if (clipped > counters_.tick_max_ns.load()) {
+    counters_.tick_max_ns.store(clipped);
+  }
+  if (state_.load() == AppState::execute && clipped > counters_.tick_max_execute_ns.load()) {
+    counters_.tick_max_execute_ns.store(clipped);
+  }
+}
+
 bool Application::background_pending() {
   const AppState now = state_.load();
   return now == AppState::learn || now == AppState::plan || reader_->has_pending() ||
@@ -360,7 +370,8 @@ void Application::run_planning() {
         << " overlap=" << hal::Decimal{m.overlap, 4} << " spill=" << hal::Decimal{m.spill, 4}
         << " path_m=" << hal::Decimal{m.path_length_m, 4} << " via=" << plan_.via.size()
         << " raster=" << report->columns << "x" << report->rows
-        << " cell_m=" << hal::Decimal{report->cell_m, 4} << "\n";
+        << " cell_m=" << hal::Decimal{report->cell_m, 4}
+        << " unreachable=" << hal::Decimal{report->unreachable, 4} << "\n";
     save_records();
   } else if (report.status() == Status::unreachable) {
     // Beyond the arm, or too near a joint limit or a singularity (ReachLimits).
@@ -427,7 +438,8 @@ void Application::command_status() {
       << " primitive=" << (has_primitive_ ? 1 : 0) << " plan=" << plan_.copies.size()
       << " periods=" << periods_.load() << " phase=" << hal::Decimal{phase_.load(), 4}
       << " tool=" << hal::Decimal{tool_x_.load(), 5} << "," << hal::Decimal{tool_y_.load(), 5}
-      << " time_us=" << time_us_.load() << "\n";
+      << " time_us=" << time_us_.load() << " tick_max_ns=" << counters_.tick_max_ns.load()
+      << " tick_max_execute_ns=" << counters_.tick_max_execute_ns.load() << "\n";
 }
 
 void Application::command_teach() {

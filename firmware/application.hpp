@@ -52,7 +52,15 @@ class Application {
     std::atomic<std::uint32_t> overruns{0};
     std::atomic<std::uint32_t> bus_missed{0};
     std::atomic<std::uint32_t> law_errors{0};
+    /// The longest control tick (board::now_ns; under QEMU -icount shift=0, instructions), in
+    /// any state and in EXECUTE.
+    std::atomic<std::uint32_t> tick_max_ns{0};
+    std::atomic<std::uint32_t> tick_max_execute_ns{0};
   };
+
+  /// What one control_tick took, as the caller (the tick interrupt or the lock-step loop)
+  /// timed it: kept as the maxima in counters().
+  void note_tick_duration(std::uint64_t ns);
 
   /// Repeated overruns after which the tick asks for HOLD.
   static constexpr std::uint32_t kOverrunsToHold = 3;

@@ -2,18 +2,37 @@
 // control tick in the board's tick interrupt, the background (commands, learning, planning) in
 // the main loop — until the bench sends `exit`.
 
+#include <optional>
+
 #include "application.hpp"
 #include "board/board.hpp"
 #include "hal/bus/cobs_frame_transport.hpp"
 #include "hal/console_stream.hpp"
 #include "self_check.hpp"
+#include "timed_transport.hpp"
 
 namespace {
 
 wiper::firmware::Application g_application;
+// Set when the bus is the emulator's simulation bus: its host I/O is left out of the tick's cost.
+const wiper::firmware::TimedTransport* g_host_io = nullptr;
+
+std::uint64_t host_io_ns() {
+  return g_host_io != nullptr ? g_host_io->spent_ns() : 0;
+}
+
+// One control tick, timed (board::now_ns: instructions under QEMU -icount shift=0), without
+// the simulation bus's host I/O.
+void timed_tick(bool previous_overran) {
+  const std::uint64_t start = wiper::board::now_ns();
+  const std::uint64_t io_before = host_io_ns();
+  g_application.control_tick(previous_overran);
+  const std::uint64_t io = host_io_ns() - io_before;
+  g_application.note_tick_duration(wiper::board::now_ns() - start - io);
+}
 
 void control_tick(bool previous_overran) {
-  g_application.control_tick(previous_overran);
+  timed_tick(previous_overran);
   wiper::board::kick_watchdog();
 }
 
@@ -31,7 +50,7 @@ void run_lockstep() {
   while (g_application.lockstep() && !g_application.exit_requested()) {
     const bool answered = g_application.poll_answer();
     if (answered || wiper::board::now_ns() - last_tick_ns > kSilenceNs) {
-      g_application.control_tick(false);
+      timed_tick(false);
       last_tick_ns = wiper::board::now_ns();
     } else if (!g_application.background_pending()) {
       wiper::board::wait_for_interrupt();  // a received byte or the tick wakes it
@@ -59,7 +78,13 @@ int main() {
   // The bus: COBS-framed JTB v1 on the serial port (docs/bus-protocol.md), or on the
   // emulator's simulation bus, which is lock-step by nature.
   hal::ByteTransport* const simulated = board::simulation_bus();
-  static hal::bus::CobsFrameTransport bus(simulated != nullptr ? *simulated : board::serial());
+  static std::optional<firmware::TimedTransport> timed_simulation;
+  if (simulated != nullptr) {
+    timed_simulation.emplace(*simulated, &board::now_ns);
+    g_host_io = &*timed_simulation;
+  }
+  static hal::bus::CobsFrameTransport bus(
+      simulated != nullptr ? static_cast<hal::ByteTransport&>(*timed_simulation) : board::serial());
   firmware::Application::Ports ports;
   ports.bus = &bus;
   ports.commands = &board::command_port();
@@ -105,8 +130,10 @@ int main() {
   if (stack.size_bytes > 0) {
     out << "stack: " << stack.used_bytes << " of " << stack.size_bytes << " bytes used\n";
   }
-  out << "application: " << g_application.counters().ticks.load() << " ticks, "
-      << g_application.counters().overruns.load() << " overruns\n";
+  const firmware::Application::Counters& counters = g_application.counters();
+  out << "application: " << counters.ticks.load() << " ticks, " << counters.overruns.load()
+      << " overruns, the longest tick " << counters.tick_max_ns.load() << " ns ("
+      << counters.tick_max_execute_ns.load() << " ns in execute)\n";
   board::console().flush();
   return 0;
 }

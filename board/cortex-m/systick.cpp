@@ -44,36 +44,7 @@ bool SysTickSource::start(std::uint32_t core_hz, std::uint32_t rate_hz) {
   reg(kSystCvr) = 0;
   reg(kSystCsr) = kSystCsrEnable | kSystCsrTickInt | kSystCsrClkSourceCore;
   rate_hz_ = rate_hz;
-  period_cycles_ = reload + 1u;
-  last_cycles_ = 0;
   return true;
-}
-
-std::uint64_t SysTickSource::core_cycles() const {
-  using namespace cortex_m;
-  std::uint32_t ticks;
-  std::uint32_t counter;
-  bool pending_before;
-  bool pending_after;
-  // A wrap whose exception is not yet taken shows as PENDSTSET: count that period too. If the
-  // pending bit changed around the counter read, the read may be from either side of the wrap:
-  // read again (as when the tick count changed under us).
-  do {
-    ticks = g_tick_count;
-    pending_before = (reg(kScbIcsr) & kIcsrPendStSet) != 0;
-    counter = reg(kSystCvr);
-    pending_after = (reg(kScbIcsr) & kIcsrPendStSet) != 0;
-  } while (ticks != g_tick_count || pending_before != pending_after);
-  const std::uint64_t periods = static_cast<std::uint64_t>(ticks) + (pending_before ? 1u : 0u);
-  std::uint64_t cycles = periods * period_cycles_ + (period_cycles_ - 1u - counter);
-  // QEMU (without -icount) can show the reloaded counter before PENDSTSET is set, which would
-  // read one period early. Time never runs backwards, so a smaller reading means exactly that
-  // unserviced wrap. Real cores set PENDSTSET on the wrap itself and never take this branch.
-  if (cycles < last_cycles_) {
-    cycles += period_cycles_;
-  }
-  last_cycles_ = cycles;
-  return cycles;
 }
 
 std::uint32_t SysTickSource::do_now() const {

@@ -18,18 +18,12 @@ class SysTickSource final : public hal::TickSource {
   /// fit SysTick's 24 bits or the rate does not divide the core clock exactly.
   bool start(std::uint32_t core_hz, std::uint32_t rate_hz);
 
-  /// Core clock cycles since start(), from the tick count and the SysTick down-counter.
-  /// Monotonic. Call from thread mode only (it keeps the last reading), not from an ISR.
-  std::uint64_t core_cycles() const;
-
  private:
   std::uint32_t do_now() const override;
   std::uint32_t do_rate_hz() const override { return rate_hz_; }
   std::uint32_t do_wait_next() override;
 
   std::uint32_t rate_hz_ = 0;
-  std::uint32_t period_cycles_ = 0;
-  mutable std::uint64_t last_cycles_ = 0;
 };
 
 }  // namespace wiper::board

@@ -7,6 +7,7 @@
 #include "algo/assert.hpp"
 #include "board/board.hpp"
 #include "board_config.hpp"
+#include "cmsdk_timer.hpp"
 #include "cmsdk_uart.hpp"
 #include "cmsdk_watchdog.hpp"
 #include "cortex_m_registers.hpp"
@@ -33,6 +34,8 @@ constinit SysTickSource g_ticks;
 constinit CmsdkUart g_uart{config::kUart0Base};
 constinit CmsdkUart g_command_uart{config::kUart1Base};
 constinit CmsdkWatchdog g_watchdog{config::kWatchdogBase};
+constexpr CmsdkTimer kCycleCounter{config::kTimer0Base};
+constexpr std::uint32_t kCyclesPerTick = config::kCoreHz / kControlRateHz;
 
 constexpr BoardInfo kInfo{config::kName, config::kCpu, config::kFpu, config::kCoreHz};
 
@@ -51,6 +54,8 @@ extern "C" void Uart0Rx_IRQHandler() {
 namespace wiper::board {
 
 void init() {
+  // The cycle counter first, SysTick right after: now_ns() relies on them starting together.
+  kCycleCounter.start();
   // Both only fail for constants chosen wrongly above: an invariant, not an input.
   const bool ticks_started = g_ticks.start(config::kCoreHz, kControlRateHz);
   WIPER_ASSERT(ticks_started);
@@ -136,7 +141,19 @@ StackUsage stack_usage() {
 
 std::uint64_t now_ns() {
   static_assert(1'000'000'000u % config::kCoreHz == 0, "whole nanoseconds per core cycle");
-  return g_ticks.core_cycles() * (1'000'000'000u / config::kCoreHz);
+  // The timer has the exact cycle count modulo 2^32 (171 s at 25 MHz); the tick count, started
+  // with it, places the reading within a tick or two. SysTick's own counter is not used: QEMU
+  // can show it reloaded before the wrap is pending, a reading one period early.
+  std::uint32_t tick;
+  std::uint32_t cycles;
+  do {
+    tick = g_ticks.now();
+    cycles = kCycleCounter.cycles();
+  } while (tick != g_ticks.now());
+  const std::uint64_t coarse = std::uint64_t{tick} * kCyclesPerTick;
+  const auto ahead = static_cast<std::int32_t>(cycles - static_cast<std::uint32_t>(coarse));
+  const std::uint64_t exact = coarse + static_cast<std::uint64_t>(static_cast<std::int64_t>(ahead));
+  return exact * (1'000'000'000u / config::kCoreHz);
 }
 
 void exit(int status) {

@@ -52,7 +52,9 @@ class SimulationSession(QemuSession):
     """QemuSession whose semihosting carries `argument` as the image's command line."""
 
     def __init__(self, image, preset, argument, output):
-        super().__init__(image, preset=preset, output=output)
+        # -icount shift=0: the board's clock counts instructions, so its longest tick
+        # (status tick_max_ns) is the tick's cost in instructions.
+        super().__init__(image, preset=preset, output=output, extra_args=["-icount", "shift=0"])
         self.argument = argument
 
     def command(self):
@@ -213,6 +215,8 @@ def run(arm_sim, image, preset, demo):
         "force_rms_err_n": report["force_rms_err_n"], "periods": field(done, "periods"),
         "phase_advance_during_push": advance, "pushed_s": pushed_s,
         "unbraked_advance": pushed_s / period, "period_taught_s": field(learned, "period_s"),
+        "tick_max_instructions": field(final, "tick_max_ns"),
+        "tick_max_execute_instructions": field(final, "tick_max_execute_ns"),
         "board_ticks": field(final, "ticks"), "overruns": field(final, "overruns"),
         "bus_missed": field(final, "missed"), "arm_cycles": summary["cycles"],
         "bus_crc_errors": summary["crc"], "bus_lost": summary["lost"],
