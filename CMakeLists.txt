@@ -31,6 +31,8 @@ if(WIPER_SANITIZE)
   if(CMAKE_CROSSCOMPILING)
     message(FATAL_ERROR "WIPER_SANITIZE is a host option")
   endif()
+  # The host-sanitize preset compiles at -O1 -g1 (ASan's advice): a quarter of -O2 -g's
+  # compile time on the Eigen-heavy files, and line tables are what its reports need.
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
@@ -55,7 +57,10 @@ add_subdirectory(algo)
 add_subdirectory(hal)
 add_subdirectory(board)
 add_subdirectory(firmware)
-if(NOT CMAKE_CROSSCOMPILING)
+# The host tools are plain C++ over the libraries the sanitizer build already checks: they
+# build in the host preset only, to keep the sanitizer build (its instrumentation makes every
+# Eigen-heavy file several times slower to compile) short.
+if(NOT CMAKE_CROSSCOMPILING AND NOT WIPER_SANITIZE)
   add_subdirectory(tools)
 endif()
 

@@ -66,6 +66,13 @@ function(wiper_add_expect_test name)
   set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS platform)
 endfunction()
 
+if(CMAKE_CROSSCOMPILING AND NOT WIPER_RUN_IN_QEMU)
+  # A board QEMU cannot run (the stm32h743): its firmware image is built and budget-checked
+  # (platform/); the test and bench images are the QEMU boards' sources again and not built.
+  add_subdirectory(platform)
+  return()
+endif()
+
 wiper_add_unit_tests(algo_tests
   SOURCES algo/status_test.cpp algo/result_test.cpp algo/static_vector_test.cpp
           algo/phase_oscillator_test.cpp algo/ijspeert_oscillator_test.cpp
@@ -165,7 +172,11 @@ if(NOT CMAKE_CROSSCOMPILING)
     algo/arm_dynamics_test.cpp bench/control_bench.cpp PROPERTIES COMPILE_OPTIONS -g1)
 endif()
 
-# Benchmarks: built with everything (so they keep compiling), run by scripts/bench, never by ctest.
+# Benchmarks: built with everything but the sanitizer build (so they keep compiling), run by
+# scripts/bench, never by ctest.
+if(WIPER_SANITIZE)
+  return()  # and the `wipe` tests below need the host tools, not built with the sanitizers
+endif()
 add_executable(platform_bench bench/platform_bench.cpp)
 target_link_libraries(platform_bench PRIVATE wiper_algo wiper_hal wiper_warnings)
 wiper_image(platform_bench)

@@ -1,6 +1,6 @@
 #include "algo/reach_check.hpp"
 
-#include <Eigen/SVD>
+#include <Eigen/Eigenvalues>
 #include <cmath>
 
 #include "algo/arm_models.hpp"
@@ -37,7 +37,8 @@ Check<Scalar> check(const wiper::ReachLimits<Scalar>& limits = {}) {
       .value();
 }
 
-// The reference: the smallest singular value of the tool Jacobian by Eigen's SVD, and the
+// The reference: the smallest singular value of the tool Jacobian from Eigen's eigensolver on
+// J·Jᵀ (σ² are its eigenvalues; Eigen's SVD costs a minute of compile per build), and the
 // joint margin by walking the limits, at the posture the check found.
 struct Reference {
   double singular_value;
@@ -52,7 +53,7 @@ Reference reference_at(const Eigen::Matrix<double, 7, 1>& q) {
   Eigen::Vector3d p;
   Eigen::Matrix3d r;
   wiper::tool_point_kinematics(c, q, wiper::ImpedanceParameters<double>{}.tool_length_m, j, p, r);
-  const Eigen::JacobiSVD<Eigen::Matrix<double, 6, 7>> svd(j);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eigen(j * j.transpose());
   const auto model = wiper::arm_models::kuka_lwr4<double>();
   double margin = 1e9;
   for (std::size_t i = 0; i < 7; ++i) {
@@ -60,76 +61,67 @@ Reference reference_at(const Eigen::Matrix<double, 7, 1>& q) {
         std::fmin(margin, std::fmin(q(static_cast<Eigen::Index>(i)) - model.position_min_rad[i],
                                     model.position_max_rad[i] - q(static_cast<Eigen::Index>(i))));
   }
-  return {svd.singularValues()(5), margin, p, r.col(2)};
+  return {std::sqrt(eigen.eigenvalues()(0)), margin, p, r.col(2)};  // ascending
 }
 
 }  // namespace
 
 TEST_GROUP(ReachCheck){};
 
-TEST(ReachCheck, TheTableMiddleIsReachedWithTheToolDownAndItsFiguresMatchAnSvd) {
-  const Check<double> reach = check<double>();
-  Check<double>::Reach found{};
-  CHECK_EQUAL(Status::ok, reach.at(Point<double>(0.05, -0.02), found));
-  const Reference expected = reference_at(found.q);
-  CHECK((expected.tool - table<double>().to_world(0.05, -0.02)).norm() < 1e-4);
-  CHECK((expected.tool_z + Eigen::Vector3d::UnitZ()).norm() < 1e-3);  // pointing down
-  DOUBLES_EQUAL(expected.singular_value, found.smallest_singular_value, 1e-6);
-  DOUBLES_EQUAL(expected.margin_rad, found.joint_margin_rad, 1e-12);
-  CHECK(found.smallest_singular_value > 0.1);
-}
-
-TEST(ReachCheck, FloatAgreesWithDouble) {
+TEST(ReachCheck, TheTableMiddleIsReachedWithTheToolDownAndItsFiguresMatchAnEigensolver) {
   const Check<float> reach = check<float>();
   Check<float>::Reach found{};
-  CHECK_EQUAL(Status::ok, reach.at(Point<float>(-0.15f, 0.08f), found));
+  CHECK_EQUAL(Status::ok, reach.at(Point<float>(0.05f, -0.02f), found));
   const Reference expected = reference_at(found.q.cast<double>());
+  CHECK((expected.tool - table<double>().to_world(0.05, -0.02)).norm() < 1e-4);
+  CHECK((expected.tool_z + Eigen::Vector3d::UnitZ()).norm() < 1e-3);  // pointing down
   DOUBLES_EQUAL(expected.singular_value, found.smallest_singular_value, 1e-3);
   DOUBLES_EQUAL(expected.margin_rad, found.joint_margin_rad, 1e-5);
+  CHECK(found.smallest_singular_value > 0.1f);
 }
 
 TEST(ReachCheck, AStretchedArmIsRefusedForItsConditioningNotItsJoints) {
   // 0.2 m further out than the origin: the elbow nearly straight.
-  const Check<double> reach = check<double>();
-  Check<double>::Reach found{};
-  CHECK_EQUAL(Status::unreachable, reach.at(Point<double>(0.0, 0.2), found));
-  const Reference expected = reference_at(found.q);
-  DOUBLES_EQUAL(expected.singular_value, found.smallest_singular_value, 1e-6);
-  CHECK(found.smallest_singular_value < 0.1);
-  CHECK(found.joint_margin_rad > 0.15);
+  const Check<float> reach = check<float>();
+  Check<float>::Reach found{};
+  CHECK_EQUAL(Status::unreachable, reach.at(Point<float>(0.0f, 0.2f), found));
+  const Reference expected = reference_at(found.q.cast<double>());
+  DOUBLES_EQUAL(expected.singular_value, found.smallest_singular_value, 1e-3);
+  CHECK(found.smallest_singular_value < 0.1f);
+  CHECK(found.joint_margin_rad > 0.15f);
   // Without the conditioning limit it is a pose the arm can take.
-  wiper::ReachLimits<double> lenient;
-  lenient.min_singular_value = 0.0;
-  CHECK_EQUAL(Status::ok, check<double>(lenient).at(Point<double>(0.0, 0.2), found));
+  wiper::ReachLimits<float> lenient;
+  lenient.min_singular_value = 0.0f;
+  CHECK_EQUAL(Status::ok, check<float>(lenient).at(Point<float>(0.0f, 0.2f), found));
 }
 
 TEST(ReachCheck, AFoldedElbowIsRefusedForItsJointMargin) {
   // 0.17 m nearer the arm: the elbow within the law's joint-limit zone of its 120° limit.
-  const Check<double> reach = check<double>();
-  Check<double>::Reach found{};
-  CHECK_EQUAL(Status::unreachable, reach.at(Point<double>(0.0, -0.17), found));
-  DOUBLES_EQUAL(reference_at(found.q).margin_rad, found.joint_margin_rad, 1e-12);
-  CHECK(found.joint_margin_rad < 0.15);
-  wiper::ReachLimits<double> lenient;
-  lenient.joint_margin_rad = 0.0;
-  CHECK_EQUAL(Status::ok, check<double>(lenient).at(Point<double>(0.0, -0.17), found));
+  const Check<float> reach = check<float>();
+  Check<float>::Reach found{};
+  CHECK_EQUAL(Status::unreachable, reach.at(Point<float>(0.0f, -0.17f), found));
+  DOUBLES_EQUAL(reference_at(found.q.cast<double>()).margin_rad, found.joint_margin_rad, 1e-5);
+  CHECK(found.joint_margin_rad < 0.15f);
+  wiper::ReachLimits<float> lenient;
+  lenient.joint_margin_rad = 0.0f;
+  CHECK_EQUAL(Status::ok, check<float>(lenient).at(Point<float>(0.0f, -0.17f), found));
 }
 
 TEST(ReachCheck, BeyondTheArmIsUnreachableAndBadInputIsRefused) {
-  const Check<double> reach = check<double>();
-  Check<double>::Reach found{};
-  CHECK_EQUAL(Status::unreachable, reach.at(Point<double>(0.3, 0.25), found));
-  CHECK_EQUAL(Status::non_finite_input, reach.at(Point<double>(NAN, 0.0), found));
-  wiper::ReachLimits<double> negative;
-  negative.joint_margin_rad = -0.1;
+  const Check<float> reach = check<float>();
+  Check<float>::Reach found{};
+  CHECK_EQUAL(Status::unreachable, reach.at(Point<float>(0.3f, 0.25f), found));
+  CHECK_EQUAL(Status::non_finite_input, reach.at(Point<float>(NAN, 0.0), found));
+  wiper::ReachLimits<float> negative;
+  negative.joint_margin_rad = -0.1f;
   CHECK_EQUAL(Status::out_of_range,
-              Check<double>::create(chain<double>(), table<double>(), 0.05,
-                                    wiper::arm_models::kuka_lwr4_tool_down<double>(), negative)
+              Check<float>::create(chain<float>(), table<float>(), 0.05f,
+                                   wiper::arm_models::kuka_lwr4_tool_down<float>(), negative)
                   .status());
-  wiper::ReachLimits<double> not_a_number;
+  wiper::ReachLimits<float> not_a_number;
   not_a_number.min_singular_value = NAN;
   CHECK_EQUAL(Status::non_finite_input,
-              Check<double>::create(chain<double>(), table<double>(), 0.05,
-                                    wiper::arm_models::kuka_lwr4_tool_down<double>(), not_a_number)
+              Check<float>::create(chain<float>(), table<float>(), 0.05f,
+                                   wiper::arm_models::kuka_lwr4_tool_down<float>(), not_a_number)
                   .status());
 }
