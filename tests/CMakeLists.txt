@@ -225,4 +225,7 @@ if(NOT CMAKE_CROSSCOMPILING)
   add_test(NAME tools.wipe_sim
     COMMAND ${WIPER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/wipe_sim_test.py $<TARGET_FILE:wipe>)
   set_tests_properties(tools.wipe_sim PROPERTIES LABELS tools TIMEOUT 600)
+  add_test(NAME tools.wipe_demo
+    COMMAND ${WIPER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/wipe_demo_test.py $<TARGET_FILE:wipe>)
+  set_tests_properties(tools.wipe_demo PROPERTIES LABELS tools TIMEOUT 900)
 endif()

@@ -3,10 +3,14 @@ add_executable(wipe
   learn_command.cpp
   plan_command.cpp
   frame_command.cpp
-  sim_command.cpp)
+  sim_command.cpp
+  demo_command.cpp)
 target_link_libraries(wipe PRIVATE wiper_algo wiper_hal wiper_tool_support nlohmann_json::nlohmann_json
   wiper_warnings)
 set_target_properties(wipe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# `wipe demo` finds its shipped inputs and the figure script in the source tree.
+set_source_files_properties(demo_command.cpp PROPERTIES
+  COMPILE_DEFINITIONS WIPER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The simulated cell (the whole arm, bus and control law in double) is Eigen-heavy: full debug
 # info makes this one unit 3 GB and 2.5 min to compile; line tables (-g1) keep backtraces and
 # take a third of that.

@@ -1,5 +1,5 @@
-// wipe: the host command line of wiper. Subcommands: learn, plan, sim, frame (more to come:
-// demo). Exit status: 0 done, 1 bad input, 2 usage.
+// wipe: the host command line of wiper. Subcommands: demo, learn, plan, sim, frame. Exit
+// status: 0 done, 1 bad input, 2 usage.
 
 #include <exception>
 #include <iostream>
@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "command_line.hpp"
+#include "demo_command.hpp"
 #include "frame_command.hpp"
 #include "learn_command.hpp"
 #include "plan_command.hpp"
@@ -15,7 +16,9 @@
 namespace {
 
 constexpr const char* kUsage =
-    "usage: wipe learn --demo DEMO.csv [--kernels N] [--out primitive.json]\n"
+    "usage: wipe demo [--out DIR] [--demo DEMO.csv] [--table REGION.json] [--seed S]\n"
+    "                 [--figures on|off]\n"
+    "       wipe learn --demo DEMO.csv [--kernels N] [--out primitive.json]\n"
     "       wipe plan --region REGION.json --primitive primitive.json [--raster N] [--seed S]\n"
     "                 [--budget-ms T] [--start X,Y] [--out plan.json] [--tool-radius R]\n"
     "                 [--coverage C] [--iterations I] [--copies N] [--optimizer sa|ga]\n"
@@ -38,6 +41,9 @@ int main(int argc, char** argv) {
   const std::string command = arguments[0];
   const std::vector<std::string> rest(arguments.begin() + 1, arguments.end());
   try {
+    if (command == "demo") {
+      return wiper::tools::run_demo(rest);
+    }
     if (command == "learn") {
       return wiper::tools::run_learn(rest);
     }

@@ -1,0 +1,74 @@
+#!/usr/bin/env python3
+"""Tests of `wipe demo`: the whole pipeline on the shipped demonstration and table ends with the
+summary on stdout, summary.json whose figures hold (the swept coverage, the force, the push
+halting the phase) and the three figures as PNG files; bad input gives one line on stderr, a
+non-zero exit and no output directory.
+
+  wipe_demo_test.py WIPE_BINARY
+"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+WIPE = None
+PNG = b"\x89PNG\r\n\x1a\n"
+
+
+def run(*args):
+    return subprocess.run([WIPE, "demo", *args], capture_output=True, text=True, timeout=900)
+
+
+class Demo(unittest.TestCase):
+    def setUp(self):
+        self.directory = tempfile.TemporaryDirectory()
+        self.out = os.path.join(self.directory.name, "demo")
+
+    def tearDown(self):
+        self.directory.cleanup()
+
+    def test_the_pipeline_ends_with_the_summary_and_the_figures(self):
+        result = run("--out", self.out)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        for words in ("period", "nRMS", "coverage", "overlap", "spill", "path", "swept coverage",
+                      "force", "phase advance during the 1 s push"):
+            self.assertIn(words, result.stdout)
+        with open(os.path.join(self.out, "summary.json")) as file:
+            summary = json.load(file)
+        self.assertAlmostEqual(summary["period_s"], 1.3, delta=0.1)  # the stroke's ~1.3 s turn
+        self.assertLess(summary["nrms"], 0.05)
+        self.assertGreaterEqual(summary["copies"], 3)
+        self.assertGreaterEqual(summary["swept_coverage"], 0.97)
+        self.assertAlmostEqual(summary["force_mean_n"], 10.0, delta=1.0)
+        self.assertLess(summary["phase_advance_during_push"], 0.1)
+        for name in ("stroke.png", "coverage.png", "push.png"):
+            with open(os.path.join(self.out, name), "rb") as file:
+                self.assertEqual(file.read(8), PNG, name)
+        self.assertFalse(os.path.exists(self.out + ".partial"))
+        # Again into the same directory: an earlier demo's output is replaced.
+        again = run("--out", self.out, "--figures", "off")
+        self.assertEqual(again.returncode, 0, again.stderr)
+        self.assertFalse(os.path.exists(os.path.join(self.out, "push.png")))
+
+    def test_bad_input_leaves_nothing(self):
+        missing = run("--out", self.out, "--demo", os.path.join(self.directory.name, "none.csv"))
+        self.assertEqual(missing.returncode, 1)
+        self.assertEqual(len(missing.stderr.strip().splitlines()), 1, missing.stderr)
+        self.assertFalse(os.path.exists(self.out))
+        usage = run("--out", self.out, "--figures", "maybe")
+        self.assertEqual(usage.returncode, 2)
+        self.assertIn("--figures", usage.stderr.splitlines()[0])
+        self.assertFalse(os.path.exists(self.out))
+        with open(self.out, "w") as file:
+            file.write("someone's file\n")
+        taken = run("--out", self.out)
+        self.assertEqual(taken.returncode, 1)
+        with open(self.out) as file:
+            self.assertEqual(file.read(), "someone's file\n")
+
+
+if __name__ == "__main__":
+    WIPE = sys.argv.pop(1)
+    unittest.main()

@@ -1,0 +1,36 @@
+#!/usr/bin/env python3
+"""Writes the `wipe demo` inputs (run from this folder; the outputs are committed):
+
+- demo_stroke.csv: a person's roundish wiping stroke as a tracker would give it, t,x,y at
+  100 Hz for 8 s: an ellipse about 22 x 12 cm at about 1.3 s a turn, each turn a little larger
+  or smaller and slower or faster than the last, drifting 1 cm, with 0.5 mm of noise.
+- demo_table.json: a 0.5 m x 0.25 m table with a cup (a 9 cm circle) on it.
+
+Seeded: the same files every time.
+"""
+import json
+import math
+import random
+
+rng = random.Random(20261218)
+rows = ["t,x,y"]
+phase = 0.0
+amplitude, speed = 1.0, 1.0
+for k in range(801):
+    t = k * 0.01
+    if k % 130 == 0:  # about once a turn the hand changes a little
+        amplitude = 1.0 + rng.uniform(-0.06, 0.06)
+        speed = 1.0 + rng.uniform(-0.05, 0.05)
+    phase += 2.0 * math.pi * 0.01 * speed / 1.3
+    x = 0.11 * amplitude * math.cos(phase) + 0.01 * t / 8.0 + rng.gauss(0.0, 0.0005)
+    y = 0.06 * amplitude * math.sin(phase) + rng.gauss(0.0, 0.0005)
+    rows.append(f"{t:.3f},{x:.5f},{y:.5f}")
+with open("demo_stroke.csv", "w") as file:
+    file.write("\n".join(rows) + "\n")
+
+cup = [[round(0.33 + 0.045 * math.cos(2 * math.pi * i / 12), 4),
+        round(0.12 + 0.045 * math.sin(2 * math.pi * i / 12), 4)] for i in range(12)]
+table = {"outline": [[0.0, 0.0], [0.5, 0.0], [0.5, 0.25], [0.0, 0.25]], "keep_out": [cup]}
+with open("demo_table.json", "w") as file:
+    json.dump(table, file, indent=1)
+    file.write("\n")
