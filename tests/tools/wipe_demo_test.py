@@ -6,6 +6,7 @@ non-zero exit and no output directory.
 
   wipe_demo_test.py WIPE_BINARY
 """
+import csv
 import json
 import os
 import subprocess
@@ -43,7 +44,9 @@ class Demo(unittest.TestCase):
         self.assertGreaterEqual(summary["swept_coverage"], 0.97)
         self.assertAlmostEqual(summary["force_mean_n"], 10.0, delta=1.0)
         self.assertLess(summary["phase_advance_during_push"], 0.1)
-        for name in ("stroke.png", "coverage.png", "push.png"):
+        self.assertEqual(summary["stop_phase_advance_sawtooth"], 0.0)
+        self.assertGreater(summary["stop_phase_advance_ijspeert"], 0.05)
+        for name in ("stroke.png", "coverage.png", "push.png", "oscillator.png"):
             with open(os.path.join(self.out, name), "rb") as file:
                 self.assertEqual(file.read(8), PNG, name)
         self.assertFalse(os.path.exists(self.out + ".partial"))
@@ -67,6 +70,49 @@ class Demo(unittest.TestCase):
         self.assertEqual(taken.returncode, 1)
         with open(self.out) as file:
             self.assertEqual(file.read(), "someone's file\n")
+
+
+class Oscillator(unittest.TestCase):
+    def setUp(self):
+        self.directory = tempfile.TemporaryDirectory()
+
+    def tearDown(self):
+        self.directory.cleanup()
+
+    def oscillator(self, *args):
+        return subprocess.run([WIPE, "oscillator", "--out", self.directory.name, *args],
+                              capture_output=True, text=True, timeout=60)
+
+    def test_the_limit_cycle_and_the_full_stop(self):
+        result = self.oscillator("--period", "1.5", "--stop", "3.4,4.4")
+        self.assertEqual(result.returncode, 0, result.stderr)
+        summary = json.loads(result.stdout.strip().splitlines()[-1])
+        # Eq. (4): e = inf gives no phase step at all. Eq. (2) only stops u; Eq. (1) moves z on.
+        self.assertEqual(summary["phase_advance_in_stop_sawtooth"], 0.0)
+        self.assertGreater(summary["phase_advance_in_stop_ijspeert"], 0.05)
+        with open(os.path.join(self.directory.name, "limit_cycle.csv")) as file:
+            rows = list(csv.DictReader(file))
+        for run in ("inside", "outside"):
+            energies = [float(r["energy"]) for r in rows if r["run"] == run]
+            self.assertGreater(abs(energies[0] - 0.5), 0.3)  # E0 = 0.5: started off the cycle
+            self.assertAlmostEqual(energies[-1], 0.5, delta=0.01)  # and converged onto it
+        with open(os.path.join(self.directory.name, "braking.csv")) as file:
+            rows = list(csv.DictReader(file))
+        stopped = [float(r["phase_sawtooth"]) for r in rows if r["stop"] == "1"]
+        self.assertEqual(min(stopped), max(stopped))
+        free = [float(r["phase_sawtooth"]) for r in rows if float(r["t"]) < 1.0]
+        advance = sum((b - a) % 1.0 for a, b in zip(free, free[1:]))  # across the wrap
+        self.assertAlmostEqual(advance, 0.999 / 1.5, delta=0.01)  # a turn takes the 1.5 s period
+
+    def test_bad_options_write_nothing(self):
+        result = self.oscillator("--stop", "2,1")
+        self.assertEqual(result.returncode, 2)
+        self.assertEqual(os.listdir(self.directory.name), [])
+        missing = subprocess.run([WIPE, "oscillator", "--out",
+                                  os.path.join(self.directory.name, "none")],
+                                 capture_output=True, text=True, timeout=60)
+        self.assertEqual(missing.returncode, 1)
+        self.assertEqual(len(missing.stderr.strip().splitlines()), 1)
 
 
 if __name__ == "__main__":

@@ -182,6 +182,10 @@ int run_demo(const std::vector<std::string>& arguments) {
         step_json("wiping", self,
                   {"sim", "--primitive", primitive, "--plan", plan, "--push", push, "--out", log});
 
+    progress("the oscillators (the paper's Figs. 1 and 2)");
+    const nlohmann::json oscillators =
+        step_json("the oscillators", self, {"oscillator", "--out", scratch.string()});
+
     const nlohmann::json summary = {
         {"period_s", learned.value("period_s", NAN)},
         {"nrms", learned.value("nrms", NAN)},
@@ -195,6 +199,8 @@ int run_demo(const std::vector<std::string>& arguments) {
         {"force_rms_err_n", wiped.value("force_rms_err_n", NAN)},
         {"phase_advance_during_push", wiped.value("phase_advance_during_push", NAN)},
         {"push", push},
+        {"stop_phase_advance_ijspeert", oscillators.value("phase_advance_in_stop_ijspeert", NAN)},
+        {"stop_phase_advance_sawtooth", oscillators.value("phase_advance_in_stop_sawtooth", NAN)},
         {"demo", demo.string()},
         {"table", table.string()},
         {"seed", seed}};
@@ -224,8 +230,12 @@ int run_demo(const std::vector<std::string>& arguments) {
               << fixed(summary["force_mean_n"], 2) << " N (RMS error "
               << fixed(summary["force_rms_err_n"], 2) << " N), phase advance during the 1 s push "
               << fixed(summary["phase_advance_during_push"], 3) << " periods\n"
+              << "oscillators: a full stop signal halts the phase oscillator (advance "
+              << fixed(summary["stop_phase_advance_sawtooth"], 3) << "), Ijspeert's moves on "
+              << fixed(summary["stop_phase_advance_ijspeert"], 3) << " of a turn\n"
               << "written: " << out.string() << "/ (summary.json, primitive.json, plan.json, "
-              << "wipe_push.csv" << (figures == "on" ? ", *.png" : "") << ")\n";
+              << "wipe_push.csv, limit_cycle.csv, braking.csv" << (figures == "on" ? ", *.png" : "")
+              << ")\n";
     return 0;
   } catch (...) {
     std::error_code ignored;

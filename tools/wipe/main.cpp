@@ -1,5 +1,5 @@
-// wipe: the host command line of wiper. Subcommands: demo, learn, plan, sim, frame. Exit
-// status: 0 done, 1 bad input, 2 usage.
+// wipe: the host command line of wiper. Subcommands: demo, learn, plan, sim, oscillator, frame.
+// Exit status: 0 done, 1 bad input, 2 usage.
 
 #include <exception>
 #include <iostream>
@@ -10,6 +10,7 @@
 #include "demo_command.hpp"
 #include "frame_command.hpp"
 #include "learn_command.hpp"
+#include "oscillator_command.hpp"
 #include "plan_command.hpp"
 #include "sim_command.hpp"
 
@@ -27,6 +28,7 @@ constexpr const char* kUsage =
     "                [--braking-gain A]\n"
     "       wipe sim --teach DEMO.csv --out-primitive primitive.json [--kernels N]\n"
     "                [--table-origin X,Y,Z]\n"
+    "       wipe oscillator --out DIR [--period S] [--stop T0,T1]\n"
     "       wipe frame decode < FRAME.bin\n"
     "       wipe frame encode --type cmd|state [--json FILE] > FRAME.bin\n";
 
@@ -52,6 +54,9 @@ int main(int argc, char** argv) {
     }
     if (command == "sim") {
       return wiper::tools::run_sim(rest);
+    }
+    if (command == "oscillator") {
+      return wiper::tools::run_oscillator(rest);
     }
     if (command == "frame") {
       return wiper::tools::run_frame(rest);
