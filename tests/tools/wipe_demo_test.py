@@ -46,7 +46,12 @@ class Demo(unittest.TestCase):
         self.assertLess(summary["phase_advance_during_push"], 0.1)
         self.assertEqual(summary["stop_phase_advance_sawtooth"], 0.0)
         self.assertGreater(summary["stop_phase_advance_ijspeert"], 0.05)
-        for name in ("stroke.png", "coverage.png", "push.png", "oscillator.png"):
+        zigzag = summary["zigzag"]
+        self.assertAlmostEqual(zigzag["period_s"], 1.6, delta=0.1)  # the zigzag's ~1.6 s period
+        self.assertGreaterEqual(zigzag["swept_coverage"], 0.97)
+        self.assertAlmostEqual(zigzag["force_mean_n"], 10.0, delta=1.0)
+        for name in ("stroke.png", "coverage.png", "round.png", "zigzag.png", "push.png",
+                     "oscillator.png"):
             with open(os.path.join(self.out, name), "rb") as file:
                 self.assertEqual(file.read(8), PNG, name)
         self.assertFalse(os.path.exists(self.out + ".partial"))

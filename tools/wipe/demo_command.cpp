@@ -127,10 +127,12 @@ std::string fixed(double value, int digits) {
 }  // namespace
 
 int run_demo(const std::vector<std::string>& arguments) {
-  const CommandLine options(arguments, {"out", "demo", "table", "seed", "figures"});
+  const CommandLine options(arguments, {"out", "demo", "zigzag", "table", "seed", "figures"});
   const fs::path out = options.text("out").value_or("wipe-demo");
   const fs::path demo =
       options.text("demo").value_or((kSource / "tools/wipe/data/demo_stroke.csv").string());
+  const fs::path zigzag =
+      options.text("zigzag").value_or((kSource / "tools/wipe/data/zigzag_stroke.csv").string());
   const fs::path table =
       options.text("table").value_or((kSource / "tools/wipe/data/demo_table.json").string());
   const long seed = options.integer("seed", 1, 0, 4294967295L);
@@ -138,7 +140,7 @@ int run_demo(const std::vector<std::string>& arguments) {
   if (figures != "on" && figures != "off") {
     throw UsageError("--figures must be on or off, got '" + figures + "'");
   }
-  for (const fs::path& input : {demo, table}) {
+  for (const fs::path& input : {demo, zigzag, table}) {
     if (!fs::is_regular_file(input)) {
       throw InputError("'" + input.string() + "' is not a readable file");
     }
@@ -181,6 +183,25 @@ int run_demo(const std::vector<std::string>& arguments) {
     const nlohmann::json wiped =
         step_json("wiping", self,
                   {"sim", "--primitive", primitive, "--plan", plan, "--push", push, "--out", log});
+    progress("wipe it again without the push (the paper's Fig. 5)");
+    (void)step_json("wiping without the push", self,
+                    {"sim", "--primitive", primitive, "--plan", plan, "--out",
+                     (scratch / "wipe_round.csv").string()});
+    // A zigzag stroke through the same pipeline (the paper's Fig. 6).
+    progress("teach, plan and wipe the zigzag stroke (" + zigzag.string() + ")");
+    const std::string zigzag_primitive = (scratch / "zigzag_primitive.json").string();
+    const std::string zigzag_plan = (scratch / "zigzag_plan.json").string();
+    const nlohmann::json zigzag_learned =
+        step_json("teaching the zigzag", self,
+                  {"sim", "--teach", zigzag.string(), "--out-primitive", zigzag_primitive});
+    const nlohmann::json zigzag_planned =
+        step_json("planning the zigzag", self,
+                  {"plan", "--region", table.string(), "--primitive", zigzag_primitive, "--seed",
+                   std::to_string(seed), "--out", zigzag_plan});
+    const nlohmann::json zigzag_wiped =
+        step_json("wiping the zigzag", self,
+                  {"sim", "--primitive", zigzag_primitive, "--plan", zigzag_plan, "--out",
+                   (scratch / "wipe_zigzag.csv").string()});
 
     progress("the oscillators (the paper's Figs. 1 and 2)");
     const nlohmann::json oscillators =
@@ -199,6 +220,13 @@ int run_demo(const std::vector<std::string>& arguments) {
         {"force_rms_err_n", wiped.value("force_rms_err_n", NAN)},
         {"phase_advance_during_push", wiped.value("phase_advance_during_push", NAN)},
         {"push", push},
+        {"zigzag",
+         {{"period_s", zigzag_learned.value("period_s", NAN)},
+          {"nrms", zigzag_learned.value("nrms", NAN)},
+          {"copies", zigzag_planned.value("copies", 0)},
+          {"coverage", zigzag_planned.value("coverage", NAN)},
+          {"swept_coverage", zigzag_wiped.value("swept_coverage", NAN)},
+          {"force_mean_n", zigzag_wiped.value("force_mean_n", NAN)}}},
         {"stop_phase_advance_ijspeert", oscillators.value("phase_advance_in_stop_ijspeert", NAN)},
         {"stop_phase_advance_sawtooth", oscillators.value("phase_advance_in_stop_sawtooth", NAN)},
         {"demo", demo.string()},
@@ -230,12 +258,16 @@ int run_demo(const std::vector<std::string>& arguments) {
               << fixed(summary["force_mean_n"], 2) << " N (RMS error "
               << fixed(summary["force_rms_err_n"], 2) << " N), phase advance during the 1 s push "
               << fixed(summary["phase_advance_during_push"], 3) << " periods\n"
+              << "zigzag: period " << fixed(summary["zigzag"]["period_s"], 3) << " s, "
+              << summary["zigzag"]["copies"] << " copies, swept coverage "
+              << fixed(summary["zigzag"]["swept_coverage"], 3) << ", force "
+              << fixed(summary["zigzag"]["force_mean_n"], 2) << " N\n"
               << "oscillators: a full stop signal halts the phase oscillator (advance "
               << fixed(summary["stop_phase_advance_sawtooth"], 3) << "), Ijspeert's moves on "
               << fixed(summary["stop_phase_advance_ijspeert"], 3) << " of a turn\n"
               << "written: " << out.string() << "/ (summary.json, primitive.json, plan.json, "
-              << "wipe_push.csv, limit_cycle.csv, braking.csv" << (figures == "on" ? ", *.png" : "")
-              << ")\n";
+              << "wipe_push.csv, wipe_round.csv, the zigzag's, limit_cycle.csv, braking.csv"
+              << (figures == "on" ? ", *.png" : "") << ")\n";
     return 0;
   } catch (...) {
     std::error_code ignored;

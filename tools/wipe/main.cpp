@@ -17,8 +17,8 @@
 namespace {
 
 constexpr const char* kUsage =
-    "usage: wipe demo [--out DIR] [--demo DEMO.csv] [--table REGION.json] [--seed S]\n"
-    "                 [--figures on|off]\n"
+    "usage: wipe demo [--out DIR] [--demo DEMO.csv] [--zigzag DEMO.csv] [--table REGION.json]\n"
+    "                 [--seed S] [--figures on|off]\n"
     "       wipe learn --demo DEMO.csv [--kernels N] [--out primitive.json]\n"
     "       wipe plan --region REGION.json --primitive primitive.json [--raster N] [--seed S]\n"
     "                 [--budget-ms T] [--start X,Y] [--out plan.json] [--tool-radius R]\n"
