@@ -228,4 +228,7 @@ if(NOT CMAKE_CROSSCOMPILING)
   add_test(NAME tools.wipe_demo
     COMMAND ${WIPER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/wipe_demo_test.py $<TARGET_FILE:wipe>)
   set_tests_properties(tools.wipe_demo PROPERTIES LABELS tools TIMEOUT 900)
+  add_test(NAME tools.wipe_cli
+    COMMAND ${WIPER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/wipe_cli_test.py $<TARGET_FILE:wipe>)
+  set_tests_properties(tools.wipe_cli PROPERTIES LABELS tools TIMEOUT 300)
 endif()

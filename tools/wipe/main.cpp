@@ -16,32 +16,82 @@
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: wipe demo [--out DIR] [--demo DEMO.csv] [--zigzag DEMO.csv] [--table REGION.json]\n"
-    "                 [--seed S] [--figures on|off]\n"
-    "       wipe learn --demo DEMO.csv [--kernels N] [--out primitive.json]\n"
-    "       wipe plan --region REGION.json --primitive primitive.json [--raster N] [--seed S]\n"
-    "                 [--budget-ms T] [--start X,Y] [--out plan.json] [--tool-radius R]\n"
-    "                 [--coverage C] [--iterations I] [--copies N] [--optimizer sa|ga]\n"
-    "       wipe sim --primitive primitive.json --plan plan.json [--push T0,T1,DX,DY]\n"
-    "                [--out log.csv] [--force N] [--table-origin X,Y,Z] [--resolution M]\n"
-    "                [--braking-gain A]\n"
-    "       wipe sim --teach DEMO.csv --out-primitive primitive.json [--kernels N]\n"
-    "                [--table-origin X,Y,Z]\n"
-    "       wipe oscillator --out DIR [--period S] [--stop T0,T1]\n"
-    "       wipe frame decode < FRAME.bin\n"
-    "       wipe frame encode --type cmd|state [--json FILE] > FRAME.bin\n";
+struct Subcommand {
+  const char* name;
+  const char* usage;  ///< every option it takes
+  const char* what;
+};
+
+constexpr Subcommand kSubcommands[] = {
+    {"demo",
+     "wipe demo [--out DIR] [--demo DEMO.csv] [--zigzag DEMO.csv] [--table REGION.json]\n"
+     "          [--seed S] [--figures on|off]\n",
+     "the whole pipeline on the shipped demonstrations and table, a summary and the figures"},
+    {"learn", "wipe learn --demo DEMO.csv [--kernels N] [--out primitive.json]\n",
+     "a demonstration's period and stroke, fitted with Gauss kernels"},
+    {"plan",
+     "wipe plan --region REGION.json --primitive primitive.json [--raster N] [--seed S]\n"
+     "          [--budget-ms T] [--start X,Y] [--out plan.json] [--tool-radius R]\n"
+     "          [--coverage C] [--iterations I] [--copies N] [--optimizer sa|ga]\n",
+     "copies of the stroke covering a table, ordered into a path"},
+    {"sim",
+     "wipe sim --primitive primitive.json --plan plan.json [--push T0,T1,DX,DY]\n"
+     "         [--out log.csv] [--force N] [--table-origin X,Y,Z] [--resolution M]\n"
+     "         [--braking-gain A]\n"
+     "wipe sim --teach DEMO.csv --out-primitive primitive.json [--kernels N]\n"
+     "         [--table-origin X,Y,Z]\n",
+     "a plan wiped on the simulated LWR4, or a demonstration taught to it"},
+    {"oscillator", "wipe oscillator --out DIR [--period S] [--stop T0,T1]\n",
+     "the paper's two oscillators: limit cycle and full stop (Figs. 1 and 2)"},
+    {"frame",
+     "wipe frame decode < FRAME.bin\n"
+     "wipe frame encode --type cmd|state [--json FILE] > FRAME.bin\n",
+     "the joint-torque bus's frames, decoded and encoded"},
+};
+
+const Subcommand* find(const std::string& name) {
+  for (const Subcommand& s : kSubcommands) {
+    if (name == s.name) {
+      return &s;
+    }
+  }
+  return nullptr;
+}
+
+void print_help(std::ostream& out) {
+  out << "wipe: the host tools of wiper (README.md). Subcommands:\n";
+  for (const Subcommand& s : kSubcommands) {
+    out << "\n  " << s.name << ": " << s.what << "\n" << s.usage;
+  }
+  out << "\n`wipe SUBCOMMAND --help` shows one. Exit status: 0 done, 1 bad input, 2 usage.\n";
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
   const std::vector<std::string> arguments(argv + 1, argv + argc);
-  if (arguments.empty() || arguments[0] == "--help" || arguments[0] == "-h") {
-    std::cerr << kUsage;
-    return arguments.empty() ? 2 : 0;
+  if (!arguments.empty() && (arguments[0] == "--help" || arguments[0] == "-h")) {
+    print_help(std::cout);
+    return 0;
+  }
+  if (arguments.empty()) {
+    std::cerr
+        << "wipe: give a subcommand (demo, learn, plan, sim, oscillator, frame; wipe --help)\n";
+    return 2;
   }
   const std::string command = arguments[0];
   const std::vector<std::string> rest(arguments.begin() + 1, arguments.end());
+  const Subcommand* subcommand = find(command);
+  if (subcommand == nullptr) {
+    std::cerr << "wipe: unknown subcommand '" << command << "' (wipe --help lists them)\n";
+    return 2;
+  }
+  for (const std::string& argument : rest) {
+    if (argument == "--help" || argument == "-h") {
+      std::cout << subcommand->what << ":\n" << subcommand->usage;
+      return 0;
+    }
+  }
   try {
     if (command == "demo") {
       return wiper::tools::run_demo(rest);
@@ -58,12 +108,10 @@ int main(int argc, char** argv) {
     if (command == "oscillator") {
       return wiper::tools::run_oscillator(rest);
     }
-    if (command == "frame") {
-      return wiper::tools::run_frame(rest);
-    }
-    throw wiper::tools::UsageError("unknown command '" + command + "'");
+    return wiper::tools::run_frame(rest);
   } catch (const wiper::tools::UsageError& error) {
-    std::cerr << "wipe " << command << ": " << error.what() << '\n' << kUsage;
+    std::cerr << "wipe " << command << ": " << error.what() << " (wipe " << command
+              << " --help lists the options)\n";
     return 2;
   } catch (const std::exception& error) {
     std::cerr << "wipe " << command << ": " << error.what() << '\n';
