@@ -30,7 +30,7 @@ int TablePlanner::cells_along_longer_side(float width_m, float height_m, float s
 
 Status TablePlanner::forbid_unreachable_cells(const Reach& reach) {
   const GridGeometry<float>& grid = region_.grid();
-  if (grid.columns + 1 > static_cast<int>(kMaxGridColumns + 1)) {
+  if (grid.columns > static_cast<int>(kMaxGridColumns)) {
     return Status::over_capacity;
   }
   // The reach at the cells' corners, row of corners by row; a cell is forbidden if any corner
