@@ -38,9 +38,9 @@ class ReachCheck {
   using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
 
   struct Reach {
-    Vector q;                        ///< the posture found
-    Scalar smallest_singular_value;  ///< of the 6 × Joints tool Jacobian at q
-    Scalar joint_margin_rad;         ///< the smallest distance of a joint to its limit
+    Vector q = Vector::Zero();                   ///< the posture found
+    Scalar smallest_singular_value = Scalar(0);  ///< of the 6 × Joints tool Jacobian at q
+    Scalar joint_margin_rad = Scalar(0);         ///< the smallest distance of a joint to its limit
   };
 
   /// non_finite_input for NaN/Inf; out_of_range for negative limits or tool length.
