@@ -175,18 +175,18 @@ int run_demo(const std::vector<std::string>& arguments) {
         step_json("planning", self,
                   {"plan", "--region", table.string(), "--primitive", primitive, "--seed",
                    std::to_string(seed), "--out", plan});
+    // Without a push first (the paper's Fig. 5): its duration puts the push in the middle.
+    progress("wipe it (the paper's Fig. 5)");
+    const nlohmann::json unpushed = step_json("wiping", self,
+                                              {"sim", "--primitive", primitive, "--plan", plan,
+                                               "--out", (scratch / "wipe_round.csv").string()});
     // The push: 5 cm aside for a second, in the middle of the wipe.
-    const double period = learned.value("period_s", 1.0);
-    const double middle = 0.5 * period * planned.value("copies", 1.0) + 2.0;
+    const double middle = std::fmax(0.0, 0.5 * unpushed.value("duration_s", 2.0) - 0.5);
     const std::string push = fixed(middle, 3) + "," + fixed(middle + 1.0, 3) + ",0.05,0";
-    progress("wipe it, with a push at " + fixed(middle, 1) + " s");
+    progress("wipe it again with a push at " + fixed(middle, 1) + " s (Fig. 7)");
     const nlohmann::json wiped =
-        step_json("wiping", self,
+        step_json("wiping with the push", self,
                   {"sim", "--primitive", primitive, "--plan", plan, "--push", push, "--out", log});
-    progress("wipe it again without the push (the paper's Fig. 5)");
-    (void)step_json("wiping without the push", self,
-                    {"sim", "--primitive", primitive, "--plan", plan, "--out",
-                     (scratch / "wipe_round.csv").string()});
     // A zigzag stroke through the same pipeline (the paper's Fig. 6).
     progress("teach, plan and wipe the zigzag stroke (" + zigzag.string() + ")");
     const std::string zigzag_primitive = (scratch / "zigzag_primitive.json").string();
