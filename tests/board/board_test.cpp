@@ -112,7 +112,7 @@ TEST(Board, NanosecondClockNeverStepsBack) {
   }
 }
 
-TEST(Board, NanosecondClockAgreesWithTheTick) {
+TEST(Board, TheTickNeverRunsAheadOfTheNanosecondClock) {
   wiper::hal::TickSource& ticks = wiper::board::ticks();
   const std::uint32_t first_tick = ticks.wait_next();
   const std::uint64_t start_ns = wiper::board::now_ns();
@@ -122,9 +122,11 @@ TEST(Board, NanosecondClockAgreesWithTheTick) {
   }
   const std::uint64_t elapsed_ns = wiper::board::now_ns() - start_ns;
   const std::uint64_t elapsed_ticks = wiper::hal::ticks_between(first_tick, tick);
-  // Both clocks were read just after a tick edge: they agree to within one tick of 1 ms, however
-  // late a loaded machine let us see the edges.
+  // Both clocks were read just after a tick edge. The tick count never runs ahead of the clock
+  // (by more than the one tick of reading them). It may fall behind: the MPS2 clock counts the
+  // CMSDK timer, and QEMU without -icount delivers a late SysTick once for several periods when
+  // its host stalls (seen once on m3 in CI: more than 21 ms over 20 ticks); on a board a tick is
+  // never lost, and the control tick's overrun count is what watches that.
   CHECK(elapsed_ticks >= 20u);
   CHECK(elapsed_ns + 1'000'000u >= elapsed_ticks * 1'000'000u);
-  CHECK(elapsed_ns <= (elapsed_ticks + 1u) * 1'000'000u);
 }
