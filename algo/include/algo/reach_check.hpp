@@ -84,7 +84,6 @@ class ReachCheck {
   }
 
   const Vector& seed() const { return seed_; }
-  const ReachLimits<Scalar>& limits() const { return limits_; }
 
  private:
   ReachCheck(const Chain& chain, const TableFrame<Scalar>& table, Scalar tool_length_m,
