@@ -51,7 +51,7 @@ target_compile_definitions(wiper_eigen INTERFACE
   $<IF:$<BOOL:${CMAKE_CROSSCOMPILING}>,EIGEN_NO_MALLOC,EIGEN_RUNTIME_NO_MALLOC>)
 # eigen_assert must be defined before any Eigen header: force-include the project's definition.
 target_compile_options(wiper_eigen INTERFACE
-  "$<$<COMPILE_LANGUAGE:CXX>:-include${CMAKE_SOURCE_DIR}/algo/include/algo/eigen_config.hpp>")
+  "$<$<COMPILE_LANGUAGE:CXX>:-include${CMAKE_SOURCE_DIR}/algo/core/include/algo/core/eigen_config.hpp>")
 
 add_subdirectory(algo)
 add_subdirectory(hal)

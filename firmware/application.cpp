@@ -2,7 +2,7 @@
 
 #include <memory>
 
-#include "algo/arm_models.hpp"
+#include "algo/control/arm_models.hpp"
 
 namespace wiper::firmware {
 namespace {

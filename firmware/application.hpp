@@ -3,7 +3,7 @@
 #include <atomic>
 #include <cstdint>
 
-#include "algo/wiping_controller.hpp"
+#include "algo/control/wiping_controller.hpp"
 #include "console_command.hpp"
 #include "hal/bus/joint_bus.hpp"
 #include "hal/bus/link_state_machine.hpp"

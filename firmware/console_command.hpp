@@ -5,8 +5,8 @@
 #include <span>
 #include <string_view>
 
-#include "algo/convex_hull.hpp"
-#include "algo/status.hpp"
+#include "algo/core/status.hpp"
+#include "algo/geometry/convex_hull.hpp"
 #include "hal/byte_transport.hpp"
 #include "hal/console.hpp"
 

@@ -1,6 +1,6 @@
 #include "stored_data.hpp"
 
-#include "algo/scalar_math.hpp"
+#include "algo/core/scalar_math.hpp"
 #include "hal/little_endian.hpp"
 
 namespace wiper::firmware {

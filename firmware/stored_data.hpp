@@ -5,10 +5,10 @@
 #include <cstdint>
 #include <span>
 
-#include "algo/kernel_model.hpp"
-#include "algo/plan_executor.hpp"
-#include "algo/result.hpp"
-#include "algo/static_vector.hpp"
+#include "algo/control/plan_executor.hpp"
+#include "algo/core/result.hpp"
+#include "algo/core/static_vector.hpp"
+#include "algo/primitives/kernel_model.hpp"
 
 namespace wiper::firmware {
 

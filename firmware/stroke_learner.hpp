@@ -4,10 +4,10 @@
 #include <cstddef>
 #include <span>
 
-#include "algo/convex_hull.hpp"
-#include "algo/hull_simplification.hpp"
-#include "algo/kernel_fit.hpp"
-#include "algo/period_extraction.hpp"
+#include "algo/geometry/convex_hull.hpp"
+#include "algo/geometry/hull_simplification.hpp"
+#include "algo/primitives/kernel_fit.hpp"
+#include "algo/primitives/period_extraction.hpp"
 #include "stored_data.hpp"
 
 namespace wiper::firmware {

@@ -5,8 +5,8 @@
 #include <cstddef>
 #include <span>
 
-#include "algo/scalar_math.hpp"
-#include "algo/status.hpp"
+#include "algo/core/scalar_math.hpp"
+#include "algo/core/status.hpp"
 
 namespace wiper::firmware {
 

@@ -3,7 +3,7 @@
 #include <array>
 #include <cmath>
 
-#include "algo/plan_executor.hpp"
+#include "algo/control/plan_executor.hpp"
 
 namespace wiper::firmware {
 

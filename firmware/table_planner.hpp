@@ -3,8 +3,8 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "algo/reach_check.hpp"
-#include "algo/wiping_planner.hpp"
+#include "algo/control/reach_check.hpp"
+#include "algo/planner/wiping_planner.hpp"
 #include "stored_data.hpp"
 
 namespace wiper::firmware {

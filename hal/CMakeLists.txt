@@ -9,4 +9,4 @@ add_library(wiper_hal STATIC
   src/cobs_frame_transport.cpp
   src/record_store.cpp)
 target_include_directories(wiper_hal PUBLIC include)
-target_link_libraries(wiper_hal PUBLIC wiper_algo PRIVATE wiper_warnings)
+target_link_libraries(wiper_hal PUBLIC wiper_algo_core PRIVATE wiper_warnings)

@@ -24,7 +24,7 @@ else()
   # OBJECT, not STATIC: host_assert.cpp must win over the host board's weak assertion handler.
   add_library(wiper_test_main OBJECT support/host_main.cpp support/host_assert.cpp)
   target_include_directories(wiper_test_main PUBLIC support)
-  target_link_libraries(wiper_test_main PUBLIC wiper_cpputest_ext wiper_algo
+  target_link_libraries(wiper_test_main PUBLIC wiper_cpputest_ext wiper_algo_core
     PRIVATE wiper_warnings)
   target_compile_options(wiper_test_main PUBLIC
     -include${CMAKE_CURRENT_SOURCE_DIR}/support/cpputest_new_macros.hpp)
@@ -73,40 +73,42 @@ if(CMAKE_CROSSCOMPILING AND NOT WIPER_RUN_IN_QEMU)
   return()
 endif()
 
+# One folder of tests per algo module (tests/algo/<module>/, as algo/<module>/); each image links
+# only the modules its tests use. Images are split so each keeps within a test image's RAM budget.
 wiper_add_unit_tests(algo_tests
-  SOURCES algo/status_test.cpp algo/result_test.cpp algo/static_vector_test.cpp
-          algo/phase_oscillator_test.cpp algo/ijspeert_oscillator_test.cpp
-          algo/kernel_model_test.cpp algo/kernel_fit_test.cpp algo/planar_transform_test.cpp
-          algo/second_order_filter_test.cpp algo/trajectory_generator_test.cpp
-          algo/period_extraction_test.cpp algo/fixed_point_test.cpp algo/scalar_math_test.cpp
-  LIBRARIES wiper_algo)
-
-# The planner's pieces: a second image, so each keeps within a test image's RAM budget.
+  SOURCES algo/core/status_test.cpp algo/core/result_test.cpp algo/core/static_vector_test.cpp
+          algo/core/fixed_point_test.cpp algo/core/scalar_math_test.cpp
+          algo/primitives/phase_oscillator_test.cpp algo/primitives/ijspeert_oscillator_test.cpp
+          algo/primitives/kernel_model_test.cpp algo/primitives/kernel_fit_test.cpp
+          algo/primitives/planar_transform_test.cpp algo/primitives/second_order_filter_test.cpp
+          algo/primitives/trajectory_generator_test.cpp algo/primitives/period_extraction_test.cpp
+  LIBRARIES wiper_algo_primitives)
 wiper_add_unit_tests(planner_tests
-  SOURCES algo/convex_hull_test.cpp algo/polygon_test.cpp algo/convex_raster_test.cpp
-          algo/region_test.cpp algo/coverage_map_test.cpp
-  LIBRARIES wiper_algo)
+  SOURCES algo/geometry/convex_hull_test.cpp algo/geometry/polygon_test.cpp
+          algo/geometry/convex_raster_test.cpp algo/planner/region_test.cpp
+          algo/planner/coverage_map_test.cpp
+  LIBRARIES wiper_algo_planner)
 wiper_add_unit_tests(layout_tests
-  SOURCES algo/footprint_sprites_test.cpp algo/hull_simplification_test.cpp
-          algo/layout_annealing_test.cpp
-  LIBRARIES wiper_algo)
+  SOURCES algo/geometry/hull_simplification_test.cpp algo/planner/footprint_sprites_test.cpp
+          algo/planner/layout_annealing_test.cpp
+  LIBRARIES wiper_algo_planner)
 wiper_add_unit_tests(route_tests
-  SOURCES algo/transition_routes_test.cpp
-  LIBRARIES wiper_algo)
+  SOURCES algo/planner/transition_routes_test.cpp
+  LIBRARIES wiper_algo_planner)
 wiper_add_unit_tests(wiping_planner_tests
-  SOURCES algo/wiping_planner_test.cpp
-  LIBRARIES wiper_algo)
-wiper_add_unit_tests(arm_tests
-  SOURCES algo/kinematic_chain_test.cpp algo/table_frame_test.cpp algo/arm_dynamics_test.cpp
-          algo/reach_check_test.cpp
-  LIBRARIES wiper_algo)
-wiper_add_unit_tests(control_tests
-  SOURCES algo/cartesian_impedance_test.cpp algo/damping_design_test.cpp
-          algo/torque_limiter_test.cpp algo/plan_executor_test.cpp
-  LIBRARIES wiper_algo)
+  SOURCES algo/planner/wiping_planner_test.cpp
+  LIBRARIES wiper_algo_planner)
 wiper_add_unit_tests(ordering_tests
-  SOURCES algo/ordering_test.cpp
-  LIBRARIES wiper_algo)
+  SOURCES algo/planner/ordering_test.cpp
+  LIBRARIES wiper_algo_planner)
+wiper_add_unit_tests(arm_tests
+  SOURCES algo/control/kinematic_chain_test.cpp algo/control/table_frame_test.cpp
+          algo/control/arm_dynamics_test.cpp algo/control/reach_check_test.cpp
+  LIBRARIES wiper_algo_control)
+wiper_add_unit_tests(control_tests
+  SOURCES algo/control/cartesian_impedance_test.cpp algo/control/damping_design_test.cpp
+          algo/control/torque_limiter_test.cpp algo/control/plan_executor_test.cpp
+  LIBRARIES wiper_algo_control)
 
 wiper_add_unit_tests(hal_tests
   SOURCES hal/console_stream_test.cpp hal/bus_frame_test.cpp hal/bus_link_test.cpp
@@ -133,7 +135,7 @@ if(NOT CMAKE_CROSSCOMPILING)
   # The rigid-body arm in double with the whole control law: seconds of simulated time.
   wiper_add_unit_tests(simulated_arm_tests
     SOURCES hal/simulated_arm_test.cpp
-    LIBRARIES wiper_hal)
+    LIBRARIES wiper_algo_control wiper_hal)
 endif()
 
 # The bus over the board's real UART against the host's simulated joints (QEMU boards only;
@@ -168,8 +170,8 @@ add_subdirectory(platform)
 # Eigen-heavy units (the arm's dynamics and control law, the simulated cell): line tables only
 # (-g1) — full debug info triples their compile time and memory (see tools/wipe/CMakeLists.txt).
 if(NOT CMAKE_CROSSCOMPILING)
-  set_source_files_properties(hal/simulated_arm_test.cpp firmware/application_test.cpp algo/cartesian_impedance_test.cpp
-    algo/arm_dynamics_test.cpp bench/control_bench.cpp PROPERTIES COMPILE_OPTIONS -g1)
+  set_source_files_properties(hal/simulated_arm_test.cpp firmware/application_test.cpp algo/control/cartesian_impedance_test.cpp
+    algo/control/arm_dynamics_test.cpp bench/control_bench.cpp PROPERTIES COMPILE_OPTIONS -g1)
 endif()
 
 # Benchmarks: built with everything but the sanitizer build (so they keep compiling), run by
@@ -178,10 +180,10 @@ if(WIPER_SANITIZE)
   return()  # and the `wipe` tests below need the host tools, not built with the sanitizers
 endif()
 add_executable(platform_bench bench/platform_bench.cpp)
-target_link_libraries(platform_bench PRIVATE wiper_algo wiper_hal wiper_warnings)
+target_link_libraries(platform_bench PRIVATE wiper_hal wiper_warnings)
 wiper_image(platform_bench)
 add_executable(generator_bench bench/generator_bench.cpp)
-target_link_libraries(generator_bench PRIVATE wiper_algo wiper_hal wiper_warnings)
+target_link_libraries(generator_bench PRIVATE wiper_algo_primitives wiper_hal wiper_warnings)
 target_include_directories(generator_bench PRIVATE support)
 if(NOT CMAKE_CROSSCOMPILING)
   target_sources(generator_bench PRIVATE bench/allocation_counter.cpp)
@@ -192,12 +194,12 @@ endif()
 wiper_image(generator_bench)
 
 add_executable(planner_bench bench/planner_bench.cpp)
-target_link_libraries(planner_bench PRIVATE wiper_algo wiper_hal wiper_warnings)
+target_link_libraries(planner_bench PRIVATE wiper_algo_planner wiper_hal wiper_warnings)
 target_include_directories(planner_bench PRIVATE support)
 wiper_image(planner_bench)
 
 add_executable(control_bench bench/control_bench.cpp)
-target_link_libraries(control_bench PRIVATE wiper_algo wiper_hal wiper_warnings)
+target_link_libraries(control_bench PRIVATE wiper_algo_control wiper_hal wiper_warnings)
 target_include_directories(control_bench PRIVATE support)
 wiper_image(control_bench)
 

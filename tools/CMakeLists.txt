@@ -9,7 +9,7 @@ add_library(wiper_tool_support STATIC
   common/swept_coverage.cpp
   common/host_assert.cpp)
 target_include_directories(wiper_tool_support PUBLIC common)
-target_link_libraries(wiper_tool_support PUBLIC wiper_algo nlohmann_json::nlohmann_json
+target_link_libraries(wiper_tool_support PUBLIC wiper_algo_geometry nlohmann_json::nlohmann_json
   PRIVATE wiper_warnings)
 
 add_subdirectory(wipe)

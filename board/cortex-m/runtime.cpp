@@ -1,7 +1,7 @@
 // The small C/C++ runtime hooks a freestanding image needs, each routed to a fatal exit so that
 // nothing falls through to newlib's versions (which would pull stdio and the heap).
 
-#include "algo/assert.hpp"
+#include "algo/core/assert.hpp"
 #include "hal/console_stream.hpp"
 #include "startup.hpp"
 

@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "algo/assert.hpp"
+#include "algo/core/assert.hpp"
 #include "board/board.hpp"
 #include "hal/mock/ram_flash.hpp"
 

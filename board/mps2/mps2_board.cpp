@@ -4,7 +4,7 @@
 #include <array>
 #include <string_view>
 
-#include "algo/assert.hpp"
+#include "algo/core/assert.hpp"
 #include "board/board.hpp"
 #include "board_config.hpp"
 #include "cmsdk_timer.hpp"

@@ -7,7 +7,7 @@
 #include <cstddef>
 #include <numeric>
 
-#include "algo/assert.hpp"
+#include "algo/core/assert.hpp"
 #include "board/board.hpp"
 #include "clocks.hpp"
 #include "flash_bank2.hpp"

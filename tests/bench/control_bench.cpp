@@ -7,8 +7,8 @@
 //   host:  control_bench       QEMU: scripts/bench (-icount shift=0: one ns is one instruction)
 #include <array>
 
-#include "algo/arm_models.hpp"
-#include "algo/wiping_controller.hpp"
+#include "algo/control/arm_models.hpp"
+#include "algo/control/wiping_controller.hpp"
 #include "bench.hpp"
 #include "hal/bus/frame_pipe.hpp"
 #include "hal/bus/joint_bus.hpp"

@@ -7,8 +7,8 @@
 
 #include <cstring>
 
-#include "algo/fixed_point.hpp"
-#include "algo/trajectory_generator.hpp"
+#include "algo/core/fixed_point.hpp"
+#include "algo/primitives/trajectory_generator.hpp"
 #include "bench.hpp"
 #include "stroke_models.hpp"
 

@@ -9,7 +9,7 @@
 
 #include <array>
 
-#include "algo/wiping_planner.hpp"
+#include "algo/planner/wiping_planner.hpp"
 #include "bench.hpp"
 #include "planner_shapes.hpp"
 #include "xorshift.hpp"

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "algo/arm_models.hpp"
-#include "algo/inverse_kinematics.hpp"
+#include "algo/control/arm_models.hpp"
+#include "algo/control/inverse_kinematics.hpp"
 #include "hal/bus/frame_pipe.hpp"
 #include "hal/byte_pipe.hpp"
 #include "hal/mock/bench_loop.hpp"

@@ -5,9 +5,9 @@
 #include <array>
 #include <cmath>
 
-#include "algo/arm_models.hpp"
-#include "algo/inverse_kinematics.hpp"
-#include "algo/wiping_controller.hpp"
+#include "algo/control/arm_models.hpp"
+#include "algo/control/inverse_kinematics.hpp"
+#include "algo/control/wiping_controller.hpp"
 #include "hal/mock/guiding_hand.hpp"
 #include "hal/mock/simulated_cell.hpp"
 #include "lwr4_setup.hpp"

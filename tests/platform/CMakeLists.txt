@@ -51,7 +51,7 @@ add_executable(hard_fault_probe hard_fault_probe.cpp)
 target_link_libraries(hard_fault_probe PRIVATE wiper_warnings)
 wiper_image(hard_fault_probe)
 add_executable(assert_probe assert_probe.cpp)
-target_link_libraries(assert_probe PRIVATE wiper_algo wiper_warnings)
+target_link_libraries(assert_probe PRIVATE wiper_algo_core wiper_warnings)
 wiper_image(assert_probe)
 # On a board QEMU cannot run, the probes are built (and budget-checked) but not run.
 if(WIPER_RUN_IN_QEMU)

@@ -1,6 +1,6 @@
 // A broken invariant must stop the image with the assertion exit code and say where.
 
-#include "algo/assert.hpp"
+#include "algo/core/assert.hpp"
 #include "board/board.hpp"
 
 int main() {

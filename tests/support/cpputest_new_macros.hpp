@@ -5,7 +5,7 @@
 // are first seen after it. So include them all here first, then turn the macro on.
 // (CppUTest manual, "Resolving conflicts with STL"; GCC 12 + Eigen 3.4 break without this.)
 
-#include "algo/eigen_config.hpp"  // eigen_assert before any Eigen header
+#include "algo/core/eigen_config.hpp"  // eigen_assert before any Eigen header
 
 #include <Eigen/Dense>
 #include <algorithm>

@@ -5,7 +5,7 @@
 
 #include <CppUTest/TestHarness.h>
 
-#include "algo/assert.hpp"
+#include "algo/core/assert.hpp"
 
 namespace wiper {
 

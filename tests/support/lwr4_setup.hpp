@@ -3,9 +3,9 @@
 // The simulated LWR4 as host tests set it up: its dynamics with the drives' rotor inertia, and
 // a posture with the tool pointing down over a table point. Host tests only (double).
 
-#include "algo/arm_models.hpp"
-#include "algo/impedance_parameters.hpp"
-#include "algo/inverse_kinematics.hpp"
+#include "algo/control/arm_models.hpp"
+#include "algo/control/impedance_parameters.hpp"
+#include "algo/control/inverse_kinematics.hpp"
 #include "hal/mock/simulated_arm.hpp"
 #include "unit_test.hpp"
 

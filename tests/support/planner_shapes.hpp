@@ -4,8 +4,8 @@
 #include <cstddef>
 #include <span>
 
-#include "algo/convex_hull.hpp"
-#include "algo/scalar_math.hpp"
+#include "algo/core/scalar_math.hpp"
+#include "algo/geometry/convex_hull.hpp"
 
 namespace wiper::test {
 

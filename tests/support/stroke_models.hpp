@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstddef>
 
-#include "algo/kernel_model.hpp"
+#include "algo/primitives/kernel_model.hpp"
 
 namespace wiper::test {
 

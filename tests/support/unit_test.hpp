@@ -5,7 +5,7 @@
 // TEST_GROUP, TEST, CHECK, CHECK_TEXT, CHECK_TRUE, CHECK_FALSE, CHECK_EQUAL, LONGS_EQUAL,
 // UNSIGNED_LONGS_EQUAL, STRCMP_EQUAL, DOUBLES_EQUAL, FAIL. Include it after the code under test.
 
-#include "algo/status.hpp"
+#include "algo/core/status.hpp"
 
 #if defined(WIPER_TARGET_TESTS)
 #include "target_test.hpp"

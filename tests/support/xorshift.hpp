@@ -1,6 +1,6 @@
 #pragma once
 
-#include "algo/xorshift.hpp"
+#include "algo/core/xorshift.hpp"
 
 namespace wiper::test {
 

@@ -30,9 +30,9 @@
 #include <string>
 #include <vector>
 
-#include "algo/arm_models.hpp"
-#include "algo/impedance_parameters.hpp"
-#include "algo/inverse_kinematics.hpp"
+#include "algo/control/arm_models.hpp"
+#include "algo/control/impedance_parameters.hpp"
+#include "algo/control/inverse_kinematics.hpp"
 #include "bench_person.hpp"
 #include "command_line.hpp"
 #include "fifo_transport.hpp"

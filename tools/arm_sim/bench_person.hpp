@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "algo/table_frame.hpp"
+#include "algo/control/table_frame.hpp"
 #include "hal/mock/guiding_hand.hpp"
 #include "hal/mock/simulated_arm.hpp"
 #include "swept_coverage.hpp"

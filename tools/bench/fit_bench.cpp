@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "algo/kernel_fit.hpp"
-#include "algo/period_extraction.hpp"
+#include "algo/primitives/kernel_fit.hpp"
+#include "algo/primitives/period_extraction.hpp"
 #include "csv_table.hpp"
 
 namespace {

@@ -8,7 +8,7 @@
 #include <memory>
 #include <random>
 
-#include "algo/ordering.hpp"
+#include "algo/planner/ordering.hpp"
 
 namespace {
 

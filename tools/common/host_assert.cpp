@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "algo/assert.hpp"
+#include "algo/core/assert.hpp"
 
 namespace wiper {
 

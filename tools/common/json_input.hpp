@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "algo/convex_hull.hpp"
+#include "algo/geometry/convex_hull.hpp"
 
 namespace wiper::tools {
 

@@ -5,7 +5,7 @@
 #include <memory>
 #include <string>
 
-#include "algo/convex_hull.hpp"
+#include "algo/geometry/convex_hull.hpp"
 #include "command_line.hpp"
 #include "json_input.hpp"
 

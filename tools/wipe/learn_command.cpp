@@ -6,9 +6,9 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "algo/convex_hull.hpp"
-#include "algo/kernel_fit.hpp"
-#include "algo/period_extraction.hpp"
+#include "algo/geometry/convex_hull.hpp"
+#include "algo/primitives/kernel_fit.hpp"
+#include "algo/primitives/period_extraction.hpp"
 #include "command_line.hpp"
 #include "csv_table.hpp"
 #include "output_file.hpp"

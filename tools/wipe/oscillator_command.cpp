@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "algo/ijspeert_oscillator.hpp"
-#include "algo/phase_oscillator.hpp"
+#include "algo/primitives/ijspeert_oscillator.hpp"
+#include "algo/primitives/phase_oscillator.hpp"
 #include "command_line.hpp"
 #include "output_file.hpp"
 

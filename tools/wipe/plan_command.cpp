@@ -10,9 +10,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "algo/footprint.hpp"
-#include "algo/hull_simplification.hpp"
-#include "algo/wiping_planner.hpp"
+#include "algo/geometry/footprint.hpp"
+#include "algo/geometry/hull_simplification.hpp"
+#include "algo/planner/wiping_planner.hpp"
 #include "command_line.hpp"
 #include "json_input.hpp"
 #include "output_file.hpp"

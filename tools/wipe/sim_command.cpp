@@ -11,9 +11,9 @@
 #include <sstream>
 #include <string>
 
-#include "algo/arm_models.hpp"
-#include "algo/inverse_kinematics.hpp"
-#include "algo/wiping_controller.hpp"
+#include "algo/control/arm_models.hpp"
+#include "algo/control/inverse_kinematics.hpp"
+#include "algo/control/wiping_controller.hpp"
 #include "command_line.hpp"
 #include "csv_table.hpp"
 #include "hal/mock/guiding_hand.hpp"

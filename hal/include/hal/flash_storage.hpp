@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <span>
 
-#include "algo/status.hpp"
+#include "algo/core/status.hpp"
 
 namespace wiper::hal {
 

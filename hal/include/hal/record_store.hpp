@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <span>
 
-#include "algo/result.hpp"
+#include "algo/core/result.hpp"
 #include "hal/flash_storage.hpp"
 
 namespace wiper::hal {

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <cstring>
 
-#include "algo/xorshift.hpp"
+#include "algo/core/xorshift.hpp"
 #include "hal/bus/frame.hpp"
 #include "hal/bus/frame_transport.hpp"
 

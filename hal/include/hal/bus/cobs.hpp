@@ -3,7 +3,7 @@
 #include <cstddef>
 #include <span>
 
-#include "algo/status.hpp"
+#include "algo/core/status.hpp"
 
 namespace wiper::hal {
 

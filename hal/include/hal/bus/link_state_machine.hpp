@@ -3,7 +3,7 @@
 #include <array>
 #include <cstdint>
 
-#include "algo/status.hpp"
+#include "algo/core/status.hpp"
 #include "hal/bus/frame.hpp"
 
 namespace wiper::hal::bus {

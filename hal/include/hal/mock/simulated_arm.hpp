@@ -4,9 +4,9 @@
 #include <Eigen/Core>
 #include <cmath>
 
-#include "algo/arm_dynamics.hpp"
-#include "algo/result.hpp"
-#include "algo/tool_point.hpp"
+#include "algo/control/arm_dynamics.hpp"
+#include "algo/control/tool_point.hpp"
+#include "algo/core/result.hpp"
 #include "hal/mock/joint_plant.hpp"
 
 namespace wiper::hal::mock {

@@ -2,7 +2,7 @@
 
 #include <array>
 
-#include "algo/result.hpp"
+#include "algo/core/result.hpp"
 #include "hal/mock/bench_loop.hpp"
 #include "hal/mock/simulated_arm.hpp"
 

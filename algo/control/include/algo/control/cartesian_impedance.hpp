@@ -1,0 +1,373 @@
+#pragma once
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "algo/control/damping_design.hpp"
+#include "algo/control/impedance_parameters.hpp"
+#include "algo/control/kinematic_chain.hpp"
+#include "algo/control/table_frame.hpp"
+#include "algo/control/tool_point.hpp"
+#include "algo/control/torque_limiter.hpp"
+#include "algo/core/result.hpp"
+
+namespace wiper {
+
+/// Where the tool should be: position and velocity in the base frame, orientation as a unit
+/// quaternion (either sign).
+template <typename Scalar>
+struct CartesianTarget {
+  Eigen::Matrix<Scalar, 3, 1> position = Eigen::Matrix<Scalar, 3, 1>::Zero();
+  Eigen::Matrix<Scalar, 3, 1> velocity = Eigen::Matrix<Scalar, 3, 1>::Zero();
+  /// Fed forward through Λ(q) (the task inertia), so a moving set-point is followed without a
+  /// spring having to stretch first, and the arm's inertial coupling does not press the table.
+  Eigen::Matrix<Scalar, 3, 1> acceleration = Eigen::Matrix<Scalar, 3, 1>::Zero();
+  Eigen::Quaternion<Scalar> orientation = Eigen::Quaternion<Scalar>::Identity();
+};
+
+/// One control cycle's result.
+template <typename Scalar, int Joints>
+struct ImpedanceOutput {
+  Eigen::Matrix<Scalar, Joints, 1> torque;    ///< to command (limited)
+  Eigen::Matrix<Scalar, 3, 1> tool_position;  ///< measured, base frame
+  Eigen::Matrix<Scalar, 3, 1> tool_velocity;  ///< measured, base frame
+  Scalar normal_force_n;                      ///< the pressing force commanded this cycle
+  bool position_error_clipped;
+  bool orientation_error_clipped;
+  bool joint_limit_active;
+  bool normal_guard_active;
+  TorqueLimitReport limits;
+};
+
+/// Cartesian impedance control of a torque-controlled arm (the paper's [1]; notes §1.2):
+///   τ = Jᵀ(K·e + D·(ẋ_d − ẋ) + Λ·ẍ_d + F_ff) + N·τ₀ + τ_limits + c(q, q̇) + g(q),
+/// e = [p_d − p; 2·vec(q_d·q⁻¹)] (hemisphere-corrected, so q_d and −q_d give the same τ), K and
+/// D from the mode's gains in the table frame, D by double diagonalisation on Λ(q) plus a floor,
+/// N = I − Jᵀ(J·Jᵀ + λ²I)⁻¹J the damped null-space projector of the posture torque τ₀. Gains
+/// are filtered toward the mode's, the error is clipped, joints near a limit are pushed back,
+/// the normal force fades with approach speed, and the torque limiter has the last word.
+/// Allocation-free; the bias c + g and M(q) come from
+/// the caller's dynamics model.
+template <typename Scalar, int Joints>
+class CartesianImpedanceController {
+ public:
+  using Vector = Eigen::Matrix<Scalar, Joints, 1>;
+  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+  using Vector6 = Eigen::Matrix<Scalar, 6, 1>;
+  using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
+  using Matrix6 = Eigen::Matrix<Scalar, 6, 6>;
+  using MassMatrix = Eigen::Matrix<Scalar, Joints, Joints>;
+  using Jacobian = Eigen::Matrix<Scalar, 6, Joints>;
+  using Quaternion = Eigen::Quaternion<Scalar>;
+  using Chain = KinematicChain<Scalar, Joints>;
+  using Output = ImpedanceOutput<Scalar, Joints>;
+
+  /// Errors of the parameters (ImpedanceParameters::validate) pass through.
+  static Result<CartesianImpedanceController> create(
+      const Chain& chain, const TableFrame<Scalar>& table,
+      const ImpedanceParameters<Scalar>& parameters) {
+    WIPER_TRY(parameters.validate());
+    Vector torque_max;
+    for (int i = 0; i < Joints; ++i) {
+      torque_max(i) = chain.model().torque_max_nm[static_cast<std::size_t>(i)];
+    }
+    Result<TorqueLimiter<Scalar, Joints>> limiter =
+        TorqueLimiter<Scalar, Joints>::create(torque_max, parameters.torque_step_max_nm);
+    if (!limiter.ok()) {
+      return limiter.status();
+    }
+    return CartesianImpedanceController(chain, table, parameters, limiter.value());
+  }
+
+  /// Takes over the arm at its measured state: the target becomes the current pose, the
+  /// posture of the null space the current q, the gains the mode's (no filtering at start: the
+  /// torque ramps from `applied` by the limiter), the damping designed on `mass`.
+  /// non_finite_input / degenerate_input (nothing changes) for bad inputs.
+  Status start(const Vector& q, const MassMatrix& mass, const Vector& applied, ImpedanceMode mode) {
+    if (!q.allFinite() || !mass.allFinite() || !applied.allFinite()) {
+      return Status::non_finite_input;
+    }
+    const ImpedanceGains<Scalar> before = gains_;
+    gains_ = parameters_.gains(mode);
+    const Status designed = design_damping(q, mass);
+    if (designed != Status::ok) {
+      gains_ = before;
+      return designed;
+    }
+    WIPER_TRY(limiter_.restart_from(applied));
+    mode_ = mode;
+    posture_ = q;
+    target_ = pose_of(q);
+    started_ = true;
+    return Status::ok;
+  }
+
+  /// Switches the mode; the gains follow through the filter. HOLD holds the last measured pose
+  /// (velocity zero). invalid_state before start().
+  Status set_mode(ImpedanceMode mode) {
+    if (!started_) {
+      return Status::invalid_state;
+    }
+    if (mode == ImpedanceMode::hold && mode_ != ImpedanceMode::hold) {
+      target_.position = last_position_;
+      target_.velocity = Vector3::Zero();
+      target_.orientation = last_orientation_;
+    }
+    mode_ = mode;
+    return Status::ok;
+  }
+
+  /// Replaces the set-point. non_finite_input / degenerate_input (a quaternion far from unit
+  /// length) and nothing changes; invalid_state in HOLD (it holds) or before start().
+  Status set_target(const CartesianTarget<Scalar>& target) {
+    if (!started_ || mode_ == ImpedanceMode::hold) {
+      return Status::invalid_state;
+    }
+    if (!target.position.allFinite() || !target.velocity.allFinite() ||
+        !target.acceleration.allFinite() || !target.orientation.coeffs().allFinite()) {
+      return Status::non_finite_input;
+    }
+    const Scalar norm = target.orientation.norm();
+    if (!(norm > Scalar(0.5) && norm < Scalar(1.5))) {
+      return Status::degenerate_input;
+    }
+    target_ = target;
+    target_.orientation.coeffs() /= norm;
+    return Status::ok;
+  }
+
+  /// Redesigns D for the current gains on the task inertia Λ = (J·M⁻¹·Jᵀ)⁻¹. Λ changes slowly:
+  /// call it at a lower rate than step() (every 10 cycles in the executor). Regularised near
+  /// singularities. non_finite_input / degenerate_input (D unchanged) for a bad M or pose.
+  Status design_damping(const Vector& q, const MassMatrix& mass) {
+    if (!q.allFinite() || !mass.allFinite()) {
+      return Status::non_finite_input;
+    }
+    const Eigen::LLT<MassMatrix> mass_cholesky(mass);
+    if (mass_cholesky.info() != Eigen::Success) {
+      return Status::degenerate_input;
+    }
+    Jacobian jacobian;
+    Vector3 position;
+    Matrix3 rotation;
+    tool_kinematics(q, jacobian, position, rotation);
+    const Eigen::Matrix<Scalar, Joints, 6> solved = mass_cholesky.solve(jacobian.transpose());
+    Matrix6 inverse_inertia = jacobian * solved;
+    inverse_inertia.diagonal().array() +=
+        parameters_.pseudo_inverse_damping * parameters_.pseudo_inverse_damping;
+    const Eigen::LLT<Matrix6> inertia_cholesky(inverse_inertia);
+    if (inertia_cholesky.info() != Eigen::Success) {
+      return Status::degenerate_input;
+    }
+    const Matrix6 inertia = inertia_cholesky.solve(Matrix6::Identity());
+    Matrix6 designed;
+    WIPER_TRY((DampingDesign<Scalar, 6>::design(stiffness_matrix(), inertia,
+                                                parameters_.damping_ratio, designed)));
+    damping_ = designed;
+    inertia_ = inertia;
+    return Status::ok;
+  }
+
+  /// One cycle from the measured q, q̇ and the bias c(q, q̇)·q̇ + g(q). non_finite_input (nothing
+  /// changes, the last torque stands) for NaN/Inf; invalid_state before start().
+  Result<Output> step(const Vector& q, const Vector& qd, const Vector& bias) {
+    if (!q.allFinite()) {
+      return Status::non_finite_input;
+    }
+    Jacobian jacobian;
+    Vector3 position;
+    Matrix3 rotation;
+    tool_kinematics(q, jacobian, position, rotation);
+    return step(q, qd, bias, jacobian, position, rotation);
+  }
+
+  /// The same with the tool's kinematics at q already computed (tool_kinematics()), so a
+  /// caller that needs them too pays for them once.
+  Result<Output> step(const Vector& q, const Vector& qd, const Vector& bias,
+                      const Jacobian& jacobian, const Vector3& position, const Matrix3& rotation) {
+    if (!started_) {
+      return Status::invalid_state;
+    }
+    if (!q.allFinite() || !qd.allFinite() || !bias.allFinite() || !jacobian.allFinite() ||
+        !position.allFinite() || !rotation.allFinite()) {
+      return Status::non_finite_input;
+    }
+    const ImpedanceGains<Scalar> gains_before = gains_;
+    gains_.approach(parameters_.gains(mode_), parameters_.gain_filter);
+
+    const Vector6 twist = jacobian * qd;
+    Output out{};
+    out.tool_position = position;
+    out.tool_velocity = twist.template head<3>();
+
+    // e: position error and the sign-safe quaternion error, both clipped.
+    Vector6 error;
+    error.template head<3>() = clip(target_.position - position, parameters_.position_error_max_m,
+                                    out.position_error_clipped);
+    const Quaternion current(rotation);
+    Quaternion difference = target_.orientation * current.conjugate();
+    if (difference.w() < Scalar(0)) {
+      difference.coeffs() = -difference.coeffs();
+    }
+    error.template tail<3>() = clip(Scalar(2) * difference.vec(), parameters_.orientation_error_max,
+                                    out.orientation_error_clipped);
+
+    Vector6 velocity_error;
+    velocity_error.template head<3>() = target_.velocity - twist.template head<3>();
+    velocity_error.template tail<3>() = -twist.template tail<3>();
+
+    Vector6 wrench = stiffness_matrix() * error + (damping_ + floor_matrix()) * velocity_error +
+                     inertia_.template leftCols<3>() * target_.acceleration;
+    wrench.template head<3>() += pressing_force(position, twist.template head<3>(), out);
+
+    // τ₀ = K_n(q_n − q) − D_n·q̇, projected: N·τ₀ = τ₀ − Jᵀ(J·Jᵀ + λ²I)⁻¹·J·τ₀.
+    const Vector posture = parameters_.nullspace_stiffness_nm_rad * (posture_ - q) -
+                           parameters_.nullspace_damping_nm_s_rad * qd;
+    Matrix6 jjt = jacobian * jacobian.transpose();
+    jjt.diagonal().array() +=
+        parameters_.pseudo_inverse_damping * parameters_.pseudo_inverse_damping;
+    const Vector6 task_part = Eigen::LDLT<Matrix6>(jjt).solve(jacobian * posture);
+    Vector nullspace = posture - jacobian.transpose() * task_part;
+    const Scalar nullspace_peak = nullspace.cwiseAbs().maxCoeff();
+    if (nullspace_peak > parameters_.nullspace_torque_max_nm) {
+      nullspace *= parameters_.nullspace_torque_max_nm / nullspace_peak;
+    }
+
+    const Vector requested = jacobian.transpose() * wrench + nullspace +
+                             joint_limit_torque(q, out.joint_limit_active) + bias;
+    const Status limited = limiter_.limit(requested, out.limits);
+    if (limited != Status::ok) {
+      gains_ = gains_before;  // a NaN from a degenerate pose: nothing changes
+      return limited;
+    }
+    last_position_ = position;
+    last_orientation_ = current;
+    out.torque = limiter_.output();
+    return out;
+  }
+
+  /// The tool pose at q (position and orientation of the controlled point).
+  CartesianTarget<Scalar> pose_of(const Vector& q) const {
+    Jacobian jacobian;
+    CartesianTarget<Scalar> pose;
+    Matrix3 rotation;
+    tool_kinematics(q, jacobian, pose.position, rotation);
+    pose.orientation = Quaternion(rotation);
+    return pose;
+  }
+
+  /// The task Jacobian, position and orientation at the tool point.
+  void tool_kinematics(const Vector& q, Jacobian& jacobian, Vector3& position,
+                       Matrix3& rotation) const {
+    tool_point_kinematics(chain_, q, parameters_.tool_length_m, jacobian, position, rotation);
+  }
+
+  ImpedanceMode mode() const { return mode_; }
+  const ImpedanceGains<Scalar>& gains() const { return gains_; }
+  const CartesianTarget<Scalar>& target() const { return target_; }
+  const Matrix6& damping() const { return damping_; }
+  const TableFrame<Scalar>& table() const { return table_; }
+  const ImpedanceParameters<Scalar>& parameters() const { return parameters_; }
+  const Vector& torque() const { return limiter_.output(); }
+  /// Restarts the torque ramp from what the joints apply (after the bus held them).
+  Status restart_torque_from(const Vector& applied) { return limiter_.restart_from(applied); }
+
+ private:
+  CartesianImpedanceController(const Chain& chain, const TableFrame<Scalar>& table,
+                               const ImpedanceParameters<Scalar>& parameters,
+                               const TorqueLimiter<Scalar, Joints>& limiter)
+      : chain_(chain), table_(table), parameters_(parameters), limiter_(limiter) {
+    axes_.col(0) = table.u();
+    axes_.col(1) = table.v();
+    axes_.col(2) = table.normal();
+  }
+
+  static Vector3 clip(const Vector3& v, Scalar limit, bool& clipped) {
+    const Scalar norm = v.norm();
+    clipped = norm > limit;
+    return clipped ? Vector3(v * (limit / norm)) : v;
+  }
+
+  // K in the base frame: the table-frame diagonal rotated by A = [u v n]; rotation isotropic.
+  Matrix6 stiffness_matrix() const {
+    Matrix6 k = Matrix6::Zero();
+    k.template block<3, 3>(0, 0) = axes_ * gains_.stiffness_n_m.asDiagonal() * axes_.transpose();
+    k.template block<3, 3>(3, 3).diagonal().setConstant(gains_.rotational_stiffness_nm_rad);
+    return k;
+  }
+
+  Matrix6 floor_matrix() const {
+    Matrix6 d = Matrix6::Zero();
+    d.template block<3, 3>(0, 0) =
+        axes_ * gains_.damping_floor_n_s_m.asDiagonal() * axes_.transpose();
+    d.template block<3, 3>(3, 3).diagonal().setConstant(gains_.rotational_damping_floor_nm_s_rad);
+    return d;
+  }
+
+  // F_ff = −F_n·n, faded by the approach speed toward the table; below the table plane by more
+  // than the allowed depth a spring pushes back instead (contact lost, the table is not there).
+  Vector3 pressing_force(const Vector3& position, const Vector3& velocity, Output& out) const {
+    const Vector3& n = table_.normal();
+    const Scalar approach = -n.dot(velocity);
+    const Scalar depth = -n.dot(position - table_.origin());
+    Scalar fade = Scalar(1);
+    if (approach > parameters_.normal_speed_soft_m_s) {
+      fade = (parameters_.normal_speed_guard_m_s - approach) /
+             (parameters_.normal_speed_guard_m_s - parameters_.normal_speed_soft_m_s);
+      fade = fade < Scalar(0) ? Scalar(0) : fade;
+      out.normal_guard_active = true;
+    }
+    Vector3 force = -n * (gains_.normal_force_n * fade);
+    if (depth > parameters_.normal_depth_max_m) {
+      force =
+          n * (parameters_.normal_depth_stiffness_n_m * (depth - parameters_.normal_depth_max_m));
+      out.normal_guard_active = true;
+    }
+    out.normal_force_n = -n.dot(force);
+    return force;
+  }
+
+  // Inside `zone` of a limit, a torque away from it rising linearly to the maximum (CRISP).
+  Vector joint_limit_torque(const Vector& q, bool& active) const {
+    Vector tau = Vector::Zero();
+    active = false;
+    const Scalar zone = parameters_.joint_limit_zone_rad;
+    if (!(zone > Scalar(0))) {
+      return tau;
+    }
+    for (int i = 0; i < Joints; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      const Scalar to_low = q(i) - chain_.model().position_min_rad[k];
+      const Scalar to_high = chain_.model().position_max_rad[k] - q(i);
+      if (to_low < zone) {
+        const Scalar depth = to_low < Scalar(0) ? Scalar(1) : Scalar(1) - to_low / zone;
+        tau(i) += parameters_.joint_limit_torque_max_nm * depth;
+        active = true;
+      }
+      if (to_high < zone) {
+        const Scalar depth = to_high < Scalar(0) ? Scalar(1) : Scalar(1) - to_high / zone;
+        tau(i) -= parameters_.joint_limit_torque_max_nm * depth;
+        active = true;
+      }
+    }
+    return tau;
+  }
+
+  Chain chain_;
+  TableFrame<Scalar> table_;
+  ImpedanceParameters<Scalar> parameters_;
+  TorqueLimiter<Scalar, Joints> limiter_;
+  Matrix3 axes_ = Matrix3::Identity();
+  ImpedanceMode mode_ = ImpedanceMode::hold;
+  ImpedanceGains<Scalar> gains_{};
+  Matrix6 damping_ = Matrix6::Zero();
+  Matrix6 inertia_ = Matrix6::Zero();  // Λ of the last damping design
+  CartesianTarget<Scalar> target_{};
+  Vector posture_ = Vector::Zero();
+  Vector3 last_position_ = Vector3::Zero();
+  Quaternion last_orientation_ = Quaternion::Identity();
+  bool started_ = false;
+};
+
+}  // namespace wiper

@@ -1,0 +1,236 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <optional>
+#include <span>
+
+#include "algo/control/arm_dynamics.hpp"
+#include "algo/control/cartesian_impedance.hpp"
+#include "algo/control/plan_executor.hpp"
+#include "algo/control/table_frame.hpp"
+#include "algo/control/tool_point.hpp"
+
+namespace wiper {
+
+/// One control tick's result.
+template <typename Scalar>
+struct WipingTick {
+  Eigen::Matrix<Scalar, 7, 1> torque;      ///< to command
+  Eigen::Matrix<Scalar, 3, 1> tool_plane;  ///< measured tool point: table x, y, height
+  Point2<Scalar> desired;                  ///< the set-point in the plane (EXECUTE)
+  Scalar phase;                            ///< of the current copy (EXECUTE)
+  Scalar braking;                          ///< Eq. (4)'s factor (EXECUTE)
+  std::uint16_t placement;                 ///< copy being wiped or approached (EXECUTE)
+  ExecutionState execution;                ///< done when not executing
+  ImpedanceMode mode;
+  bool wrapped;
+  ImpedanceOutput<Scalar, 7> impedance;
+};
+
+/// The board's control law for one 1 ms tick, between the bus's receive and send: the bias
+/// c(q, q̇)·q̇ + g(q), the tool's kinematics, the plan executor (in EXECUTE) mapped through the table
+/// frame to a Cartesian set-point pressing into the table, and the impedance controller. The
+/// damping is redesigned on M(q) every `damping_period` ticks. Allocation-free; make it static.
+template <typename Scalar, std::size_t MaxKernels, std::size_t MaxCopies, std::size_t MaxVia>
+class WipingController {
+ public:
+  using Vector = Eigen::Matrix<Scalar, 7, 1>;
+  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+  using Dynamics = ArmDynamics<Scalar, 7>;
+  using Impedance = CartesianImpedanceController<Scalar, 7>;
+  using Executor = PlanExecutor<Scalar, MaxKernels, MaxCopies, MaxVia>;
+  using Tick = WipingTick<Scalar>;
+
+  /// Errors of the impedance parameters pass through; out_of_range for damping_period < 1 and
+  /// non_finite_input for a NaN/Inf gravity. Nothing changes on an error.
+  Status configure(const Dynamics& dynamics, const TableFrame<Scalar>& table,
+                   const ImpedanceParameters<Scalar>& parameters,
+                   const Vector3& gravity_world = Vector3(Scalar(0), Scalar(0), Scalar(-9.81)),
+                   int damping_period = 10) {
+    if (!gravity_world.allFinite()) {
+      return Status::non_finite_input;
+    }
+    if (damping_period < 1) {
+      return Status::out_of_range;
+    }
+    Result<Impedance> impedance = Impedance::create(dynamics.chain(), table, parameters);
+    if (!impedance.ok()) {
+      return impedance.status();
+    }
+    dynamics_ = dynamics;
+    impedance_ = impedance.value();
+    table_ = table;
+    gravity_world_ = gravity_world;
+    damping_period_ = damping_period;
+    executing_ = false;
+    started_ = false;
+    return Status::ok;
+  }
+
+  /// Takes the arm over at its measured state in HOLD; the torque ramps from `applied`.
+  /// invalid_state before configure(); the impedance controller's errors pass through.
+  Status start(const Vector& q, const Vector& applied) {
+    if (!impedance_) {
+      return Status::invalid_state;
+    }
+    typename Dynamics::MassMatrix mass;
+    if (!q.allFinite()) {
+      return Status::non_finite_input;
+    }
+    dynamics_->mass_matrix(q, mass);
+    WIPER_TRY(impedance_->start(q, mass, applied, ImpedanceMode::hold));
+    const CartesianTarget<Scalar> pose = impedance_->pose_of(q);
+    last_q_ = q;
+    last_plane_ = table_->to_plane(pose.position);
+    last_orientation_ = pose.orientation;
+    executing_ = false;
+    started_ = true;
+    ticks_ = 0;
+    return Status::ok;
+  }
+
+  /// TEACH: the hand moves the tool, the orientation is held where it is now.
+  Status teach() {
+    if (!started_) {
+      return Status::invalid_state;
+    }
+    WIPER_TRY(impedance_->set_mode(ImpedanceMode::teach));
+    CartesianTarget<Scalar> target = impedance_->target();
+    target.orientation = last_orientation_;
+    target.velocity = Vector3::Zero();
+    executing_ = false;
+    return impedance_->set_target(target);
+  }
+
+  /// HOLD at the last measured pose.
+  Status hold() {
+    if (!started_) {
+      return Status::invalid_state;
+    }
+    executing_ = false;
+    return impedance_->set_mode(ImpedanceMode::hold);
+  }
+
+  /// EXECUTE a plan from where the tool is: the executor starts there (see PlanExecutor::
+  /// start for the errors; nothing changes on one).
+  Status execute(const typename Executor::Generator::Models& models,
+                 const TrajectoryGeneratorParameters<Scalar>& parameters,
+                 std::span<const ExecutionCopy<Scalar>> copies, std::span<const Point2<Scalar>> via,
+                 const Point2<Scalar>& stroke_anchor, const ExecutionLimits<Scalar>& limits = {}) {
+    if (!started_) {
+      return Status::invalid_state;
+    }
+    const Point2<Scalar> here(last_plane_.x(), last_plane_.y());
+    WIPER_TRY(executor_.start(models, parameters, copies, via, stroke_anchor, here, limits));
+    WIPER_TRY(impedance_->set_mode(ImpedanceMode::execute));
+    pressing_orientation_ =
+        Eigen::Quaternion<Scalar>(table_->tool_rotation_near(last_orientation_.toRotationMatrix()));
+    executing_ = true;
+    return Status::ok;
+  }
+
+  /// One tick from the measured q and q̇. non_finite_input (nothing changes) for NaN/Inf;
+  /// invalid_state before start().
+  Result<Tick> tick(const Vector& q, const Vector& qd) {
+    if (!started_) {
+      return Status::invalid_state;
+    }
+    if (!q.allFinite() || !qd.allFinite()) {
+      return Status::non_finite_input;
+    }
+    // One forward kinematics for the tick: the tool's pose and Jacobian and the dynamics.
+    typename Dynamics::Chain::Frames frames;
+    dynamics_->chain().link_frames(q, frames);
+    typename Impedance::Jacobian jacobian;
+    Vector3 position;
+    typename Impedance::Matrix3 rotation;
+    tool_point_kinematics(dynamics_->chain(), frames, impedance_->parameters().tool_length_m,
+                          jacobian, position, rotation);
+    const Vector3 plane = table_->to_plane(position);
+    Tick out{};
+    out.tool_plane = plane;
+    out.execution = ExecutionState::done;
+    out.braking = Scalar(1);
+    if (executing_) {
+      const Vector3 velocity = jacobian.template topRows<3>() * qd;
+      Result<ExecutionStep<Scalar>> s =
+          executor_.step(Point2<Scalar>(plane.x(), plane.y()),
+                         Point2<Scalar>(table_->u().dot(velocity), table_->v().dot(velocity)));
+      if (!s.ok()) {
+        return s.status();
+      }
+      out.desired = s->desired;
+      out.phase = s->phase;
+      out.braking = s->braking;
+      out.placement = s->placement;
+      out.execution = s->state;
+      out.wrapped = s->wrapped;
+      CartesianTarget<Scalar> target;
+      // Along the normal the force presses and the stiffness is zero: the target keeps the
+      // measured height, so no spring pulls while the gains change from HOLD's.
+      target.position = table_->to_world(s->desired.x(), s->desired.y(), plane.z());
+      target.velocity = table_->u() * s->velocity.x() + table_->v() * s->velocity.y();
+      target.acceleration = table_->u() * s->acceleration.x() + table_->v() * s->acceleration.y();
+      target.orientation = pressing_orientation_;
+      WIPER_TRY(impedance_->set_target(target));
+    }
+    // c(q, q̇)·q̇ + g(q): the arm then moves as if free of its own dynamics.
+    const Vector bias = dynamics_->bias(frames, qd, gravity_world_);
+    Result<ImpedanceOutput<Scalar, 7>> law =
+        impedance_->step(q, qd, bias, jacobian, position, rotation);
+    if (!law.ok()) {
+      return law.status();
+    }
+    last_plane_ = plane;
+    last_orientation_ = Eigen::Quaternion<Scalar>(rotation);
+    last_q_ = q;
+    if (ticks_ < damping_period_) {
+      ++ticks_;
+    }
+    out.impedance = law.value();
+    out.torque = law->torque;
+    out.mode = impedance_->mode();
+    return out;
+  }
+
+  /// Whether `damping_period` ticks have passed since the damping was last designed.
+  bool damping_due() const { return started_ && ticks_ >= damping_period_; }
+
+  /// Redesigns the damping on M(q) at the last tick's q: Λ(q) changes slowly, so this runs at a
+  /// lower rate and outside the 1 ms tick (≈ 40 000 instructions on the M4, four times a
+  /// tick's law); the host simulation calls it every `damping_period` ticks. invalid_state
+  /// before start(); the design's errors pass through (the last design stays).
+  Status redesign_damping() {
+    if (!started_) {
+      return Status::invalid_state;
+    }
+    ticks_ = 0;
+    typename Dynamics::MassMatrix mass;
+    dynamics_->mass_matrix(last_q_, mass);
+    return impedance_->design_damping(last_q_, mass);
+  }
+
+  bool executing() const { return executing_; }
+  const Executor& executor() const { return executor_; }
+  const Impedance& impedance() const { return *impedance_; }
+  const TableFrame<Scalar>& table() const { return *table_; }
+
+ private:
+  std::optional<Dynamics> dynamics_;
+  std::optional<Impedance> impedance_;
+  std::optional<TableFrame<Scalar>> table_;
+  Executor executor_;
+  Vector3 gravity_world_ = Vector3::Zero();
+  Vector3 last_plane_ = Vector3::Zero();
+  Vector last_q_ = Vector::Zero();
+  Eigen::Quaternion<Scalar> last_orientation_ = Eigen::Quaternion<Scalar>::Identity();
+  Eigen::Quaternion<Scalar> pressing_orientation_ = Eigen::Quaternion<Scalar>::Identity();
+  int damping_period_ = 10;
+  int ticks_ = 0;
+  bool executing_ = false;
+  bool started_ = false;
+};
+
+}  // namespace wiper

@@ -1,0 +1,271 @@
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "algo/core/static_vector.hpp"
+#include "algo/planner/coverage_map.hpp"
+
+namespace wiper {
+
+/// Where one copy goes: its anchor on a cell centre and its sprite (rotation × scale).
+struct CopyPlacement {
+  std::int16_t column;
+  std::int16_t row;
+  std::uint16_t sprite;
+
+  bool operator==(const CopyPlacement&) const = default;
+};
+
+/// A set of copies on the coverage map, kept valid: a copy that would touch a keep-out is
+/// refused (keep_out_contact) and nothing changes. The test is exact: a copy whose raster
+/// touches no forbidden cell is clear (forbidden cells hold everything within the region's
+/// keep-out clearance); otherwise its polygon is tested against the keep-out polygons, so a
+/// copy may run up to the clearance from a keep-out and cover the cells next to it. For a
+/// mask region the forbidden cells are the keep-outs. ERR includes the covered-whole cells that
+/// fall off the grid, counted as spill like any cell outside the region (d₃ each).
+/// The layout the annealer and the genetic optimiser both work on.
+template <typename Sprites, typename Region, std::size_t MaxCells, std::size_t MaxCopies,
+          std::size_t MaxRows>
+class CoverageLayout {
+ public:
+  using Raster = ConvexFootprintRaster<MaxRows>;
+
+  /// No copies, on `region`'s raster; `sprites` must outlive the layout.
+  Status reset(const Region& region, const Sprites& sprites, const ErrorWeights& weights = {}) {
+    WIPER_TRY(map_.reset(region, weights));
+    region_ = &region;
+    sprites_ = &sprites;
+    copies_.clear();
+    off_grid_ = 0;
+    has_keep_outs_ = false;
+    for (int r = 0; r < region.grid().rows && !has_keep_outs_; ++r) {
+      for (int c = 0; c < region.grid().columns; ++c) {
+        has_keep_outs_ = has_keep_outs_ || region.cell(c, r) == CellClass::forbidden;
+      }
+    }
+    return Status::ok;
+  }
+
+  /// over_capacity (MaxCopies reached), out_of_range (anchor off the grid, unknown sprite),
+  /// keep_out_contact.
+  Status add(const CopyPlacement& copy) {
+    if (copies_.size() == MaxCopies) {
+      return Status::over_capacity;
+    }
+    std::int32_t off_grid = 0;
+    WIPER_TRY(rasterize(copy, scratch_, off_grid));
+    if (touches_keep_out(copy, scratch_)) {
+      return Status::keep_out_contact;
+    }
+    WIPER_TRY(map_.add(scratch_));
+    off_grid_ += off_grid;
+    return copies_.push_back(copy);
+  }
+
+  /// Removes copy i; the last copy takes its index. out_of_range for a bad index.
+  Status remove(std::size_t i) {
+    if (i >= copies_.size()) {
+      return Status::out_of_range;
+    }
+    std::int32_t off_grid = 0;
+    WIPER_TRY(rasterize(copies_[i], scratch_, off_grid));
+    WIPER_TRY(map_.remove(scratch_));
+    off_grid_ -= off_grid;
+    copies_[i] = copies_[copies_.size() - 1];
+    copies_.pop_back();
+    return Status::ok;
+  }
+
+  /// How ERR would change if copy i moved to `to`, without moving it: the annealer's cheap
+  /// test (most proposals are rejected, so nothing is written for them). Errors as move().
+  Status move_delta(std::size_t i, const CopyPlacement& to, MoveDelta& delta) {
+    if (i >= copies_.size()) {
+      return Status::out_of_range;
+    }
+    if (!in_range(to)) {
+      return Status::out_of_range;
+    }
+    const CopyPlacement& from = copies_[i];
+    const auto& grid = region_->grid();
+    const auto& a = sprites_->sprite(from.sprite);
+    const auto& b = sprites_->sprite(to.sprite);
+    // Keep-outs first: the raster test on the touched cells, the exact one only on contact.
+    if (has_keep_outs_) {
+      bool near = false;
+      for (std::uint16_t k = 0; k < b.rows && !near; ++k) {
+        const int row = to.row + b.first_row + k;
+        if (row >= 0 && row < grid.rows) {
+          const CellSpan outer = clip(sprites_->row(to.sprite, k).outer, to.column, grid.columns);
+          near = map_.forbidden_in(row, outer.first, outer.end);
+        }
+      }
+      if (near) {
+        std::int32_t off_grid = 0;
+        WIPER_TRY(rasterize(to, scratch_, off_grid));
+        if (touches_keep_out(to, scratch_)) {
+          return Status::keep_out_contact;
+        }
+      }
+    }
+    // Row by row straight from the two sprites, no raster built (most proposals are refused).
+    delta = MoveDelta{};
+    const int a_first = from.row + a.first_row;
+    const int b_first = to.row + b.first_row;
+    const int first = std::max(0, std::min(a_first, b_first));
+    const int end = std::min(grid.rows, std::max(a_first + a.rows, b_first + b.rows));
+    std::int32_t a_on_grid = 0;
+    std::int32_t b_on_grid = 0;
+    for (int row = first; row < end; ++row) {
+      const int ka = row - a_first;
+      const int kb = row - b_first;
+      const CellSpan sa =
+          ka >= 0 && ka < a.rows
+              ? clip(sprites_->row(from.sprite, static_cast<std::uint16_t>(ka)).inner, from.column,
+                     grid.columns)
+              : CellSpan{0, 0};
+      const CellSpan sb = kb >= 0 && kb < b.rows
+                              ? clip(sprites_->row(to.sprite, static_cast<std::uint16_t>(kb)).inner,
+                                     to.column, grid.columns)
+                              : CellSpan{0, 0};
+      a_on_grid += sa.end - sa.first;
+      b_on_grid += sb.end - sb.first;
+      map_.row_delta(row, sa, sb, delta);
+    }
+    const std::int32_t off_old = a.inner_cells - a_on_grid;
+    const std::int32_t off_new = b.inner_cells - b_on_grid;
+    delta.error += static_cast<std::int64_t>(map_.weights().outside) * (off_new - off_old);
+    return Status::ok;
+  }
+
+  /// Moves copy i to `to`: out_of_range, keep_out_contact, and nothing changed.
+  Status move(std::size_t i, const CopyPlacement& to) {
+    if (i >= copies_.size()) {
+      return Status::out_of_range;
+    }
+    std::int32_t off_new = 0;
+    WIPER_TRY(rasterize(to, scratch_, off_new));
+    if (touches_keep_out(to, scratch_)) {
+      return Status::keep_out_contact;
+    }
+    std::int32_t off_old = 0;
+    WIPER_TRY(rasterize(copies_[i], previous_, off_old));
+    WIPER_TRY(map_.move(previous_, scratch_));
+    off_grid_ += off_new - off_old;
+    copies_[i] = to;
+    return Status::ok;
+  }
+
+  /// Replaces every copy with `copies` (a saved layout), in order. Errors as add(); on an error
+  /// the layout holds the copies before the failing one.
+  Status replace(std::span<const CopyPlacement> copies) {
+    WIPER_TRY(map_.reset(*region_, map_.weights()));
+    copies_.clear();
+    off_grid_ = 0;
+    for (const CopyPlacement& copy : copies) {
+      WIPER_TRY(add(copy));
+    }
+    return Status::ok;
+  }
+
+  /// How much ERR would change if copy i were removed (nothing is changed).
+  std::int64_t removal_delta(std::size_t i) {
+    std::int32_t off_grid = 0;
+    if (i >= copies_.size() || rasterize(copies_[i], scratch_, off_grid) != Status::ok) {
+      return 0;
+    }
+    const std::int64_t before = map_.error();
+    (void)map_.remove(scratch_);  // cannot fail: the copy is on the map
+    const std::int64_t after = map_.error();
+    (void)map_.add(scratch_);
+    return after - before - static_cast<std::int64_t>(map_.weights().outside) * off_grid;
+  }
+
+  /// ERR (Eq. (11)) with the off-grid spill.
+  std::int64_t error() const {
+    return map_.error() + static_cast<std::int64_t>(map_.weights().outside) * off_grid_;
+  }
+  CoverageCounts counts() const {
+    CoverageCounts sums = map_.counts();
+    sums.outside_covers += off_grid_;
+    return sums;
+  }
+  /// Share of the required cells covered (what the coverage target is about), [0, 1].
+  double required_coverage() const { return wiper::required_coverage(map_.counts()); }
+
+  /// Share of inside cells covered, [0, 1].
+  double coverage() const {
+    const CoverageCounts& sums = map_.counts();
+    return sums.inside == 0
+               ? 1.0
+               : 1.0 - static_cast<double>(sums.uncovered) / static_cast<double>(sums.inside);
+  }
+
+  std::span<const CopyPlacement> copies() const { return copies_.span(); }
+  std::size_t size() const { return copies_.size(); }
+  const CoverageMap<MaxCells>& map() const { return map_; }
+  const Region& region() const { return *region_; }
+  const Sprites& sprites() const { return *sprites_; }
+
+  /// Whether a placement's anchor is within the sprites' reach of the grid (and its sprite
+  /// exists).
+  bool in_range(const CopyPlacement& copy) const {
+    const auto& grid = region_->grid();
+    const int reach = sprites_->reach_cells();
+    return copy.sprite < sprites_->size() && copy.column >= -reach && copy.row >= -reach &&
+           copy.column < grid.columns + reach && copy.row < grid.rows + reach;
+  }
+
+  /// The raster of a placement (for tests and the planner's checks). The anchor may lie off
+  /// the grid by up to the sprites' reach, so a copy can hang over the table's edge to wipe a
+  /// strip between a keep-out and the edge; out_of_range beyond that.
+  Status rasterize(const CopyPlacement& copy, Raster& out, std::int32_t& off_grid) const {
+    if (!in_range(copy)) {
+      return Status::out_of_range;
+    }
+    return sprites_->place(copy.sprite, copy.column, copy.row, region_->grid(), out, off_grid);
+  }
+
+  /// Whether the copy at `copy` (rasterised as `raster`) touches a keep-out.
+  bool touches_keep_out(const CopyPlacement& copy, const Raster& raster) {
+    if (!has_keep_outs_ || map_.forbidden_cells(raster) == 0) {
+      return false;
+    }
+    if (region_->keep_outs().empty()) {
+      return true;
+    }
+    const auto& grid = region_->grid();
+    using Point = typename Sprites::Point;
+    const Point anchor(
+        grid.origin_x + grid.cell_m * (static_cast<decltype(grid.cell_m)>(copy.column) + 0.5f),
+        grid.origin_y + grid.cell_m * (static_cast<decltype(grid.cell_m)>(copy.row) + 0.5f));
+    if (sprites_->placed_hull(copy.sprite, anchor, hull_) != Status::ok) {
+      return true;
+    }
+    const auto clearance = region_->keep_out_clearance();
+    for (const auto& keep_out : region_->keep_outs()) {
+      if (keep_out.within(hull_.span(), clearance)) {
+        return true;
+      }
+    }
+    return false;
+  }
+
+ private:
+  static CellSpan clip(CellSpan span, int column, int columns) {
+    return Sprites::shift_clip(span, column, columns);
+  }
+
+  CoverageMap<MaxCells> map_;
+  const Region* region_ = nullptr;
+  const Sprites* sprites_ = nullptr;
+  StaticVector<CopyPlacement, MaxCopies> copies_;
+  std::int64_t off_grid_ = 0;
+  bool has_keep_outs_ = false;  // when no cell is forbidden, moves skip the keep-out test
+  Raster scratch_;
+  Raster previous_;
+  StaticVector<typename Sprites::Point, Sprites::max_vertices> hull_;
+};
+
+}  // namespace wiper

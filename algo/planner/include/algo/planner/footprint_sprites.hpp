@@ -1,0 +1,290 @@
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "algo/core/scalar_math.hpp"
+#include "algo/core/static_vector.hpp"
+#include "algo/geometry/convex_raster.hpp"
+
+namespace wiper {
+
+/// Which rotations and scales of the footprint the planner may use (the H of Eq. (7) per copy).
+template <typename Scalar>
+struct SpriteOptions {
+  int rotations = 36;              ///< θ = 2π·k / rotations, k = 0 … rotations − 1
+  int scales = 5;                  ///< s evenly from min_scale to max_scale
+  Scalar min_scale = Scalar(0.9);  ///< the paper's range, s ∈ [0.9, 1.3]
+  Scalar max_scale = Scalar(1.3);
+};
+
+/// One row of a sprite: columns relative to the anchor's column.
+struct SpriteRow {
+  CellSpan inner;  ///< cells covered whole
+  CellSpan outer;  ///< cells touched
+};
+
+/// A pre-rasterised copy of the footprint at one rotation and scale, anchored at the centre of
+/// cell (0, 0): translating the anchor by whole cells translates the raster exactly, so a move
+/// costs no rasterisation (reference notes §6, "sprite cache").
+template <typename Scalar>
+struct Sprite {
+  Scalar rotation_rad;
+  Scalar scale;
+  Scalar cosine;  ///< of the rotation, as the raster used it
+  Scalar sine;
+  std::int16_t first_row;  ///< relative to the anchor's row
+  std::uint16_t rows;
+  std::uint32_t first_entry;   ///< into the row pool
+  std::int32_t inner_cells;    ///< cells covered whole, none clipped
+  std::int16_t centre_column;  ///< the hull's vertex mean, in cells from the anchor
+  std::int16_t centre_row;
+};
+
+/// Every rotation × scale of one convex footprint, rasterised once for a grid's cell size.
+/// Capacities: MaxSprites sprites, MaxPoolRows rows over all of them, MaxSpriteRows rows in one.
+template <typename Scalar, std::size_t MaxVertices, std::size_t MaxSprites, std::size_t MaxPoolRows,
+          std::size_t MaxSpriteRows>
+class FootprintSprites {
+ public:
+  using Point = Point2<Scalar>;
+  static constexpr std::size_t max_vertices = MaxVertices;
+
+  /// `hull`: counter-clockwise convex footprint in metres relative to the copy's anchor.
+  /// Errors in the arguments change nothing: empty_input (< 3 vertices), over_capacity
+  /// (vertices, rotations × scales), non_finite_input, out_of_range (counts < 1, scales <= 0
+  /// or min > max, cell <= 0). over_capacity found while rasterising (a sprite of more than
+  /// MaxSpriteRows rows, a full row pool) leaves no sprites.
+  Status build(std::span<const Point> hull, Scalar cell_m, const SpriteOptions<Scalar>& options) {
+    if (hull.size() < 3) {
+      return Status::empty_input;
+    }
+    if (hull.size() > MaxVertices) {
+      return Status::over_capacity;
+    }
+    for (const Point& p : hull) {
+      if (!is_finite(p.x()) || !is_finite(p.y())) {
+        return Status::non_finite_input;
+      }
+    }
+    if (!is_finite(cell_m) || !is_finite(options.min_scale) || !is_finite(options.max_scale)) {
+      return Status::non_finite_input;
+    }
+    if (options.rotations < 1 || options.scales < 1 || !(cell_m > Scalar(0)) ||
+        !(options.min_scale > Scalar(0)) || options.max_scale < options.min_scale) {
+      return Status::out_of_range;
+    }
+    if (static_cast<std::size_t>(options.rotations) * static_cast<std::size_t>(options.scales) >
+        MaxSprites) {
+      return Status::over_capacity;
+    }
+    sprites_.clear();
+    pool_.clear();
+    hull_.clear();
+    reach_ = 0;
+    for (const Point& p : hull) {
+      WIPER_TRY(hull_.push_back(p));
+    }
+    rotations_ = options.rotations;
+    scales_ = options.scales;
+    cell_m_ = cell_m;
+    for (int k = 0; k < options.rotations; ++k) {
+      double sine = 0.0;
+      double cosine = 0.0;
+      const double angle = 6.283185307179586 * static_cast<double>(k) / options.rotations;
+      sin_cos(angle, sine, cosine);
+      for (int l = 0; l < options.scales; ++l) {
+        const Scalar scale = options.scales == 1
+                                 ? options.min_scale
+                                 : options.min_scale + (options.max_scale - options.min_scale) *
+                                                           static_cast<Scalar>(l) /
+                                                           static_cast<Scalar>(options.scales - 1);
+        const Status status =
+            add_sprite(hull, static_cast<Scalar>(angle), static_cast<Scalar>(cosine),
+                       static_cast<Scalar>(sine), scale);
+        if (status != Status::ok) {
+          sprites_.clear();
+          pool_.clear();
+          return status;
+        }
+      }
+    }
+    return Status::ok;
+  }
+
+  std::size_t size() const { return sprites_.size(); }
+  int rotations() const { return rotations_; }
+  int scales() const { return scales_; }
+  Scalar cell_m() const { return cell_m_; }
+  std::uint16_t id(int rotation, int scale) const {
+    return static_cast<std::uint16_t>(rotation * scales_ + scale);
+  }
+  int rotation_of(std::uint16_t id) const { return id / scales_; }
+  int scale_of(std::uint16_t id) const { return id % scales_; }
+  const Sprite<Scalar>& sprite(std::uint16_t id) const { return sprites_[id]; }
+  /// A sprite row's span moved to anchor column `column` and clipped to [0, columns).
+  static CellSpan shift_clip(CellSpan span, int column, int columns) {
+    int first = span.first + column;
+    int end = span.end + column;
+    first = first < 0 ? 0 : (first > columns ? columns : first);
+    end = end > columns ? columns : (end < first ? first : end);
+    return {static_cast<std::int16_t>(first), static_cast<std::int16_t>(end)};
+  }
+
+  /// Row k (0 … rows − 1) of sprite `id`, columns relative to the anchor.
+  const SpriteRow& row(std::uint16_t id, std::uint16_t k) const {
+    return pool_[sprites_[id].first_entry + k];
+  }
+
+  /// The farthest any sprite reaches from its anchor, in cells (rows or columns): a copy
+  /// anchored this far off the grid can still touch it.
+  int reach_cells() const { return reach_; }
+  std::int32_t largest_inner_cells() const {
+    std::int32_t largest = 0;
+    for (const auto& s : sprites_) {
+      largest = s.inner_cells > largest ? s.inner_cells : largest;
+    }
+    return largest;
+  }
+
+  /// The footprint of sprite `id` with its anchor at `anchor` (world metres): the exact
+  /// polygon behind the raster, for the keep-out test. over_capacity beyond N vertices.
+  template <std::size_t N>
+  Status placed_hull(std::uint16_t id, const Point& anchor, StaticVector<Point, N>& out) const {
+    const Sprite<Scalar>& s = sprites_[id];
+    out.clear();
+    for (const Point& p : hull_) {
+      WIPER_TRY(out.push_back(Point(anchor.x() + s.scale * (s.cosine * p.x() - s.sine * p.y()),
+                                    anchor.y() + s.scale * (s.sine * p.x() + s.cosine * p.y()))));
+    }
+    return Status::ok;
+  }
+
+  /// Sprite `id` with its anchor at cell (column, row) of `grid`, clipped to the grid, as the
+  /// coverage map takes it; `off_grid_inner` gets the covered-whole cells the clipping cut off
+  /// (they lie outside the region: spill). over_capacity beyond Rows rows.
+  template <std::size_t Rows>
+  Status place(std::uint16_t id, int column, int row, const GridGeometry<Scalar>& grid,
+               ConvexFootprintRaster<Rows>& out, std::int32_t& off_grid_inner) const {
+    const Sprite<Scalar>& s = sprites_[id];
+    out.inner.clear();
+    out.outer.clear();
+    out.clipped = false;
+    std::int32_t on_grid = 0;
+    bool started = false;
+    for (std::uint16_t k = 0; k < s.rows; ++k) {
+      const int r = row + s.first_row + k;
+      if (r < 0 || r >= grid.rows) {
+        out.clipped = true;
+        continue;
+      }
+      if (!started) {
+        out.first_row = r;
+        started = true;
+      }
+      const SpriteRow& entry = pool_[s.first_entry + k];
+      out.clipped = out.clipped || reaches_off(entry.inner, column, grid.columns) ||
+                    reaches_off(entry.outer, column, grid.columns);
+      const CellSpan inner = shift_clip(entry.inner, column, grid.columns);
+      const CellSpan outer = shift_clip(entry.outer, column, grid.columns);
+      on_grid += inner.end - inner.first;
+      WIPER_TRY(out.inner.push_back(inner));
+      WIPER_TRY(out.outer.push_back(outer));
+    }
+    if (!started) {
+      out.first_row = 0;
+    }
+    off_grid_inner = s.inner_cells - on_grid;
+    return Status::ok;
+  }
+
+ private:
+  static bool reaches_off(CellSpan span, int column, int columns) {
+    return span.end > span.first && (span.first + column < 0 || span.end + column > columns);
+  }
+
+  Status add_sprite(std::span<const Point> hull, Scalar angle, Scalar cosine, Scalar sine,
+                    Scalar scale) {
+    StaticVector<Point, MaxVertices> turned;
+    Scalar min_x = Scalar(0), max_x = Scalar(0), min_y = Scalar(0), max_y = Scalar(0);
+    Scalar sum_x = Scalar(0), sum_y = Scalar(0);
+    for (std::size_t i = 0; i < hull.size(); ++i) {
+      const Scalar x = scale * (cosine * hull[i].x() - sine * hull[i].y());
+      const Scalar y = scale * (sine * hull[i].x() + cosine * hull[i].y());
+      WIPER_TRY(turned.push_back(Point(x, y)));
+      min_x = i == 0 ? x : std::min(min_x, x);
+      max_x = i == 0 ? x : std::max(max_x, x);
+      min_y = i == 0 ? y : std::min(min_y, y);
+      max_y = i == 0 ? y : std::max(max_y, y);
+      sum_x += x;
+      sum_y += y;
+    }
+    // A local grid whose cell (c_lo, r_lo) … holds the sprite with a free cell on every side;
+    // the anchor is the centre of cell (0, 0).
+    const Scalar half = cell_m_ / Scalar(2);
+    const int c_lo = static_cast<int>(std::floor((min_x + half) / cell_m_)) - 1;
+    const int c_hi = static_cast<int>(std::floor((max_x + half) / cell_m_)) + 1;
+    const int r_lo = static_cast<int>(std::floor((min_y + half) / cell_m_)) - 1;
+    const int r_hi = static_cast<int>(std::floor((max_y + half) / cell_m_)) + 1;
+    if (c_hi - c_lo + 1 > 32000 || r_hi - r_lo + 1 > static_cast<int>(MaxSpriteRows) + 2) {
+      return Status::over_capacity;
+    }
+    const GridGeometry<Scalar> local{-half + cell_m_ * static_cast<Scalar>(c_lo),
+                                     -half + cell_m_ * static_cast<Scalar>(r_lo), cell_m_,
+                                     c_hi - c_lo + 1, r_hi - r_lo + 1};
+    constexpr std::size_t kLocalRows = MaxSpriteRows + 2;
+    const Status rasterized = rasterize_convex<Scalar, kLocalRows>(turned.span(), local, raster_);
+    if (rasterized != Status::ok) {
+      return rasterized;
+    }
+    // Drop the free rows at either end (no cell touched), keep the rest.
+    std::size_t begin = 0;
+    std::size_t end = raster_.outer.size();
+    while (begin < end && raster_.outer[begin].end <= raster_.outer[begin].first) {
+      ++begin;
+    }
+    while (end > begin && raster_.outer[end - 1].end <= raster_.outer[end - 1].first) {
+      --end;
+    }
+    if (end - begin > MaxSpriteRows || pool_.size() + (end - begin) > MaxPoolRows) {
+      return Status::over_capacity;
+    }
+    Sprite<Scalar> sprite{};
+    sprite.rotation_rad = angle;
+    sprite.scale = scale;
+    sprite.cosine = cosine;
+    sprite.sine = sine;
+    sprite.first_row =
+        static_cast<std::int16_t>(raster_.first_row + static_cast<int>(begin) + r_lo);
+    sprite.rows = static_cast<std::uint16_t>(end - begin);
+    sprite.first_entry = static_cast<std::uint32_t>(pool_.size());
+    const auto n = static_cast<Scalar>(hull.size());
+    sprite.centre_column = static_cast<std::int16_t>(std::floor(sum_x / n / cell_m_ + Scalar(0.5)));
+    sprite.centre_row = static_cast<std::int16_t>(std::floor(sum_y / n / cell_m_ + Scalar(0.5)));
+    for (std::size_t k = begin; k < end; ++k) {
+      auto shift = [c_lo](CellSpan span) {
+        return CellSpan{static_cast<std::int16_t>(span.first + c_lo),
+                        static_cast<std::int16_t>(span.end + c_lo)};
+      };
+      sprite.inner_cells += raster_.inner[k].end - raster_.inner[k].first;
+      const int row = sprite.first_row + static_cast<int>(k - begin);
+      reach_ = std::max({reach_, row < 0 ? -row : row, std::abs(raster_.outer[k].first + c_lo),
+                         std::abs(raster_.outer[k].end + c_lo)});
+      WIPER_TRY(pool_.push_back(SpriteRow{shift(raster_.inner[k]), shift(raster_.outer[k])}));
+    }
+    return sprites_.push_back(sprite);
+  }
+
+  StaticVector<Point, MaxVertices> hull_;
+  StaticVector<Sprite<Scalar>, MaxSprites> sprites_;
+  StaticVector<SpriteRow, MaxPoolRows> pool_;
+  ConvexFootprintRaster<MaxSpriteRows + 2> raster_;
+  int rotations_ = 0;
+  int scales_ = 0;
+  int reach_ = 0;
+  Scalar cell_m_ = Scalar(0);
+};
+
+}  // namespace wiper

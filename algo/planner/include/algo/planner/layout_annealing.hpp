@@ -1,0 +1,398 @@
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "algo/core/scalar_math.hpp"
+#include "algo/core/static_vector.hpp"
+#include "algo/core/xorshift.hpp"
+#include "algo/planner/coverage_layout.hpp"
+
+namespace wiper {
+
+/// What a long layout search reports while it runs.
+struct SearchProgress {
+  std::uint64_t iteration;
+  std::uint64_t budget;
+  std::size_t copies;
+  double coverage;
+  std::int64_t error;
+};
+
+/// Called every `progress_interval` iterations: a progress bar on the host, a watchdog kick on
+/// the board. Returning false stops the search (a time budget); the best layout so far stands.
+using SearchProgressCallback = bool (*)(void* context, const SearchProgress& progress);
+
+/// Budget and goal of a layout search. The iteration budget makes it reproducible: the same
+/// seed and budget give the same layout on every platform. A time budget (the callback
+/// returning false) stops it wherever it is.
+struct LayoutSearchOptions {
+  std::uint64_t iterations = 300000;
+  double coverage_target = 0.995;  ///< N is the first count of copies reaching this
+  std::size_t fixed_copies = 0;    ///< > 0: anneal exactly this many copies, no N search
+  /// Start of the linear cooling, in ERR units; 0 picks d₁·√(cells of the largest footprint):
+  /// a translation by a few cells changes ERR by about that much.
+  float initial_temperature = 0.0f;
+  std::uint32_t moves_per_copy = 400;  ///< one annealing stage: this many moves per copy
+  std::uint32_t seed = 1;
+  std::uint64_t progress_interval = 4096;
+  SearchProgressCallback progress = nullptr;
+  void* progress_context = nullptr;
+};
+
+struct LayoutSearchReport {
+  std::uint64_t iterations = 0;
+  std::uint64_t accepted = 0;
+  std::uint64_t keep_out_rejections = 0;  ///< moves refused because they touched a keep-out
+  std::uint32_t stages = 0;
+  bool reached_target = false;
+  bool stopped = false;  ///< the progress callback ended the search early
+};
+
+/// out_of_range / non_finite_input for options no search can use.
+inline Status validate(const LayoutSearchOptions& options) {
+  if (!is_finite(options.coverage_target) || !is_finite(options.initial_temperature)) {
+    return Status::non_finite_input;
+  }
+  if (!(options.coverage_target > 0.0) || options.coverage_target > 1.0 ||
+      options.iterations == 0 || options.initial_temperature < 0.0f ||
+      options.moves_per_copy == 0 || options.progress_interval == 0) {
+    return Status::out_of_range;
+  }
+  return Status::ok;
+}
+
+/// Which of two layouts is the better plan: one reaching the coverage target beats one that
+/// does not; among those that do, fewer copies, then less ERR; among those that do not, more
+/// covered cells, then less ERR.
+struct LayoutScore {
+  bool reached = false;
+  std::size_t copies = 0;
+  std::int64_t uncovered = 0;
+  std::int64_t error = 0;
+
+  bool better_than(const LayoutScore& other) const {
+    if (reached != other.reached) {
+      return reached;
+    }
+    if (reached) {
+      return copies != other.copies ? copies < other.copies : error < other.error;
+    }
+    return uncovered != other.uncovered ? uncovered < other.uncovered : error < other.error;
+  }
+};
+
+template <typename Layout>
+LayoutScore score_of(const Layout& layout, double target) {
+  const CoverageCounts sums = layout.counts();
+  return {layout.required_coverage() >= target, layout.size(),
+          sums.uncovered - sums.uncovered_next_to_keep_out, layout.error()};
+}
+
+/// Places copies at gaps: each at an uncovered required cell (any uncovered inside cell when
+/// none is left), the best of a few random sprites laid over it — centred on it, or with a
+/// random one of its covered cells on it, so that a copy may hang over the table's edge to
+/// reach a strip between a keep-out and the edge. Best = most required cells newly covered,
+/// then least ERR. Shared by the annealer and the genetic optimiser.
+template <typename Layout>
+Status add_copies_at_gaps(Layout& layout, std::size_t count, Xorshift32& random) {
+  const auto& grid = layout.region().grid();
+  const auto& sprites = layout.sprites();
+  const auto& map = layout.map();
+  const std::size_t cells = grid.cells();
+  auto required_uncovered = [&layout] {
+    const CoverageCounts& sums = layout.counts();
+    return sums.uncovered - sums.uncovered_next_to_keep_out;
+  };
+  for (std::size_t added = 0; added < count; ++added) {
+    // A gap: the first uncovered cell from a random start (scan order wraps around).
+    const std::size_t start = random.below(static_cast<std::uint32_t>(cells));
+    int gap_column = -1;
+    int gap_row = -1;
+    for (int pass = 0; pass < 2 && gap_column < 0; ++pass) {
+      for (std::size_t k = 0; k < cells; ++k) {
+        const std::size_t i = (start + k) % cells;
+        const int c = static_cast<int>(i % static_cast<std::size_t>(grid.columns));
+        const int r = static_cast<int>(i / static_cast<std::size_t>(grid.columns));
+        if (layout.region().cell(c, r) == CellClass::inside && map.count(c, r) == 0 &&
+            (pass == 1 || !map.beside_keep_out(c, r))) {
+          gap_column = c;
+          gap_row = r;
+          break;
+        }
+      }
+    }
+    bool placed = false;
+    CopyPlacement best{};
+    std::int64_t best_gain = 0;
+    std::int64_t best_error = 0;
+    const std::int64_t before = required_uncovered();
+    for (int attempt = 0; attempt < 96 && !(placed && attempt >= 24); ++attempt) {
+      const auto id =
+          static_cast<std::uint16_t>(random.below(static_cast<std::uint32_t>(sprites.size())));
+      const auto& sprite = sprites.sprite(id);
+      int c = 0;
+      int r = 0;
+      if (gap_column >= 0 && attempt < 64) {
+        c = gap_column - sprite.centre_column;
+        r = gap_row - sprite.centre_row;
+        if (attempt % 2 == 1) {  // a random covered cell of the sprite on the gap
+          const auto k = static_cast<std::uint16_t>(random.below(sprite.rows));
+          const CellSpan inner = sprites.row(id, k).inner;
+          if (inner.end > inner.first) {
+            c = gap_column -
+                (inner.first + static_cast<int>(random.below(
+                                   static_cast<std::uint32_t>(inner.end - inner.first))));
+            r = gap_row - (sprite.first_row + k);
+          }
+        }
+      } else {  // no gap, or only keep-out contacts around it: anywhere on the grid
+        c = static_cast<int>(random.below(static_cast<std::uint32_t>(grid.columns)));
+        r = static_cast<int>(random.below(static_cast<std::uint32_t>(grid.rows)));
+      }
+      const CopyPlacement candidate{static_cast<std::int16_t>(c), static_cast<std::int16_t>(r), id};
+      if (layout.add(candidate) != Status::ok) {
+        continue;
+      }
+      const std::int64_t gain = before - required_uncovered();
+      const std::int64_t error = layout.error();
+      WIPER_TRY(layout.remove(layout.size() - 1));
+      if (!placed || gain > best_gain || (gain == best_gain && error < best_error)) {
+        placed = true;
+        best = candidate;
+        best_gain = gain;
+        best_error = error;
+      }
+    }
+    if (!placed) {
+      return Status::keep_out_contact;  // nowhere to put a copy clear of the keep-outs
+    }
+    WIPER_TRY(layout.add(best));
+  }
+  return Status::ok;
+}
+
+/// A random neighbour of `copy`: a translation by up to `reach` cells, or a rotation or scale
+/// step about the footprint's centre (so the copy turns in place, not about its anchor).
+template <typename Sprites>
+CopyPlacement neighbour_of(const CopyPlacement& copy, const Sprites& sprites, int reach,
+                           Xorshift32& random) {
+  CopyPlacement next = copy;
+  const std::uint32_t kind = random.below(10);
+  if (kind < 6) {
+    const auto span = static_cast<std::uint32_t>(2 * reach + 1);
+    int dx = static_cast<int>(random.below(span)) - reach;
+    const int dy = static_cast<int>(random.below(span)) - reach;
+    if (dx == 0 && dy == 0) {
+      dx = random.below(2) == 0 ? -1 : 1;
+    }
+    next.column = static_cast<std::int16_t>(copy.column + dx);
+    next.row = static_cast<std::int16_t>(copy.row + dy);
+    return next;
+  }
+  int rotation = sprites.rotation_of(copy.sprite);
+  int scale = sprites.scale_of(copy.sprite);
+  const int step = random.below(2) == 0 ? -1 : 1;
+  if (kind < 8) {
+    rotation = (rotation + step + sprites.rotations()) % sprites.rotations();
+  } else if (sprites.scales() > 1) {
+    scale = scale + step < 0 || scale + step >= sprites.scales() ? scale - step : scale + step;
+  }
+  next.sprite = sprites.id(rotation, scale);
+  const auto& from = sprites.sprite(copy.sprite);
+  const auto& to = sprites.sprite(next.sprite);
+  next.column = static_cast<std::int16_t>(copy.column + from.centre_column - to.centre_column);
+  next.row = static_cast<std::int16_t>(copy.row + from.centre_row - to.centre_row);
+  return next;
+}
+
+/// Simulated annealing of the layout (§III-B) with linear cooling, over x, y, θ, s of every
+/// copy and over N: N starts at the area bound and grows by copies placed in the gaps until
+/// the coverage target is reached; then copies are removed while the target still holds (the
+/// first N reaching it, not the least ERR), and the rest of the budget polishes that layout.
+/// No stage anneals from scratch: each continues from the running layout.
+template <typename Layout, std::size_t MaxCopies>
+class LayoutAnnealer {
+ public:
+  /// Searches from `layout` (empty, or a start to continue from) and leaves the best layout
+  /// found in it. Errors: those of validate(); keep_out_contact if no copy fits anywhere.
+  Status run(Layout& layout, const LayoutSearchOptions& options, LayoutSearchReport& report) {
+    WIPER_TRY(validate(options));
+    options_ = options;
+    report = LayoutSearchReport{};
+    random_ = Xorshift32::from_seed(options.seed);
+    const auto& sprites = layout.sprites();
+    reach_ = 1;
+    while (reach_ * reach_ * 4 < sprites.largest_inner_cells()) {
+      ++reach_;  // about half the footprint's width, in cells
+    }
+    if (options.fixed_copies > MaxCopies) {
+      return Status::over_capacity;
+    }
+    if (options_.initial_temperature == 0.0f) {
+      options_.initial_temperature = static_cast<float>(layout.map().weights().uncovered_inside) *
+                                     sqrt(static_cast<float>(sprites.largest_inner_cells()));
+    }
+    if (options.fixed_copies > 0 && layout.size() != options.fixed_copies) {
+      WIPER_TRY(layout.replace({}));
+    }
+    if (layout.size() == 0) {
+      const std::int64_t inside = layout.counts().inside;
+      const std::int64_t largest =
+          sprites.largest_inner_cells() > 0 ? sprites.largest_inner_cells() : 1;
+      const auto area_bound = static_cast<std::size_t>(inside / largest);
+      const std::size_t first_count =
+          options.fixed_copies > 0 ? options.fixed_copies : (area_bound < 1 ? 1 : area_bound);
+      WIPER_TRY(
+          add_copies_at_gaps(layout, first_count < MaxCopies ? first_count : MaxCopies, random_));
+    }
+    best_.clear();
+    best_score_ = LayoutScore{};
+    have_best_ = false;
+    consider(layout);
+
+    enum class Phase {
+      growing,
+      shrinking,
+      polishing
+    } phase = options.fixed_copies > 0 ? Phase::polishing : Phase::growing;
+    const float initial = options_.initial_temperature;
+    float start_temperature = initial;
+    while (report.iterations < options.iterations && !report.stopped) {
+      const std::uint64_t stage =
+          phase == Phase::polishing
+              ? options.iterations - report.iterations
+              : std::min<std::uint64_t>(options.iterations - report.iterations,
+                                        static_cast<std::uint64_t>(options.moves_per_copy) *
+                                            (layout.size() > 0 ? layout.size() : 1));
+      anneal(layout, stage, start_temperature,
+             phase == Phase::polishing && options.fixed_copies == 0, report);
+      ++report.stages;
+      // Reached at any point of the stage: the best layout then has this many copies.
+      const bool reached = best_score_.reached && best_score_.copies == layout.size();
+      if (phase == Phase::growing) {
+        if (reached) {
+          phase = Phase::shrinking;
+          WIPER_TRY(layout.replace(best_.span()));
+          WIPER_TRY(remove_weakest(layout));
+        } else if (layout.size() < MaxCopies) {
+          WIPER_TRY(add_copies_at_gaps(layout, copies_needed(layout), random_));
+        }
+        start_temperature = initial / 8.0f;
+      } else if (phase == Phase::shrinking) {
+        WIPER_TRY(layout.replace(best_.span()));  // the fewest copies that reached the target
+        if (reached) {
+          WIPER_TRY(remove_weakest(layout));
+        } else {
+          phase = Phase::polishing;
+          start_temperature = initial / 8.0f;
+        }
+      }
+    }
+    report.reached_target = best_score_.reached;
+    return layout.replace(best_.span());
+  }
+
+ private:
+  // Copies to add for the uncovered rest: one per three footprints of uncovered cells (gaps are
+  // slivers, a copy closes only part of one; too many would overshoot N), at least one.
+  std::size_t copies_needed(const Layout& layout) const {
+    const std::int64_t uncovered = layout.counts().uncovered;
+    const std::int64_t per_copy = 3 * layout.sprites().largest_inner_cells();
+    const std::int64_t wanted = per_copy > 0 ? uncovered / per_copy : 1;
+    const std::size_t room = MaxCopies - layout.size();
+    const auto count = static_cast<std::size_t>(wanted < 1 ? 1 : wanted);
+    return count < room ? count : room;
+  }
+
+  Status remove_weakest(Layout& layout) {
+    if (layout.size() <= 1) {
+      return Status::ok;
+    }
+    std::size_t weakest = 0;
+    std::int64_t least = 0;
+    for (std::size_t i = 0; i < layout.size(); ++i) {
+      const std::int64_t delta = layout.removal_delta(i);
+      if (i == 0 || delta < least) {
+        least = delta;
+        weakest = i;
+      }
+    }
+    return layout.remove(weakest);
+  }
+
+  void consider(const Layout& layout) {
+    const LayoutScore score = score_of(layout, options_.coverage_target);
+    if (!have_best_ || score.better_than(best_score_)) {
+      have_best_ = true;
+      best_score_ = score;
+      (void)best_.assign(layout.copies());  // same capacity: cannot fail
+    }
+  }
+
+  void anneal(Layout& layout, std::uint64_t moves, float start_temperature, bool keep_target,
+              LayoutSearchReport& report) {
+    const auto& sprites = layout.sprites();
+    const CoverageCounts sums = layout.counts();
+    const std::int64_t inside = sums.inside - sums.next_to_keep_out;
+    // The most uncovered required cells that still meet the target.
+    std::int64_t allowed_uncovered = 0;
+    while (allowed_uncovered < inside &&
+           1.0 - static_cast<double>(allowed_uncovered + 1) / static_cast<double>(inside) >=
+               options_.coverage_target) {
+      ++allowed_uncovered;
+    }
+    const auto copies = static_cast<std::uint32_t>(layout.size());
+    if (copies == 0) {
+      report.iterations += moves;
+      return;
+    }
+    for (std::uint64_t k = 0; k < moves; ++k) {
+      // Linear cooling from start_temperature to 0 over the stage.
+      const float cooled = 1.0f - static_cast<float>(k) / static_cast<float>(moves);
+      const float temperature = start_temperature * cooled;
+      const int reach = 1 + static_cast<int>(static_cast<float>(reach_ - 1) * cooled);
+      const std::uint32_t i = random_.below(copies);
+      const CopyPlacement to = neighbour_of(layout.copies()[i], sprites, reach, random_);
+      MoveDelta delta;
+      const Status tested = layout.move_delta(i, to, delta);
+      if (tested == Status::ok) {
+        // Polishing keeps the coverage target: it trades overlap and spill, never coverage.
+        const CoverageCounts& now = layout.counts();
+        const bool allowed =
+            !keep_target ||
+            now.uncovered - now.uncovered_next_to_keep_out + delta.uncovered <= allowed_uncovered;
+        const bool accept =
+            allowed && (delta.error <= 0 ||
+                        (temperature > 0.0f &&
+                         random_.unit_float() < exp_nonpositive(-static_cast<float>(delta.error) /
+                                                                temperature)));  // Metropolis
+        if (accept) {
+          (void)layout.move(i, to);  // tested above: cannot fail
+          ++report.accepted;
+          consider(layout);
+        }
+      } else if (tested == Status::keep_out_contact) {
+        ++report.keep_out_rejections;
+      }
+      ++report.iterations;
+      if (report.iterations % options_.progress_interval == 0 && options_.progress != nullptr) {
+        const SearchProgress progress{report.iterations, options_.iterations, layout.size(),
+                                      layout.required_coverage(), layout.error()};
+        if (!options_.progress(options_.progress_context, progress)) {
+          report.stopped = true;
+          return;
+        }
+      }
+    }
+  }
+
+  LayoutSearchOptions options_{};
+  Xorshift32 random_{1u};
+  int reach_ = 1;
+  StaticVector<CopyPlacement, MaxCopies> best_;
+  LayoutScore best_score_{};
+  bool have_best_ = false;
+};
+
+}  // namespace wiper

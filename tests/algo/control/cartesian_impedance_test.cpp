@@ -1,0 +1,330 @@
+#include "algo/control/cartesian_impedance.hpp"
+
+#include <cmath>
+
+#include "algo/control/arm_models.hpp"
+#include "unit_test.hpp"
+#include "xorshift.hpp"
+
+namespace {
+
+using Chain = wiper::KinematicChain<double, 7>;
+using Controller = wiper::CartesianImpedanceController<double, 7>;
+using Vector = Controller::Vector;
+using V3 = Controller::Vector3;
+using Mass = Controller::MassMatrix;
+using wiper::ImpedanceMode;
+using wiper::Status;
+
+#if defined(WIPER_TARGET_TESTS)
+constexpr int kRandomStates = 2000;  // soft double on the M3/M4: the host runs 10⁵
+#else
+constexpr int kRandomStates = 100000;
+#endif
+
+Chain lwr4() {
+  return Chain::create(wiper::arm_models::kuka_lwr4<double>()).value();
+}
+
+wiper::TableFrame<double> table() {
+  return wiper::TableFrame<double>::create(V3(0.55, 0.0, 0.10), V3::UnitZ(), V3::UnitX()).value();
+}
+
+// A wiping posture of the LWR4 over the table (elbow up, flange down).
+Vector wiping_posture() {
+  Vector q;
+  q << 0.0, 0.6, 0.0, -1.4, 0.0, 0.9, 0.0;
+  return q;
+}
+
+// A plausible, well-conditioned mass matrix (the controller only needs one SPD M).
+Mass test_mass() {
+  Mass m = Mass::Identity() * 0.3;
+  m.diagonal() << 3.0, 3.0, 1.2, 1.0, 0.3, 0.2, 0.05;
+  m(0, 1) = m(1, 0) = 0.4;
+  m(1, 3) = m(3, 1) = 0.3;
+  return m;
+}
+
+Controller make(const wiper::ImpedanceParameters<double>& parameters = {}) {
+  return Controller::create(lwr4(), table(), parameters).value();
+}
+
+double random_in(wiper::test::Xorshift32& random, double low, double high) {
+  return low + (high - low) * random.unit();
+}
+
+Vector random_configuration(wiper::test::Xorshift32& random) {
+  const auto model = wiper::arm_models::kuka_lwr4<double>();
+  Vector q;
+  for (int i = 0; i < 7; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    q(i) = random_in(random, model.position_min_rad[k] - 0.1, model.position_max_rad[k] + 0.1);
+  }
+  if (random.below(4) == 0) {  // a quarter at or near the stretched, singular pose
+    q(1) = 1e-4 * random.signed_unit();
+    q(3) = 1e-4 * random.signed_unit();
+    q(5) = 1e-4 * random.signed_unit();
+  }
+  return q;
+}
+
+Eigen::Quaterniond random_quaternion(wiper::test::Xorshift32& random) {
+  Eigen::Quaterniond q(random.signed_unit(), random.signed_unit(), random.signed_unit(),
+                       random.signed_unit());
+  q.normalize();
+  return q;
+}
+
+}  // namespace
+
+TEST_GROUP(CartesianImpedance){};
+
+TEST(CartesianImpedance, RandomStatesKeepEveryTorqueAndStepWithinItsLimit) {
+  auto random = wiper::test::Xorshift32::from_seed(2024);
+  Controller controller = make();
+  const auto model = wiper::arm_models::kuka_lwr4<double>();
+  CHECK_EQUAL(Status::ok, controller.start(wiping_posture(), test_mass(), Vector::Zero(),
+                                           ImpedanceMode::execute));
+  Vector previous = Vector::Zero();
+  int singular_seen = 0;
+  for (int n = 0; n < kRandomStates; ++n) {
+    const Vector q = random_configuration(random);
+    Vector qd;
+    Vector gravity;
+    for (int i = 0; i < 7; ++i) {
+      qd(i) = 3.0 * random.signed_unit();
+      gravity(i) = 80.0 * random.signed_unit();
+    }
+    if (random.below(50) == 0) {
+      (void)controller.set_mode(static_cast<ImpedanceMode>(random.below(3)));
+    }
+    wiper::CartesianTarget<double> target;
+    target.position =
+        V3(random_in(random, -1, 1), random_in(random, -1, 1), random_in(random, 0, 1));
+    target.velocity = V3(random.signed_unit(), random.signed_unit(), random.signed_unit());
+    target.orientation = random_quaternion(random);
+    (void)controller.set_target(target);  // refused in HOLD, which is part of the test
+    if (random.below(10) == 0) {
+      CHECK_EQUAL(Status::ok, controller.design_damping(q, test_mass()));
+    }
+    const auto out = controller.step(q, qd, gravity);
+    CHECK_EQUAL(Status::ok, out.status());
+    singular_seen += std::fabs(q(3)) < 1e-3 ? 1 : 0;
+    for (int i = 0; i < 7; ++i) {
+      const double tau = out->torque(i);
+      CHECK(std::isfinite(tau));
+      CHECK(std::fabs(tau) <= model.torque_max_nm[static_cast<std::size_t>(i)] + 1e-12);
+      CHECK(std::fabs(tau - previous(i)) <= 1.0 + 1e-12);
+    }
+    previous = out->torque;
+  }
+  CHECK(singular_seen > kRandomStates / 8);
+}
+
+TEST(CartesianImpedance, AStaticOffsetGivesTheSpringForceThroughTheJacobianTranspose) {
+  // Eq.: τ = Jᵀ·K·e + g when q̇ = 0, q = the posture, nothing clipped. The reference is built
+  // here from the chain's Jacobian and the tool offset, independently of the controller.
+  wiper::ImpedanceParameters<double> p;
+  p.torque_step_max_nm = 1e6;  // no ramp: compare the law itself
+  Controller controller = make(p);
+  const Vector q = wiping_posture();
+  CHECK_EQUAL(Status::ok, controller.start(q, test_mass(), Vector::Zero(), ImpedanceMode::execute));
+  auto target = controller.pose_of(q);
+  const V3 offset(0.01, -0.02, 0.0);
+  target.position += offset;
+  CHECK_EQUAL(Status::ok, controller.set_target(target));
+  Vector gravity;
+  gravity << 0.0, 30.0, 1.0, -12.0, 0.5, 2.0, 0.0;
+  const auto out = controller.step(q, Vector::Zero(), gravity);
+  CHECK_EQUAL(Status::ok, out.status());
+
+  Chain::Jacobian j;
+  lwr4().jacobian(q, j);
+  const Chain::Transform t = lwr4().forward(q);
+  const V3 r = t.block<3, 1>(0, 2) * p.tool_length_m;
+  Eigen::Matrix<double, 3, 7> jv = j.topRows<3>();
+  for (int i = 0; i < 7; ++i) {
+    jv.col(i) += j.block<3, 1>(3, i).cross(r);
+  }
+  // In EXECUTE: 2000 N/m in the plane, nothing along the normal, 10 N pressing down.
+  const V3 force(2000.0 * offset.x(), 2000.0 * offset.y(), -10.0);
+  const Vector expected = jv.transpose() * force + gravity;
+  for (int i = 0; i < 7; ++i) {
+    DOUBLES_EQUAL(expected(i), out->torque(i), 1e-9);
+  }
+  DOUBLES_EQUAL(10.0, out->normal_force_n, 1e-12);
+}
+
+TEST(CartesianImpedance, TheToolJacobianMatchesFiniteDifferencesOfTheToolPoint) {
+  Controller controller = make();
+  const Vector q = wiping_posture();
+  Controller::Jacobian j;
+  V3 p;
+  Eigen::Matrix3d r;
+  controller.tool_kinematics(q, j, p, r);
+  const double h = 1e-6;
+  for (int i = 0; i < 7; ++i) {
+    Vector plus = q;
+    Vector minus = q;
+    plus(i) += h;
+    minus(i) -= h;
+    const V3 numeric =
+        (controller.pose_of(plus).position - controller.pose_of(minus).position) / (2 * h);
+    CHECK((numeric - j.block<3, 1>(0, i)).norm() < 1e-8);
+  }
+}
+
+TEST(CartesianImpedance, TheQuaternionSignOfTheTargetDoesNotMatter) {
+  Controller a = make();
+  Controller b = make();
+  auto random = wiper::test::Xorshift32::from_seed(7);
+  const Vector q = wiping_posture();
+  CHECK_EQUAL(Status::ok, a.start(q, test_mass(), Vector::Zero(), ImpedanceMode::execute));
+  CHECK_EQUAL(Status::ok, b.start(q, test_mass(), Vector::Zero(), ImpedanceMode::execute));
+  for (int n = 0; n < 200; ++n) {
+    wiper::CartesianTarget<double> target = a.pose_of(q);
+    const Eigen::Quaterniond tilt(Eigen::AngleAxisd(0.2 * random.signed_unit(), V3::UnitX()));
+    target.orientation = tilt * target.orientation;
+    wiper::CartesianTarget<double> flipped = target;
+    flipped.orientation.coeffs() = -target.orientation.coeffs();
+    CHECK_EQUAL(Status::ok, a.set_target(target));
+    CHECK_EQUAL(Status::ok, b.set_target(flipped));
+    Vector qd;
+    for (int i = 0; i < 7; ++i) {
+      qd(i) = 0.5 * random.signed_unit();
+    }
+    const auto ta = a.step(q, qd, Vector::Zero());
+    const auto tb = b.step(q, qd, Vector::Zero());
+    CHECK((ta->torque - tb->torque).norm() < 1e-12);
+  }
+}
+
+TEST(CartesianImpedance, ASingularPoseGivesAFiniteTorque) {
+  Controller controller = make();
+  const Vector stretched = Vector::Zero();  // the LWR4 upright: shoulder, elbow and wrist aligned
+  CHECK_EQUAL(Status::ok,
+              controller.start(stretched, test_mass(), Vector::Zero(), ImpedanceMode::hold));
+  CHECK_EQUAL(Status::ok, controller.set_mode(ImpedanceMode::teach));
+  auto target = controller.pose_of(stretched);
+  target.position.x() += 0.3;  // far away: clipped
+  CHECK_EQUAL(Status::ok, controller.set_target(target));
+  const auto out = controller.step(stretched, Vector::Constant(0.1), Vector::Zero());
+  CHECK_EQUAL(Status::ok, out.status());
+  CHECK(out->torque.allFinite());
+  CHECK(out->position_error_clipped);
+}
+
+TEST(CartesianImpedance, AModeSwitchFiltersTheGainsAndNeverStepsTheTorque) {
+  Controller controller = make();
+  const Vector q = wiping_posture();
+  CHECK_EQUAL(Status::ok, controller.start(q, test_mass(), Vector::Zero(), ImpedanceMode::teach));
+  auto target = controller.pose_of(q);
+  target.position += V3(0.03, 0.03, 0.0);  // a 4 cm offset the teach mode ignores
+  CHECK_EQUAL(Status::ok, controller.set_target(target));
+  CHECK_EQUAL(Status::ok, controller.set_mode(ImpedanceMode::execute));
+  Vector previous = Vector::Zero();
+  double largest_step = 0.0;
+  for (int n = 0; n < 3000; ++n) {
+    const auto out = controller.step(q, Vector::Zero(), Vector::Zero());
+    CHECK_EQUAL(Status::ok, out.status());
+    largest_step = std::fmax(largest_step, (out->torque - previous).cwiseAbs().maxCoeff());
+    previous = out->torque;
+    if (n == 0) {
+      // One cycle takes 0.5 % of the way (franka_ros's filter).
+      DOUBLES_EQUAL(0.005 * 2000.0, controller.gains().stiffness_n_m.x(), 1e-9);
+    }
+  }
+  CHECK(largest_step <= 1.0 + 1e-12);
+  DOUBLES_EQUAL(2000.0, controller.gains().stiffness_n_m.x(), 1.0);
+  DOUBLES_EQUAL(10.0, controller.gains().normal_force_n, 0.01);
+}
+
+TEST(CartesianImpedance, HoldKeepsTheLastMeasuredPoseAndRefusesTargets) {
+  Controller controller = make();
+  const Vector q = wiping_posture();
+  CHECK_EQUAL(Status::ok, controller.start(q, test_mass(), Vector::Zero(), ImpedanceMode::execute));
+  CHECK_EQUAL(Status::ok, controller.step(q, Vector::Zero(), Vector::Zero()).status());
+  CHECK_EQUAL(Status::ok, controller.set_mode(ImpedanceMode::hold));
+  CHECK((controller.target().position - controller.pose_of(q).position).norm() < 1e-12);
+  CHECK_EQUAL(Status::invalid_state, controller.set_target(controller.pose_of(q)));
+}
+
+TEST(CartesianImpedance, TheNormalForceFadesWithApproachSpeedAndTurnsBelowTheTable) {
+  wiper::ImpedanceParameters<double> p;
+  Controller controller = make(p);
+  const Vector q = wiping_posture();
+  CHECK_EQUAL(Status::ok, controller.start(q, test_mass(), Vector::Zero(), ImpedanceMode::execute));
+  Controller::Jacobian j;
+  V3 position;
+  Eigen::Matrix3d r;
+  controller.tool_kinematics(q, j, position, r);
+  // Joint velocities that move the tool straight down at a given speed (least squares).
+  auto downward = [&](double speed) {
+    Eigen::Matrix<double, 6, 1> twist = Eigen::Matrix<double, 6, 1>::Zero();
+    twist(2) = -speed;
+    return Vector(j.transpose() * (j * j.transpose()).ldlt().solve(twist));
+  };
+  const double table_height = position.z() - 0.10;  // the table frame's origin is at z = 0.10
+  CHECK(std::fabs(table_height) < 0.5);
+  const double soft = p.normal_speed_soft_m_s;
+  const double guard = p.normal_speed_guard_m_s;
+  const auto slow = controller.step(q, downward(0.5 * soft), Vector::Zero());
+  DOUBLES_EQUAL(10.0, slow->normal_force_n, 1e-9);
+  CHECK_FALSE(slow->normal_guard_active);
+  const auto halfway = controller.step(q, downward(0.5 * (soft + guard)), Vector::Zero());
+  DOUBLES_EQUAL(5.0, halfway->normal_force_n, 1e-6);
+  CHECK(halfway->normal_guard_active);
+  const auto fast = controller.step(q, downward(1.5 * guard), Vector::Zero());
+  DOUBLES_EQUAL(0.0, fast->normal_force_n, 1e-12);
+}
+
+TEST(CartesianImpedance, JointsNearALimitArePushedBack) {
+  wiper::ImpedanceParameters<double> p;
+  p.torque_step_max_nm = 1e6;
+  Controller near = make(p);
+  Controller free = make(p);
+  Vector q = wiping_posture();
+  const auto model = wiper::arm_models::kuka_lwr4<double>();
+  CHECK_EQUAL(Status::ok, free.start(q, test_mass(), Vector::Zero(), ImpedanceMode::hold));
+  const auto away = free.step(q, Vector::Zero(), Vector::Zero());
+  Vector at_limit = q;
+  at_limit(6) = model.position_max_rad[6] - 0.5 * p.joint_limit_zone_rad;
+  CHECK_EQUAL(Status::ok, near.start(at_limit, test_mass(), Vector::Zero(), ImpedanceMode::hold));
+  const auto pushed = near.step(at_limit, Vector::Zero(), Vector::Zero());
+  CHECK(pushed->joint_limit_active);
+  CHECK_FALSE(away->joint_limit_active);
+  // Joint 7 turns only the tool about its axis: the only torque on it is the repulsion.
+  DOUBLES_EQUAL(-0.5 * p.joint_limit_torque_max_nm, pushed->torque(6), 1e-9);
+}
+
+TEST(CartesianImpedance, BadInputIsRefusedAndNothingChanges) {
+  Controller controller = make();
+  const Vector q = wiping_posture();
+  CHECK_EQUAL(Status::invalid_state, controller.step(q, Vector::Zero(), Vector::Zero()).status());
+  CHECK_EQUAL(Status::ok, controller.start(q, test_mass(), Vector::Zero(), ImpedanceMode::execute));
+  const auto first = controller.step(q, Vector::Zero(), Vector::Zero());
+  Vector bad = q;
+  bad(2) = std::nan("");
+  CHECK_EQUAL(Status::non_finite_input,
+              controller.step(bad, Vector::Zero(), Vector::Zero()).status());
+  CHECK((controller.torque() - first->torque).norm() == 0.0);
+  wiper::CartesianTarget<double> target = controller.pose_of(q);
+  target.orientation.coeffs() *= 0.1;
+  CHECK_EQUAL(Status::degenerate_input, controller.set_target(target));
+  target.orientation.coeffs() *= 10.0;
+  target.velocity.x() = INFINITY;
+  CHECK_EQUAL(Status::non_finite_input, controller.set_target(target));
+  Mass singular = Mass::Zero();
+  CHECK_EQUAL(Status::degenerate_input, controller.design_damping(q, singular));
+
+  wiper::ImpedanceParameters<double> p;
+  p.execute.damping_floor_n_s_m.z() = 0.0;  // a compliant normal without damping
+  CHECK_EQUAL(Status::out_of_range, Controller::create(lwr4(), table(), p).status());
+  p = {};
+  p.gain_filter = 0.0;
+  CHECK_EQUAL(Status::out_of_range, Controller::create(lwr4(), table(), p).status());
+  p = {};
+  p.tool_length_m = NAN;
+  CHECK_EQUAL(Status::non_finite_input, Controller::create(lwr4(), table(), p).status());
+}

@@ -1,0 +1,160 @@
+#include "algo/control/plan_executor.hpp"
+
+#include <array>
+#include <cmath>
+
+#include "stroke_models.hpp"
+#include "unit_test.hpp"
+
+namespace {
+
+constexpr std::size_t kKernels = 16;
+using Executor = wiper::PlanExecutor<double, kKernels, 8, 8>;
+using Point = Executor::Point;
+using Copy = wiper::ExecutionCopy<double>;
+using wiper::ExecutionState;
+using wiper::Status;
+
+constexpr double kPeriod = 4.0;  // slow enough for the filter's 0.5 m/s on this stroke
+
+wiper::TrajectoryGeneratorParameters<double> parameters() {
+  wiper::TrajectoryGeneratorParameters<double> p;
+  p.oscillator.step = 0.001 / kPeriod;
+  return p;
+}
+
+Executor::Generator::Models models() {
+  return wiper::test::synthetic_stroke_models<double, kKernels>();
+}
+
+Point stroke_anchor() {
+  const auto m = models();
+  return Point(m[0].evaluate(0.0), m[1].evaluate(0.0));
+}
+
+double distance_to_segment(const Point& p, const Point& a, const Point& b) {
+  const Point ab = b - a;
+  const double t = std::fmax(0.0, std::fmin(1.0, (p - a).dot(ab) / ab.squaredNorm()));
+  return (a + t * ab - p).norm();
+}
+
+}  // namespace
+
+TEST_GROUP(PlanExecutor){};
+
+TEST(PlanExecutor, OnePeriodPerCopyInOrderWithHSwitchedAtTheWrap) {
+  // Three copies without waypoints: the filter carries the set-point over (§III-C).
+  const std::array<Copy, 3> copies{{{Point(0.3, 0.2), 0.0, 1.0, 0, 0},
+                                    {Point(0.6, 0.2), 0.5, 1.1, 0, 0},
+                                    {Point(0.6, 0.5), -1.0, 0.9, 0, 0}}};
+  static Executor executor;  // large: keep it off the 32 KiB target stack
+  const Point start = copies[0].anchor;
+  CHECK_EQUAL(Status::ok,
+              executor.start(models(), parameters(), copies, {}, stroke_anchor(), start));
+  Point measured = start;
+  Point measured_velocity = Point::Zero();
+  int wraps = 0;
+  int steps = 0;
+  std::array<int, 3> steps_on{};
+  std::uint16_t last_placement = 0;
+  while (executor.state() != ExecutionState::done && steps < 20000) {
+    const auto s = executor.step(measured, measured_velocity);
+    CHECK_EQUAL(Status::ok, s.status());
+    CHECK(s->placement >= last_placement);  // in order, never back
+    last_placement = s->placement;
+    ++steps_on[s->placement];
+    wraps += s->wrapped ? 1 : 0;
+    measured = s->desired;  // perfect tracking
+    measured_velocity = s->velocity;
+    ++steps;
+  }
+  CHECK_EQUAL(3, wraps);
+  // One period each; the second and third longer by the braked crossing (0.3 m at the filter's
+  // 0.5 m/s: ~0.6 s).
+  CHECK(steps_on[0] >= 3990 && steps_on[0] <= 4040);
+  CHECK(steps_on[1] >= 4400 && steps_on[1] <= 4800);
+  CHECK(steps_on[2] >= 4400 && steps_on[2] <= 4800);
+  // Each copy's stroke is the model under its H: at the end the set-point is near the last
+  // copy's anchor (the stroke's phase-0 point), within the filter's lag.
+  CHECK((executor.set_point() - copies[2].anchor).norm() < 0.02);
+}
+
+TEST(PlanExecutor, ATransitFollowsItsWaypointsAtTheTransitSpeed) {
+  const std::array<Point, 2> via{{Point(0.3, 0.6), Point(0.8, 0.6)}};
+  const std::array<Copy, 2> copies{
+      {{Point(0.3, 0.2), 0.0, 1.0, 0, 0}, {Point(0.8, 0.2), 0.0, 1.0, 0, 2}}};
+  static Executor executor;
+  CHECK_EQUAL(Status::ok, executor.start(models(), parameters(), copies, via, stroke_anchor(),
+                                         copies[0].anchor));
+  Point measured = copies[0].anchor;
+  std::array<double, 2> closest{1.0, 1.0};
+  double fastest = 0.0;
+  int transit_steps = 0;
+  for (int k = 0; k < 40000 && executor.state() != ExecutionState::done; ++k) {
+    const auto s = executor.step(measured);
+    CHECK_EQUAL(Status::ok, s.status());
+    if (s->state == ExecutionState::transit && s->placement == 1) {
+      ++transit_steps;
+      // On the polyline end of stroke → via[0] → via[1] → copy 1's anchor.
+      const double off = std::fmin(distance_to_segment(s->desired, via[0], via[1]),
+                                   distance_to_segment(s->desired, via[1], copies[1].anchor));
+      CHECK(off < 1e-9 || distance_to_segment(s->desired, measured, via[0]) < 1e-3);
+      fastest = std::fmax(fastest, s->velocity.norm());
+      for (std::size_t i = 0; i < 2; ++i) {
+        closest[i] = std::fmin(closest[i], (s->desired - via[i]).norm());
+      }
+    }
+    measured = s->desired;
+  }
+  CHECK(executor.state() == ExecutionState::done);
+  CHECK(closest[0] < 1e-3 && closest[1] < 1e-3);  // through every waypoint
+  CHECK(fastest <= 0.15 + 1e-9);
+  // ~0.4 + 0.5 + 0.4 m at 0.15 m/s.
+  CHECK(transit_steps > 8000 && transit_steps < 9500);
+}
+
+TEST(PlanExecutor, AHeldArmHaltsThePhaseAndTheTransit) {
+  const std::array<Point, 1> via{{Point(0.3, 0.6)}};
+  const std::array<Copy, 2> copies{
+      {{Point(0.3, 0.2), 0.0, 1.0, 0, 0}, {Point(0.8, 0.2), 0.0, 1.0, 0, 1}}};
+  static Executor executor;
+  CHECK_EQUAL(Status::ok, executor.start(models(), parameters(), copies, via, stroke_anchor(),
+                                         copies[0].anchor));
+  Point measured = copies[0].anchor;
+  for (int k = 0; k < 300; ++k) {
+    measured = executor.step(measured)->desired;
+  }
+  const double phase = executor.step(measured)->phase;
+  const Point held = measured + Point(0.05, 0.0);  // pushed 5 cm away and held there for 1 s
+  double last = phase;
+  for (int k = 0; k < 1000; ++k) {
+    last = executor.step(held)->phase;
+  }
+  CHECK(last - phase < 0.01);  // ≤ 1 % of a period
+  CHECK(last - phase > 0.0);
+}
+
+TEST(PlanExecutor, BadPlansAreRefusedAndNothingStarts) {
+  static Executor executor;
+  const std::array<Copy, 1> one{{{Point(0.3, 0.2), 0.0, 1.0, 0, 0}}};
+  const std::array<Copy, 1> bad_via{{{Point(0.3, 0.2), 0.0, 1.0, 0, 3}}};
+  const std::array<Copy, 1> bad_scale{{{Point(0.3, 0.2), 0.0, 0.0, 0, 0}}};
+  const std::array<Copy, 1> nan_anchor{{{Point(NAN, 0.2), 0.0, 1.0, 0, 0}}};
+  const std::array<Point, 1> via{{Point(0.1, 0.1)}};
+  const Point start(0.3, 0.2);
+  CHECK_EQUAL(Status::invalid_state, executor.step(start).status());
+  CHECK_EQUAL(Status::empty_input,
+              executor.start(models(), parameters(), {}, {}, stroke_anchor(), start));
+  CHECK_EQUAL(Status::out_of_range,
+              executor.start(models(), parameters(), bad_via, via, stroke_anchor(), start));
+  CHECK_EQUAL(Status::out_of_range,
+              executor.start(models(), parameters(), bad_scale, {}, stroke_anchor(), start));
+  CHECK_EQUAL(Status::non_finite_input,
+              executor.start(models(), parameters(), nan_anchor, {}, stroke_anchor(), start));
+  std::array<Copy, 9> too_many{};
+  CHECK_EQUAL(Status::over_capacity,
+              executor.start(models(), parameters(), too_many, {}, stroke_anchor(), start));
+  CHECK_EQUAL(Status::invalid_state, executor.step(start).status());
+  CHECK_EQUAL(Status::ok, executor.start(models(), parameters(), one, {}, stroke_anchor(), start));
+  CHECK_EQUAL(Status::non_finite_input, executor.step(Point(0.0, INFINITY)).status());
+}

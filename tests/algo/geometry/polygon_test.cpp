@@ -1,0 +1,63 @@
+#include "algo/geometry/polygon.hpp"
+
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "unit_test.hpp"
+
+namespace {
+
+using Polygon = wiper::Polygon<double, 16>;
+using Point = Polygon::Point;
+
+}  // namespace
+
+TEST_GROUP(Polygon){};
+
+TEST(Polygon, KeepsACounterClockwiseOutlineAndItsArea) {
+  const std::array<Point, 4> clockwise{Point(0, 0), Point(0, 0.8), Point(1.2, 0.8), Point(1.2, 0)};
+  const Polygon table = Polygon::create(clockwise).value();
+  DOUBLES_EQUAL(0.96, table.signed_area(), 1e-12);  // reversed to counter-clockwise
+  CHECK(table.contains(Point(0.6, 0.4)));
+  CHECK_FALSE(table.contains(Point(1.3, 0.4)));
+  const wiper::Box<double> box = table.bounds();
+  DOUBLES_EQUAL(1.2, box.max_x, 0.0);
+  DOUBLES_EQUAL(0.8, box.max_y, 0.0);
+}
+
+TEST(Polygon, ANonConvexOutlineContainsWhatItShould) {
+  // An L-shaped worktop.
+  const std::array<Point, 6> l_shape{Point(0, 0),     Point(2, 0),     Point(2, 0.6),
+                                     Point(0.6, 0.6), Point(0.6, 1.5), Point(0, 1.5)};
+  const Polygon worktop = Polygon::create(l_shape).value();
+  DOUBLES_EQUAL(2.0 * 0.6 + 0.6 * 0.9, worktop.signed_area(), 1e-12);
+  CHECK(worktop.contains(Point(1.5, 0.3)));
+  CHECK(worktop.contains(Point(0.3, 1.2)));
+  CHECK_FALSE(worktop.contains(Point(1.5, 1.2)));  // the notch
+  CHECK(worktop.touches({1.9, 0.5, 2.5, 0.7}));    // a box over its corner
+  CHECK_FALSE(worktop.touches({1.0, 1.0, 1.5, 1.4}));
+  CHECK(worktop.touches({-1.0, -1.0, 3.0, 3.0}));  // a box around all of it
+  CHECK(worktop.touches({0.1, 0.1, 0.2, 0.2}));    // a box inside it
+}
+
+TEST(Polygon, RefusesBadOutlines) {
+  const std::array<Point, 2> two{Point(0, 0), Point(1, 0)};
+  CHECK_EQUAL(wiper::Status::too_few_vertices, Polygon::create(two).status());
+  const std::array<Point, 3> collinear{Point(0, 0), Point(1, 0), Point(2, 0)};
+  CHECK_EQUAL(wiper::Status::zero_area, Polygon::create(collinear).status());
+  const std::array<Point, 4> bow_tie{Point(0, 0), Point(1, 1), Point(1, 0), Point(0, 1)};
+  CHECK_EQUAL(wiper::Status::self_intersecting, Polygon::create(bow_tie).status());
+  const std::array<Point, 5> spike{Point(0, 0), Point(2, 0), Point(2, 1), Point(1, 1),
+                                   Point(2.5, 1)};  // folds back along the top edge
+  CHECK_EQUAL(wiper::Status::self_intersecting, Polygon::create(spike).status());
+  const std::array<Point, 3> nan{Point(0, 0), Point(1, std::numeric_limits<double>::quiet_NaN()),
+                                 Point(0, 1)};
+  CHECK_EQUAL(wiper::Status::non_finite_input, Polygon::create(nan).status());
+  std::array<Point, 17> many{};
+  for (std::size_t i = 0; i < many.size(); ++i) {
+    const double angle = 6.283185307179586 * static_cast<double>(i) / many.size();
+    many[i] = Point(std::cos(angle), std::sin(angle));
+  }
+  CHECK_EQUAL(wiper::Status::over_capacity, Polygon::create(many).status());
+}

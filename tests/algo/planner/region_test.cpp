@@ -1,0 +1,139 @@
+#include "algo/planner/region.hpp"
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "unit_test.hpp"
+
+namespace {
+
+using Region = wiper::Region<double, 16, 4, 16384>;
+using Point = Region::Point;
+using wiper::CellClass;
+
+Region g_region;  // 16 KiB of cells: static
+
+const std::array<Point, 4> kTable{Point(0, 0), Point(1.2, 0), Point(1.2, 0.8), Point(0, 0.8)};
+
+std::size_t count(CellClass kind) {
+  std::size_t n = 0;
+  for (int r = 0; r < g_region.grid().rows; ++r) {
+    for (int c = 0; c < g_region.grid().columns; ++c) {
+      n += g_region.cell(c, r) == kind ? 1u : 0u;
+    }
+  }
+  return n;
+}
+
+}  // namespace
+
+TEST_GROUP(Region){};
+
+TEST(Region, ATableOnTheDefaultRaster) {
+  CHECK_EQUAL(wiper::Status::ok, Region::from_polygons(kTable, {}, {}, g_region));
+  // 100 cells of 12 mm along 1.2 m; 0.8 m needs 66.7 rows: 67, the last one touched in part.
+  LONGS_EQUAL(100, g_region.grid().columns);
+  LONGS_EQUAL(67, g_region.grid().rows);
+  DOUBLES_EQUAL(0.012, g_region.grid().cell_m, 1e-15);
+  UNSIGNED_LONGS_EQUAL(100 * 67, g_region.inside_cells());  // every cell the table touches
+}
+
+TEST(Region, ACellForbiddenAfterTheFactLeavesWhatIsToBeWipedAndItsNeighboursBestEffort) {
+  CHECK_EQUAL(wiper::Status::ok, Region::from_polygons(kTable, {}, {}, g_region));
+  CHECK_EQUAL(wiper::Status::ok, g_region.forbid(10, 20));
+  CHECK_EQUAL(wiper::Status::ok, g_region.forbid(10, 20));  // twice: counted once
+  CHECK(g_region.cell(10, 20) == CellClass::forbidden);
+  UNSIGNED_LONGS_EQUAL(100 * 67 - 1, g_region.inside_cells());
+  UNSIGNED_LONGS_EQUAL(1, count(CellClass::forbidden));
+  std::size_t best_effort = 0;
+  for (int r = 0; r < g_region.grid().rows; ++r) {
+    for (int c = 0; c < g_region.grid().columns; ++c) {
+      best_effort += g_region.best_effort(c, r) ? 1u : 0u;
+    }
+  }
+  UNSIGNED_LONGS_EQUAL(8, best_effort);  // the ring of eight around it
+  CHECK(g_region.best_effort(9, 19) && g_region.best_effort(11, 21) &&
+        !g_region.best_effort(10, 20));
+  // Off the grid: refused, nothing changed.
+  CHECK_EQUAL(wiper::Status::out_of_range, g_region.forbid(100, 0));
+  CHECK_EQUAL(wiper::Status::out_of_range, g_region.forbid(0, -1));
+  UNSIGNED_LONGS_EQUAL(100 * 67 - 1, g_region.inside_cells());
+}
+
+TEST(Region, AKeepOutForbidsEveryCellItTouches) {
+  // A laptop, 0.30 × 0.20 m at (0.5, 0.3): it touches cells whose closed box meets it.
+  const std::array<Point, 4> laptop{Point(0.5, 0.3), Point(0.8, 0.3), Point(0.8, 0.5),
+                                    Point(0.5, 0.5)};
+  const std::array<std::span<const Point>, 1> keep_outs{laptop};
+  wiper::RegionOptions<double> options;
+  options.cells_along_longer_side = 120;  // 10 mm cells
+  CHECK_EQUAL(wiper::Status::ok, Region::from_polygons(kTable, keep_outs, options, g_region));
+  // Independently: columns touching [0.5, 0.8] are floor(0.5/0.01 − ε) … floor(0.8/0.01 + ε).
+  std::size_t expected = 0;
+  for (int r = 0; r < g_region.grid().rows; ++r) {
+    for (int c = 0; c < g_region.grid().columns; ++c) {
+      const wiper::Box<double> b = g_region.grid().cell_box(c, r);
+      const bool touches = b.max_x >= 0.5 && b.min_x <= 0.8 && b.max_y >= 0.3 && b.min_y <= 0.5;
+      CHECK_EQUAL(touches, g_region.cell(c, r) == CellClass::forbidden);
+      expected += touches ? 1u : 0u;
+    }
+  }
+  UNSIGNED_LONGS_EQUAL(expected, count(CellClass::forbidden));
+  UNSIGNED_LONGS_EQUAL(120 * 80 - expected, g_region.inside_cells());
+  UNSIGNED_LONGS_EQUAL(1, g_region.keep_outs().size());
+}
+
+TEST(Region, TheNotchOfAnLShapedWorktopIsOutsideAndMarginCellsToo) {
+  const std::array<Point, 6> l_shape{Point(0, 0),     Point(1.0, 0),   Point(1.0, 0.4),
+                                     Point(0.4, 0.4), Point(0.4, 1.0), Point(0, 1.0)};
+  wiper::RegionOptions<double> options;
+  options.cells_along_longer_side = 60;
+  options.margin_m = 0.1;  // 1.2 m across with the margin: 20 mm cells, 5 of them margin
+  CHECK_EQUAL(wiper::Status::ok, Region::from_polygons(l_shape, {}, options, g_region));
+  LONGS_EQUAL(60, g_region.grid().columns);
+  CHECK(g_region.cell(0, 0) == CellClass::outside);    // margin
+  CHECK(g_region.cell(10, 10) == CellClass::inside);   // (0.1, 0.1) m on the worktop
+  CHECK(g_region.cell(45, 45) == CellClass::outside);  // (0.8, 0.8) m: the notch
+  CHECK(g_region.cell(10, 45) == CellClass::inside);   // (0.1, 0.8) m: the arm of the L
+  // The L (0.64 m²) lies on cell borders here: its inside cells are exactly its area.
+  DOUBLES_EQUAL(0.64, static_cast<double>(g_region.inside_cells()) * 0.02 * 0.02, 1e-9);
+}
+
+TEST(Region, FromAMaskGivenDirectly) {
+  const std::array<std::uint8_t, 6> mask{0, 1, 1, 2, 1, 0};
+  CHECK_EQUAL(wiper::Status::ok, Region::from_mask(3, 2, 0.05, -0.1, 0.2, mask, g_region));
+  UNSIGNED_LONGS_EQUAL(3, g_region.inside_cells());
+  CHECK(g_region.cell(0, 1) == CellClass::forbidden);
+  CHECK(g_region.cell(2, 1) == CellClass::outside);
+  DOUBLES_EQUAL(-0.05, g_region.grid().cell_box(1, 0).min_x, 1e-15);
+}
+
+TEST(Region, RefusesEveryKindOfBadRegionAndKeepsTheOldOne) {
+  CHECK_EQUAL(wiper::Status::ok, Region::from_polygons(kTable, {}, {}, g_region));
+  const std::array<Point, 2> line{Point(0, 0), Point(1, 0)};
+  CHECK_EQUAL(wiper::Status::too_few_vertices, Region::from_polygons(line, {}, {}, g_region));
+  const std::array<Point, 4> bow_tie{Point(0, 0), Point(1, 1), Point(1, 0), Point(0, 1)};
+  CHECK_EQUAL(wiper::Status::self_intersecting, Region::from_polygons(bow_tie, {}, {}, g_region));
+  const std::array<Point, 3> flat{Point(0, 0), Point(1, 0), Point(2, 0)};
+  CHECK_EQUAL(wiper::Status::zero_area, Region::from_polygons(flat, {}, {}, g_region));
+  const std::array<Point, 3> nan{Point(0, 0), Point(std::numeric_limits<double>::infinity(), 0),
+                                 Point(0, 1)};
+  CHECK_EQUAL(wiper::Status::non_finite_input, Region::from_polygons(nan, {}, {}, g_region));
+  const std::array<Point, 4> away{Point(2, 2), Point(3, 2), Point(3, 3), Point(2, 3)};
+  const std::array<std::span<const Point>, 1> outside{away};
+  CHECK_EQUAL(wiper::Status::outside_region, Region::from_polygons(kTable, outside, {}, g_region));
+  const std::array<std::span<const Point>, 5> too_many{away, away, away, away, away};
+  CHECK_EQUAL(wiper::Status::over_capacity, Region::from_polygons(kTable, too_many, {}, g_region));
+  wiper::RegionOptions<double> fine;
+  fine.cells_along_longer_side = 1000;  // 1000 × 667 cells > 16384
+  CHECK_EQUAL(wiper::Status::over_capacity, Region::from_polygons(kTable, {}, fine, g_region));
+  const std::array<std::uint8_t, 4> mask{1, 3, 0, 0};
+  CHECK_EQUAL(wiper::Status::out_of_range, Region::from_mask(2, 2, 0.01, 0, 0, mask, g_region));
+  CHECK_EQUAL(wiper::Status::degenerate_input, Region::from_mask(3, 2, 0.01, 0, 0, mask, g_region));
+  const std::array<std::uint8_t, 4> empty{0, 0, 2, 0};
+  CHECK_EQUAL(wiper::Status::zero_area, Region::from_mask(2, 2, 0.01, 0, 0, empty, g_region));
+  // The first region is still there.
+  UNSIGNED_LONGS_EQUAL(100 * 67, g_region.inside_cells());
+}

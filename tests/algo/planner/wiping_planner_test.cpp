@@ -1,0 +1,148 @@
+#include "algo/planner/wiping_planner.hpp"
+
+#include <array>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+
+#include "planner_shapes.hpp"
+#include "unit_test.hpp"
+
+namespace {
+
+using Point = wiper::Point2<float>;
+// Small enough for a test image on the board: 2 048 cells, 48 copies, 12 × 5 sprites.
+using Capacity = wiper::PlannerCapacity<2048, 48, 16, 4, 32, 24, 60, 256, 1024>;
+using Planner = wiper::WipingPlanner<float, Capacity>;
+
+Planner g_planner;
+Planner::RegionType g_region;
+Planner::Plan g_plan;
+
+const auto g_vase = wiper::test::ellipse<float, 10>(0.42, 0.3, 0.07, 0.07);
+const auto g_stroke = wiper::test::ellipse<float, 24>(0.0, 0.0, 0.1, 0.06);
+
+// 0.8 m × 0.6 m with a vase, 40 cells along (2 cm).
+void make_table() {
+  const auto table = wiper::test::rectangle<float>(0.0, 0.0, 0.8, 0.6);
+  const std::array<std::span<const Point>, 1> keep_outs{g_vase};
+  wiper::RegionOptions<float> options;
+  options.cells_along_longer_side = 40;
+  WIPER_ASSERT(Planner::RegionType::from_polygons(table, keep_outs, options, g_region) ==
+               wiper::Status::ok);
+}
+
+wiper::PlannerOptions<float> options_with_seed(std::uint32_t seed) {
+  wiper::PlannerOptions<float> options;
+  options.sprites.rotations = 12;
+  options.search.iterations = 150000;
+  options.search.seed = seed;
+  options.has_start = true;
+  options.start = Point(0.05f, 0.05f);
+  return options;
+}
+
+// FNV-1a over everything the plan says, bit for bit.
+std::uint32_t digest(const Planner::Plan& plan) {
+  std::uint32_t hash = 2166136261u;
+  auto mix = [&hash](std::uint32_t word) {
+    for (int byte = 0; byte < 4; ++byte) {
+      hash = (hash ^ ((word >> (8 * byte)) & 0xFFu)) * 16777619u;
+    }
+  };
+  for (const auto& copy : plan.copies) {
+    mix(static_cast<std::uint32_t>(copy.cell.column) << 16 |
+        static_cast<std::uint16_t>(copy.cell.row));
+    mix(copy.cell.sprite);
+    mix(std::bit_cast<std::uint32_t>(copy.anchor.x()));
+    mix(std::bit_cast<std::uint32_t>(copy.anchor.y()));
+    mix(copy.via_count);
+  }
+  for (const Point& p : plan.via) {
+    mix(std::bit_cast<std::uint32_t>(p.x()));
+    mix(std::bit_cast<std::uint32_t>(p.y()));
+  }
+  mix(static_cast<std::uint32_t>(plan.metrics.err));
+  return hash;
+}
+
+}  // namespace
+
+TEST_GROUP(WipingPlanner){};
+
+TEST(WipingPlanner, APlanCoversTheTableAndNeitherCopiesNorTransitionsTouchTheVase) {
+  make_table();
+  const wiper::PlannerOptions<float> options = options_with_seed(3);
+  CHECK_EQUAL(wiper::Status::ok,
+              g_planner.plan(g_region, g_stroke, Point(0.1f, 0.0f), options, g_plan));
+  const wiper::PlanMetrics& m = g_plan.metrics;
+  CHECK(m.reached_target);
+  CHECK(m.required_coverage >= m.raster_target);
+  CHECK(m.raster_target >= 0.995);
+  CHECK(g_plan.copies.size() >= 8);
+  // The order visits every copy once.
+  std::array<bool, 48> seen{};
+  for (const auto& copy : g_plan.copies) {
+    bool found = false;
+    for (std::size_t i = 0; i < g_planner.layout().size(); ++i) {
+      if (g_planner.layout().copies()[i] == copy.cell) {
+        CHECK(!seen[i]);
+        seen[i] = true;
+        found = true;
+      }
+    }
+    CHECK(found);
+  }
+  // No copy touches the vase; no transition (start → first included) comes near it; the
+  // path length is the sum of the transitions' segments.
+  double path = 0.0;
+  Point from = options.start;
+  for (const auto& copy : g_plan.copies) {
+    wiper::StaticVector<Point, 32> hull;
+    CHECK_EQUAL(wiper::Status::ok,
+                g_planner.sprites().placed_hull(copy.cell.sprite, copy.anchor, hull));
+    CHECK(!wiper::test::Geometry::touch(std::span<const Point>(hull.span()),
+                                        std::span<const Point>(g_vase), 0.002));
+    for (std::size_t k = 0; k <= copy.via_count; ++k) {
+      const Point to = k < copy.via_count ? g_plan.via[copy.first_via + k] : copy.anchor;
+      CHECK(wiper::test::Geometry::segment_clearance(
+                std::span<const Point>(g_vase), static_cast<double>(from.x()),
+                static_cast<double>(from.y()), static_cast<double>(to.x()),
+                static_cast<double>(to.y()), 0.001) > 0.0);
+      path += static_cast<double>((to - from).norm());
+      from = to;
+    }
+  }
+  DOUBLES_EQUAL(path, m.path_length_m, 1e-4);
+}
+
+TEST(WipingPlanner, TheSameSeedGivesTheSamePlanBitForBitOnHostAndTarget) {
+  make_table();
+  CHECK_EQUAL(wiper::Status::ok,
+              g_planner.plan(g_region, g_stroke, Point(0.1f, 0.0f), options_with_seed(11), g_plan));
+  const std::uint32_t first = digest(g_plan);
+  CHECK_EQUAL(wiper::Status::ok,
+              g_planner.plan(g_region, g_stroke, Point(0.1f, 0.0f), options_with_seed(11), g_plan));
+  UNSIGNED_LONGS_EQUAL(first, digest(g_plan));
+  // The value the host computed: the board must compute the same plan.
+  UNSIGNED_LONGS_EQUAL(0xbf893ff0u, first);
+}
+
+TEST(WipingPlanner, BadInputIsRefused) {
+  make_table();
+  wiper::PlannerOptions<float> options = options_with_seed(1);
+  options.gamma_m = -1.0f;
+  CHECK_EQUAL(wiper::Status::out_of_range,
+              g_planner.plan(g_region, g_stroke, Point(0.1f, 0.0f), options, g_plan));
+  options = options_with_seed(1);
+  CHECK_EQUAL(wiper::Status::non_finite_input,
+              g_planner.plan(g_region, g_stroke, Point(NAN, 0.0f), options, g_plan));
+  options.search.coverage_target = 2.0;
+  CHECK_EQUAL(wiper::Status::out_of_range,
+              g_planner.plan(g_region, g_stroke, Point(0.1f, 0.0f), options, g_plan));
+  // A start inside the vase cannot be left without crossing it.
+  options = options_with_seed(1);
+  options.start = Point(0.42f, 0.3f);
+  CHECK_EQUAL(wiper::Status::unreachable,
+              g_planner.plan(g_region, g_stroke, Point(0.1f, 0.0f), options, g_plan));
+}
