@@ -57,6 +57,9 @@ add_subdirectory(algo)
 add_subdirectory(hal)
 add_subdirectory(board)
 add_subdirectory(firmware)
+if(NOT CMAKE_CROSSCOMPILING)
+  add_subdirectory(sim)
+endif()
 # The host tools are plain C++ over the libraries the sanitizer build already checks: they
 # build in the host preset only, to keep the sanitizer build (its instrumentation makes every
 # Eigen-heavy file several times slower to compile) short.

@@ -3,13 +3,14 @@
 #include <atomic>
 #include <cstdint>
 
-#include "algo/control/wiping_controller.hpp"
+#include "algo/control/control_loop.hpp"
+#include "capacities.hpp"
 #include "console_command.hpp"
-#include "hal/bus/joint_bus.hpp"
+#include "hal/bus/board_link.hpp"
 #include "hal/bus/link_state_machine.hpp"
 #include "hal/console_stream.hpp"
 #include "hal/flash_storage.hpp"
-#include "hal/record_store.hpp"
+#include "records.hpp"
 #include "stored_data.hpp"
 #include "stroke_learner.hpp"
 #include "stroke_recorder.hpp"
@@ -30,15 +31,19 @@ enum class AppState : std::uint8_t {
 
 const char* to_string(AppState state);
 
-/// The board application: a 1 ms control tick (bus receive → kinematics → generator →
-/// impedance → bus send) and a background that serves the bench's commands, learns, plans and
-/// keeps the records. The tick runs in the tick interrupt, the background in the main loop;
-/// they share only the atomics below and hand work over by request (docs/firmware.md).
-/// Allocation-free; make it static (it is large).
+/// The board application: a 1 ms control tick — the control loop (algo/control/
+/// control_loop.hpp: bus receive → link → kinematics → generator → impedance → bus send) and
+/// the application's states around it — and a background that serves the bench's commands
+/// (command_interpreter.cpp), learns, plans and keeps the records (records.hpp). The tick runs
+/// in the tick interrupt, the background in the main loop; they share only the atomics below
+/// and hand work over by request (docs/firmware.md). Allocation-free; make it static (it is
+/// large).
 class Application {
  public:
-  using Controller = WipingController<float, kMaxKernels, kMaxCopies, kMaxVia>;
-  using Recorder = StrokeRecorder<1200, 10>;  ///< 12 s at 100 Hz (1 kHz averaged)
+  using Loop = ControlLoop<float, kMaxKernels, kMaxCopies, kMaxVia>;
+  using Controller = Loop::Controller;
+  /// The newest kRecorderSeconds of the hand's stroke, kRecorderRateHz averaged from 1 kHz.
+  using Recorder = StrokeRecorder<kRecorderSeconds * kRecorderRateHz, 1000 / kRecorderRateHz>;
 
   struct Ports {
     hal::bus::FrameTransport* bus = nullptr;  ///< to the arm's joints
@@ -78,8 +83,8 @@ class Application {
 
   AppState state() const { return state_.load(); }
   const Counters& counters() const { return counters_; }
-  const hal::bus::LinkStateMachine& link() const { return link_; }
-  const Controller& controller() const { return controller_; }
+  const hal::bus::LinkStateMachine& link() const { return link_->machine(); }
+  const Controller& controller() const { return loop_.controller(); }
   const Primitive* primitive() const { return has_primitive_ ? &primitive_ : nullptr; }
   const Plan* plan() const { return has_plan_ ? &plan_ : nullptr; }
   /// The last tick's result (EXECUTE's set-point, phase, braking; the measured tool point).
@@ -112,7 +117,8 @@ class Application {
   enum class WorkspaceUse : std::uint8_t { none, teaching, planning };
 
   void handle(const ConsoleCommand& command);
-  void reply_error(std::string_view verb, Status status, std::string_view why);
+  /// Starts the line `error VERB CAUSE `; the caller adds why and the newline.
+  hal::ConsoleStream reply_error(std::string_view verb, Status status);
   void command_status();
   void command_teach();
   void command_learn(const ConsoleCommand& command);
@@ -126,19 +132,17 @@ class Application {
   void command_erase();
   void run_learning();
   void run_planning();
-  Status start_execution();
   void use_workspace(WorkspaceUse use);
   void save_records();
-  void load_records();
   bool transition(AppState from, AppState to) { return state_.compare_exchange_strong(from, to); }
-  void enter_fault();
+  static LoopRequest to_loop(Request request);
+  void follow_loop(Request request, const Loop::Tick& tick);
   void report_changes();
   Recorder& recorder() { return workspace_.teaching.recorder; }
 
-  std::optional<hal::bus::FramedJointBus> bus_;
-  hal::bus::LinkStateMachine link_;
-  hal::bus::JointState joints_{};
-  Controller controller_;
+  std::optional<hal::bus::BoardLink> link_;
+  Loop loop_;
+  Loop::Execution execution_{};               // what an execute request starts (written before it)
   std::optional<TablePlanner::Reach> reach_;  // what a plan must keep within (set by init)
   Controller::Tick last_tick_{};
   Counters counters_;
@@ -154,21 +158,18 @@ class Application {
   bool in_stroke_ = false;
   std::atomic<std::uint16_t> wrap_copy_{0};
   std::uint32_t reported_periods_ = 0;
-  std::atomic<bool> controller_started_{false};
+  std::atomic<bool> controller_started_{false};  // the loop's law runs (the link is ACTIVE)
   std::atomic<hal::bus::LinkState> link_state_{hal::bus::LinkState::init};
   std::atomic<Status> request_error_{Status::ok};
   std::atomic<float> tool_x_{0.0f};
   std::atomic<float> tool_y_{0.0f};
   std::atomic<float> phase_{0.0f};
-  bool setpoint_synced_ = false;
   AppState reported_state_ = AppState::idle;
   std::uint32_t consecutive_overruns_ = 0;
-  std::atomic<std::uint32_t> time_us_{0};  ///< the bus clock: 1000 per tick
+  std::atomic<std::uint32_t> time_us_{0};  ///< the bus clock after the last tick: 1000 per tick
   bool hold_requested_ = false;
   bool exit_requested_ = false;
-  bool answer_pending_ = false;
   std::atomic<bool> lockstep_{false};
-  bool fault_reset_ = false;
 
   Workspace workspace_;
   WorkspaceUse workspace_use_ = WorkspaceUse::none;
@@ -179,13 +180,10 @@ class Application {
   bool has_plan_ = false;
   TableRequest table_;
   float force_n_ = 10.0f;
-  TrajectoryGeneratorParameters<float> generator_{};
 
   std::optional<CommandReader> reader_;
   std::optional<PortConsole> reply_port_;
-  std::optional<hal::RecordStore> primitive_store_;
-  std::optional<hal::RecordStore> plan_store_;
-  std::array<std::byte, kPlanPayloadMax> record_buffer_{};
+  Records records_;
 };
 
 }  // namespace wiper::firmware

@@ -33,7 +33,7 @@ Status parse_decimal(std::string_view text, double& out) {
     }
   }
   if (digits == 0) {
-    return Status::degenerate_input;
+    return Status::malformed_input;
   }
   if (i < text.size() && (text[i] == 'e' || text[i] == 'E')) {
     ++i;
@@ -48,12 +48,12 @@ Status parse_decimal(std::string_view text, double& out) {
       exponent = exponent * 10 + (text[i] - '0');
     }
     if (exponent_digits == 0) {
-      return Status::degenerate_input;
+      return Status::malformed_input;
     }
     value *= std::pow(10.0, exponent_sign * exponent);
   }
   if (i != text.size()) {
-    return Status::degenerate_input;
+    return Status::malformed_input;
   }
   out = sign * value;
   return Status::ok;
@@ -135,12 +135,12 @@ Status parse_number(std::string_view text, float& out) {
 
 Status parse_unsigned(std::string_view text, std::uint32_t& out) {
   if (text.empty() || text.size() > 10) {
-    return text.empty() ? Status::degenerate_input : Status::out_of_range;
+    return text.empty() ? Status::malformed_input : Status::out_of_range;
   }
   std::uint64_t value = 0;
   for (const char c : text) {
     if (!is_digit(c)) {
-      return Status::degenerate_input;
+      return Status::malformed_input;
     }
     value = value * 10u + static_cast<std::uint64_t>(c - '0');
   }
@@ -154,7 +154,7 @@ Status parse_unsigned(std::string_view text, std::uint32_t& out) {
 Status parse_point(std::string_view text, Point2<float>& out) {
   const std::size_t comma = text.find(',');
   if (comma == std::string_view::npos) {
-    return Status::degenerate_input;
+    return Status::malformed_input;
   }
   float x = 0.0f;
   float y = 0.0f;

@@ -5,8 +5,9 @@
 #include <span>
 #include <string_view>
 
+#include "algo/core/point2.hpp"
 #include "algo/core/status.hpp"
-#include "algo/geometry/convex_hull.hpp"
+#include "capacities.hpp"
 #include "hal/byte_transport.hpp"
 #include "hal/console.hpp"
 
@@ -15,7 +16,7 @@ namespace wiper::firmware {
 /// One command line of the bench protocol (docs/commands.md): a verb and up to kMaxArguments
 /// space-separated arguments, viewed in the reader's buffer (valid until its next line).
 struct ConsoleCommand {
-  static constexpr std::size_t kMaxArguments = 66;  ///< a 64-vertex outline, with room
+  static constexpr std::size_t kMaxArguments = firmware::kMaxArguments;
   std::string_view verb;
   std::array<std::string_view, kMaxArguments> arguments{};
   std::size_t count = 0;
@@ -28,7 +29,7 @@ struct ConsoleCommand {
 /// arguments than kMaxArguments likewise.
 class CommandReader {
  public:
-  static constexpr std::size_t kMaxLineBytes = 1024;
+  static constexpr std::size_t kMaxLineBytes = firmware::kMaxLineBytes;
 
   explicit CommandReader(hal::ByteTransport& port) : port_(port) {}
 
@@ -48,7 +49,7 @@ class CommandReader {
   bool overflowed_ = false;
 };
 
-/// Argument parsers: out_of_range / non_finite_input / degenerate_input (not a number) and
+/// Argument parsers: out_of_range / non_finite_input / malformed_input (not a number) and
 /// `out` untouched on a bad argument.
 Status parse_number(std::string_view text, float& out);
 Status parse_unsigned(std::string_view text, std::uint32_t& out);

@@ -80,7 +80,7 @@ Result<std::size_t> encode(const Primitive& primitive, std::span<std::byte> out)
 
 Status decode(std::span<const std::byte> payload, Primitive& out) {
   if (payload.size() < kPrimitiveHeaderBytes) {
-    return Status::degenerate_input;
+    return Status::corrupt_record;
   }
   hal::LittleEndianReader r(payload);
   const std::size_t kernels_x = r.u8();
@@ -91,7 +91,7 @@ Status decode(std::span<const std::byte> payload, Primitive& out) {
   decoded.nrms = r.f32();
   const std::uint32_t reserved = r.u32();
   if (payload.size() != primitive_bytes(kernels_x + kernels_y, hull) || reserved != 0) {
-    return Status::degenerate_input;
+    return Status::corrupt_record;
   }
   if (kernels_x > kMaxKernels || kernels_y > kMaxKernels || hull > kMaxHullVertices) {
     return Status::over_capacity;
@@ -139,13 +139,13 @@ Result<std::size_t> encode(const Plan& plan, std::span<std::byte> out) {
 
 Status decode(std::span<const std::byte> payload, Plan& out) {
   if (payload.size() < kPlanHeaderBytes) {
-    return Status::degenerate_input;
+    return Status::corrupt_record;
   }
   hal::LittleEndianReader r(payload);
   const std::size_t copies = r.u16();
   const std::size_t via = r.u16();
   if (payload.size() != plan_bytes(copies, via)) {
-    return Status::degenerate_input;
+    return Status::corrupt_record;
   }
   if (copies > kMaxCopies || via > kMaxVia) {
     return Status::over_capacity;
@@ -180,7 +180,7 @@ Status decode(std::span<const std::byte> payload, Plan& out) {
       }
     }
     if (next_via != via) {
-      return Status::degenerate_input;
+      return Status::corrupt_record;
     }
     for (std::size_t i = 0; i < via; ++i) {
       const Point2<float> p = read_point(fields);

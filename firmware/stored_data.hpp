@@ -9,14 +9,9 @@
 #include "algo/core/result.hpp"
 #include "algo/core/static_vector.hpp"
 #include "algo/primitives/kernel_model.hpp"
+#include "capacities.hpp"
 
 namespace wiper::firmware {
-
-// The board's capacities: what one taught stroke and one planned table may hold.
-inline constexpr std::size_t kMaxKernels = 25;       ///< per axis (the paper's N)
-inline constexpr std::size_t kMaxHullVertices = 48;  ///< the stroke's simplified footprint
-inline constexpr std::size_t kMaxCopies = 48;
-inline constexpr std::size_t kMaxVia = 192;  ///< transition waypoints of the whole plan
 
 using Model = KernelModel<float, kMaxKernels>;
 
@@ -53,7 +48,7 @@ inline constexpr std::size_t kPlanPayloadMax = 4 + kMaxCopies * 20 + kMaxVia * 8
 Result<std::size_t> encode(const Primitive& primitive, std::span<std::byte> out);
 Result<std::size_t> encode(const Plan& plan, std::span<std::byte> out);
 
-/// degenerate_input for a length that disagrees with the counts, over_capacity for counts
+/// corrupt_record for a length that disagrees with the counts, over_capacity for counts
 /// beyond the board's, non_finite_input / out_of_range for values a primitive or a plan cannot
 /// hold, the kernel model's errors; `out` is untouched then.
 Status decode(std::span<const std::byte> payload, Primitive& out);

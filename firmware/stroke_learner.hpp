@@ -24,8 +24,8 @@ struct LearnReport {
 /// run from the background, never inside the control tick.
 class StrokeLearner {
  public:
-  static constexpr std::size_t kMaxGrid = 640;      ///< resampled points: 12.8 s at 50 Hz
-  static constexpr std::size_t kCyclePoints = 200;  ///< phases of the averaged period
+  static constexpr std::size_t kMaxGrid = kMaxLearnGrid;  ///< resampled points
+  static constexpr std::size_t kCyclePoints = 200;        ///< phases of the averaged period
   static constexpr double kGridRateHz = 50.0;
   static constexpr std::size_t kFootprintSamples = 256;  ///< phases the hull is taken over
 

@@ -9,13 +9,6 @@
 
 namespace wiper::firmware {
 
-inline constexpr std::size_t kMaxOutlineVertices = 16;
-inline constexpr std::size_t kMaxKeepOuts = 2;
-inline constexpr std::size_t kMaxKeepOutVertices = 16;
-/// The board's raster: at most this many cells (a 1.2 m × 0.8 m table at 3.3 cm), so that the
-/// planner fits the board's RAM beside the controller (docs/firmware.md, "Memory").
-inline constexpr std::size_t kMaxCells = 1000;
-
 /// A table to plan, as the bench sends it (table-plane metres).
 struct TableRequest {
   using Polygon = StaticVector<Point2<float>, kMaxKeepOutVertices>;

@@ -114,7 +114,7 @@ wiper_add_unit_tests(hal_tests
   SOURCES hal/console_stream_test.cpp hal/bus_frame_test.cpp hal/bus_link_test.cpp
           hal/bus_closed_loop_test.cpp hal/bus_stream_test.cpp hal/ram_flash_test.cpp
           hal/record_store_test.cpp
-  LIBRARIES wiper_hal)
+  LIBRARIES wiper_hal_mock)
 
 wiper_add_unit_tests(firmware_tests
   SOURCES firmware/stroke_recorder_test.cpp firmware/stored_data_test.cpp
@@ -131,11 +131,11 @@ if(NOT CMAKE_CROSSCOMPILING)
   # The board application against the simulated arm, over the command protocol.
   wiper_add_unit_tests(application_tests
     SOURCES firmware/application_test.cpp
-    LIBRARIES wiper_firmware_app)
+    LIBRARIES wiper_firmware_app wiper_sim)
   # The rigid-body arm in double with the whole control law: seconds of simulated time.
   wiper_add_unit_tests(simulated_arm_tests
-    SOURCES hal/simulated_arm_test.cpp
-    LIBRARIES wiper_algo_control wiper_hal)
+    SOURCES sim/simulated_arm_test.cpp
+    LIBRARIES wiper_sim)
 endif()
 
 # The bus over the board's real UART against the host's simulated joints (QEMU boards only;
@@ -170,7 +170,7 @@ add_subdirectory(platform)
 # Eigen-heavy units (the arm's dynamics and control law, the simulated cell): line tables only
 # (-g1) — full debug info triples their compile time and memory (see tools/wipe/CMakeLists.txt).
 if(NOT CMAKE_CROSSCOMPILING)
-  set_source_files_properties(hal/simulated_arm_test.cpp firmware/application_test.cpp algo/control/cartesian_impedance_test.cpp
+  set_source_files_properties(sim/simulated_arm_test.cpp firmware/application_test.cpp algo/control/cartesian_impedance_test.cpp
     algo/control/arm_dynamics_test.cpp bench/control_bench.cpp PROPERTIES COMPILE_OPTIONS -g1)
 endif()
 
@@ -199,7 +199,7 @@ target_include_directories(planner_bench PRIVATE support)
 wiper_image(planner_bench)
 
 add_executable(control_bench bench/control_bench.cpp)
-target_link_libraries(control_bench PRIVATE wiper_algo_control wiper_hal wiper_warnings)
+target_link_libraries(control_bench PRIVATE wiper_algo_control wiper_hal_mock wiper_warnings)
 target_include_directories(control_bench PRIVATE support)
 wiper_image(control_bench)
 

@@ -5,4 +5,4 @@ add_library(wiper_board STATIC
   ${CMAKE_CURRENT_LIST_DIR}/host_board.cpp
   ${CMAKE_CURRENT_LIST_DIR}/pty_transport.cpp)
 target_include_directories(wiper_board PUBLIC ${CMAKE_CURRENT_LIST_DIR})
-target_link_libraries(wiper_board PUBLIC wiper_board_interface PRIVATE wiper_warnings)
+target_link_libraries(wiper_board PUBLIC wiper_board_interface PRIVATE wiper_hal_mock wiper_warnings)

@@ -35,7 +35,7 @@ class EmulatedFlash final : public hal::FlashStorage {
     }
     for (std::size_t k = 0; k < in.size(); ++k) {
       if ((in[k] & ~memory_[offset + k]) != std::byte{0}) {
-        return Status::degenerate_input;
+        return Status::not_erased;
       }
     }
     for (std::size_t k = 0; k < in.size(); ++k) {

@@ -159,11 +159,11 @@ Status FlashBank2::do_program(std::size_t offset, std::span<const std::byte> byt
   for (std::size_t w = 0; w < words; ++w) {
     std::array<std::byte, kFlashWordBytes> current{};
     if (!copy_checking_ecc(kFlashBank2 + offset + w * kFlashWordBytes, current)) {
-      return Status::degenerate_input;
+      return Status::not_erased;  // a torn word: ECC cannot vouch it is erased
     }
     for (const std::byte b : current) {
       if (b != std::byte{0xFF}) {
-        return Status::degenerate_input;
+        return Status::not_erased;
       }
     }
   }

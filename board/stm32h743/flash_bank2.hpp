@@ -12,9 +12,9 @@ namespace wiper::board::stm32h743 {
 /// the code runs from bank 1, which stays readable while bank 2 programs or erases. Offsets are
 /// from the bank's start. Programs go in 32-byte flash words, each written once between erases
 /// with its ECC: a program must start on a word, covers whole words (the last padded with 0xFF)
-/// and only erased words (degenerate_input otherwise). A word whose bytes to program are all 0xFF
-/// is left erased. A word torn by a power cut may fail its ECC: reading it gives no_record (the bus
-/// error is caught), never a fault.
+/// and only erased words (degenerate_input off a word, not_erased for a word not erased). A word
+/// whose bytes to program are all 0xFF is left erased. A word torn by a power cut may fail its ECC:
+/// reading it gives no_record (the bus error is caught), never a fault.
 class FlashBank2 final : public hal::FlashStorage {
  public:
   /// Makes the storage usable: `core_hz` times the waits (DWT cycle counter, which the board has

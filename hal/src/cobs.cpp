@@ -35,11 +35,11 @@ Status cobs_decode(std::span<const std::byte> input, std::span<std::byte> output
   while (in < input.size()) {
     const auto code = static_cast<std::uint8_t>(input[in++]);
     if (code == 0 || in + code - 1 > input.size()) {
-      return Status::degenerate_input;
+      return Status::bad_encoding;
     }
     for (std::uint8_t k = 1; k < code; ++k) {
       if (input[in] == std::byte{0}) {
-        return Status::degenerate_input;
+        return Status::bad_encoding;
       }
       if (out == output.size()) {
         return Status::over_capacity;

@@ -7,11 +7,11 @@
 //   host:  control_bench       QEMU: scripts/bench (-icount shift=0: one ns is one instruction)
 #include <array>
 
-#include "algo/control/arm_models.hpp"
+#include "algo/control/lwr4_cell.hpp"
 #include "algo/control/wiping_controller.hpp"
 #include "bench.hpp"
-#include "hal/bus/frame_pipe.hpp"
 #include "hal/bus/joint_bus.hpp"
+#include "hal/mock/frame_pipe.hpp"
 #include "stroke_models.hpp"
 
 namespace {
@@ -22,7 +22,7 @@ using Vector = Controller::Vector;
 using V3 = Controller::Vector3;
 
 Controller controller;  // large: static, as in the firmware
-wiper::hal::bus::FramePipe<4> frame_pipe;
+wiper::hal::mock::FramePipe<4> frame_pipe;
 
 Vector posture(std::uint32_t i) {
   // A wiping posture of the LWR4 (tool down over the table), wobbling a little per call.
@@ -39,14 +39,8 @@ int main() {
   wiper::hal::ConsoleStream out(wiper::board::console());
   out << "control tick (float), on " << wiper::board::info().name << '\n';
 
-  auto dynamics =
-      wiper::ArmDynamics<float, 7>::create(wiper::arm_models::kuka_lwr4<float>(),
-                                           wiper::arm_models::kuka_lwr4_inertia<float>())
-          .value();
-  (void)dynamics.set_rotor_inertia(wiper::arm_models::drive_rotor_inertia<float>());
-  const auto table =
-      wiper::TableFrame<float>::create(V3(0.58f, 0.0f, 0.25f), V3::UnitZ(), V3(0.0f, -1.0f, 0.0f))
-          .value();
+  const auto dynamics = wiper::Lwr4Cell<float>::dynamics().value();
+  const auto table = wiper::Lwr4Cell<float>::default_table();
   WIPER_ASSERT(controller.configure(dynamics, table, {}) == wiper::Status::ok);
   WIPER_ASSERT(controller.start(posture(0), Vector::Zero()) == wiper::Status::ok);
   wiper::TrajectoryGeneratorParameters<float> generator;

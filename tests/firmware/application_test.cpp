@@ -9,45 +9,38 @@
 #include <string>
 #include <vector>
 
-#include "algo/control/arm_models.hpp"
-#include "algo/control/inverse_kinematics.hpp"
-#include "hal/bus/frame_pipe.hpp"
-#include "hal/byte_pipe.hpp"
-#include "hal/mock/bench_loop.hpp"
-#include "hal/mock/guiding_hand.hpp"
+#include "algo/control/lwr4_cell.hpp"
+#include "hal/mock/byte_pipe.hpp"
+#include "hal/mock/frame_pipe.hpp"
 #include "hal/mock/ram_flash.hpp"
-#include "hal/mock/simulated_arm.hpp"
 #include "hal/mock/simulated_joints.hpp"
-#include "lwr4_setup.hpp"
+#include "sim/bench_loop.hpp"
+#include "sim/bench_person.hpp"
+#include "sim/guiding_hand.hpp"
+#include "sim/lwr4_arm.hpp"
+#include "sim/simulated_arm.hpp"
 #include "unit_test.hpp"
 
 namespace {
 
 using wiper::Status;
 using wiper::firmware::AppState;
-using Arm = wiper::hal::mock::SimulatedArm;
+using Arm = wiper::sim::SimulatedArm;
 using V3 = Eigen::Vector3d;
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kDt = 0.001;
 
-Arm::Dynamics lwr4() {
-  return wiper::test::lwr4_dynamics();
-}
-
-// The firmware's default table frame, built here in double from its documented definition.
-const V3 kTableOrigin(0.58, 0.0, 0.25);
+// The firmware's default table (the one cell), in double.
 wiper::TableFrame<double> table() {
-  return wiper::TableFrame<double>::create(kTableOrigin, V3::UnitZ(), V3(0.0, -1.0, 0.0)).value();
+  return wiper::Lwr4Cell<double>::default_table();
 }
 
-Arm::Vector start_posture() {
-  return wiper::test::tool_down_posture(table(), 0.0, 0.0, 0.05);
-}
-
-// The bench: the arm behind the bus, a command line, the board's flash.
+// The bench: the arm behind the bus, the person at it, a command line, the board's flash.
 struct Bench {
   Bench()
-      : arm(Arm::create(lwr4(), kTableOrigin, V3::UnitZ(), {}, start_posture()).value()),
-        joints(frames.second(), arm, wiper::hal::mock::BenchLoop::arm_joints()) {}
+      : arm(wiper::sim::simulated_lwr4(table()).value()),
+        joints(frames.second(), arm, wiper::sim::BenchLoop::arm_joints()),
+        person(table(), kDt) {}
 
   Status start() {
     wiper::firmware::Application::Ports ports;
@@ -57,11 +50,13 @@ struct Bench {
     return app.init(ports);
   }
 
-  // One millisecond: the board's tick, the arm's step under `hand`, the board's background.
+  // One millisecond: the board's tick, the arm's step under the bench person's hand and
+  // `hand`, the board's background.
   void tick(const V3& hand = V3::Zero()) {
     app.control_tick();
-    arm.set_external_force(hand);
+    arm.set_external_force(person.force(now_s, arm) + hand);
     joints.step();
+    now_s += kDt;
     app.background();
     collect();
   }
@@ -107,11 +102,13 @@ struct Bench {
     return at == std::string::npos ? std::nan("") : std::stod(line.substr(at + key.size() + 2));
   }
 
-  wiper::hal::bus::FramePipe<8> frames;
-  wiper::hal::BytePipe<4096> commands;
+  wiper::hal::mock::FramePipe<8> frames;
+  wiper::hal::mock::BytePipe<4096> commands;
   wiper::hal::mock::RamFlash<8, 4096> flash;
   Arm arm;
   wiper::hal::mock::SimulatedJoints joints;
+  wiper::sim::BenchPerson person;
+  double now_s = 0.0;
   wiper::firmware::Application app;
   std::vector<std::string> lines;
   std::string partial;
@@ -122,8 +119,8 @@ struct Bench {
 void check_restart_keeps_the_records(Bench& bench) {
   const auto restarted_owned = std::make_unique<wiper::firmware::Application>();
   wiper::firmware::Application& restarted = *restarted_owned;
-  wiper::hal::BytePipe<4096> commands;
-  wiper::hal::bus::FramePipe<8> frames;
+  wiper::hal::mock::BytePipe<4096> commands;
+  wiper::hal::mock::FramePipe<8> frames;
   wiper::firmware::Application::Ports ports;
   ports.bus = &frames.first();
   ports.commands = &commands.first();
@@ -166,12 +163,12 @@ TEST(Application, TeachLearnPlanAndWipeOverTheCommandProtocol) {
   bench.send("polish");
   CHECK(!bench.await("error polish").empty());
 
-  // TEACH: the hand draws an ellipse 20 × 10 cm at 1.5 s a turn, 2 cm over the table, for 7 s
-  // after a second's approach from where the tool hovers.
+  // TEACH: a hand that anticipates the arm's inertia draws an ellipse 20 × 10 cm at 1.5 s a
+  // turn, 2 cm over the table, for 7 s after a second's approach from where the tool hovers.
   bench.send("teach");
   CHECK(!bench.await("ok teach").empty());
   CHECK(!bench.await("event state teach").empty());
-  wiper::hal::mock::GuidingHand hand;
+  wiper::sim::GuidingHand hand;
   hand.felt_mass_kg = 4.0;
   const V3 hover = bench.arm.tool_position();
   const wiper::TableFrame<double> frame = table();
@@ -221,7 +218,6 @@ TEST(Application, TeachLearnPlanAndWipeOverTheCommandProtocol) {
   bench.send("wipe");
   CHECK(!bench.await("ok wipe").empty());
   CHECK(!bench.await("event state execute").empty());
-  const wiper::hal::mock::GuidingHand pusher{20000.0, 400.0, 600.0};
   auto progress = [&] {
     return static_cast<double>(bench.app.periods_completed()) +
            static_cast<double>(bench.app.last_tick().phase);
@@ -230,22 +226,17 @@ TEST(Application, TeachLearnPlanAndWipeOverTheCommandProtocol) {
   int pressed = 0;
   double progress_at_push = 0.0;
   double progress_at_release = 0.0;
-  V3 push_to = V3::Zero();
   for (int k = 0; k < 200000 && bench.app.state() == AppState::execute; ++k) {
-    const bool pushing = k >= 5000 && k < 6000;
     if (k == 5000) {
-      push_to = bench.arm.tool_position() + frame.u() * 0.05;
+      bench.person.push(Eigen::Vector2d(0.05, 0.0), bench.now_s + 1.0, bench.arm.tool_position());
       progress_at_push = progress();
     }
-    bench.tick(pushing ? pusher.force_in_plane(push_to, bench.arm.tool_position(),
-                                               bench.arm.tool_velocity(), frame.normal())
-                       : V3::Zero());
+    bench.tick();
     if (k == 5999) {
       progress_at_release = progress();
     }
     const auto& t = bench.app.last_tick();
-    const bool settled = k < 5000 || k > 7000;
-    if (settled && t.execution == wiper::ExecutionState::stroke &&
+    if (!bench.person.disturbing() && t.execution == wiper::ExecutionState::stroke &&
         bench.arm.contact_normal_force() > 0.0) {
       force_sum += bench.arm.contact_normal_force();
       ++pressed;

@@ -92,13 +92,13 @@ TEST(StoredData, APrimitiveWithBadFieldsIsRefusedAndTheTargetKept) {
   refused(4, std::bit_cast<std::uint32_t>(std::numeric_limits<float>::quiet_NaN()),
           Status::non_finite_input);
   refused(4, std::bit_cast<std::uint32_t>(0.001f), Status::out_of_range);     // period
-  refused(12, 1, Status::degenerate_input);                                   // reserved
+  refused(12, 1, Status::corrupt_record);                                     // reserved
   refused(16 + 8, std::bit_cast<std::uint32_t>(2.0f), Status::out_of_range);  // width < 10
   refused(n - 4, std::bit_cast<std::uint32_t>(std::numeric_limits<float>::infinity()),
           Status::non_finite_input);  // a hull point
-  CHECK_EQUAL(Status::degenerate_input,
+  CHECK_EQUAL(Status::corrupt_record,
               wiper::firmware::decode(std::span(g_bytes).first(n - 1), target));
-  CHECK_EQUAL(Status::degenerate_input, wiper::firmware::decode({}, target));
+  CHECK_EQUAL(Status::corrupt_record, wiper::firmware::decode({}, target));
   std::array<std::byte, 10> small{};
   CHECK_EQUAL(Status::over_capacity, wiper::firmware::encode(p, small).status());
 }
@@ -139,7 +139,7 @@ TEST(StoredData, APlanWithInconsistentWaypointsOrScalesIsRefused) {
   refused(copy1 + 16, 1u | 1u << 16, Status::out_of_range);  // not where the last one ended
   refused(copy1, std::bit_cast<std::uint32_t>(std::numeric_limits<float>::quiet_NaN()),
           Status::non_finite_input);
-  refused(0, 0u | 0u << 16, Status::degenerate_input);  // counts disagree with the length
+  refused(0, 0u | 0u << 16, Status::corrupt_record);  // counts disagree with the length
   std::array<std::byte, 4> empty{};
   CHECK_EQUAL(Status::empty_input, wiper::firmware::decode(empty, target));
 }

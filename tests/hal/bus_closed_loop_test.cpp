@@ -1,36 +1,52 @@
-// The board's bus stack (FramedJointBus + LinkStateMachine) against the simulated joints,
-// closed loop, cycle by cycle on a fake clock, with and without the chaos decorator between
-// them.
+// The board's side of the bus (BoardLink: FramedJointBus + LinkStateMachine) against the
+// simulated joints, closed loop, cycle by cycle on a fake clock, with and without the chaos
+// decorator between them.
 #include <array>
 #include <cmath>
 
-#include "hal/bus/chaos_transport.hpp"
-#include "hal/bus/frame_pipe.hpp"
+#include "hal/bus/board_link.hpp"
 #include "hal/bus/joint_bus.hpp"
 #include "hal/bus/link_state_machine.hpp"
-#include "hal/mock/bench_loop.hpp"
+#include "hal/mock/chaos_transport.hpp"
+#include "hal/mock/frame_pipe.hpp"
+#include "hal/mock/joint_plant.hpp"
+#include "hal/mock/simulated_joints.hpp"
 #include "unit_test.hpp"
 
 namespace {
 
 using namespace wiper::hal::bus;
+using wiper::hal::mock::ChaosOptions;
 using wiper::hal::mock::JointFault;
 using wiper::hal::mock::SimulatedJoints;
 
-// The bench (hal/mock/bench_loop.hpp) on independent joints, with the brakes open while the
-// torque is off (so a lost link shows in the joints' own reactions), and one torque for all.
+// The bench on independent joints, with the brakes open while the torque is off (so a lost
+// link shows in the joints' own reactions), and one torque for all. A cycle: the board sends
+// within the link's present mode and limit, the joints step and answer, the board takes the
+// answer and steps its link.
 struct Loop {
-  explicit Loop(const ChaosOptions& to_arm = {}, const ChaosOptions& to_board = {})
-      : bench(plant, SimulatedJoints::Parameters{}, to_arm, to_board) {}
+  explicit Loop(const ChaosOptions& to_arm_options = {}, const ChaosOptions& to_board_options = {})
+      : to_arm(pipe.first(), to_arm_options),
+        to_board(pipe.second(), to_board_options),
+        link(to_arm),
+        joints(to_board, plant, SimulatedJoints::Parameters{}) {}
 
   LinkOutputs cycle(float torque_nm, bool enable = true, bool reset = false) {
     std::array<float, kJoints> torque{};
     torque.fill(torque_nm);
-    return bench.cycle(torque, enable, false, reset);
+    CHECK_EQUAL(wiper::Status::ok, link.send(torque, false));
+    joints.step();
+    link.begin_cycle(
+        {.enable = enable, .fault_reset = reset, .hold = false, .setpoint_synced = true});
+    return link.outputs();
   }
 
+  wiper::hal::mock::FramePipe<8> pipe;
+  wiper::hal::mock::ChaosTransport to_arm;
+  wiper::hal::mock::ChaosTransport to_board;
+  BoardLink link;
   wiper::hal::mock::IndependentJoints plant;
-  wiper::hal::mock::BenchLoop bench;
+  SimulatedJoints joints;
 };
 
 }  // namespace
@@ -42,18 +58,18 @@ TEST(BusClosedLoop, TheLinkArmsActivatesAndTorqueMovesTheJoints) {
   for (int k = 0; k < 100; ++k) {
     loop.cycle(0.0f, false);
   }
-  CHECK(loop.bench.link().state() == LinkState::armed);
+  CHECK(loop.link.state() == LinkState::armed);
   for (int k = 0; k < 300; ++k) {
     loop.cycle(2.0f);
   }
-  CHECK(loop.bench.link().state() == LinkState::active);
+  CHECK(loop.link.state() == LinkState::active);
   // The ramp limits the first cycles (0, then 2, 3 … N·m·1e-3 steps), then 2 N·m holds: every
   // joint turns the same way.
-  DOUBLES_EQUAL(2.0, static_cast<double>(loop.bench.joints().applied_torque_nm()[0]), 1e-3);
+  DOUBLES_EQUAL(2.0, static_cast<double>(loop.joints.applied_torque_nm()[0]), 1e-3);
   UNSIGNED_LONGS_EQUAL(
-      0, loop.bench.bus().round_trip_frames());  // the arm answered this cycle's command
-  CHECK(loop.bench.joints().position_rad()[6] > 0.0f);
-  UNSIGNED_LONGS_EQUAL(0, loop.bench.bus().counters().crc + loop.bench.bus().counters().lost);
+      0, loop.link.bus().round_trip_frames());  // the arm answered this cycle's command
+  CHECK(loop.joints.position_rad()[6] > 0.0f);
+  UNSIGNED_LONGS_EQUAL(0, loop.link.bus().counters().crc + loop.link.bus().counters().lost);
 }
 
 TEST(BusClosedLoop, LosingTheArmsAnswersHoldsTheBoardAtThreeAndFaultsItAtTwenty) {
@@ -61,13 +77,13 @@ TEST(BusClosedLoop, LosingTheArmsAnswersHoldsTheBoardAtThreeAndFaultsItAtTwenty)
   for (int k = 0; k < 200; ++k) {
     loop.cycle(1.0f);
   }
-  CHECK(loop.bench.link().state() == LinkState::active);
+  CHECK(loop.link.state() == LinkState::active);
   ChaosOptions cut;
   cut.drop_per_mille = 1000;
-  loop.bench.to_board().set_options(cut);
+  loop.to_board.set_options(cut);
   loop.cycle(1.0f);
   loop.cycle(1.0f);
-  CHECK(loop.bench.link().state() == LinkState::active);
+  CHECK(loop.link.state() == LinkState::active);
   CHECK(loop.cycle(1.0f).state == LinkState::hold);
   for (int k = 4; k < 20; ++k) {
     CHECK(loop.cycle(1.0f).state == LinkState::hold);
@@ -75,7 +91,7 @@ TEST(BusClosedLoop, LosingTheArmsAnswersHoldsTheBoardAtThreeAndFaultsItAtTwenty)
   CHECK(loop.cycle(1.0f).state == LinkState::fault);
   // Answers again: the board stays latched and sends no torque until a reset edge with
   // torque off; then it starts over from MONITORING.
-  loop.bench.to_board().set_options({});
+  loop.to_board.set_options({});
   for (int k = 0; k < 50; ++k) {
     CHECK(loop.cycle(1.0f).mode == CommandMode::brake);
   }
@@ -90,19 +106,19 @@ TEST(BusClosedLoop, LosingTheCommandsDampsTheJointsAtThreeAndBrakesThemAtTwenty)
   }
   ChaosOptions cut;
   cut.drop_per_mille = 1000;
-  loop.bench.to_arm().set_options(cut);
+  loop.to_arm.set_options(cut);
   loop.cycle(1.0f);
   loop.cycle(1.0f);
-  CHECK(!loop.bench.joints().damping());
+  CHECK(!loop.joints.damping());
   loop.cycle(1.0f);
-  CHECK(loop.bench.joints().damping());  // the joints' own watchdog, no bus needed
+  CHECK(loop.joints.damping());  // the joints' own watchdog, no bus needed
   for (int k = 4; k < 20; ++k) {
     loop.cycle(1.0f);
-    CHECK(!loop.bench.joints().braked());
+    CHECK(!loop.joints.braked());
   }
   loop.cycle(1.0f);
-  CHECK(loop.bench.joints().braked());
-  CHECK(loop.bench.joints().fault() == JointFault::communication_loss);
+  CHECK(loop.joints.braked());
+  CHECK(loop.joints.fault() == JointFault::communication_loss);
 }
 
 TEST(BusClosedLoop, ChaosOnBothWaysIsCountedAndNeverCommandsTorqueOutsideActive) {
@@ -124,7 +140,7 @@ TEST(BusClosedLoop, ChaosOnBothWaysIsCountedAndNeverCommandsTorqueOutsideActive)
   StateFrame stale;
   stale.header = {MessageType::state, 0x0102, 1, 1, 0, 0};
   stale.joint_valid_mask = 0x7F;
-  loop.bench.to_board().keep_for_replay(std::span<const std::byte>(old.data(), encode(stale, old)));
+  loop.to_board.keep_for_replay(std::span<const std::byte>(old.data(), encode(stale, old)));
   int active = 0;
   int holds = 0;
   LinkState before = LinkState::init;
@@ -140,14 +156,14 @@ TEST(BusClosedLoop, ChaosOnBothWaysIsCountedAndNeverCommandsTorqueOutsideActive)
   // at least a window), and it comes back every time.
   CHECK(holds >= 2);
   CHECK(active > 3000);
-  CHECK(loop.bench.link().state() == LinkState::active);
-  const ReceiveCounters& board = loop.bench.bus().counters();
-  const ReceiveCounters& arm = loop.bench.joints().counters();
+  CHECK(loop.link.state() == LinkState::active);
+  const ReceiveCounters& board = loop.link.bus().counters();
+  const ReceiveCounters& arm = loop.joints.counters();
   CHECK(board.crc + board.length > 0);
   CHECK(board.duplicate_or_old > 0);  // replays of the old frame, duplicates, reorders
   CHECK(board.lost > 0);
   CHECK(arm.crc + arm.length > 0);
   CHECK(arm.duplicate_or_old > 0);
-  CHECK(loop.bench.to_arm().counters().flipped > 0);
-  CHECK(loop.bench.to_board().counters().replayed > 0);
+  CHECK(loop.to_arm.counters().flipped > 0);
+  CHECK(loop.to_board.counters().replayed > 0);
 }

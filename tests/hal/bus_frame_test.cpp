@@ -249,6 +249,6 @@ TEST(BusFrame, CobsRemovesEveryZeroAndRestoresTheFrame) {
   }
   const std::array<std::byte, 3> broken{std::byte{5}, std::byte{1}, std::byte{2}};
   std::size_t out = 9;
-  CHECK_EQUAL(wiper::Status::degenerate_input, wiper::hal::cobs_decode(broken, decoded, out));
+  CHECK_EQUAL(wiper::Status::bad_encoding, wiper::hal::cobs_decode(broken, decoded, out));
   UNSIGNED_LONGS_EQUAL(0, out);
 }

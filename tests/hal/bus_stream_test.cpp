@@ -5,7 +5,7 @@
 
 #include "hal/bus/cobs_frame_transport.hpp"
 #include "hal/bus/joint_bus.hpp"
-#include "hal/byte_pipe.hpp"
+#include "hal/mock/byte_pipe.hpp"
 #include "hal/mock/simulated_joints.hpp"
 #include "unit_test.hpp"
 #include "xorshift.hpp"
@@ -22,7 +22,7 @@ std::array<std::byte, kMaxFrameBytes> g_received;
 TEST_GROUP(BusStream){};
 
 TEST(BusStream, FramesCrossTheStreamWholeAndInOrder) {
-  static wiper::hal::BytePipe<2048> pipe;
+  static wiper::hal::mock::BytePipe<2048> pipe;
   static CobsFrameTransport sender(pipe.first());
   static CobsFrameTransport receiver(pipe.second());
   for (std::uint32_t k = 1; k <= 6; ++k) {
@@ -44,7 +44,7 @@ TEST(BusStream, FramesCrossTheStreamWholeAndInOrder) {
 }
 
 TEST(BusStream, DamageOnTheWireCostsOnlyTheFramesItHits) {
-  static wiper::hal::BytePipe<4096> pipe;
+  static wiper::hal::mock::BytePipe<4096> pipe;
   static CobsFrameTransport receiver(pipe.second());
   wiper::test::Xorshift32 random{3u};
   std::array<std::byte, CobsFrameTransport::kEncodedBytes> wire{};
@@ -82,7 +82,7 @@ TEST(BusStream, DamageOnTheWireCostsOnlyTheFramesItHits) {
 }
 
 TEST(BusStream, TheClosedLoopRunsOverTheStream) {
-  static wiper::hal::BytePipe<2048> pipe;
+  static wiper::hal::mock::BytePipe<2048> pipe;
   static CobsFrameTransport board_side(pipe.first());
   static CobsFrameTransport arm_side(pipe.second());
   static FramedJointBus bus(board_side, FramedJointBus::Streams{},

@@ -24,7 +24,7 @@ TEST(RamFlash, FollowsNorRules) {
   CHECK(back == word);
   // Setting a cleared bit needs an erase first.
   const std::array<std::byte, 1> ones{std::byte{0xFF}};
-  CHECK_EQUAL(wiper::Status::degenerate_input, flash.program(303, ones));
+  CHECK_EQUAL(wiper::Status::not_erased, flash.program(303, ones));
   CHECK_EQUAL(wiper::Status::ok, flash.erase_sector(300));
   CHECK_EQUAL(wiper::Status::ok, flash.read(300, back));
   CHECK(back[0] == std::byte{0xFF} && back[3] == std::byte{0xFF});

@@ -286,5 +286,5 @@ TEST(RecordStore, OnThirtyTwoByteFlashWordsTheHeaderHasAWordOfItsOwn) {
   // A program off a word boundary, or a second one into a programmed word, is refused.
   const std::array<std::byte, 4> bytes{};
   CHECK_EQUAL(Status::degenerate_input, flash.program(1000, bytes));
-  CHECK_EQUAL(Status::degenerate_input, flash.program(store.payload_offset(), bytes));
+  CHECK_EQUAL(Status::not_erased, flash.program(store.payload_offset(), bytes));
 }

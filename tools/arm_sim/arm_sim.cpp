@@ -10,12 +10,12 @@
 //                                         -append bus=TO_ARM,FROM_ARM: docs/firmware.md)
 //
 // --plant joints (default): seven independent joints. --plant lwr4: the rigid-body KUKA LWR4
-// over the firmware's default table (docs/commands.md), the tool hovering 5 cm over the
-// table's origin; a scripted person at the bench takes lines on stdin (BenchPerson: demo,
-// push, measure, stroke-end, report) and answers on stdout, one line each; the end of stdin
-// ends the session. --trace (lwr4) writes one row per cycle: t_s (arm time), bus_time_us (the
-// board's stamp on the command), x_m, y_m, height_m (the tool in the table frame), contact_n
-// (the table's normal force on the tool), hand_n (the person's force's size).
+// over the firmware's default table (the one cell, algo/control/lwr4_cell.hpp), the tool
+// hovering 5 cm over the table's origin; a scripted person at the bench takes lines on stdin
+// (BenchScript: demo, push, measure, stroke-end, report) and answers on stdout, one line each; the
+// end of stdin ends the session. --trace (lwr4) writes one row per cycle: t_s (arm time),
+// bus_time_us (the board's stamp on the command), x_m, y_m, height_m (the tool in the table frame),
+// contact_n (the table's normal force on the tool), hand_n (the person's force's size).
 
 #include <poll.h>
 #include <unistd.h>
@@ -30,56 +30,21 @@
 #include <string>
 #include <vector>
 
-#include "algo/control/arm_models.hpp"
-#include "algo/control/impedance_parameters.hpp"
-#include "algo/control/inverse_kinematics.hpp"
-#include "bench_person.hpp"
+#include "algo/control/lwr4_cell.hpp"
+#include "bench_script.hpp"
 #include "command_line.hpp"
 #include "fifo_transport.hpp"
 #include "hal/bus/cobs_frame_transport.hpp"
-#include "hal/mock/bench_loop.hpp"
-#include "hal/mock/simulated_arm.hpp"
 #include "hal/mock/simulated_joints.hpp"
 #include "output_file.hpp"
 #include "pty_transport.hpp"
+#include "sim/bench_loop.hpp"
+#include "sim/lwr4_arm.hpp"
 
 namespace {
 
-using wiper::hal::mock::SimulatedArm;
-using V3 = Eigen::Vector3d;
+using wiper::sim::SimulatedArm;
 constexpr double kDt = 0.001;
-
-// The firmware's default table frame (firmware/application.cpp, docs/commands.md).
-const V3 kTableOrigin(0.58, 0.0, 0.25);
-wiper::TableFrame<double> default_table() {
-  return wiper::TableFrame<double>::create(kTableOrigin, V3::UnitZ(), V3(0.0, -1.0, 0.0)).value();
-}
-
-SimulatedArm make_lwr4() {
-  using wiper::tools::InputError;
-  auto dynamics = SimulatedArm::Dynamics::create(wiper::arm_models::kuka_lwr4<double>(),
-                                                 wiper::arm_models::kuka_lwr4_inertia<double>());
-  if (!dynamics.ok() ||
-      dynamics->set_rotor_inertia(wiper::arm_models::drive_rotor_inertia<double>()) !=
-          wiper::Status::ok) {
-    throw InputError("the LWR4 model");
-  }
-  wiper::InverseKinematics<double, 7> ik;
-  ik.tool_length_m = wiper::ImpedanceParameters<double>{}.tool_length_m;
-  const SimulatedArm::Vector seed = wiper::arm_models::kuka_lwr4_tool_down<double>();
-  SimulatedArm::Vector q;
-  const wiper::TableFrame<double> table = default_table();
-  const Eigen::Matrix3d seed_rotation = dynamics->chain().forward(seed).topLeftCorner<3, 3>();
-  if (ik.solve(dynamics->chain(), table.to_world(0.0, 0.0, 0.05),
-               table.tool_rotation_near(seed_rotation), seed, q) != wiper::Status::ok) {
-    throw InputError("no start posture over the table");
-  }
-  auto arm = SimulatedArm::create(dynamics.value(), table.origin(), table.normal(), {}, q);
-  if (!arm.ok()) {
-    throw InputError("the simulated arm");
-  }
-  return arm.value();
-}
 
 // Lines from stdin without blocking (the bench's script).
 class StdinLines {
@@ -152,16 +117,23 @@ int main(int argc, char** argv) {
     const bool arm_plant = plant_name == "lwr4";
     wiper::hal::mock::IndependentJoints independent;
     std::unique_ptr<SimulatedArm> arm;
-    std::unique_ptr<wiper::tools::BenchPerson> person;
+    std::unique_ptr<wiper::tools::BenchScript> person;
     if (arm_plant) {
-      arm = std::make_unique<SimulatedArm>(make_lwr4());
-      person = std::make_unique<wiper::tools::BenchPerson>(default_table(), kDt);
+      const wiper::Result<SimulatedArm> lwr4 =
+          wiper::sim::simulated_lwr4(wiper::Lwr4Cell<double>::default_table());
+      if (!lwr4.ok()) {
+        throw wiper::tools::InputError(std::string("the simulated LWR4: ") +
+                                       wiper::to_string(lwr4.status()));
+      }
+      arm = std::make_unique<SimulatedArm>(*lwr4);
+      person = std::make_unique<wiper::tools::BenchScript>(wiper::Lwr4Cell<double>::default_table(),
+                                                           kDt);
     }
     wiper::hal::mock::JointPlant& plant =
         arm ? static_cast<wiper::hal::mock::JointPlant&>(*arm) : independent;
     wiper::hal::mock::SimulatedJoints joints(frames, plant,
                                              arm_plant
-                                                 ? wiper::hal::mock::BenchLoop::arm_joints()
+                                                 ? wiper::sim::BenchLoop::arm_joints()
                                                  : wiper::hal::mock::SimulatedJoints::Parameters{});
     const std::string trace_path = options.text("trace").value_or("");
     if (!trace_path.empty() && !arm_plant) {
@@ -171,7 +143,7 @@ int main(int argc, char** argv) {
     if (!trace_path.empty()) {
       trace.emplace("t_s,bus_time_us,x_m,y_m,height_m,contact_n,hand_n\n");
     }
-    const wiper::TableFrame<double> table = default_table();
+    const wiper::TableFrame<double> table = wiper::Lwr4Cell<double>::default_table();
     Eigen::Vector3d hand = Eigen::Vector3d::Zero();
     StdinLines script;
     long served = 0;

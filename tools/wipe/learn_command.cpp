@@ -11,14 +11,14 @@
 #include "algo/primitives/period_extraction.hpp"
 #include "command_line.hpp"
 #include "csv_table.hpp"
+#include "host_capacities.hpp"
 #include "output_file.hpp"
 
 namespace wiper::tools {
 namespace {
 
-constexpr std::size_t kMaxKernels = kMaxLearnKernels;
-constexpr std::size_t kCyclePoints = 200;                // phases of the extracted period
-constexpr std::size_t kMaxGrid = 1u << 18;               // 17 min at 250 Hz
+constexpr std::size_t kCyclePoints = 200;  // phases of the extracted period
+constexpr std::size_t kMaxGrid = kMaxLearnGrid;
 constexpr std::size_t kHullSamples = 20 * kCyclePoints;  // hull samples: holds every listed phase
 
 using Extractor = PeriodExtractor<double, 2, kMaxGrid, kCyclePoints>;

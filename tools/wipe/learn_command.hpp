@@ -21,7 +21,4 @@ nlohmann::json learn_primitive(const std::vector<double>& t, const std::vector<d
 /// The one-line summary `wipe learn` prints for a primitive written to `out`.
 nlohmann::json learn_summary(const nlohmann::json& primitive, const std::string& out);
 
-/// The largest --kernels accepted.
-inline constexpr std::size_t kMaxLearnKernels = 64;
-
 }  // namespace wiper::tools

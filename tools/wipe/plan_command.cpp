@@ -14,6 +14,7 @@
 #include "algo/geometry/hull_simplification.hpp"
 #include "algo/planner/wiping_planner.hpp"
 #include "command_line.hpp"
+#include "host_capacities.hpp"
 #include "json_input.hpp"
 #include "output_file.hpp"
 
@@ -21,16 +22,16 @@ namespace wiper::tools {
 namespace {
 
 // The host planner: float like the board's, so a plan is the same bits on both.
-using Capacity = PlannerCapacity<1u << 17, 256, 256, 16, 128, 128, 256, 4096, 1u << 15>;
+using Capacity =
+    PlannerCapacity<kMaxCells, kMaxCopies, kMaxOutlineVertices, kMaxKeepOuts, kMaxFootprintVertices,
+                    kMaxSpriteRows, kMaxSprites, kMaxVia, kMaxOpenSet>;
 using Planner = WipingPlanner<float, Capacity>;
 using Plan = Planner::Plan;
 using RegionType = Planner::RegionType;
 using Point = Point2<float>;
 // The learnt hull has thousands of vertices (every sample of a smooth stroke is on it); the
 // planner gets a 64-vertex inscribed polygon of it, then grown by the tool's radius.
-constexpr std::size_t kLearntHullVertices = 1u << 14;
-constexpr std::size_t kPlannedHullVertices = 64;
-using Simplifier = HullSimplifier<float, kLearntHullVertices, kPlannedHullVertices>;
+using Simplifier = HullSimplifier<float, kMaxLearntHullVertices, kMaxPlannedHullVertices>;
 using GrownFootprint = Footprint<float, Capacity::hull_vertices>;
 
 std::string describe(Status status) {
@@ -222,7 +223,7 @@ int run_plan(const std::vector<std::string>& arguments) {
   const std::vector<Point> stroke_hull = points_from_json(primitive["hull"], "hull");
   const Point anchor(primitive["model"][0][1].get<float>(), primitive["model"][0][2].get<float>());
   const auto simplifier = std::make_unique<Simplifier>();
-  StaticVector<Point, kPlannedHullVertices> simplified;
+  StaticVector<Point, kMaxPlannedHullVertices> simplified;
   check(simplifier->simplify(stroke_hull, simplified), "'" + primitive_path + "' hull");
   const auto grow = std::make_unique<GrownFootprint>();
   GrownFootprint::Vertices footprint;

@@ -11,38 +11,34 @@
 #include <sstream>
 #include <string>
 
-#include "algo/control/arm_models.hpp"
-#include "algo/control/inverse_kinematics.hpp"
-#include "algo/control/wiping_controller.hpp"
+#include "algo/control/control_loop.hpp"
+#include "algo/control/lwr4_cell.hpp"
 #include "command_line.hpp"
 #include "csv_table.hpp"
-#include "hal/mock/guiding_hand.hpp"
-#include "hal/mock/simulated_cell.hpp"
+#include "host_capacities.hpp"
 #include "json_input.hpp"
 #include "learn_command.hpp"
 #include "output_file.hpp"
+#include "sim/bench_person.hpp"
+#include "sim/lwr4_arm.hpp"
+#include "sim/simulated_cell.hpp"
 #include "swept_coverage.hpp"
 
 namespace wiper::tools {
 namespace {
 
-constexpr std::size_t kKernels = kMaxLearnKernels;
-constexpr std::size_t kCopies = 256;
-constexpr std::size_t kVia = 4096;
-using Controller = WipingController<double, kKernels, kCopies, kVia>;
-using Cell = hal::mock::SimulatedCell<Controller>;
-using Arm = hal::mock::SimulatedArm;
+// The board's control loop at the host's capacities, in double.
+using Loop = ControlLoop<double, kMaxKernels, kMaxCopies, kMaxVia>;
+using Controller = Loop::Controller;
+using Cell = sim::SimulatedCell<Loop>;
+using LwrCell = Lwr4Cell<double>;
+using Arm = sim::SimulatedArm;
 using Vector = Arm::Vector;
 using V3 = Eigen::Vector3d;
 using Models = Controller::Executor::Generator::Models;
-using Model = KernelModel<double, kKernels>;
+using Model = KernelModel<double, kMaxKernels>;
 
 constexpr double kDt = 0.001;
-// Where the table's working centre sits in front of the arm by default: the middle of the
-// LWR4's comfortable band with the tool pointing down (elbow far from its limit, arm far from
-// stretched).
-const V3 kWorkingCentre(0.58, 0.0, 0.25);
-constexpr double kHoverM = 0.05;  // the start posture: over the table by this much
 
 void check(Status status, const std::string& what) {
   if (status != Status::ok) {
@@ -87,8 +83,8 @@ Push parse_push(const std::string& text) {
 }
 
 Model model_of(const nlohmann::json& kernels, const std::string& what) {
-  if (!kernels.is_array() || kernels.empty() || kernels.size() > kKernels) {
-    throw InputError(what + ": 1 to " + std::to_string(kKernels) + " kernels expected");
+  if (!kernels.is_array() || kernels.empty() || kernels.size() > kMaxKernels) {
+    throw InputError(what + ": 1 to " + std::to_string(kMaxKernels) + " kernels expected");
   }
   std::vector<GaussKernel<double>> list;
   for (const nlohmann::json& k : kernels) {
@@ -148,8 +144,8 @@ LoadedPlan load_plan(const std::string& path) {
   plan.region = json["region"];
   plan.cell_m = json["raster"].value("cell_m", 0.0);
   plan.tool_radius_m = json.value("tool_radius_m", 0.0);
-  if (json["placements"].empty() || json["placements"].size() > kCopies) {
-    throw InputError("'" + path + "': 1 to " + std::to_string(kCopies) + " placements expected");
+  if (json["placements"].empty() || json["placements"].size() > kMaxCopies) {
+    throw InputError("'" + path + "': 1 to " + std::to_string(kMaxCopies) + " placements expected");
   }
   for (const nlohmann::json& p : json["placements"]) {
     ExecutionCopy<double> copy;
@@ -160,8 +156,8 @@ LoadedPlan load_plan(const std::string& path) {
     for (const Point2<float>& v : points_from_json(p.at("via"), "via")) {
       plan.via.push_back(v.cast<double>());
     }
-    if (plan.via.size() > kVia) {
-      throw InputError("'" + path + "': more than " + std::to_string(kVia) + " waypoints");
+    if (plan.via.size() > kMaxVia) {
+      throw InputError("'" + path + "': more than " + std::to_string(kMaxVia) + " waypoints");
     }
     copy.via_count = static_cast<std::uint16_t>(plan.via.size() - copy.first_via);
     plan.copies.push_back(copy);
@@ -189,13 +185,14 @@ LoadedPlan load_plan(const std::string& path) {
   return plan;
 }
 
-// The table frame's origin that puts plane point `centre` at the working centre (u = base −y,
-// v = base x, see make_setup).
+// The table frame's origin that puts plane point `centre` at the cell's default table origin,
+// the middle of the LWR4's comfortable band with the tool down (u = base −y, v = base x).
 V3 origin_for(const Eigen::Vector2d& centre) {
-  return kWorkingCentre - V3(0.0, -1.0, 0.0) * centre.x() - V3::UnitX() * centre.y();
+  return LwrCell::default_table_origin() - V3(0.0, -1.0, 0.0) * centre.x() -
+         V3::UnitX() * centre.y();
 }
 
-// The arm, its table and where the tool starts: over plane point `over`, pointing down.
+// The cell's arm, its table and where the tool starts: over plane point `over`, pointing down.
 struct Setup {
   Arm::Dynamics dynamics;
   TableFrame<double> table;
@@ -204,30 +201,23 @@ struct Setup {
 
 Setup make_setup(const V3& table_origin, const Eigen::Vector2d& over,
                  const std::vector<Eigen::Vector2d>& must_reach) {
-  Result<Arm::Dynamics> dynamics = Arm::Dynamics::create(arm_models::kuka_lwr4<double>(),
-                                                         arm_models::kuka_lwr4_inertia<double>());
+  const Result<Arm::Dynamics> dynamics = LwrCell::dynamics();
   check(dynamics.status(), "the arm model");
-  check(dynamics->set_rotor_inertia(arm_models::drive_rotor_inertia<double>()), "the drives");
-  // The plane's x axis runs across in front of the arm (base −y), its y axis away from it
-  // (base x): the LWR4's reach with the tool down is a band about 0.35 m deep and wider across.
-  const Result<TableFrame<double>> table =
-      TableFrame<double>::create(table_origin, V3::UnitZ(), V3(0.0, -1.0, 0.0));
+  const Result<TableFrame<double>> table = LwrCell::table_at(table_origin);
   check(table.status(), "the table frame");
-  InverseKinematics<double, 7> ik;
-  ik.tool_length_m = ImpedanceParameters<double>{}.tool_length_m;
-  const Vector seed = wiper::arm_models::kuka_lwr4_tool_down<double>();
-  Vector start;
-  const Eigen::Matrix3d seed_rotation = dynamics->chain().forward(seed).topLeftCorner<3, 3>();
-  const Status solved = ik.solve(dynamics->chain(), table->to_world(over.x(), over.y(), kHoverM),
-                                 table->tool_rotation_near(seed_rotation), seed, start);
-  if (solved != Status::ok) {
+  const Result<Vector> start =
+      LwrCell::tool_down(*dynamics, *table, over.x(), over.y(), LwrCell::kStartHeightM);
+  if (!start.ok()) {
     throw InputError("the table is beyond the arm's reach (give --table-origin)");
   }
   // Every point that must be wiped must be reachable with the tool down on the table.
+  const InverseKinematics<double, 7> ik = LwrCell::inverse_kinematics();
+  const Eigen::Matrix3d seed_rotation =
+      dynamics->chain().forward(arm_models::kuka_lwr4_tool_down<double>()).topLeftCorner<3, 3>();
   for (const Eigen::Vector2d& p : must_reach) {
     Vector q;
     if (ik.solve(dynamics->chain(), table->to_world(p.x(), p.y()),
-                 table->tool_rotation_near(seed_rotation), start, q) != Status::ok) {
+                 table->tool_rotation_near(seed_rotation), *start, q) != Status::ok) {
       char where[96];
       std::snprintf(where, sizeof where, "(%.3f, %.3f)", p.x(), p.y());
       throw InputError(std::string("the table point ") + where +
@@ -235,25 +225,40 @@ Setup make_setup(const V3& table_origin, const Eigen::Vector2d& over,
                        "deep in front of the arm; give --table-origin or a smaller region)");
     }
   }
-  return {dynamics.value(), table.value(), start};
+  return {dynamics.value(), table.value(), start.value()};
 }
 
 std::unique_ptr<Cell> make_cell(const Setup& setup, double force_n) {
-  const Result<Arm> arm =
-      Arm::create(setup.dynamics, setup.table.origin(), setup.table.normal(), {}, setup.start);
+  const Result<Arm> arm = sim::simulated_lwr4(setup.table, &setup.start);
   check(arm.status(), "the simulated arm");
   auto cell = std::make_unique<Cell>(arm.value());
   ImpedanceParameters<double> parameters;
   parameters.execute.normal_force_n = force_n;
-  check(cell->controller().configure(setup.dynamics, setup.table, parameters), "the controller");
+  check(cell->configure(setup.dynamics, setup.table, parameters), "the controller");
   check(cell->power_up(), "the bus did not come up");
   return cell;
 }
 
-Controller::Tick tick(Cell& cell, const V3& hand_force = V3::Zero()) {
-  const Result<Controller::Tick> t = cell.tick(hand_force);
-  check(t.status(), "the control law refused a state");
-  return t.value();
+// One tick of the board's loop; the law must run (the link stays ACTIVE on the bench).
+const Controller::Tick& tick(Cell& cell, const V3& hand_force = V3::Zero(),
+                             LoopRequest request = LoopRequest::none,
+                             const Loop::Execution* execution = nullptr,
+                             const std::string& refused = "the control loop refused a request") {
+  const Loop::Tick& t = cell.tick(hand_force, request, execution);
+  check(t.request, refused);
+  if (!t.law_ran) {
+    throw InputError(t.law_failed ? "the control law refused a state (the loop faulted)"
+                                  : "the bus left ACTIVE");
+  }
+  return t.law;
+}
+
+// Lets the arm settle in HOLD after the brakes open: `ticks` of the law, the first of which
+// was power_up()'s last.
+void settle(Cell& cell, int ticks) {
+  for (int k = 1; k < ticks; ++k) {
+    tick(cell);
+  }
 }
 
 void progress(bool terminal, double t, const std::string& what) {
@@ -266,80 +271,59 @@ int run_teach(const CommandLine& options, bool terminal) {
   const std::string demo = options.required_text("teach");
   const std::string out_primitive = options.required_text("out-primitive");
   const auto kernels =
-      static_cast<std::size_t>(options.integer("kernels", 25, 1, static_cast<long>(kKernels)));
+      static_cast<std::size_t>(options.integer("kernels", 25, 1, static_cast<long>(kMaxKernels)));
   const CsvTable table(demo);
-  const std::vector<double>& t = table.column("t");
-  const std::vector<double>& x = table.column("x");
-  const std::vector<double>& y = table.column("y");
-  if (t.size() < 2) {
-    throw InputError("'" + demo + "': fewer than 2 samples");
-  }
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    if (!std::isfinite(t[i]) || !std::isfinite(x[i]) || !std::isfinite(y[i])) {
-      throw InputError("'" + demo + "': a NaN or infinite value");
-    }
-    if (i > 0 && !(t[i] > t[i - 1])) {
+  const Result<sim::Demonstration> demonstration =
+      sim::Demonstration::create(table.column("t"), table.column("x"), table.column("y"));
+  switch (demonstration.status()) {
+    case Status::ok:
+      break;
+    case Status::too_few_samples:
+      throw InputError("'" + demo + "': fewer than 2 samples");
+    case Status::non_increasing_time:
       throw InputError("'" + demo + "': time stamps do not strictly increase");
-    }
+    case Status::non_finite_input:
+      throw InputError("'" + demo + "': a NaN or infinite value");
+    default:
+      throw InputError("'" + demo + "': not a demonstration (" +
+                       std::string(to_string(demonstration.status())) + ")");
   }
-  // The demonstration's middle goes to the working centre; the recording is shifted back, so
-  // the primitive is in the demonstration's coordinates, as `wipe learn` writes it.
-  Eigen::Vector2d low(x[0], y[0]);
+  // The demonstration's middle goes to the cell's table origin; the recording is shifted back,
+  // so the primitive is in the demonstration's coordinates, as `wipe learn` writes it.
+  const Eigen::Vector2d centre = demonstration->centre();
+  Eigen::Vector2d low = demonstration->path_m.front();
   Eigen::Vector2d high = low;
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    low = low.cwiseMin(Eigen::Vector2d(x[i], y[i]));
-    high = high.cwiseMax(Eigen::Vector2d(x[i], y[i]));
+  for (const Eigen::Vector2d& p : demonstration->path_m) {
+    low = low.cwiseMin(p);
+    high = high.cwiseMax(p);
   }
-  const Eigen::Vector2d centre = 0.5 * (low + high);
   const V3 origin = options.has("table-origin")
                         ? parse_vector3(*options.text("table-origin"), "table-origin")
                         : origin_for(centre);
   const Setup setup =
       make_setup(origin, centre, {low, high, {low.x(), high.y()}, {high.x(), low.y()}});
   auto cell = make_cell(setup, 0.0);
-  for (int k = 0; k < 500; ++k) {
-    tick(*cell);  // settle in HOLD after the brakes open
-  }
-  check(cell->controller().teach(), "TEACH");
-
-  // The person's hand: 1 s from where the tool hovers to the demonstration's start, 2 cm over
-  // the table, then along the demonstration (linear between its samples).
-  constexpr double kApproach = 1.0;
-  constexpr double kHandHeight = 0.02;
-  const hal::mock::GuidingHand hand;
-  const V3 hover = cell->arm().tool_position();
-  auto demo_at = [&](double time) {
-    const auto it = std::upper_bound(t.begin(), t.end(), t[0] + time);
-    const std::size_t i = std::min<std::size_t>(
-        t.size() - 1, static_cast<std::size_t>(std::max<std::ptrdiff_t>(1, it - t.begin())));
-    const double a = std::clamp((t[0] + time - t[i - 1]) / (t[i] - t[i - 1]), 0.0, 1.0);
-    return Eigen::Vector2d(x[i - 1] + a * (x[i] - x[i - 1]), y[i - 1] + a * (y[i] - y[i - 1]));
-  };
-  auto hand_at = [&](double time) {
-    const Eigen::Vector2d p = demo_at(std::max(0.0, time - kApproach)) - centre;
-    const V3 on_path = setup.table.to_world(p.x(), p.y(), kHandHeight);
-    const double blend = std::clamp(time / kApproach, 0.0, 1.0);
-    return V3((1.0 - blend) * hover + blend * on_path);
-  };
-  const double duration = t.back() - t.front();
+  settle(*cell, 500);
+  // The person guides the tool from where it hovers through the demonstration; TEACH starts
+  // with the first tick.
+  sim::BenchPerson person(setup.table, kDt);
+  const double duration = person.guide(*demonstration, 0.0, cell->arm().tool_position());
   std::vector<double> rt;
   std::vector<double> rx;
   std::vector<double> ry;
   double error_sum = 0.0;
-  const auto steps = static_cast<long>(std::llround((kApproach + duration) / kDt));
+  const auto steps = static_cast<long>(std::llround(duration / kDt));
+  constexpr double kApproach = sim::BenchPerson::kApproachS;
   for (long k = 0; k <= steps; ++k) {
     const double time = static_cast<double>(k) * kDt;
-    const V3 target = hand_at(time);
-    const V3 target_velocity = (hand_at(time + kDt) - target) / kDt;
-    const Controller::Tick s =
-        tick(*cell, hand.force(target, target_velocity, cell->arm().tool_position(),
-                               cell->arm().tool_velocity()));
+    const Controller::Tick& s = tick(*cell, person.force(time, cell->arm()),
+                                     k == 0 ? LoopRequest::teach : LoopRequest::none);
     if (time >= kApproach) {
       // The board records what it measures: the tool point in the plane.
       rt.push_back(time - kApproach);
       rx.push_back(s.tool_plane.x() + centre.x());
       ry.push_back(s.tool_plane.y() + centre.y());
-      const Eigen::Vector2d wanted = demo_at(time - kApproach);
+      const Eigen::Vector2d wanted = demonstration->at(time - kApproach);
       error_sum += (Eigen::Vector2d(rx.back(), ry.back()) - wanted).squaredNorm();
     }
     progress(terminal, time, "teaching");
@@ -372,22 +356,21 @@ int run_plan(const CommandLine& options, bool terminal) {
                         : origin_for(plan.centre);
   const Setup setup = make_setup(origin, plan.centre, plan.outline);
   auto cell = make_cell(setup, force_n);
-  for (int k = 0; k < 1000; ++k) {
-    tick(*cell);  // settle in HOLD after the brakes open
-  }
-  TrajectoryGeneratorParameters<double> generator;
+  settle(*cell, 1000);
+  Loop::Execution execution;
+  execution.models = &primitive.models;
   double scale_max = 0.0;
   for (const auto& c : plan.copies) {
     scale_max = std::fmax(scale_max, c.scale);
   }
   const double period_s = Controller::Executor::period_within_speed_limit(
-      primitive.models, primitive.period_s, scale_max, generator.filter.max_speed);
-  generator.oscillator.step = kDt / period_s;
-  generator.oscillator.braking_gain =
-      options.number("braking-gain", generator.oscillator.braking_gain, 0.0, 1000.0);
-  check(cell->controller().execute(primitive.models, generator, plan.copies, plan.via,
-                                   primitive.anchor),
-        "'" + plan_path + "' cannot be executed");
+      primitive.models, primitive.period_s, scale_max, execution.generator.filter.max_speed);
+  execution.generator.oscillator.step = kDt / period_s;
+  execution.generator.oscillator.braking_gain =
+      options.number("braking-gain", execution.generator.oscillator.braking_gain, 0.0, 1000.0);
+  execution.copies = plan.copies;
+  execution.via = plan.via;
+  execution.anchor = primitive.anchor;
 
   // Generous: three periods per copy (braking, the filter's crossings) and a metre of transit
   // per copy at the transit speed.
@@ -400,8 +383,7 @@ int run_plan(const CommandLine& options, bool terminal) {
     log << "t,x_des,y_des,x_meas,y_meas,phase,brake,placement,force_n,state,height_m,"
            "force_cmd_n,limits,q1,q2,q3,q4,q5,q6,q7\n";
   }
-  const hal::mock::GuidingHand hand{20000.0, 400.0, 600.0};
-  V3 push_target = V3::Zero();
+  sim::BenchPerson person(setup.table, kDt);
   double phase_total = 0.0;  // periods: completed wraps + φ
   double phase_at_t0 = 0.0;
   double phase_at_t1 = 0.0;
@@ -413,19 +395,15 @@ int run_plan(const CommandLine& options, bool terminal) {
   std::vector<Eigen::Vector2d> stroke_points;
   double time = 0.0;
   double done_at = -1.0;
+  LoopRequest request = LoopRequest::execute;  // with the first tick
   while (time < time_limit) {
-    V3 hand_force = V3::Zero();
-    const bool pushing = push.given && time >= push.t0 && time < push.t1;
     if (push.given && time >= push.t0 && time - kDt < push.t0) {
-      push_target =
-          cell->arm().tool_position() + setup.table.u() * push.dx + setup.table.v() * push.dy;
+      person.push(Eigen::Vector2d(push.dx, push.dy), push.t1, cell->arm().tool_position());
       phase_at_t0 = phase_total;
     }
-    if (pushing) {
-      hand_force = hand.force_in_plane(push_target, cell->arm().tool_position(),
-                                       cell->arm().tool_velocity(), setup.table.normal());
-    }
-    const Controller::Tick s = tick(*cell, hand_force);
+    const Controller::Tick& s = tick(*cell, person.force(time, cell->arm()), request, &execution,
+                                     "'" + plan_path + "' cannot be executed");
+    request = LoopRequest::none;
     if (s.wrapped) {
       ++wraps;
     }
@@ -442,8 +420,7 @@ int run_plan(const CommandLine& options, bool terminal) {
       swept.add_stroke(stroke_points, plan.tool_radius_m);
       stroke_points.clear();
     }
-    const bool disturbed = push.given && time >= push.t0 && time < push.t1 + 1.0;
-    if (stroke && contact > 0.0 && !disturbed) {
+    if (stroke && contact > 0.0 && !person.disturbing()) {
       force_sum += contact;
       force_error_sq += (contact - force_n) * (contact - force_n);
       ++force_samples;
@@ -482,7 +459,7 @@ int run_plan(const CommandLine& options, bool terminal) {
   if (logging) {
     write_atomically(*options.text("out"), log.str());
   }
-  const auto& counters = cell->loop().bus().counters();
+  const auto& counters = cell->bench().link().bus().counters();
   nlohmann::json summary = {
       {"swept_coverage", swept.coverage()},
       {"force_mean_n", force_samples > 0 ? force_sum / static_cast<double>(force_samples) : 0.0},
@@ -500,7 +477,7 @@ int run_plan(const CommandLine& options, bool terminal) {
       {"tracking_error_max_m", worst_tracking},
       {"bus_crc_errors", counters.crc},
       {"bus_lost", counters.lost},
-      {"link_state", static_cast<int>(cell->loop().link().state())},
+      {"link_state", static_cast<int>(cell->bench().link().state())},
       {"wipeable_samples", swept.wipeable_samples()}};
   if (logging) {
     summary["out"] = *options.text("out");

@@ -44,6 +44,14 @@ const char* to_string(Status status) {
       return "no_record";
     case Status::incompatible_version:
       return "incompatible_version";
+    case Status::malformed_input:
+      return "malformed_input";
+    case Status::bad_encoding:
+      return "bad_encoding";
+    case Status::corrupt_record:
+      return "corrupt_record";
+    case Status::not_erased:
+      return "not_erased";
   }
   return "unknown_status";
 }

@@ -22,9 +22,10 @@ class FlashStorage {
   /// out_of_range beyond the end; no_record where the part cannot return the bytes (an ECC
   /// word torn by a power cut on the STM32H7): a record there is treated as absent.
   Status read(std::size_t offset, std::span<std::byte> out) const { return do_read(offset, out); }
-  /// out_of_range beyond the end; degenerate_input if a byte would need a cleared bit set
-  /// (not erased first); timeout if the write did not complete (power lost: the bytes up to
-  /// the cut are programmed).
+  /// out_of_range beyond the end; not_erased if a byte would need a cleared bit set (not
+  /// erased first) or a program unit was programmed since its erase; degenerate_input for an
+  /// offset off the program unit (parts with units); timeout if the write did not complete (power
+  /// lost: the bytes up to the cut are programmed).
   Status program(std::size_t offset, std::span<const std::byte> bytes) {
     return do_program(offset, bytes);
   }

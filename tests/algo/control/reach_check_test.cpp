@@ -5,6 +5,7 @@
 
 #include "algo/control/arm_models.hpp"
 #include "algo/control/impedance_parameters.hpp"
+#include "algo/control/lwr4_cell.hpp"
 #include "unit_test.hpp"
 
 namespace {
@@ -15,13 +16,10 @@ using Check = wiper::ReachCheck<Scalar, 7>;
 template <typename Scalar>
 using Point = wiper::Point2<Scalar>;
 
-// The firmware's default table: 0.58 m in front of the LWR4, 0.25 m up, plane x along base −y.
+// The cell's default table: 0.58 m in front of the LWR4, 0.25 m up, plane x along base −y.
 template <typename Scalar>
 wiper::TableFrame<Scalar> table() {
-  using V = Eigen::Matrix<Scalar, 3, 1>;
-  return wiper::TableFrame<Scalar>::create(V(Scalar(0.58), Scalar(0), Scalar(0.25)), V::UnitZ(),
-                                           V(Scalar(0), Scalar(-1), Scalar(0)))
-      .value();
+  return wiper::Lwr4Cell<Scalar>::default_table();
 }
 
 template <typename Scalar>

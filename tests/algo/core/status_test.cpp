@@ -33,6 +33,10 @@ constexpr NamedStatus kAllStatuses[] = {
     {wiper::Status::keep_out_contact, "keep_out_contact"},
     {wiper::Status::no_record, "no_record"},
     {wiper::Status::incompatible_version, "incompatible_version"},
+    {wiper::Status::malformed_input, "malformed_input"},
+    {wiper::Status::bad_encoding, "bad_encoding"},
+    {wiper::Status::corrupt_record, "corrupt_record"},
+    {wiper::Status::not_erased, "not_erased"},
 };
 
 wiper::Status fails_with(wiper::Status status) {

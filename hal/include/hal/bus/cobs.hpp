@@ -18,7 +18,7 @@ constexpr std::size_t cobs_max_encoded_size(std::size_t size) {
 std::size_t cobs_encode(std::span<const std::byte> input, std::span<std::byte> output);
 
 /// Decodes one encoded frame (without its delimiter) into `output`; `size` gets the decoded
-/// size. degenerate_input for a zero byte or a code running past the end, over_capacity when
+/// size. bad_encoding for a zero byte or a code running past the end, over_capacity when
 /// `output` is too small; `size` is 0 then.
 Status cobs_decode(std::span<const std::byte> input, std::span<std::byte> output,
                    std::size_t& size);

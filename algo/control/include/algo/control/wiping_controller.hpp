@@ -19,11 +19,11 @@ template <typename Scalar>
 struct WipingTick {
   Eigen::Matrix<Scalar, 7, 1> torque;      ///< to command
   Eigen::Matrix<Scalar, 3, 1> tool_plane;  ///< measured tool point: table x, y, height
-  Point2<Scalar> desired;                  ///< the set-point in the plane (EXECUTE)
+  Point2<Scalar> desired;                  ///< the set-point in the plane (EXECUTE; the last after)
   Scalar phase;                            ///< of the current copy (EXECUTE)
   Scalar braking;                          ///< Eq. (4)'s factor (EXECUTE)
-  std::uint16_t placement;                 ///< copy being wiped or approached (EXECUTE)
-  ExecutionState execution;                ///< done when not executing
+  std::uint16_t placement;   ///< copy being wiped or approached (EXECUTE; the last after)
+  ExecutionState execution;  ///< done when not executing
   ImpedanceMode mode;
   bool wrapped;
   ImpedanceOutput<Scalar, 7> impedance;
@@ -153,6 +153,9 @@ class WipingController {
     out.tool_plane = plane;
     out.execution = ExecutionState::done;
     out.braking = Scalar(1);
+    // Not executing (HOLD after a plan, TEACH): the last plan's set-point and copy stand.
+    out.desired = executor_.set_point();
+    out.placement = static_cast<std::uint16_t>(executor_.placement());
     if (executing_) {
       const Vector3 velocity = jacobian.template topRows<3>() * qd;
       Result<ExecutionStep<Scalar>> s =

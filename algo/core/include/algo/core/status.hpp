@@ -29,6 +29,11 @@ enum class [[nodiscard]] Status : std::uint8_t{
     keep_out_contact,      ///< a copy or a transition would touch a keep-out
     no_record,             ///< storage holds no valid record of the kind asked for
     incompatible_version,  ///< a stored record written in another format version
+    malformed_input,       ///< text that does not parse: not a number, a point, a known word
+    bad_encoding,          ///< bytes whose framing is broken (COBS: a zero, a code past the end)
+    corrupt_record,        ///< a stored payload whose lengths and counts disagree
+    not_erased,            ///< flash that would need a cleared bit set, or a unit programmed
+                           ///< twice between erases
 };
 
 /// A stable, human-readable name (the enumerator's name), for logs and the console.

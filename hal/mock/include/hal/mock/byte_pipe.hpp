@@ -5,7 +5,7 @@
 
 #include "hal/byte_transport.hpp"
 
-namespace wiper::hal {
+namespace wiper::hal::mock {
 
 /// An in-memory pair of byte transports (a null-modem cable): what one end writes the other
 /// reads, up to Capacity bytes in flight per direction (a full side takes fewer bytes).
@@ -54,4 +54,4 @@ class BytePipe {
   End second_{b_to_a_, a_to_b_};
 };
 
-}  // namespace wiper::hal
+}  // namespace wiper::hal::mock

@@ -7,20 +7,20 @@
 #include "hal/bus/frame.hpp"
 #include "hal/bus/frame_transport.hpp"
 
-namespace wiper::hal::bus {
+namespace wiper::hal::mock {
 
 /// An in-memory pair of frame transports: what one end sends, the other receives, in order,
 /// up to Depth frames in flight per direction (more are lost, as on a full bus).
 template <std::size_t Depth = 8>
 class FramePipe {
   struct Queue {
-    std::array<std::array<std::byte, kMaxFrameBytes>, Depth> frames{};
+    std::array<std::array<std::byte, bus::kMaxFrameBytes>, Depth> frames{};
     std::array<std::size_t, Depth> sizes{};
     std::size_t head = 0;
     std::size_t count = 0;
 
     bool push(std::span<const std::byte> frame) {
-      if (count == Depth || frame.size() > kMaxFrameBytes) {
+      if (count == Depth || frame.size() > bus::kMaxFrameBytes) {
         return false;
       }
       const std::size_t at = (head + count) % Depth;
@@ -44,7 +44,7 @@ class FramePipe {
     }
   };
 
-  class End final : public FrameTransport {
+  class End final : public bus::FrameTransport {
    public:
     End(Queue& out, Queue& in) : out_(out), in_(in) {}
 
@@ -56,8 +56,8 @@ class FramePipe {
   };
 
  public:
-  FrameTransport& first() { return first_; }
-  FrameTransport& second() { return second_; }
+  bus::FrameTransport& first() { return first_; }
+  bus::FrameTransport& second() { return second_; }
 
  private:
   Queue a_to_b_;
@@ -66,4 +66,4 @@ class FramePipe {
   End second_{b_to_a_, a_to_b_};
 };
 
-}  // namespace wiper::hal::bus
+}  // namespace wiper::hal::mock

@@ -14,7 +14,8 @@ namespace wiper::hal::mock {
 /// the one after, which then half-happens — a program leaves its first bytes, an erase leaves
 /// its sector garbage (0x00) — and every later write fails with timeout until restore().
 /// With ProgramUnit > 1 it also keeps the STM32H7's rules: programs start on a unit and each
-/// unit is programmed once between erases (degenerate_input otherwise).
+/// unit is programmed once between erases (degenerate_input for a program off a unit, not_erased
+/// for a unit programmed twice).
 template <std::size_t Sectors, std::size_t SectorBytes, std::size_t ProgramUnit = 1>
 class RamFlash final : public FlashStorage {
   static_assert(SectorBytes % ProgramUnit == 0, "sectors hold whole program units");
@@ -69,12 +70,12 @@ class RamFlash final : public FlashStorage {
     }
     for (std::size_t k = 0; k < in.size(); ++k) {
       if ((in[k] & ~bytes_[offset + k]) != std::byte{0}) {
-        return Status::degenerate_input;  // would set a cleared bit: not erased
+        return Status::not_erased;  // would set a cleared bit
       }
     }
     for (std::size_t unit = offset / ProgramUnit; unit * ProgramUnit < offset + in.size(); ++unit) {
       if (programmed_[unit]) {
-        return Status::degenerate_input;  // a unit is programmed once between erases
+        return Status::not_erased;  // a unit is programmed once between erases
       }
     }
     for (std::size_t k = 0; k < in.size(); ++k) {

@@ -3,7 +3,7 @@
 #include <Eigen/Core>
 #include <cmath>
 
-namespace wiper::hal::mock {
+namespace wiper::sim {
 
 /// A person's hand on the tool: a spring-damper from the tool point to where the hand is, plus
 /// the push a person gives ahead of time to accelerate what they feel they are moving (their
@@ -39,4 +39,4 @@ struct GuidingHand {
   }
 };
 
-}  // namespace wiper::hal::mock
+}  // namespace wiper::sim

@@ -9,14 +9,14 @@
 #include "algo/core/result.hpp"
 #include "hal/mock/joint_plant.hpp"
 
-namespace wiper::hal::mock {
+namespace wiper::sim {
 
 /// How the simulated arm and its world behave. Values are plausible for an LWR with a sponge;
 /// the model's simplifications are listed on SimulatedArm.
 struct SimulatedArmParameters {
   double tool_length_m = 0.05;  ///< the tool point on the flange's z axis (touches the table)
-  std::array<double, bus::kJoints> viscous_friction_nm_s{0.5, 0.5, 0.3, 0.3, 0.2, 0.2, 0.1};
-  std::array<double, bus::kJoints> coulomb_friction_nm{0.3, 0.3, 0.2, 0.2, 0.1, 0.1, 0.05};
+  std::array<double, hal::bus::kJoints> viscous_friction_nm_s{0.5, 0.5, 0.3, 0.3, 0.2, 0.2, 0.1};
+  std::array<double, hal::bus::kJoints> coulomb_friction_nm{0.3, 0.3, 0.2, 0.2, 0.1, 0.1, 0.05};
   double coulomb_velocity_rad_s = 0.05;  ///< Coulomb friction is smoothed below this speed
   double table_stiffness_n_m = 20000.0;  ///< the sponge pressed into the table, along n
   double table_damping_n_s_m = 200.0;
@@ -37,7 +37,7 @@ struct SimulatedArmParameters {
 /// point (spring-damper along n, no adhesion, smoothed Coulomb friction in the plane); the
 /// inertia table is the arm model's (for the LWR4 an estimate, see arm_models.hpp) with the
 /// drives' rotor inertia the dynamics were given (ArmDynamics::set_rotor_inertia).
-class SimulatedArm final : public JointPlant {
+class SimulatedArm final : public hal::mock::JointPlant {
  public:
   using Vector = Eigen::Matrix<double, 7, 1>;
   using Vector3 = Eigen::Vector3d;
@@ -192,4 +192,4 @@ class SimulatedArm final : public JointPlant {
   Joints qd_float_{};
 };
 
-}  // namespace wiper::hal::mock
+}  // namespace wiper::sim

@@ -1,58 +1,65 @@
-// The simulated arm (rigid-body LWR4 with a table) and the board's control law closed through
+// The simulated arm (rigid-body LWR4 with a table) and the board's control loop closed through
 // the bus: teaching by hand, pressing with a constant force, contact lost. Host only (double).
-#include "hal/mock/simulated_arm.hpp"
+#include "sim/simulated_arm.hpp"
 
 #include <array>
 #include <cmath>
 
-#include "algo/control/arm_models.hpp"
-#include "algo/control/inverse_kinematics.hpp"
-#include "algo/control/wiping_controller.hpp"
-#include "hal/mock/guiding_hand.hpp"
-#include "hal/mock/simulated_cell.hpp"
-#include "lwr4_setup.hpp"
+#include "algo/control/control_loop.hpp"
+#include "algo/control/lwr4_cell.hpp"
+#include "sim/guiding_hand.hpp"
+#include "sim/lwr4_arm.hpp"
+#include "sim/simulated_cell.hpp"
 #include "stroke_models.hpp"
 #include "unit_test.hpp"
 
 namespace {
 
 using wiper::Status;
-using Arm = wiper::hal::mock::SimulatedArm;
+using Arm = wiper::sim::SimulatedArm;
 using V3 = Eigen::Vector3d;
 using Vector = Arm::Vector;
 constexpr std::size_t kKernels = 16;
-using Controller = wiper::WipingController<double, kKernels, 8, 8>;
+using Loop = wiper::ControlLoop<double, kKernels, 8, 8>;
+using Controller = Loop::Controller;
 constexpr double kPi = 3.14159265358979323846;
 
 Arm::Dynamics lwr4() {
-  return wiper::test::lwr4_dynamics();
+  return wiper::Lwr4Cell<double>::dynamics().value();
 }
 
-const V3 kTableOrigin(0.58, 0.0, 0.25);  // the middle of the LWR4's band with the tool down
-
+// The cell's default table: the middle of the LWR4's band with the tool down.
 wiper::TableFrame<double> table() {
-  return wiper::TableFrame<double>::create(kTableOrigin, V3::UnitZ(), V3::UnitX()).value();
+  return wiper::Lwr4Cell<double>::default_table();
 }
 
 // The tool pointing down 5 cm over the table frame's origin (elbow up).
 Vector start_posture() {
-  return wiper::test::tool_down_posture(table(), 0.0, 0.0, 0.05);
+  return wiper::Lwr4Cell<double>::start_posture(lwr4(), table()).value();
 }
 
-using wiper::hal::mock::joint_array;
+std::array<float, 7> joint_array(const Vector& v) {
+  std::array<float, 7> a{};
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    a[i] = static_cast<float>(v(static_cast<Eigen::Index>(i)));
+  }
+  return a;
+}
 
-// The arm, the bus and the board's control law, ticking together.
-struct Cell : wiper::hal::mock::SimulatedCell<Controller> {
-  Cell()
-      : SimulatedCell(Arm::create(lwr4(), kTableOrigin, V3::UnitZ(), {}, start_posture()).value()) {
-    CHECK_EQUAL(Status::ok, controller().configure(lwr4(), table(), {}));
+// The arm, the bus and the board's control loop, ticking together.
+struct Cell : wiper::sim::SimulatedCell<Loop> {
+  Cell() : SimulatedCell(wiper::sim::simulated_lwr4(table()).value()) {
+    CHECK_EQUAL(Status::ok, configure(lwr4(), table(), {}));
     CHECK_EQUAL(Status::ok, power_up());
   }
 
-  Controller::Tick step(const V3& hand = V3::Zero()) {
-    const auto t = tick(hand);
-    CHECK_EQUAL(Status::ok, t.status());
-    return t.value();
+  const Controller::Tick& step(const V3& hand = V3::Zero(),
+                               wiper::LoopRequest request = wiper::LoopRequest::none,
+                               const Execution* execution = nullptr) {
+    const Tick& t = tick(hand, request, execution);
+    CHECK_EQUAL(Status::ok, t.request);
+    CHECK(t.law_ran);
+    return t.law;
   }
 };
 
@@ -61,7 +68,7 @@ struct Cell : wiper::hal::mock::SimulatedCell<Controller> {
 TEST_GROUP(SimulatedArm){};
 
 TEST(SimulatedArm, GravityTorqueHoldsTheArmStillAndNoTorqueLetsItFall) {
-  Arm held = Arm::create(lwr4(), kTableOrigin, V3::UnitZ(), {}, start_posture()).value();
+  Arm held = wiper::sim::simulated_lwr4(table()).value();
   Arm falling = held;
   held.set_table_present(false);
   falling.set_table_present(false);
@@ -80,10 +87,10 @@ TEST(SimulatedArm, TeachModeFollowsTheHandThroughADemonstration) {
   for (int k = 0; k < 1500; ++k) {
     cell.step();  // settle in HOLD after the brakes open
   }
-  CHECK_EQUAL(Status::ok, cell.controller().teach());
+  cell.step(V3::Zero(), wiper::LoopRequest::teach);
   // The person: an ellipse 24 × 12 cm at 1.5 s a turn, 2 cm over the table, entered smoothly
   // from where the tool hovers.
-  wiper::hal::mock::GuidingHand hand;
+  wiper::sim::GuidingHand hand;
   hand.felt_mass_kg = 4.0;
   const V3 hover = cell.arm().tool_position();
   const V3 centre = table().to_world(0.0, 0.0, 0.02);
@@ -127,7 +134,8 @@ TEST(SimulatedArm, TeachModeFollowsTheHandThroughADemonstration) {
   CHECK_TEXT(worst < 0.006, "the hand's path is reproduced within a few millimetres");
   CHECK(sum / counted < 0.002);
   CHECK(lag < 0.02);  // and at most 2 cm behind the hand
-  CHECK_EQUAL(0u, cell.loop().bus().counters().crc + cell.loop().bus().counters().lost);
+  const auto& counters = cell.bench().link().bus().counters();
+  CHECK_EQUAL(0u, counters.crc + counters.lost);
 }
 
 TEST(SimulatedArm, ExecutePressesWithTheNormalForceWhileWipingAndGuardsALostContact) {
@@ -135,15 +143,21 @@ TEST(SimulatedArm, ExecutePressesWithTheNormalForceWhileWipingAndGuardsALostCont
   for (int k = 0; k < 1000; ++k) {
     cell.step();
   }
-  // Three copies of a stroke ~21 × 9 cm at 2.5 s a period, around the table frame's origin.
+  // Six copies of a stroke ~21 × 9 cm at 2.5 s a period, around the table frame's origin: the
+  // plan lasts past the table's removal below (when it is done, the loop holds).
   wiper::TrajectoryGeneratorParameters<double> generator;
   generator.oscillator.step = 0.001 / 2.5;
   const auto models = wiper::test::synthetic_stroke_models<double, kKernels>();
   const wiper::Point2<double> anchor(models[0].evaluate(0.0), models[1].evaluate(0.0));
   const wiper::Point2<double> centred = 0.5 * anchor;  // the half-size stroke around (0, 0)
-  const std::array<wiper::ExecutionCopy<double>, 3> copies{
-      {{centred, 0.0, 0.5, 0, 0}, {centred, 0.0, 0.5, 0, 0}, {centred, 0.0, 0.5, 0, 0}}};
-  CHECK_EQUAL(Status::ok, cell.controller().execute(models, generator, copies, {}, anchor));
+  std::array<wiper::ExecutionCopy<double>, 6> copies{};
+  copies.fill({centred, 0.0, 0.5, 0, 0});
+  Loop::Execution execution;
+  execution.models = &models;
+  execution.generator = generator;
+  execution.copies = copies;
+  execution.anchor = anchor;
+  cell.step(V3::Zero(), wiper::LoopRequest::execute, &execution);
   double force_sum = 0.0;
   double force_worst = 0.0;
   int samples = 0;
@@ -172,7 +186,7 @@ TEST(SimulatedArm, ExecutePressesWithTheNormalForceWhileWipingAndGuardsALostCont
     cell.step();
     fastest = std::fmax(fastest, -cell.arm().tool_velocity().z());
   }
-  const double guard = cell.controller().impedance().parameters().normal_speed_guard_m_s;
+  const double guard = cell.loop().controller().impedance().parameters().normal_speed_guard_m_s;
   CHECK_TEXT(fastest < guard, "the normal speed stays under the guard");
-  CHECK(cell.arm().tool_position().z() > kTableOrigin.z() - 0.05);
+  CHECK(cell.arm().tool_position().z() > table().origin().z() - 0.05);
 }

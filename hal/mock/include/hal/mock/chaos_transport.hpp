@@ -9,7 +9,7 @@
 #include "hal/bus/frame.hpp"
 #include "hal/bus/frame_transport.hpp"
 
-namespace wiper::hal::bus {
+namespace wiper::hal::mock {
 
 /// What the chaos decorator does to the frames it sends, each a chance in a thousand per frame
 /// (seeded: the same seed, the same faults).
@@ -39,18 +39,18 @@ struct ChaosCounters {
   std::uint32_t replayed = 0;
 };
 
-/// A FrameTransport decorator that damages what it sends (drop, burst loss, duplicate,
+/// A bus::FrameTransport decorator that damages what it sends (drop, burst loss, duplicate,
 /// reorder, delay, bit flips, truncation, replay of an old frame — from an earlier session if
 /// one was kept then) and passes what it receives through unchanged.
-class ChaosTransport final : public FrameTransport {
+class ChaosTransport final : public bus::FrameTransport {
  public:
-  ChaosTransport(FrameTransport& inner, const ChaosOptions& options)
+  ChaosTransport(bus::FrameTransport& inner, const ChaosOptions& options)
       : inner_(inner), options_(options), random_(Xorshift32::from_seed(options.seed)) {}
 
   /// Keeps a copy of `frame` to replay later (e.g. a frame of the current session, replayed
   /// after a reconnect as a stale-session attack).
   void keep_for_replay(std::span<const std::byte> frame) {
-    replay_size_ = frame.size() <= kMaxFrameBytes ? frame.size() : 0;
+    replay_size_ = frame.size() <= bus::kMaxFrameBytes ? frame.size() : 0;
     std::memcpy(replay_.data(), frame.data(), replay_size_);
   }
 
@@ -65,10 +65,10 @@ class ChaosTransport final : public FrameTransport {
   bool chance(std::uint16_t per_mille) { return per_mille > 0 && random_.below(1000) < per_mille; }
 
   bool do_send(std::span<const std::byte> frame) override {
-    if (frame.size() > kMaxFrameBytes) {
+    if (frame.size() > bus::kMaxFrameBytes) {
       return false;
     }
-    std::array<std::byte, kMaxFrameBytes> copy{};
+    std::array<std::byte, bus::kMaxFrameBytes> copy{};
     std::memcpy(copy.data(), frame.data(), frame.size());
     std::size_t size = frame.size();
     bool lost = false;
@@ -132,7 +132,7 @@ class ChaosTransport final : public FrameTransport {
     }
   }
 
-  bool hold_(const std::array<std::byte, kMaxFrameBytes>& frame, std::size_t size,
+  bool hold_(const std::array<std::byte, bus::kMaxFrameBytes>& frame, std::size_t size,
              std::uint16_t sends) {
     for (Held& h : held_) {
       if (h.remaining == 0) {
@@ -154,19 +154,19 @@ class ChaosTransport final : public FrameTransport {
   }
 
   struct Held {
-    std::array<std::byte, kMaxFrameBytes> frame{};
+    std::array<std::byte, bus::kMaxFrameBytes> frame{};
     std::size_t size = 0;
     std::uint16_t remaining = 0;
   };
 
-  FrameTransport& inner_;
+  bus::FrameTransport& inner_;
   ChaosOptions options_;
   Xorshift32 random_;
   std::uint16_t burst_left_ = 0;
   std::array<Held, kHeld> held_{};
-  std::array<std::byte, kMaxFrameBytes> replay_{};
+  std::array<std::byte, bus::kMaxFrameBytes> replay_{};
   std::size_t replay_size_ = 0;
   ChaosCounters counters_{};
 };
 
-}  // namespace wiper::hal::bus
+}  // namespace wiper::hal::mock

@@ -1,0 +1,241 @@
+// The bench's commands (docs/commands.md), served by Application::background(): each checks the
+// state and its arguments, answers `ok VERB …` or `error VERB CAUSE WHY` and hands work to the
+// tick (a request) or to the background (LEARN, PLAN). Nothing changes on an error.
+#include "application.hpp"
+
+namespace wiper::firmware {
+namespace {
+
+template <typename Polygon>
+Status parse_polygon(std::span<const std::string_view> words, Polygon& out) {
+  Polygon polygon;
+  for (const std::string_view word : words) {
+    Point2<float> p;
+    WIPER_TRY(parse_point(word, p));
+    WIPER_TRY(polygon.push_back(p));
+  }
+  if (polygon.size() < 3) {
+    return Status::too_few_vertices;
+  }
+  out = polygon;
+  return Status::ok;
+}
+
+}  // namespace
+
+hal::ConsoleStream Application::reply_error(std::string_view verb, Status status) {
+  hal::ConsoleStream out(*reply_port_);
+  out << "error " << verb << " " << wiper::to_string(status) << " ";
+  return out;
+}
+
+void Application::handle(const ConsoleCommand& command) {
+  const std::string_view verb = command.verb;
+  if (verb == "status") {
+    command_status();
+  } else if (verb == "teach") {
+    command_teach();
+  } else if (verb == "learn") {
+    command_learn(command);
+  } else if (verb == "table") {
+    command_table(command);
+  } else if (verb == "keepout") {
+    command_keep_out(command);
+  } else if (verb == "plan") {
+    command_plan(command);
+  } else if (verb == "wipe") {
+    command_wipe(command);
+  } else if (verb == "stop") {
+    command_stop();
+  } else if (verb == "reset") {
+    command_reset();
+  } else if (verb == "save") {
+    command_save();
+  } else if (verb == "erase") {
+    command_erase();
+  } else if (verb == "pace") {
+    const bool lockstep = command.count == 1 && command.arguments[0] == "lockstep";
+    if (!lockstep && !(command.count == 1 && command.arguments[0] == "interrupt")) {
+      reply_error("pace", Status::malformed_input) << "pace lockstep|interrupt\n";
+    } else {
+      lockstep_.store(lockstep);
+      hal::ConsoleStream(*reply_port_)
+          << "ok pace " << (lockstep ? "lockstep" : "interrupt") << "\n";
+    }
+  } else if (verb == "exit") {
+    exit_requested_ = true;
+    hal::ConsoleStream(*reply_port_) << "ok exit\n";
+  } else {
+    reply_error(verb, Status::invalid_state) << "unknown command (see docs/commands.md)\n";
+  }
+}
+
+void Application::command_status() {
+  hal::ConsoleStream(*reply_port_)
+      << "ok status state=" << to_string(state_.load())
+      << " link=" << hal::bus::to_string(link_state_.load()) << " ticks=" << counters_.ticks.load()
+      << " overruns=" << counters_.overruns.load() << " missed=" << counters_.bus_missed.load()
+      << " primitive=" << (has_primitive_ ? 1 : 0) << " plan=" << plan_.copies.size()
+      << " periods=" << periods_.load() << " phase=" << hal::Decimal{phase_.load(), 4}
+      << " tool=" << hal::Decimal{tool_x_.load(), 5} << "," << hal::Decimal{tool_y_.load(), 5}
+      << " time_us=" << time_us_.load() << " tick_max_ns=" << counters_.tick_max_ns.load()
+      << " tick_max_execute_ns=" << counters_.tick_max_execute_ns.load() << "\n";
+}
+
+void Application::command_teach() {
+  const AppState now = state_.load();
+  if ((now != AppState::idle && now != AppState::done) || !controller_started_.load()) {
+    reply_error("teach", Status::invalid_state) << "teach from idle or done with the link active\n";
+    return;
+  }
+  use_workspace(WorkspaceUse::teaching);
+  recorder().clear();
+  request_.store(Request::teach);
+  hal::ConsoleStream(*reply_port_) << "ok teach\n";
+}
+
+void Application::command_learn(const ConsoleCommand& command) {
+  if (state_.load() != AppState::teach) {
+    reply_error("learn", Status::invalid_state) << "learn ends a teach\n";
+    return;
+  }
+  std::uint32_t kernels = 25;
+  if (command.count > 0) {
+    const Status parsed = parse_unsigned(command.arguments[0], kernels);
+    if (parsed != Status::ok || kernels < 1 || kernels > kMaxKernels) {
+      reply_error("learn", parsed != Status::ok ? parsed : Status::out_of_range)
+          << "kernels must be 1 to " << kMaxKernels << "\n";
+      return;
+    }
+  }
+  kernels_ = kernels;
+  request_.store(Request::stop_teaching);
+  hal::ConsoleStream(*reply_port_) << "ok learn\n";
+}
+
+void Application::command_table(const ConsoleCommand& command) {
+  if (state_.load() == AppState::plan) {
+    reply_error("table", Status::invalid_state) << "not while planning\n";
+    return;
+  }
+  const Status parsed = parse_polygon(command.args(), table_.outline);
+  if (parsed != Status::ok) {
+    reply_error("table", parsed) << "needs 3 to " << kMaxOutlineVertices
+                                 << " vertices x,y (metres, table plane)\n";
+    return;
+  }
+  table_.keep_outs.clear();
+  hal::ConsoleStream(*reply_port_) << "ok table vertices=" << table_.outline.size() << "\n";
+}
+
+void Application::command_keep_out(const ConsoleCommand& command) {
+  if (state_.load() == AppState::plan) {
+    reply_error("keepout", Status::invalid_state) << "not while planning\n";
+    return;
+  }
+  TableRequest::Polygon polygon;
+  Status status = parse_polygon(command.args(), polygon);
+  if (status == Status::ok) {
+    status = table_.keep_outs.push_back(polygon);
+  }
+  if (status != Status::ok) {
+    reply_error("keepout", status) << "needs 3 to " << kMaxKeepOutVertices
+                                   << " vertices x,y; at most " << kMaxKeepOuts << " keep-outs\n";
+    return;
+  }
+  hal::ConsoleStream(*reply_port_) << "ok keepout count=" << table_.keep_outs.size() << "\n";
+}
+
+void Application::command_plan(const ConsoleCommand& command) {
+  const AppState now = state_.load();
+  if (now != AppState::idle && now != AppState::done) {
+    reply_error("plan", Status::invalid_state) << "plan from idle or done\n";
+    return;
+  }
+  if (!has_primitive_) {
+    reply_error("plan", Status::no_record) << "teach and learn a stroke first\n";
+    return;
+  }
+  if (table_.outline.size() < 3) {
+    reply_error("plan", Status::empty_input) << "send the table first\n";
+    return;
+  }
+  std::uint32_t seed = 1;
+  std::uint32_t iterations = 300000;
+  if ((command.count > 0 && parse_unsigned(command.arguments[0], seed) != Status::ok) ||
+      (command.count > 1 &&
+       (parse_unsigned(command.arguments[1], iterations) != Status::ok || iterations == 0))) {
+    reply_error("plan", Status::malformed_input) << "plan [SEED] [ITERATIONS]\n";
+    return;
+  }
+  table_.seed = seed;
+  table_.iterations = iterations;
+  (void)transition(now, AppState::plan);
+  hal::ConsoleStream(*reply_port_) << "ok plan\n";
+}
+
+void Application::command_wipe(const ConsoleCommand& /*command*/) {
+  const AppState now = state_.load();
+  if ((now != AppState::idle && now != AppState::done) || !controller_started_.load()) {
+    reply_error("wipe", Status::invalid_state) << "wipe from idle or done with the link active\n";
+    return;
+  }
+  if (!has_primitive_ || !has_plan_) {
+    reply_error("wipe", Status::no_record) << "learn a stroke and plan a table first\n";
+    return;
+  }
+  float scale_max = 0.0f;
+  for (const ExecutionCopy<float>& copy : plan_.copies) {
+    scale_max = std::fmax(scale_max, copy.scale);
+  }
+  // The tick reads the order only once the request is in: written here, before it.
+  execution_ = Loop::Execution{};
+  execution_.models = &primitive_.models;
+  const float period_s = Controller::Executor::period_within_speed_limit(
+      primitive_.models, primitive_.period_s, scale_max, execution_.generator.filter.max_speed);
+  execution_.generator.oscillator.step = 0.001f / period_s;
+  execution_.copies = plan_.copies.span();
+  execution_.via = plan_.via.span();
+  execution_.anchor = primitive_.anchor();
+  request_.store(Request::execute);
+  hal::ConsoleStream(*reply_port_) << "ok wipe copies=" << plan_.copies.size()
+                                   << " period_s=" << hal::Decimal{period_s, 5} << "\n";
+}
+
+void Application::command_stop() {
+  request_.store(Request::hold);
+  hal::ConsoleStream(*reply_port_) << "ok stop\n";
+}
+
+void Application::command_reset() {
+  if (state_.load() != AppState::fault) {
+    reply_error("reset", Status::invalid_state) << "only a fault is reset\n";
+    return;
+  }
+  request_.store(Request::fault_reset);
+  hal::ConsoleStream(*reply_port_) << "ok reset\n";
+}
+
+void Application::command_save() {
+  if (!records_.available()) {
+    reply_error("save", Status::invalid_state) << "this board has no storage\n";
+    return;
+  }
+  save_records();
+  hal::ConsoleStream(*reply_port_) << "ok save\n";
+}
+
+void Application::command_erase() {
+  if (!records_.available()) {
+    reply_error("erase", Status::invalid_state) << "this board has no storage\n";
+    return;
+  }
+  const Status erased = records_.erase();
+  if (erased != Status::ok) {
+    reply_error("erase", erased) << "the flash refused\n";
+    return;
+  }
+  hal::ConsoleStream(*reply_port_) << "ok erase\n";
+}
+
+}  // namespace wiper::firmware

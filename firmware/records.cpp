@@ -1,0 +1,72 @@
+#include "records.hpp"
+
+#include <span>
+
+namespace wiper::firmware {
+namespace {
+
+// A slot holds the record's header (64 bytes with the program unit's padding, at most) and the
+// largest payload, in whole sectors.
+std::size_t slot_bytes(std::size_t payload_max, std::size_t sector) {
+  return (payload_max + 64 + sector - 1) / sector * sector;
+}
+
+template <typename Record>
+Status save_into(hal::RecordStore& store, const Record& record, std::span<std::byte> buffer) {
+  const Result<std::size_t> n = encode(record, buffer);
+  WIPER_TRY(n.status());
+  return store.save(buffer.first(*n)).status();
+}
+
+template <typename Record>
+bool load_from(const hal::RecordStore& store, std::span<std::byte> buffer, Record& out) {
+  const Result<hal::StoredRecord> stored = store.load(buffer);
+  return stored.ok() && decode(buffer.first(stored->payload_bytes), out) == Status::ok;
+}
+
+}  // namespace
+
+static_assert(kPlanPayloadMax >= kPrimitivePayloadMax, "one buffer serves both records");
+
+Status Records::open(hal::FlashStorage& storage) {
+  const std::size_t primitive_slot = slot_bytes(kPrimitivePayloadMax, storage.sector_bytes());
+  const std::size_t plan_slot = slot_bytes(kPlanPayloadMax, storage.sector_bytes());
+  Result<hal::RecordStore> primitive = hal::RecordStore::create(
+      storage, 0, primitive_slot, kPrimitiveRecordKind, kPrimitiveRecordVersion);
+  Result<hal::RecordStore> plan = hal::RecordStore::create(storage, 2 * primitive_slot, plan_slot,
+                                                           kPlanRecordKind, kPlanRecordVersion);
+  WIPER_TRY(primitive.status());
+  WIPER_TRY(plan.status());
+  primitive_store_.emplace(primitive.value());
+  plan_store_.emplace(plan.value());
+  return Status::ok;
+}
+
+Records::Loaded Records::load(Primitive& primitive, Plan& plan) {
+  Loaded loaded;
+  if (!available()) {
+    return loaded;
+  }
+  loaded.primitive = load_from(*primitive_store_, buffer_, primitive);
+  loaded.plan = loaded.primitive && load_from(*plan_store_, buffer_, plan);
+  return loaded;
+}
+
+Status Records::save(const Primitive& primitive) {
+  return available() ? save_into(*primitive_store_, primitive, buffer_) : Status::invalid_state;
+}
+
+Status Records::save(const Plan& plan) {
+  return available() ? save_into(*plan_store_, plan, buffer_) : Status::invalid_state;
+}
+
+Status Records::erase() {
+  if (!available()) {
+    return Status::invalid_state;
+  }
+  const Status primitive = primitive_store_->erase();
+  const Status plan = plan_store_->erase();
+  return primitive != Status::ok ? primitive : plan;
+}
+
+}  // namespace wiper::firmware

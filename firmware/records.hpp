@@ -1,0 +1,45 @@
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <optional>
+
+#include "algo/core/status.hpp"
+#include "hal/flash_storage.hpp"
+#include "hal/record_store.hpp"
+#include "stored_data.hpp"
+
+namespace wiper::firmware {
+
+/// The board's records in flash (docs/persistence.md): the learnt primitive and the plan, each
+/// an A/B record store, the primitive's slots first. Without storage every call is a no-op that
+/// says so (invalid_state).
+class Records {
+ public:
+  /// Lays the two stores out on `storage` from byte 0. The record store's errors pass through
+  /// (a flash too small); the records are unavailable then.
+  Status open(hal::FlashStorage& storage);
+  bool available() const { return primitive_store_.has_value(); }
+
+  /// The newest valid primitive and, if it loaded, the plan made with it; false where there is
+  /// none (or it does not decode: `out` untouched then).
+  struct Loaded {
+    bool primitive = false;
+    bool plan = false;
+  };
+  Loaded load(Primitive& primitive, Plan& plan);
+
+  /// Saves one record. The encoder's and the store's errors pass through.
+  Status save(const Primitive& primitive);
+  Status save(const Plan& plan);
+
+  /// Erases both (a factory reset): load() finds nothing afterwards.
+  Status erase();
+
+ private:
+  std::optional<hal::RecordStore> primitive_store_;
+  std::optional<hal::RecordStore> plan_store_;
+  std::array<std::byte, kPlanPayloadMax> buffer_{};
+};
+
+}  // namespace wiper::firmware

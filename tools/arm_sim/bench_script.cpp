@@ -1,0 +1,152 @@
+#include "bench_script.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "command_line.hpp"
+#include "csv_table.hpp"
+#include "json_input.hpp"
+
+namespace wiper::tools {
+
+std::string BenchScript::command(const std::string& line, const sim::SimulatedArm& arm) {
+  std::istringstream in(line);
+  std::string verb;
+  in >> verb;
+  if (verb == "demo") {
+    std::string path;
+    in >> path;
+    const CsvTable csv(path);
+    const Result<sim::Demonstration> demonstration =
+        sim::Demonstration::create(csv.column("t"), csv.column("x"), csv.column("y"));
+    if (!demonstration.ok()) {
+      throw InputError("'" + path + "': not a demonstration (" +
+                       std::string(to_string(demonstration.status())) + ")");
+    }
+    const double duration = person_.guide(*demonstration, now_s_, arm.tool_position());
+    char reply[96];
+    std::snprintf(reply, sizeof reply, "demo started duration_s=%.3f", duration);
+    return reply;
+  }
+  if (verb == "push") {
+    std::string offset;
+    double seconds = 0.0;
+    in >> offset >> seconds;
+    double dx = 0.0;
+    double dy = 0.0;
+    if (std::sscanf(offset.c_str(), "%lf,%lf", &dx, &dy) != 2 || !std::isfinite(dx) ||
+        !std::isfinite(dy) || !(seconds > 0.0)) {
+      throw InputError("push needs DX,DY SECONDS");
+    }
+    person_.push(Eigen::Vector2d(dx, dy), now_s_ + seconds, arm.tool_position());
+    return "push started";
+  }
+  if (verb == "measure") {
+    std::string region_path;
+    double band = 0.0;
+    in >> region_path >> band >> force_target_n_;
+    if (!(band > 0.0) || !(force_target_n_ >= 0.0)) {
+      throw InputError("measure needs REGION_JSON BAND_M FORCE_N");
+    }
+    swept_.emplace(read_json(region_path), band, 0.002);
+    force_sum_ = 0.0;
+    force_error_sq_ = 0.0;
+    force_samples_ = 0;
+    stroke_.clear();
+    strokes_ = 0;
+    return "measuring";
+  }
+  if (verb == "stroke-end") {
+    std::int64_t end = -1;
+    std::int64_t begin = -1;
+    in >> end;
+    if (!(in >> begin)) {
+      begin = -1;
+    }
+    if (end < 0 || end > 0xFFFFFFFFLL || begin > 0xFFFFFFFFLL) {
+      throw InputError("stroke-end needs TIME_US [BEGIN_US], bus microseconds");
+    }
+    // Without a begin, the stroke is all the contact since the previous stroke's end.
+    flush_stroke(begin < 0 ? static_cast<std::uint32_t>(end) - 0x7FFFFFFFu
+                           : static_cast<std::uint32_t>(begin),
+                 static_cast<std::uint32_t>(end));
+    return "stroke " + std::to_string(strokes_);
+  }
+  if (verb == "report") {
+    if (!swept_) {
+      throw InputError("report before measure");
+    }
+    stroke_.clear();  // contact after the last stroke the board reported: not a stroke
+    const double n = static_cast<double>(std::max<long>(force_samples_, 1));
+    const nlohmann::json report = {
+        {"swept_coverage", swept_->coverage()}, {"strokes", strokes_},
+        {"force_mean_n", force_sum_ / n},       {"force_rms_err_n", std::sqrt(force_error_sq_ / n)},
+        {"force_samples", force_samples_},      {"wipeable_samples", swept_->wipeable_samples()}};
+    swept_.reset();
+    return report.dump();
+  }
+  throw InputError("unknown bench line '" + line + "'");
+}
+
+Eigen::Vector3d BenchScript::force(double time_s, const sim::SimulatedArm& arm) {
+  now_s_ = time_s;
+  return person_.force(time_s, arm);
+}
+
+void BenchScript::observe(const sim::SimulatedArm& arm, std::uint32_t command_time_us) {
+  if (!swept_) {
+    return;
+  }
+  const double contact = arm.contact_normal_force();
+  if (contact <= 0.0) {
+    return;
+  }
+  const Eigen::Vector3d plane = table_.to_plane(arm.tool_position());
+  stroke_.push_back({plane.head<2>(), contact, !person_.disturbing(), command_time_us});
+}
+
+void BenchScript::flush_stroke(std::uint32_t begin_us, std::uint32_t end_us) {
+  std::vector<Eigen::Vector2d> points;
+  std::size_t kept = 0;
+  for (const Sample& s : stroke_) {
+    // Serial order on the 32-bit bus clock: at or before the stroke's end.
+    if (static_cast<std::int32_t>(s.time_us - end_us) <= 0) {
+      if (static_cast<std::int32_t>(s.time_us - begin_us) < 0) {
+        continue;  // before the stroke began: the transit to it
+      }
+      points.push_back(s.p);
+      if (s.judged) {
+        force_sum_ += s.contact_n;
+        force_error_sq_ += (s.contact_n - force_target_n_) * (s.contact_n - force_target_n_);
+        ++force_samples_;
+      }
+    } else {
+      stroke_[kept++] = s;
+    }
+  }
+  stroke_.resize(kept);
+  if (!points.empty()) {
+    swept_->add_stroke(points, 0.0);
+    ++strokes_;
+  }
+}
+
+std::vector<std::string> BenchScript::take_events() {
+  const sim::BenchPerson::Events events = person_.take_events();
+  std::vector<std::string> lines;
+  if (events.demo_done) {
+    lines.emplace_back("demo done");
+  }
+  if (events.push_released) {
+    lines.emplace_back("push released");
+  }
+  if (events.push_done) {
+    lines.emplace_back("push done");
+  }
+  return lines;
+}
+
+}  // namespace wiper::tools

@@ -1,0 +1,63 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "algo/control/table_frame.hpp"
+#include "sim/bench_person.hpp"
+#include "sim/simulated_arm.hpp"
+#include "swept_coverage.hpp"
+
+namespace wiper::tools {
+
+/// The bench's script on arm_sim's stdin (docs/firmware.md, "Firmware in the loop"): lines that
+/// have the person at the bench (sim::BenchPerson) guide the tool through a recorded
+/// demonstration or push it aside, and lines that measure what the tool did on the table.
+class BenchScript {
+ public:
+  BenchScript(const TableFrame<double>& table, double dt_s) : table_(table), person_(table, dt_s) {}
+
+  /// One control line: `demo PATH`, `push DX,DY SECONDS`, `measure REGION_JSON BAND_M FORCE_N`,
+  /// `stroke-end TIME_US [BEGIN_US]`, `report`. Returns the reply line (a JSON object for
+  /// report). A stroke is the contact between BEGIN_US (default: the previous stroke's end) and
+  /// TIME_US on the board's bus clock; only strokes count toward coverage and force, so the
+  /// transits between copies and the rest after the last one are left out.
+  /// Throws InputError for a line it cannot use.
+  std::string command(const std::string& line, const sim::SimulatedArm& arm);
+
+  /// The person's force on the tool for the step about to be taken at arm time `time_s`.
+  Eigen::Vector3d force(double time_s, const sim::SimulatedArm& arm);
+
+  /// After a step: what the tool did, stamped with the board's bus time of the command.
+  void observe(const sim::SimulatedArm& arm, std::uint32_t command_time_us);
+
+  /// Lines to print when a scripted action ended ("demo done", "push released", "push done").
+  std::vector<std::string> take_events();
+
+ private:
+  struct Sample {
+    Eigen::Vector2d p;
+    double contact_n;
+    bool judged;  ///< false while pushed or settling: the force is judged on the quiet table
+    std::uint32_t time_us;
+  };
+
+  void flush_stroke(std::uint32_t begin_us, std::uint32_t end_us);
+
+  TableFrame<double> table_;
+  sim::BenchPerson person_;
+  double now_s_ = 0.0;
+  // Measuring.
+  std::optional<SweptCoverage> swept_;
+  double force_target_n_ = 0.0;
+  double force_sum_ = 0.0;
+  double force_error_sq_ = 0.0;
+  long force_samples_ = 0;
+  std::vector<Sample> stroke_;
+  long strokes_ = 0;
+};
+
+}  // namespace wiper::tools
