@@ -63,11 +63,12 @@ endif()
 # The host tools are plain C++ over the libraries the sanitizer build already checks: they
 # build in the host preset only, to keep the sanitizer build (its instrumentation makes every
 # Eigen-heavy file several times slower to compile) short.
+include(CTest)
 if(NOT CMAKE_CROSSCOMPILING AND NOT WIPER_SANITIZE)
   add_subdirectory(tools)
+  add_subdirectory(examples)
 endif()
 
-include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()

@@ -34,7 +34,7 @@ struct Loop {
   LinkOutputs cycle(float torque_nm, bool enable = true, bool reset = false) {
     std::array<float, kJoints> torque{};
     torque.fill(torque_nm);
-    CHECK_EQUAL(wiper::Status::ok, link.send(torque, false));
+    WIPER_ASSERT(link.send(torque, false) == wiper::Status::ok);  // finite torques go out
     joints.step();
     link.begin_cycle(
         {.enable = enable, .fault_reset = reset, .hold = false, .setpoint_synced = true});
