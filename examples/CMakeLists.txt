@@ -1,10 +1,14 @@
 # The numbered tutorial (README.md, "Examples"): short programs on the library's API, built by the
 # host preset and run by ctest (label examples).
-foreach(example 1_learn_a_stroke 2_plan_a_region 3_generator_through_a_push)
+# Each links the module it uses, and the host board: it supplies the runtime the library calls
+# into (the assertion handler).
+foreach(example_and_module 1_learn_a_stroke:primitives 2_plan_a_region:planner
+        3_generator_through_a_push:primitives)
+  string(REPLACE ":" ";" pair ${example_and_module})
+  list(GET pair 0 example)
+  list(GET pair 1 module)
   add_executable(${example} ${example}.cpp)
-  # The host board supplies the runtime the library calls into: the assertion handler.
-  target_link_libraries(${example} PRIVATE wiper_algo_planner wiper_algo_primitives wiper_board
-    wiper_warnings)
+  target_link_libraries(${example} PRIVATE wiper_algo_${module} wiper_board wiper_warnings)
   set_target_properties(${example} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/examples)
 endforeach()
 if(BUILD_TESTING)

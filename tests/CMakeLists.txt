@@ -230,6 +230,11 @@ if(NOT CMAKE_CROSSCOMPILING)
   add_test(NAME tools.wipe_demo
     COMMAND ${WIPER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/wipe_demo_test.py $<TARGET_FILE:wipe>)
   set_tests_properties(tools.wipe_demo PROPERTIES LABELS tools TIMEOUT 900)
+  # docs/architecture.md's module graph is the one CMake builds, and every link keeps the rules.
+  add_test(NAME docs.module_graph
+    COMMAND ${WIPER_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/module_graph
+            --check ${PROJECT_SOURCE_DIR}/docs/architecture.md)
+  set_tests_properties(docs.module_graph PROPERTIES LABELS docs TIMEOUT 120)
   add_test(NAME tools.wipe_cli
     COMMAND ${WIPER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/wipe_cli_test.py $<TARGET_FILE:wipe>)
   set_tests_properties(tools.wipe_cli PROPERTIES LABELS tools TIMEOUT 300)
