@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "algo/control/lwr4_cell.hpp"
+#include "algo/core/enum_names.hpp"
 
 namespace wiper::firmware {
 namespace {
@@ -12,23 +13,10 @@ using Cell = Lwr4Cell<float>;
 }  // namespace
 
 const char* to_string(AppState state) {
-  switch (state) {
-    case AppState::idle:
-      return "idle";
-    case AppState::teach:
-      return "teach";
-    case AppState::learn:
-      return "learn";
-    case AppState::plan:
-      return "plan";
-    case AppState::execute:
-      return "execute";
-    case AppState::done:
-      return "done";
-    case AppState::fault:
-      return "fault";
-  }
-  return "unknown";
+  static constexpr std::array<const char*, 7> kNames{"idle",    "teach", "learn", "plan",
+                                                     "execute", "done",  "fault"};
+  static_assert(kNames.size() == static_cast<std::size_t>(AppState::fault) + 1);
+  return enum_name(state, kNames, "unknown");
 }
 
 Status Application::init(const Ports& ports) {

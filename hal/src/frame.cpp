@@ -1,5 +1,6 @@
 #include "hal/bus/frame.hpp"
 
+#include "algo/core/enum_names.hpp"
 #include "hal/bus/crc32c.hpp"
 #include "hal/little_endian.hpp"
 
@@ -92,25 +93,10 @@ FrameError decode_expecting(std::span<const std::byte> bytes, MessageType expect
 }  // namespace
 
 const char* to_string(FrameError error) {
-  switch (error) {
-    case FrameError::none:
-      return "none";
-    case FrameError::length:
-      return "length";
-    case FrameError::magic:
-      return "magic";
-    case FrameError::version:
-      return "version";
-    case FrameError::crc:
-      return "crc";
-    case FrameError::type:
-      return "type";
-    case FrameError::reserved:
-      return "reserved";
-    case FrameError::value:
-      return "value";
-  }
-  return "unknown";
+  static constexpr std::array<const char*, 8> kNames{"none", "length", "magic",    "version",
+                                                     "crc",  "type",   "reserved", "value"};
+  static_assert(kNames.size() == static_cast<std::size_t>(FrameError::value) + 1);
+  return enum_name(error, kNames, "unknown");
 }
 
 std::size_t encode(const CommandFrame& frame, std::span<std::byte> out) {
