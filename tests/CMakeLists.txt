@@ -108,6 +108,7 @@ wiper_add_unit_tests(arm_tests
 wiper_add_unit_tests(control_tests
   SOURCES algo/control/cartesian_impedance_test.cpp algo/control/damping_design_test.cpp
           algo/control/torque_limiter_test.cpp algo/control/plan_executor_test.cpp
+          algo/control/control_loop_test.cpp
   LIBRARIES wiper_algo_control)
 
 wiper_add_unit_tests(hal_tests

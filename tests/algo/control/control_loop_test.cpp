@@ -1,0 +1,211 @@
+// The control loop (the board's whole tick) against a scripted link: what it asks of the link,
+// what it sends in each of the link's states, its own faults and their reset, the requests.
+#include "algo/control/control_loop.hpp"
+
+#include <array>
+#include <cmath>
+
+#include "algo/control/lwr4_cell.hpp"
+#include "stroke_models.hpp"
+#include "unit_test.hpp"
+
+namespace {
+
+using wiper::LoopRequest;
+using wiper::Status;
+using Loop = wiper::ControlLoop<float, 16, 4, 4>;
+using Joints = std::array<float, 7>;
+
+// The link as a script: what it reports this cycle, and what the loop asked and sent.
+struct ScriptedLink {
+  struct Requests {
+    bool enable = false;
+    bool fault_reset = false;
+    bool hold = false;
+    bool setpoint_synced = false;
+  };
+
+  void begin_cycle(const Requests& requests) { asked = requests; }
+  bool answered() const { return answering; }
+  bool active() const { return is_active; }
+  bool fault() const { return is_fault; }
+  const Joints& position_rad() const { return q; }
+  const Joints& velocity_rad_s() const { return dq; }
+  const Joints& applied_torque_nm() const { return applied; }
+  Status send(const Joints& torque_nm, bool torque_off) {
+    sent = torque_nm;
+    sent_torque_off = torque_off;
+    ++sends;
+    return Status::ok;
+  }
+
+  bool answering = true;
+  bool is_active = false;
+  bool is_fault = false;
+  Joints q{0.0f, -0.73f, 0.0f, 1.48f, 0.0f, -0.94f, 0.0f};  // tool down over the table
+  Joints dq{};
+  Joints applied{};
+  Requests asked{};
+  Joints sent{};
+  bool sent_torque_off = false;
+  int sends = 0;
+};
+static_assert(wiper::JointLink<ScriptedLink>);
+
+Loop g_loop;  // large: static, as on the board
+
+Loop::Vector vector_of(const Joints& a) {
+  return Eigen::Map<const Loop::Vector>(a.data());
+}
+
+// The gravity torque at the link's posture (what HOLD at rest must command).
+Joints gravity_at(const ScriptedLink& link) {
+  const auto g = wiper::Lwr4Cell<float>::dynamics().value().gravity(
+      vector_of(link.q), Eigen::Vector3f(0.0f, 0.0f, -9.81f));
+  Joints out{};
+  for (std::size_t j = 0; j < out.size(); ++j) {
+    out[j] = g(static_cast<Eigen::Index>(j));
+  }
+  return out;
+}
+
+bool all_zero(const Joints& a) {
+  for (const float v : a) {
+    if (v != 0.0f) {
+      return false;
+    }
+  }
+  return true;
+}
+
+void configure() {
+  CHECK_EQUAL(Status::ok, g_loop.configure(wiper::Lwr4Cell<float>::dynamics().value(),
+                                           wiper::Lwr4Cell<float>::default_table(), {}));
+}
+
+}  // namespace
+
+TEST_GROUP(ControlLoop){};
+
+TEST(ControlLoop, UntilTheLinkIsActiveNoTorqueAndTheSetPointFollowsThePose) {
+  configure();
+  ScriptedLink link;
+  const Loop::Tick& tick = g_loop.tick(link, LoopRequest::none, false);
+  CHECK(!tick.law_ran);
+  CHECK(!g_loop.started());
+  CHECK(all_zero(link.sent));
+  CHECK(!link.sent_torque_off);  // the link's own mode goes out
+  CHECK(link.asked.enable);
+  CHECK(!link.asked.fault_reset);
+  // The pose answered, the law restarted on it: the next cycle tells the link it may activate
+  // without a jump.
+  g_loop.tick(link, LoopRequest::none, true);
+  CHECK(link.asked.setpoint_synced);
+  CHECK(link.asked.hold);  // the application's HOLD passes through
+  link.answering = false;
+  g_loop.tick(link, LoopRequest::none, false);
+  g_loop.tick(link, LoopRequest::none, false);
+  CHECK(!link.asked.setpoint_synced);  // nothing measured: nothing to sync to
+  // TEACH and EXECUTE need torque.
+  CHECK_EQUAL(Status::invalid_state, g_loop.tick(link, LoopRequest::teach, false).request);
+  CHECK_EQUAL(Status::invalid_state, g_loop.tick(link, LoopRequest::execute, false).request);
+}
+
+TEST(ControlLoop, ActiveItHoldsAtRestWithTheGravityTorque) {
+  configure();
+  ScriptedLink link;
+  link.is_active = true;
+  link.applied = gravity_at(link);  // the torque ramps from what the joints apply
+  for (int k = 0; k < 20; ++k) {
+    const Loop::Tick& tick = g_loop.tick(link, LoopRequest::none, false);
+    CHECK(tick.law_ran);
+    CHECK(tick.answered);
+  }
+  CHECK(g_loop.started());
+  CHECK(!link.sent_torque_off);
+  const Joints g = gravity_at(link);
+  for (std::size_t j = 0; j < g.size(); ++j) {
+    DOUBLES_EQUAL(g[j], link.sent[j], 1e-3);
+  }
+  CHECK_EQUAL(Status::ok, g_loop.tick(link, LoopRequest::teach, false).request);
+  CHECK(g_loop.last_tick().law.mode == wiper::ImpedanceMode::teach);
+  // An execute request without a plan is refused, nothing else changes.
+  CHECK_EQUAL(Status::invalid_state, g_loop.tick(link, LoopRequest::execute, false).request);
+  CHECK(g_loop.last_tick().law.mode == wiper::ImpedanceMode::teach);
+}
+
+TEST(ControlLoop, AStateTheLawRefusesFaultsTheLoopUntilAReset) {
+  configure();
+  ScriptedLink link;
+  link.is_active = true;
+  link.applied = gravity_at(link);
+  g_loop.tick(link, LoopRequest::none, false);
+  link.q[3] = std::nanf("");
+  const Loop::Tick& refused = g_loop.tick(link, LoopRequest::none, false);
+  CHECK(refused.law_failed);
+  CHECK(g_loop.faulted());
+  CHECK(all_zero(link.sent));
+  CHECK(link.sent_torque_off);
+  // The state is good again, the link still ACTIVE: no torque until a reset.
+  link.q[3] = 1.48f;
+  for (int k = 0; k < 5; ++k) {
+    g_loop.tick(link, LoopRequest::none, false);
+    CHECK(all_zero(link.sent));
+    CHECK(link.sent_torque_off);
+  }
+  g_loop.tick(link, LoopRequest::fault_reset, false);
+  CHECK(!link.asked.enable);  // a reset edge goes with torque off
+  CHECK(link.asked.fault_reset);
+  CHECK(!g_loop.faulted());
+}
+
+TEST(ControlLoop, TheLinksFaultCommandsNoTorqueAndOnlyAResetOutOfItClearsIt) {
+  configure();
+  ScriptedLink link;
+  link.is_active = true;
+  link.applied = gravity_at(link);
+  g_loop.tick(link, LoopRequest::none, false);
+  link.is_active = false;
+  link.is_fault = true;
+  g_loop.tick(link, LoopRequest::none, false);
+  CHECK(g_loop.faulted());
+  CHECK(!g_loop.started());
+  CHECK(all_zero(link.sent));
+  CHECK(link.sent_torque_off);
+  g_loop.tick(link, LoopRequest::fault_reset, false);
+  CHECK(g_loop.faulted());  // the link is still in FAULT
+  link.is_fault = false;
+  g_loop.tick(link, LoopRequest::fault_reset, false);
+  CHECK(!g_loop.faulted());
+}
+
+TEST(ControlLoop, APlanExecutesAndWhenItIsDoneTheLawHolds) {
+  configure();
+  ScriptedLink link;
+  link.is_active = true;
+  link.applied = gravity_at(link);
+  const wiper::Point2<float> tool =
+      g_loop.tick(link, LoopRequest::none, false).law.tool_plane.head<2>();
+  // One copy whose stroke starts where the tool is, unbraked: the scripted arm never moves, and
+  // the plan still ends after one period and the filter's settling.
+  const auto models = wiper::test::synthetic_stroke_models<float, 16>();
+  const wiper::Point2<float> anchor(models[0].evaluate(0.0f), models[1].evaluate(0.0f));
+  const std::array<wiper::ExecutionCopy<float>, 1> copies{{{tool, 0.0f, 1.0f, 0, 0}}};
+  Loop::Execution execution;
+  execution.models = &models;
+  execution.generator.oscillator.step = 0.001f / 0.5f;
+  execution.generator.oscillator.braking_gain = 0.0f;
+  execution.copies = copies;
+  execution.anchor = anchor;
+  CHECK_EQUAL(Status::ok, g_loop.tick(link, LoopRequest::execute, false, &execution).request);
+  CHECK(g_loop.last_tick().law.mode == wiper::ImpedanceMode::execute);
+  int ticks = 0;
+  while (g_loop.controller().executing() && ticks < 5000) {
+    g_loop.tick(link, LoopRequest::none, false);
+    ++ticks;
+  }
+  CHECK_TEXT(!g_loop.controller().executing(), "the plan ends");
+  CHECK(ticks > 400);  // one period of 500 ticks, less the filter's lead
+  g_loop.tick(link, LoopRequest::none, false);
+  CHECK(g_loop.last_tick().law.mode == wiper::ImpedanceMode::hold);
+}
