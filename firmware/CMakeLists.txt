@@ -8,6 +8,7 @@ add_library(wiper_firmware_app STATIC
   console_command.cpp
   records.cpp
   command_interpreter.cpp
+  control_tick.cpp
   application.cpp)
 target_include_directories(wiper_firmware_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(wiper_firmware_app PUBLIC wiper_algo_planner wiper_algo_control wiper_hal wiper_board_interface

@@ -33,8 +33,9 @@ const char* to_string(AppState state);
 
 /// The board application: a 1 ms control tick — the control loop (algo/control/
 /// control_loop.hpp: bus receive → link → kinematics → generator → impedance → bus send) and
-/// the application's states around it — and a background that serves the bench's commands
-/// (command_interpreter.cpp), learns, plans and keeps the records (records.hpp). The tick runs
+/// the application's states around it (control_tick.cpp) — and a background that serves the
+/// bench's commands (command_interpreter.cpp), learns, plans and keeps the records
+/// (records.hpp). The tick runs
 /// in the tick interrupt, the background in the main loop; they share only the atomics below
 /// and hand work over by request (docs/firmware.md). Allocation-free; make it static (it is
 /// large).

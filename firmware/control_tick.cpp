@@ -1,0 +1,139 @@
+// The application's 1 ms control tick (docs/firmware.md, "Two contexts"): the control loop
+// (algo/control/control_loop.hpp) and the application's states around it. Runs in the tick
+// interrupt (or the lock-step loop); shares only atomics with the background.
+#include "application.hpp"
+
+namespace wiper::firmware {
+
+void Application::control_tick(bool previous_overran) {
+  counters_.ticks.fetch_add(1);
+  if (previous_overran) {
+    counters_.overruns.fetch_add(1);
+    if (++consecutive_overruns_ >= kOverrunsToHold) {
+      hold_requested_ = true;  // the loop cannot keep its period: let the joints hold
+    }
+  } else {
+    consecutive_overruns_ = 0;
+  }
+  const Request request = request_.exchange(Request::none);
+  const Loop::Tick& tick = loop_.tick(*link_, to_loop(request), hold_requested_, &execution_);
+  link_state_.store(link_->state());
+  follow_loop(request, tick);
+  time_us_.store(link_->time_us() + 1000);
+}
+
+// The application's states after the loop's tick: what its request came to, its faults, and
+// in TEACH and EXECUTE what the law measured.
+void Application::follow_loop(Request request, const Loop::Tick& tick) {
+  if (!tick.answered) {
+    counters_.bus_missed.fetch_add(1);
+  }
+  if (tick.law_failed) {
+    counters_.law_errors.fetch_add(1);
+  }
+  controller_started_.store(loop_.started());
+  if (request == Request::fault_reset && !loop_.faulted()) {
+    hold_requested_ = false;
+    consecutive_overruns_ = 0;
+    (void)transition(AppState::fault, AppState::idle);
+  }
+  if (tick.request != Status::ok) {
+    request_error_.store(tick.request);
+  }
+  if (loop_.faulted()) {
+    state_.store(AppState::fault);  // torque off; the joints brake (the bus rules)
+    return;
+  }
+  if (!tick.law_ran) {
+    // Not commanding torque: a wipe or a teach in progress is abandoned.
+    if (state_.load() == AppState::execute || state_.load() == AppState::teach) {
+      state_.store(AppState::idle);
+    }
+    return;
+  }
+  const AppState now = state_.load();
+  const bool applied = tick.request == Status::ok;
+  switch (request) {
+    case Request::teach:
+      if (applied) {
+        state_.store(AppState::teach);
+      }
+      break;
+    case Request::stop_teaching:
+      recorder().finish();
+      state_.store(AppState::learn);
+      break;
+    case Request::hold:
+      if (now == AppState::teach || now == AppState::execute || now == AppState::done) {
+        state_.store(AppState::idle);
+      }
+      break;
+    case Request::execute:
+      if (applied) {
+        periods_.store(0);
+        in_stroke_ = false;
+        state_.store(AppState::execute);
+      }
+      break;
+    default:
+      break;
+  }
+  last_tick_ = tick.law;
+  tool_x_.store(last_tick_.tool_plane.x());
+  tool_y_.store(last_tick_.tool_plane.y());
+  phase_.store(last_tick_.phase);
+  if (state_.load() == AppState::teach) {
+    (void)recorder().add(last_tick_.tool_plane.x(), last_tick_.tool_plane.y());
+  }
+  if (state_.load() == AppState::execute) {
+    const std::uint32_t time_us = link_->time_us();
+    const bool stroke = last_tick_.execution == ExecutionState::stroke;
+    if (stroke && !in_stroke_) {
+      stroke_begin_us_ = time_us;
+    }
+    in_stroke_ = stroke;
+    if (last_tick_.wrapped) {
+      wrap_time_us_.store(time_us);
+      wrap_begin_us_.store(stroke_begin_us_);
+      stroke_begin_us_ = time_us;  // a copy's next period, if it has one
+      wrap_copy_.store(last_tick_.placement);
+      periods_.fetch_add(1);
+    }
+    if (last_tick_.execution == ExecutionState::done) {
+      (void)transition(AppState::execute, AppState::done);  // the loop holds there
+    }
+  }
+}
+
+LoopRequest Application::to_loop(Request request) {
+  switch (request) {
+    case Request::teach:
+      return LoopRequest::teach;
+    case Request::stop_teaching:
+    case Request::hold:
+      return LoopRequest::hold;
+    case Request::execute:
+      return LoopRequest::execute;
+    case Request::fault_reset:
+      return LoopRequest::fault_reset;
+    case Request::none:
+      break;
+  }
+  return LoopRequest::none;
+}
+
+void Application::note_tick_duration(std::uint64_t ns) {
+  const auto clipped = static_cast<std::uint32_t>(ns < 0xFFFFFFFFu ? ns : 0xFFFFFFFFu);
+  if (clipped > counters_.tick_max_ns.load()) {
+    counters_.tick_max_ns.store(clipped);
+  }
+  if (state_.load() == AppState::execute && clipped > counters_.tick_max_execute_ns.load()) {
+    counters_.tick_max_execute_ns.store(clipped);
+  }
+}
+
+bool Application::poll_answer() {
+  return link_->poll_answer();
+}
+
+}  // namespace wiper::firmware
