@@ -27,6 +27,9 @@ target_compile_options(wiper_warnings INTERFACE
   # GCC's note that passing std::span by value changed ABI in GCC 7.1: nothing here mixes ABIs.
   $<$<BOOL:${CMAKE_CROSSCOMPILING}>:-Wno-psabi>)
 
+# The host presets keep line tables only (-g1, CMakePresets.json): backtraces and gdb's lines,
+# while full debug info makes the Eigen-heavy units (the control law, the simulated cell) build
+# several times slower and in gigabytes of memory.
 if(WIPER_SANITIZE)
   if(CMAKE_CROSSCOMPILING)
     message(FATAL_ERROR "WIPER_SANITIZE is a host option")

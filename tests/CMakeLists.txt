@@ -168,13 +168,6 @@ endif()
 
 add_subdirectory(platform)
 
-# Eigen-heavy units (the arm's dynamics and control law, the simulated cell): line tables only
-# (-g1) — full debug info triples their compile time and memory (see tools/wipe/CMakeLists.txt).
-if(NOT CMAKE_CROSSCOMPILING)
-  set_source_files_properties(sim/simulated_arm_test.cpp firmware/application_test.cpp algo/control/cartesian_impedance_test.cpp
-    algo/control/arm_dynamics_test.cpp bench/control_bench.cpp PROPERTIES COMPILE_OPTIONS -g1)
-endif()
-
 # Benchmarks: built with everything but the sanitizer build (so they keep compiling), run by
 # scripts/bench, never by ctest.
 if(WIPER_SANITIZE)

@@ -12,7 +12,3 @@ set_target_properties(wipe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DI
 # `wipe demo` finds its shipped inputs and the figure script in the source tree.
 set_source_files_properties(demo_command.cpp PROPERTIES
   COMPILE_DEFINITIONS WIPER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# The simulated cell (the whole arm, bus and control law in double) is Eigen-heavy: full debug
-# info makes this one unit 3 GB and 2.5 min to compile; line tables (-g1) keep backtraces and
-# take a third of that.
-set_source_files_properties(sim_command.cpp PROPERTIES COMPILE_OPTIONS -g1)
