@@ -41,6 +41,16 @@ if(NOT CMAKE_CROSSCOMPILING)
       COMMAND $<TARGET_FILE:sanitizer_probe> asan
       EXIT nonzero OUTPUT "AddressSanitizer: stack-buffer-overflow")
   endif()
+  # A module boundary: a target that links algo's core only cannot include the planner's headers.
+  # EXCLUDE_FROM_ALL: only this test builds it, and the build is expected to fail.
+  add_executable(module_boundary_probe EXCLUDE_FROM_ALL module_boundary_probe.cpp)
+  target_link_libraries(module_boundary_probe PRIVATE wiper_algo_core wiper_warnings)
+  wiper_add_expect_test(platform.module_boundary_refuses_an_unlinked_include
+    COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target module_boundary_probe
+    EXIT nonzero
+    OUTPUT "algo/planner/region.hpp: No such file or directory")
+  set_tests_properties(platform.module_boundary_refuses_an_unlinked_include PROPERTIES
+    RUN_SERIAL TRUE)
   return()
 endif()
 
