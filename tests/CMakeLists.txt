@@ -168,15 +168,22 @@ endif()
 
 add_subdirectory(platform)
 
-# Benchmarks: built with everything but the sanitizer build (so they keep compiling), run by
-# scripts/bench, never by ctest.
+# Benchmarks: run by scripts/bench, never by ctest. Not in the sanitizer build; on the host and
+# the main target (m4) they build with everything, so they keep compiling; on the other boards
+# only when scripts/bench asks for them (CI time: the same sources again).
 if(WIPER_SANITIZE)
   return()  # and the `wipe` tests below need the host tools, not built with the sanitizers
 endif()
-add_executable(platform_bench bench/platform_bench.cpp)
+set(bench_build)
+set(bench_image)
+if(CMAKE_CROSSCOMPILING AND NOT WIPER_BOARD STREQUAL "mps2-an386")
+  set(bench_build EXCLUDE_FROM_ALL)
+  set(bench_image NO_BUDGET)
+endif()
+add_executable(platform_bench ${bench_build} bench/platform_bench.cpp)
 target_link_libraries(platform_bench PRIVATE wiper_hal wiper_warnings)
-wiper_image(platform_bench)
-add_executable(generator_bench bench/generator_bench.cpp)
+wiper_image(platform_bench ${bench_image})
+add_executable(generator_bench ${bench_build} bench/generator_bench.cpp)
 target_link_libraries(generator_bench PRIVATE wiper_algo_primitives wiper_hal wiper_warnings)
 target_include_directories(generator_bench PRIVATE support)
 if(NOT CMAKE_CROSSCOMPILING)
@@ -185,22 +192,22 @@ if(NOT CMAKE_CROSSCOMPILING)
   target_link_options(generator_bench PRIVATE
     LINKER:--wrap=malloc LINKER:--wrap=calloc LINKER:--wrap=realloc)
 endif()
-wiper_image(generator_bench)
+wiper_image(generator_bench ${bench_image})
 
-add_executable(planner_bench bench/planner_bench.cpp)
+add_executable(planner_bench ${bench_build} bench/planner_bench.cpp)
 target_link_libraries(planner_bench PRIVATE wiper_algo_planner wiper_hal wiper_warnings)
 target_include_directories(planner_bench PRIVATE support)
-wiper_image(planner_bench)
+wiper_image(planner_bench ${bench_image})
 
-add_executable(control_bench bench/control_bench.cpp)
+add_executable(control_bench ${bench_build} bench/control_bench.cpp)
 target_link_libraries(control_bench PRIVATE wiper_algo_control wiper_hal_mock wiper_warnings)
 target_include_directories(control_bench PRIVATE support)
-wiper_image(control_bench)
+wiper_image(control_bench ${bench_image})
 
-add_executable(bus_bench bench/bus_bench.cpp)
+add_executable(bus_bench ${bench_build} bench/bus_bench.cpp)
 target_link_libraries(bus_bench PRIVATE wiper_hal wiper_warnings)
 target_include_directories(bus_bench PRIVATE support)
-wiper_image(bus_bench)
+wiper_image(bus_bench ${bench_image})
 
 # The `wipe` command line (host only): its contracts, on the shared recordings where present
 # (CI lays shared/ beside the clone) and on the fixtures in tools/data.
