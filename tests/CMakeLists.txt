@@ -152,7 +152,10 @@ if(WIPER_RUN_IN_QEMU)
     COMMAND ${WIPER_HOST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/bus/bus_uart_test.py
             ${PROJECT_SOURCE_DIR}/build/host/bin/arm_sim $<TARGET_FILE:bus_uart_probe>
             ${WIPER_QEMU} ${WIPER_QEMU_ARGS})
-  set_tests_properties(bus.uart_against_simulated_joints PROPERTIES LABELS bus TIMEOUT 300)
+  # RUN_SERIAL: the pty carries a byte per QEMU main-loop iteration, and a second test beside it
+  # slows that below the link's answer rate (seen on the m3: HOLD after 4 missed answers).
+  set_tests_properties(bus.uart_against_simulated_joints PROPERTIES LABELS bus TIMEOUT 300
+    RUN_SERIAL TRUE)
 endif()
 
 # Firmware in the loop (issue 7): the application image in QEMU against the host's simulated
@@ -163,7 +166,8 @@ if(WIPER_RUN_IN_QEMU AND WIPER_BOARD STREQUAL "mps2-an386")
     COMMAND ${WIPER_HOST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sil/sil_test.py
             ${PROJECT_SOURCE_DIR}/build/host/bin/arm_sim $<TARGET_FILE:wiper-firmware> m4
             ${CMAKE_CURRENT_SOURCE_DIR}/tools/data/elliptic_stroke.csv)
-  set_tests_properties(sil.teach_learn_plan_wipe PROPERTIES LABELS sil TIMEOUT 600)
+  # RUN_SERIAL: lock-step, but its teach window follows wall time (docs/firmware.md).
+  set_tests_properties(sil.teach_learn_plan_wipe PROPERTIES LABELS sil TIMEOUT 600 RUN_SERIAL TRUE)
 endif()
 
 add_subdirectory(platform)
