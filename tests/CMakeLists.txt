@@ -108,7 +108,6 @@ wiper_add_unit_tests(arm_tests
 wiper_add_unit_tests(control_tests
   SOURCES algo/control/cartesian_impedance_test.cpp algo/control/damping_design_test.cpp
           algo/control/torque_limiter_test.cpp algo/control/plan_executor_test.cpp
-          algo/control/control_loop_test.cpp
   LIBRARIES wiper_algo_control)
 
 wiper_add_unit_tests(hal_tests
@@ -129,6 +128,11 @@ if(NOT CMAKE_CROSSCOMPILING)
   wiper_add_unit_tests(pty_tests
     SOURCES board/pty_transport_test.cpp
     LIBRARIES wiper_hal)
+  # The control loop against a scripted link. Host only: it instantiates the whole law once more
+  # (35 s a board to compile); on target the loop runs in the firmware in the loop (m4).
+  wiper_add_unit_tests(control_loop_tests
+    SOURCES algo/control/control_loop_test.cpp
+    LIBRARIES wiper_algo_control)
   # The board application against the simulated arm, over the command protocol.
   wiper_add_unit_tests(application_tests
     SOURCES firmware/application_test.cpp
