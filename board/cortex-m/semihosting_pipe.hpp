@@ -1,7 +1,9 @@
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
+#include <cstring>
 #include <span>
 
 #include "hal/byte_transport.hpp"
@@ -38,10 +40,9 @@ class SemihostingPipe final : public hal::ByteTransport {
       filled_ = semihosting::read(from_arm_, answer_);
       next_ = 0;
     }
-    std::size_t count = 0;
-    while (count < buffer.size() && next_ < filled_) {
-      buffer[count++] = answer_[next_++];
-    }
+    const std::size_t count = std::min(buffer.size(), filled_ - next_);
+    std::memcpy(buffer.data(), answer_.data() + next_, count);
+    next_ += count;
     return count;
   }
 

@@ -1,5 +1,7 @@
 #include "hal/bus/cobs.hpp"
 
+#include <cstring>
+
 namespace wiper::hal {
 
 std::size_t cobs_encode(std::span<const std::byte> input, std::span<std::byte> output) {
@@ -34,18 +36,19 @@ Status cobs_decode(std::span<const std::byte> input, std::span<std::byte> output
   std::size_t out = 0;
   while (in < input.size()) {
     const auto code = static_cast<std::uint8_t>(input[in++]);
-    if (code == 0 || in + code - 1 > input.size()) {
+    const std::size_t block = code - std::size_t{1};  // the data bytes that follow the code
+    if (code == 0 || in + block > input.size()) {
       return Status::bad_encoding;
     }
-    for (std::uint8_t k = 1; k < code; ++k) {
-      if (input[in] == std::byte{0}) {
-        return Status::bad_encoding;
-      }
-      if (out == output.size()) {
-        return Status::over_capacity;
-      }
-      output[out++] = input[in++];
+    if (std::memchr(input.data() + in, 0, block) != nullptr) {
+      return Status::bad_encoding;  // a zero inside a block
     }
+    if (out + block > output.size()) {
+      return Status::over_capacity;
+    }
+    std::memcpy(output.data() + out, input.data() + in, block);
+    in += block;
+    out += block;
     if (code != 0xFF && in < input.size()) {  // a zero ended the block, unless it was the last
       if (out == output.size()) {
         return Status::over_capacity;

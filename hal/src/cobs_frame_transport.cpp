@@ -1,5 +1,7 @@
 #include "hal/bus/cobs_frame_transport.hpp"
 
+#include <cstring>
+
 namespace wiper::hal::bus {
 
 bool CobsFrameTransport::do_send(std::span<const std::byte> frame) {
@@ -21,37 +23,51 @@ bool CobsFrameTransport::do_send(std::span<const std::byte> frame) {
 }
 
 std::size_t CobsFrameTransport::do_receive(std::span<std::byte> buffer) {
-  std::byte b{};
-  while (stream_.read(std::span<std::byte>(&b, 1)) == 1) {
-    if (b != std::byte{0}) {
-      if (discarding_) {
-        continue;
+  for (;;) {
+    if (chunk_next_ == chunk_filled_) {
+      chunk_filled_ = stream_.read(chunk_);
+      chunk_next_ = 0;
+      if (chunk_filled_ == 0) {
+        return 0;
       }
-      if (in_size_ == in_.size()) {
-        ++counters_.overrun;
+    }
+    // The run up to the next delimiter in this chunk (or the chunk's end), taken whole.
+    const std::byte* from = chunk_.data() + chunk_next_;
+    const std::size_t left = chunk_filled_ - chunk_next_;
+    const void* zero = std::memchr(from, 0, left);
+    const std::size_t run =
+        zero != nullptr ? static_cast<std::size_t>(static_cast<const std::byte*>(zero) - from)
+                        : left;
+    chunk_next_ += zero != nullptr ? run + 1 : run;
+    if (!discarding_) {
+      if (in_size_ + run > in_.size()) {
+        ++counters_.overrun;  // longer than any frame: dropped to the next delimiter
         discarding_ = true;
         in_size_ = 0;
-        continue;
+      } else {
+        std::memcpy(in_.data() + in_size_, from, run);
+        in_size_ += run;
       }
-      in_[in_size_++] = b;
+    }
+    if (zero == nullptr) {
       continue;
     }
     // A delimiter: one run ends.
-    const std::size_t run = in_size_;
+    const std::size_t encoded = in_size_;
     in_size_ = 0;
-    if (discarding_ || run == 0) {
+    if (discarding_ || encoded == 0) {
       discarding_ = false;
       continue;
     }
     std::size_t size = 0;
-    if (cobs_decode(std::span<const std::byte>(in_.data(), run), buffer, size) != Status::ok) {
+    if (cobs_decode(std::span<const std::byte>(in_.data(), encoded), buffer, size) !=
+        Status::ok) {
       ++counters_.bad_stuffing;
       continue;
     }
     ++counters_.frames_received;
     return size;
   }
-  return 0;
 }
 
 }  // namespace wiper::hal::bus

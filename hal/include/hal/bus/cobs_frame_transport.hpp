@@ -40,6 +40,12 @@ class CobsFrameTransport final : public FrameTransport {
   std::array<std::byte, kEncodedBytes> out_{};
   std::array<std::byte, kEncodedBytes> in_{};
   std::size_t in_size_ = 0;
+  // Bytes read from the stream in one call and not yet looked at: reads go by the chunk, not
+  // by the byte (a call through the transport's layers per byte cost the tick ~100
+  // instructions a byte); what follows a frame's delimiter waits here for the next receive.
+  std::array<std::byte, kEncodedBytes> chunk_{};
+  std::size_t chunk_next_ = 0;
+  std::size_t chunk_filled_ = 0;
   bool discarding_ = false;  // after an overrun, until the next delimiter
   Counters counters_{};
 };
