@@ -30,6 +30,7 @@ Status Application::init(const Ports& ports) {
   ImpedanceParameters<float> parameters;
   parameters.execute.normal_force_n = force_n_;
   WIPER_TRY(loop_.configure(dynamics.value(), table, parameters));
+  loop_.profile_with(ports.clock_ns);
   ReachLimits<float> reach_limits;
   reach_limits.joint_margin_rad = parameters.joint_limit_zone_rad;
   const Result<TablePlanner::Reach> reach =
@@ -123,6 +124,7 @@ void Application::background() {
 
 void Application::run_learning() {
   Recorder& rec = recorder();
+  rec.finish();  // the tick stopped adding in LEARN
   Primitive learnt;
   const Result<LearnReport> report =
       workspace_.teaching.learner.learn(rec.t(), rec.x(), rec.y(), kernels_, learnt);

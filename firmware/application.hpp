@@ -50,6 +50,8 @@ class Application {
     hal::bus::FrameTransport* bus = nullptr;  ///< to the arm's joints
     hal::ByteTransport* commands = nullptr;   ///< the bench
     hal::FlashStorage* storage = nullptr;     ///< the records (optional)
+    /// The board's clock (board::now_ns), to time the tick's parts for `status` (optional).
+    std::uint64_t (*clock_ns)() = nullptr;
   };
 
   /// Counters for the console (written by the tick, read anywhere).
@@ -62,6 +64,8 @@ class Application {
     /// any state and in EXECUTE.
     std::atomic<std::uint32_t> tick_max_ns{0};
     std::atomic<std::uint32_t> tick_max_execute_ns{0};
+    /// When the longest tick ran (the bus clock, µs), to find what it did in a trace.
+    std::atomic<std::uint32_t> tick_max_at_us{0};
   };
 
   /// What one control_tick took, as the caller (the tick interrupt or the lock-step loop)
@@ -82,10 +86,18 @@ class Application {
   /// The background: one command, or one long job (LEARN, PLAN) to its end. Call in a loop.
   void background();
 
+  /// The tick's deferred work (the control loop's background: the damping design it asked
+  /// for), due after a tick. Run it where the tick preempts it and it preempts background()'s
+  /// long jobs: the board's deferred interrupt (PendSV), or right after the tick without one.
+  void deferred() { (void)loop_.background(); }
+  bool deferred_due() const { return loop_.background_due(); }
+
   AppState state() const { return state_.load(); }
   const Counters& counters() const { return counters_; }
   const hal::bus::LinkStateMachine& link() const { return link_->machine(); }
   const Controller& controller() const { return loop_.controller(); }
+  /// The worst cost of each part of the tick so far (Ports::clock_ns's nanoseconds).
+  const LoopProfile& tick_profile() const { return loop_.profile(); }
   const Primitive* primitive() const { return has_primitive_ ? &primitive_ : nullptr; }
   const Plan* plan() const { return has_plan_ ? &plan_ : nullptr; }
   /// The last tick's result (EXECUTE's set-point, phase, braking; the measured tool point).
@@ -143,7 +155,7 @@ class Application {
 
   std::optional<hal::bus::BoardLink> link_;
   Loop loop_;
-  Loop::Execution execution_{};               // what an execute request starts (written before it)
+  Loop::Plan execution_plan_;                 // what an execute request starts (prepared before it)
   std::optional<TablePlanner::Reach> reach_;  // what a plan must keep within (set by init)
   Controller::Tick last_tick_{};
   Counters counters_;

@@ -71,15 +71,22 @@ void Application::handle(const ConsoleCommand& command) {
 }
 
 void Application::command_status() {
-  hal::ConsoleStream(*reply_port_)
-      << "ok status state=" << to_string(state_.load())
+  hal::ConsoleStream out(*reply_port_);
+  out << "ok status state=" << to_string(state_.load())
       << " link=" << hal::bus::to_string(link_state_.load()) << " ticks=" << counters_.ticks.load()
       << " overruns=" << counters_.overruns.load() << " missed=" << counters_.bus_missed.load()
       << " primitive=" << (has_primitive_ ? 1 : 0) << " plan=" << plan_.copies.size()
       << " periods=" << periods_.load() << " phase=" << hal::Decimal{phase_.load(), 4}
       << " tool=" << hal::Decimal{tool_x_.load(), 5} << "," << hal::Decimal{tool_y_.load(), 5}
       << " time_us=" << time_us_.load() << " tick_max_ns=" << counters_.tick_max_ns.load()
-      << " tick_max_execute_ns=" << counters_.tick_max_execute_ns.load() << "\n";
+      << " tick_max_execute_ns=" << counters_.tick_max_execute_ns.load()
+      << " tick_max_at_us=" << counters_.tick_max_at_us.load() << " tick_parts_ns=";
+  // Word-sized figures the tick writes: each is read whole (a diagnostic, not a control input).
+  const LoopProfile& parts = loop_.profile();
+  for (std::size_t p = 0; p < parts.worst.size(); ++p) {
+    out << (p > 0 ? "," : "") << parts.worst[p];
+  }
+  out << "\n";
 }
 
 void Application::command_teach() {
@@ -184,19 +191,27 @@ void Application::command_wipe(const ConsoleCommand& /*command*/) {
     reply_error("wipe", Status::no_record) << "learn a stroke and plan a table first\n";
     return;
   }
+  if (request_.load() != Request::none) {
+    // The tick may take that request at any moment: the plan it would start stays as it is.
+    reply_error("wipe", Status::invalid_state) << "a request is still pending\n";
+    return;
+  }
   float scale_max = 0.0f;
   for (const ExecutionCopy<float>& copy : plan_.copies) {
     scale_max = std::fmax(scale_max, copy.scale);
   }
-  // The tick reads the order only once the request is in: written here, before it.
-  execution_ = Loop::Execution{};
-  execution_.models = &primitive_.models;
+  // Prepared here, in the background, so the tick only starts it; the tick reads it only once
+  // the request is in (and not again before another wipe).
+  TrajectoryGeneratorParameters<float> generator;
   const float period_s = Controller::Executor::period_within_speed_limit(
-      primitive_.models, primitive_.period_s, scale_max, execution_.generator.filter.max_speed);
-  execution_.generator.oscillator.step = 0.001f / period_s;
-  execution_.copies = plan_.copies.span();
-  execution_.via = plan_.via.span();
-  execution_.anchor = primitive_.anchor();
+      primitive_.models, primitive_.period_s, scale_max, generator.filter.max_speed);
+  generator.oscillator.step = 0.001f / period_s;
+  const Status prepared = execution_plan_.prepare(primitive_.models, generator, plan_.copies.span(),
+                                                  plan_.via.span(), primitive_.anchor());
+  if (prepared != Status::ok) {
+    reply_error("wipe", prepared) << "the plan cannot be executed\n";
+    return;
+  }
   request_.store(Request::execute);
   hal::ConsoleStream(*reply_port_) << "ok wipe copies=" << plan_.copies.size()
                                    << " period_s=" << hal::Decimal{period_s, 5} << "\n";

@@ -16,7 +16,7 @@ void Application::control_tick(bool previous_overran) {
     consecutive_overruns_ = 0;
   }
   const Request request = request_.exchange(Request::none);
-  const Loop::Tick& tick = loop_.tick(*link_, to_loop(request), hold_requested_, &execution_);
+  const Loop::Tick& tick = loop_.tick(*link_, to_loop(request), hold_requested_, &execution_plan_);
   link_state_.store(link_->state());
   follow_loop(request, tick);
   time_us_.store(link_->time_us() + 1000);
@@ -60,8 +60,7 @@ void Application::follow_loop(Request request, const Loop::Tick& tick) {
       }
       break;
     case Request::stop_teaching:
-      recorder().finish();
-      state_.store(AppState::learn);
+      state_.store(AppState::learn);  // the background finishes the recording (O(samples))
       break;
     case Request::hold:
       if (now == AppState::teach || now == AppState::execute || now == AppState::done) {
@@ -126,6 +125,7 @@ void Application::note_tick_duration(std::uint64_t ns) {
   const auto clipped = static_cast<std::uint32_t>(ns < 0xFFFFFFFFu ? ns : 0xFFFFFFFFu);
   if (clipped > counters_.tick_max_ns.load()) {
     counters_.tick_max_ns.store(clipped);
+    counters_.tick_max_at_us.store(link_->time_us());
   }
   if (state_.load() == AppState::execute && clipped > counters_.tick_max_execute_ns.load()) {
     counters_.tick_max_execute_ns.store(clipped);

@@ -1,6 +1,7 @@
 // wiper firmware entry point: bring the board up, self-check, then run the application — the
-// control tick in the board's tick interrupt, the background (commands, learning, planning) in
-// the main loop — until the bench sends `exit`.
+// control tick in the board's tick interrupt, the tick's deferred work (the damping design) in
+// the deferred interrupt right after it, the background (commands, learning, planning) in the
+// main loop — until the bench sends `exit`.
 
 #include <optional>
 
@@ -21,6 +22,11 @@ std::uint64_t host_io_ns() {
   return g_host_io != nullptr ? g_host_io->spent_ns() : 0;
 }
 
+// The board's clock without the simulation bus's host I/O: the tick's parts are timed on it.
+std::uint64_t board_time_ns() {
+  return wiper::board::now_ns() - host_io_ns();
+}
+
 // One control tick, timed (board::now_ns: instructions under QEMU -icount shift=0), without
 // the simulation bus's host I/O.
 void timed_tick(bool previous_overran) {
@@ -31,9 +37,20 @@ void timed_tick(bool previous_overran) {
   g_application.note_tick_duration(wiper::board::now_ns() - start - io);
 }
 
+// Whether the board has a deferred interrupt (set_deferred_handler); without one the main loop
+// runs the deferred work after each tick.
+bool g_deferred_interrupt = false;
+
+void deferred() {
+  g_application.deferred();
+}
+
 void control_tick(bool previous_overran) {
   timed_tick(previous_overran);
   wiper::board::kick_watchdog();
+  if (g_deferred_interrupt && g_application.deferred_due()) {
+    wiper::board::request_deferred();
+  }
 }
 
 // Under lock-step pacing the tick interrupt only keeps the watchdog fed: the main loop ticks.
@@ -51,6 +68,7 @@ void run_lockstep() {
     const bool answered = g_application.poll_answer();
     if (answered || wiper::board::now_ns() - last_tick_ns > kSilenceNs) {
       timed_tick(false);
+      g_application.deferred();
       last_tick_ns = wiper::board::now_ns();
     } else if (!g_application.background_pending()) {
       wiper::board::wait_for_interrupt();  // a received byte or the tick wakes it
@@ -89,6 +107,7 @@ int main() {
   ports.bus = &bus;
   ports.commands = &board::command_port();
   ports.storage = &board::storage();
+  ports.clock_ns = &board_time_ns;
   const Status started = g_application.init(ports);
   if (started != Status::ok) {
     out << "application: " << to_string(started) << "\n";
@@ -96,15 +115,13 @@ int main() {
     return 1;
   }
   if (simulated != nullptr) {
-    g_application.use_lockstep();
-    out << "application: bus to a simulated arm (semihosting FIFOs, lock-step)\n";
+    out << "application: bus to a simulated arm (semihosting FIFOs)\n";
   }
   out << "application: ready (commands on the command port, docs/commands.md)\n";
   board::console().flush();
 
-  // Lock-step from the start installs the watchdog-only handler at once: a tick interrupt
-  // between here and the loop would run the law on wall time and count overruns.
-  if (board::set_tick_handler(g_application.lockstep() ? &watchdog_only : &control_tick)) {
+  g_deferred_interrupt = board::set_deferred_handler(&deferred);
+  if (board::set_tick_handler(&control_tick)) {
     while (!g_application.exit_requested()) {
       if (g_application.lockstep()) {
         (void)board::set_tick_handler(&watchdog_only);
@@ -112,8 +129,12 @@ int main() {
         continue;
       }
       g_application.background();
+      if (!g_application.background_pending()) {
+        board::wait_for_interrupt();  // the tick (or a received byte) wakes it
+      }
     }
     (void)board::set_tick_handler(nullptr);
+    (void)board::set_deferred_handler(nullptr);
   } else {
     bool overran = false;
     std::uint32_t last = board::ticks().now();
@@ -122,6 +143,7 @@ int main() {
       overran = now - last > 1;
       last = now;
       control_tick(overran);
+      g_application.deferred();
       g_application.background();
     }
   }

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <span>
 
-#include "algo/control/plan_executor.hpp"
+#include "algo/control/execution_plan.hpp"
 #include "algo/core/result.hpp"
 #include "algo/core/static_vector.hpp"
 #include "algo/primitives/kernel_model.hpp"

@@ -3,7 +3,7 @@
 #include <array>
 #include <cmath>
 
-#include "algo/control/plan_executor.hpp"
+#include "algo/control/execution_plan.hpp"
 
 namespace wiper::firmware {
 
@@ -141,8 +141,8 @@ Result<TablePlanReport> TablePlanner::plan(const TableRequest& table, const Prim
     execution.rotation_rad = copy.rotation_rad;
     execution.scale = copy.scale;
     const Result<PlanarTransform<float>> h =
-        PlanExecutor<float, kMaxKernels, kMaxCopies, kMaxVia>::transform_of(execution,
-                                                                            primitive.anchor());
+        ExecutionPlan<float, kMaxKernels, kMaxCopies, kMaxVia>::transform_of(execution,
+                                                                             primitive.anchor());
     WIPER_TRY(h.status());
     for (const Point2<float>& vertex : primitive.hull) {
       if (!reachable(h->apply(vertex))) {

@@ -77,6 +77,7 @@ endif()
 # only the modules its tests use. Images are split so each keeps within a test image's RAM budget.
 wiper_add_unit_tests(algo_tests
   SOURCES algo/core/status_test.cpp algo/core/result_test.cpp algo/core/static_vector_test.cpp
+          algo/core/double_buffer_test.cpp
           algo/core/fixed_point_test.cpp algo/core/scalar_math_test.cpp
           algo/primitives/phase_oscillator_test.cpp algo/primitives/ijspeert_oscillator_test.cpp
           algo/primitives/kernel_model_test.cpp algo/primitives/kernel_fit_test.cpp

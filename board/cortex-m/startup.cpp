@@ -107,5 +107,5 @@ extern "C" __attribute__((section(".isr_vector"), used)) const VectorTable wiper
     &__stack_end,
     {Reset_Handler, Default_Handler, HardFault_Handler, Default_Handler, Default_Handler,
      Default_Handler, nullptr, nullptr, nullptr, nullptr, Default_Handler, Default_Handler, nullptr,
-     Default_Handler, SysTick_Handler},
+     PendSV_Handler, SysTick_Handler},
     all_default_handlers()};

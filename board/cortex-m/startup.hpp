@@ -31,4 +31,5 @@ extern "C" {
 void HardFault_Handler();             // faults.cpp
 [[noreturn]] void Default_Handler();  // faults.cpp
 void SysTick_Handler();               // systick.cpp
+void PendSV_Handler();                // deferred.cpp
 }

@@ -139,6 +139,10 @@ void wait_for_interrupt() {}  // the operating system supervises a host process
 bool set_tick_handler(void (*)(bool)) {
   return false;  // no tick interrupt: the caller polls ticks()
 }
+bool set_deferred_handler(void (*)()) {
+  return false;  // no interrupts: the caller runs the work after the tick
+}
+void request_deferred() {}
 StackUsage stack_usage() {
   return {0, 0};
 }

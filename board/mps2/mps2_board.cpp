@@ -11,6 +11,7 @@
 #include "cmsdk_uart.hpp"
 #include "cmsdk_watchdog.hpp"
 #include "cortex_m_registers.hpp"
+#include "deferred.hpp"
 #include "emulated_flash.hpp"
 #include "hal/console_stream.hpp"
 #include "semihosting.hpp"
@@ -134,6 +135,13 @@ void wait_for_interrupt() {
 bool set_tick_handler(void (*handler)(bool)) {
   set_systick_handler(handler);
   return true;
+}
+bool set_deferred_handler(void (*handler)()) {
+  set_pendsv_handler(handler);
+  return true;
+}
+void request_deferred() {
+  request_pendsv();
 }
 StackUsage stack_usage() {
   return cortex_m::stack_usage();

@@ -22,7 +22,8 @@ add_library(wiper_board STATIC
   ${h7}/stm32h743_board.cpp
   ${cortex_m}/faults.cpp
   ${cortex_m}/runtime.cpp
-  ${cortex_m}/systick.cpp)
+  ${cortex_m}/systick.cpp
+  ${cortex_m}/deferred.cpp)
 target_include_directories(wiper_board PRIVATE ${h7} ${cortex_m})
 target_link_libraries(wiper_board PUBLIC wiper_board_interface PRIVATE wiper_warnings)
 # --enable-non-contiguous-regions: .bss that does not fit the DTCM spills into AXI SRAM

@@ -10,6 +10,7 @@
 #include "algo/core/assert.hpp"
 #include "board/board.hpp"
 #include "clocks.hpp"
+#include "deferred.hpp"
 #include "flash_bank2.hpp"
 #include "hal/console_stream.hpp"
 #include "startup.hpp"
@@ -158,6 +159,13 @@ void wait_for_interrupt() {
 bool set_tick_handler(void (*handler)(bool previous_overran)) {
   set_systick_handler(handler);
   return true;
+}
+bool set_deferred_handler(void (*handler)()) {
+  set_pendsv_handler(handler);
+  return true;
+}
+void request_deferred() {
+  request_pendsv();
 }
 hal::ByteTransport& serial() {
   return g_bus;

@@ -42,6 +42,10 @@ int main() {
   const auto dynamics = wiper::Lwr4Cell<float>::dynamics().value();
   const auto table = wiper::Lwr4Cell<float>::default_table();
   WIPER_ASSERT(controller.configure(dynamics, table, {}) == wiper::Status::ok);
+  Controller::Damping damping;
+  WIPER_ASSERT(controller.design_damping(controller.damping_request(posture(0)), damping) ==
+               wiper::Status::ok);
+  WIPER_ASSERT(controller.use_damping(damping) == wiper::Status::ok);
   WIPER_ASSERT(controller.start(posture(0), Vector::Zero()) == wiper::Status::ok);
   wiper::TrajectoryGeneratorParameters<float> generator;
   generator.oscillator.step = 0.001f / 2.0f;
@@ -49,7 +53,9 @@ int main() {
   const wiper::Point2<float> anchor(models[0].evaluate(0.0f), models[1].evaluate(0.0f));
   const std::array<wiper::ExecutionCopy<float>, 2> copies{
       {{anchor * 0.5f, 0.0f, 0.5f, 0, 0}, {anchor * 0.5f, 0.3f, 0.5f, 0, 0}}};
-  WIPER_ASSERT(controller.execute(models, generator, copies, {}, anchor) == wiper::Status::ok);
+  static Controller::Executor::Plan plan;
+  WIPER_ASSERT(plan.prepare(models, generator, copies, {}, anchor) == wiper::Status::ok);
+  WIPER_ASSERT(controller.execute(plan) == wiper::Status::ok);
 
   auto impedance = wiper::CartesianImpedanceController<float, 7>::create(
                        dynamics.chain(), table, wiper::ImpedanceParameters<float>{})

@@ -50,10 +50,11 @@ struct Bench {
     return app.init(ports);
   }
 
-  // One millisecond: the board's tick, the arm's step under the bench person's hand and
-  // `hand`, the board's background.
+  // One millisecond: the board's tick and its deferred work, the arm's step under the bench
+  // person's hand and `hand`, the board's background.
   void tick(const V3& hand = V3::Zero()) {
     app.control_tick();
+    app.deferred();
     arm.set_external_force(person.force(now_s, arm) + hand);
     joints.step();
     now_s += kDt;

@@ -54,7 +54,7 @@ class SimulationSession(QemuSession):
     def __init__(self, image, preset, argument, output):
         # -icount shift=0: the board's clock counts instructions, so its longest tick
         # (status tick_max_ns) is the tick's cost in instructions.
-        super().__init__(image, preset=preset, output=output, extra_args=["-icount", "shift=0"])
+        super().__init__(image, preset=preset, output=output, extra_args=["-icount", os.environ.get("WIPER_SIL_ICOUNT", "shift=0,sleep=off")])
         self.argument = argument
 
     def command(self):

@@ -55,8 +55,8 @@ struct Cell : wiper::sim::SimulatedCell<Loop> {
 
   const Controller::Tick& step(const V3& hand = V3::Zero(),
                                wiper::LoopRequest request = wiper::LoopRequest::none,
-                               const Execution* execution = nullptr) {
-    const Tick& t = tick(hand, request, execution);
+                               const Plan* plan = nullptr) {
+    const Tick& t = tick(hand, request, plan);
     CHECK_EQUAL(Status::ok, t.request);
     CHECK(t.law_ran);
     return t.law;
@@ -152,12 +152,9 @@ TEST(SimulatedArm, ExecutePressesWithTheNormalForceWhileWipingAndGuardsALostCont
   const wiper::Point2<double> centred = 0.5 * anchor;  // the half-size stroke around (0, 0)
   std::array<wiper::ExecutionCopy<double>, 6> copies{};
   copies.fill({centred, 0.0, 0.5, 0, 0});
-  Loop::Execution execution;
-  execution.models = &models;
-  execution.generator = generator;
-  execution.copies = copies;
-  execution.anchor = anchor;
-  cell.step(V3::Zero(), wiper::LoopRequest::execute, &execution);
+  static Loop::Plan plan;
+  CHECK_EQUAL(Status::ok, plan.prepare(models, generator, copies, {}, anchor));
+  cell.step(V3::Zero(), wiper::LoopRequest::execute, &plan);
   double force_sum = 0.0;
   double force_worst = 0.0;
   int samples = 0;

@@ -242,9 +242,9 @@ std::unique_ptr<Cell> make_cell(const Setup& setup, double force_n) {
 // One tick of the board's loop; the law must run (the link stays ACTIVE on the bench).
 const Controller::Tick& tick(Cell& cell, const V3& hand_force = V3::Zero(),
                              LoopRequest request = LoopRequest::none,
-                             const Loop::Execution* execution = nullptr,
+                             const Loop::Plan* plan = nullptr,
                              const std::string& refused = "the control loop refused a request") {
-  const Loop::Tick& t = cell.tick(hand_force, request, execution);
+  const Loop::Tick& t = cell.tick(hand_force, request, plan);
   check(t.request, refused);
   if (!t.law_ran) {
     throw InputError(t.law_failed ? "the control law refused a state (the loop faulted)"
@@ -357,20 +357,20 @@ int run_plan(const CommandLine& options, bool terminal) {
   const Setup setup = make_setup(origin, plan.centre, plan.outline);
   auto cell = make_cell(setup, force_n);
   settle(*cell, 1000);
-  Loop::Execution execution;
-  execution.models = &primitive.models;
   double scale_max = 0.0;
   for (const auto& c : plan.copies) {
     scale_max = std::fmax(scale_max, c.scale);
   }
+  TrajectoryGeneratorParameters<double> generator;
   const double period_s = Controller::Executor::period_within_speed_limit(
-      primitive.models, primitive.period_s, scale_max, execution.generator.filter.max_speed);
-  execution.generator.oscillator.step = kDt / period_s;
-  execution.generator.oscillator.braking_gain =
-      options.number("braking-gain", execution.generator.oscillator.braking_gain, 0.0, 1000.0);
-  execution.copies = plan.copies;
-  execution.via = plan.via;
-  execution.anchor = primitive.anchor;
+      primitive.models, primitive.period_s, scale_max, generator.filter.max_speed);
+  generator.oscillator.step = kDt / period_s;
+  generator.oscillator.braking_gain =
+      options.number("braking-gain", generator.oscillator.braking_gain, 0.0, 1000.0);
+  // Prepared before the execute request, as the board prepares it in the background.
+  const auto execution = std::make_unique<Loop::Plan>();
+  check(execution->prepare(primitive.models, generator, plan.copies, plan.via, primitive.anchor),
+        "'" + plan_path + "' cannot be executed");
 
   // Generous: three periods per copy (braking, the filter's crossings) and a metre of transit
   // per copy at the transit speed.
@@ -401,8 +401,8 @@ int run_plan(const CommandLine& options, bool terminal) {
       person.push(Eigen::Vector2d(push.dx, push.dy), push.t1, cell->arm().tool_position());
       phase_at_t0 = phase_total;
     }
-    const Controller::Tick& s = tick(*cell, person.force(time, cell->arm()), request, &execution,
-                                     "'" + plan_path + "' cannot be executed");
+    const Controller::Tick& s = tick(*cell, person.force(time, cell->arm()), request,
+                                     execution.get(), "'" + plan_path + "' cannot be executed");
     request = LoopRequest::none;
     if (s.wrapped) {
       ++wraps;

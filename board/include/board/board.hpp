@@ -56,6 +56,15 @@ hal::TickSource& ticks();
 /// handler itself.
 bool set_tick_handler(void (*handler)(bool previous_overran));
 
+/// Runs `handler` in the board's deferred interrupt (PendSV on Cortex-M, the lowest priority)
+/// whenever request_deferred() asks: below the tick, which preempts it, and above the main
+/// loop, whose long jobs it preempts. For the tick's work that must not wait for the main loop
+/// and does not fit the tick (the damping design). nullptr stops it. False where the board has
+/// none (the host): the caller then runs it after the tick.
+bool set_deferred_handler(void (*handler)());
+/// Pends the deferred interrupt (from the tick: it runs once the tick returns).
+void request_deferred();
+
 /// The serial port to the arm: the joint-torque bus (CMSDK UART0 on the MPS2 boards).
 hal::ByteTransport& serial();
 

@@ -12,14 +12,15 @@ namespace wiper::sim {
 /// A robot cell for host tests and `wipe sim`: the simulated arm behind the bench's bus and,
 /// in front of it, the board's own control loop (`Loop`, a ControlLoop at any scalar and
 /// capacities). Each tick is one 1 ms cycle as on the board: the loop takes the arm's last
-/// answer, runs the link and the law, and sends the torque; the arm moves under it and under
-/// the outside force given, and answers.
+/// answer, runs the link and the law, and sends the torque; the loop's background (the damping
+/// design the tick asked for) runs right after, as the board's deferred interrupt does; the
+/// arm moves under it and under the outside force given, and answers.
 template <typename Loop>
 class SimulatedCell {
  public:
   using Scalar = typename Loop::Vector::Scalar;
   using Tick = typename Loop::Tick;
-  using Execution = typename Loop::Execution;
+  using Plan = typename Loop::Plan;
 
   explicit SimulatedCell(const SimulatedArm& arm) : arm_(arm), bench_(arm_) {}
 
@@ -40,8 +41,9 @@ class SimulatedCell {
 
   /// One cycle with `hand_force` (N, base frame) on the tool and the application's `request`.
   const Tick& tick(const Eigen::Vector3d& hand_force = Eigen::Vector3d::Zero(),
-                   LoopRequest request = LoopRequest::none, const Execution* execution = nullptr) {
-    const Tick& t = loop_.tick(bench_.link(), request, false, execution);
+                   LoopRequest request = LoopRequest::none, const Plan* plan = nullptr) {
+    const Tick& t = loop_.tick(bench_.link(), request, false, plan);
+    (void)loop_.background();
     arm_.set_external_force(hand_force);
     bench_.step_arm();
     return t;

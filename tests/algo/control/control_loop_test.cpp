@@ -78,6 +78,26 @@ bool all_zero(const Joints& a) {
   return true;
 }
 
+// One cycle as the board runs it: the tick, then the loop's background (the deferred
+// interrupt's damping design).
+const Loop::Tick& cycle(ScriptedLink& link, LoopRequest request = LoopRequest::none,
+                        bool hold = false, const Loop::Plan* plan = nullptr) {
+  const Loop::Tick& tick = g_loop.tick(link, request, hold, plan);
+  (void)g_loop.background();
+  return tick;
+}
+
+// The link comes up as the bus protocol has it: answering, not yet active, until the loop has
+// synced its set-point to the pose; then ACTIVE.
+void power_up(ScriptedLink& link) {
+  link.is_active = false;
+  for (int k = 0; k < 3; ++k) {
+    (void)cycle(link);
+  }
+  CHECK(link.asked.setpoint_synced);
+  link.is_active = true;
+}
+
 void configure() {
   CHECK_EQUAL(Status::ok, g_loop.configure(wiper::Lwr4Cell<float>::dynamics().value(),
                                            wiper::Lwr4Cell<float>::default_table(), {}));
@@ -90,34 +110,39 @@ TEST_GROUP(ControlLoop){};
 TEST(ControlLoop, UntilTheLinkIsActiveNoTorqueAndTheSetPointFollowsThePose) {
   configure();
   ScriptedLink link;
-  const Loop::Tick& tick = g_loop.tick(link, LoopRequest::none, false);
+  const Loop::Tick& tick = cycle(link, LoopRequest::none, false);
   CHECK(!tick.law_ran);
   CHECK(!g_loop.started());
   CHECK(all_zero(link.sent));
   CHECK(!link.sent_torque_off);  // the link's own mode goes out
-  CHECK(link.asked.enable);
+  CHECK(!link.asked.enable);     // not before the law can take over
   CHECK(!link.asked.fault_reset);
-  // The pose answered, the law restarted on it: the next cycle tells the link it may activate
+  // The pose answered: the background designed the damping on it, which the next cycle takes
+  // in, so the law restarts on the pose; the cycle after tells the link it may activate
   // without a jump.
-  g_loop.tick(link, LoopRequest::none, true);
+  cycle(link, LoopRequest::none, false);
+  CHECK(!link.asked.setpoint_synced);  // no damping yet when it began
+  CHECK(!link.asked.enable);
+  cycle(link, LoopRequest::none, true);
   CHECK(link.asked.setpoint_synced);
+  CHECK(link.asked.enable);
   CHECK(link.asked.hold);  // the application's HOLD passes through
   link.answering = false;
-  g_loop.tick(link, LoopRequest::none, false);
-  g_loop.tick(link, LoopRequest::none, false);
+  cycle(link, LoopRequest::none, false);
+  cycle(link, LoopRequest::none, false);
   CHECK(!link.asked.setpoint_synced);  // nothing measured: nothing to sync to
   // TEACH and EXECUTE need torque.
-  CHECK_EQUAL(Status::invalid_state, g_loop.tick(link, LoopRequest::teach, false).request);
-  CHECK_EQUAL(Status::invalid_state, g_loop.tick(link, LoopRequest::execute, false).request);
+  CHECK_EQUAL(Status::invalid_state, cycle(link, LoopRequest::teach, false).request);
+  CHECK_EQUAL(Status::invalid_state, cycle(link, LoopRequest::execute, false).request);
 }
 
 TEST(ControlLoop, ActiveItHoldsAtRestWithTheGravityTorque) {
   configure();
   ScriptedLink link;
-  link.is_active = true;
-  link.applied = gravity_at(link);  // the torque ramps from what the joints apply
+  link.applied = gravity_at(link);
+  power_up(link);  // the torque ramps from what the joints apply
   for (int k = 0; k < 20; ++k) {
-    const Loop::Tick& tick = g_loop.tick(link, LoopRequest::none, false);
+    const Loop::Tick& tick = cycle(link, LoopRequest::none, false);
     CHECK(tick.law_ran);
     CHECK(tick.answered);
   }
@@ -127,21 +152,21 @@ TEST(ControlLoop, ActiveItHoldsAtRestWithTheGravityTorque) {
   for (std::size_t j = 0; j < g.size(); ++j) {
     DOUBLES_EQUAL(g[j], link.sent[j], 1e-3);
   }
-  CHECK_EQUAL(Status::ok, g_loop.tick(link, LoopRequest::teach, false).request);
+  CHECK_EQUAL(Status::ok, cycle(link, LoopRequest::teach, false).request);
   CHECK(g_loop.last_tick().law.mode == wiper::ImpedanceMode::teach);
   // An execute request without a plan is refused, nothing else changes.
-  CHECK_EQUAL(Status::invalid_state, g_loop.tick(link, LoopRequest::execute, false).request);
+  CHECK_EQUAL(Status::invalid_state, cycle(link, LoopRequest::execute, false).request);
   CHECK(g_loop.last_tick().law.mode == wiper::ImpedanceMode::teach);
 }
 
 TEST(ControlLoop, AStateTheLawRefusesFaultsTheLoopUntilAReset) {
   configure();
   ScriptedLink link;
-  link.is_active = true;
   link.applied = gravity_at(link);
-  g_loop.tick(link, LoopRequest::none, false);
+  power_up(link);
+  cycle(link, LoopRequest::none, false);
   link.q[3] = std::nanf("");
-  const Loop::Tick& refused = g_loop.tick(link, LoopRequest::none, false);
+  const Loop::Tick& refused = cycle(link, LoopRequest::none, false);
   CHECK(refused.law_failed);
   CHECK(g_loop.faulted());
   CHECK(all_zero(link.sent));
@@ -149,11 +174,11 @@ TEST(ControlLoop, AStateTheLawRefusesFaultsTheLoopUntilAReset) {
   // The state is good again, the link still ACTIVE: no torque until a reset.
   link.q[3] = 1.48f;
   for (int k = 0; k < 5; ++k) {
-    g_loop.tick(link, LoopRequest::none, false);
+    cycle(link, LoopRequest::none, false);
     CHECK(all_zero(link.sent));
     CHECK(link.sent_torque_off);
   }
-  g_loop.tick(link, LoopRequest::fault_reset, false);
+  cycle(link, LoopRequest::fault_reset, false);
   CHECK(!link.asked.enable);  // a reset edge goes with torque off
   CHECK(link.asked.fault_reset);
   CHECK(!g_loop.faulted());
@@ -162,50 +187,82 @@ TEST(ControlLoop, AStateTheLawRefusesFaultsTheLoopUntilAReset) {
 TEST(ControlLoop, TheLinksFaultCommandsNoTorqueAndOnlyAResetOutOfItClearsIt) {
   configure();
   ScriptedLink link;
-  link.is_active = true;
   link.applied = gravity_at(link);
-  g_loop.tick(link, LoopRequest::none, false);
+  power_up(link);
+  cycle(link, LoopRequest::none, false);
   link.is_active = false;
   link.is_fault = true;
-  g_loop.tick(link, LoopRequest::none, false);
+  cycle(link, LoopRequest::none, false);
   CHECK(g_loop.faulted());
   CHECK(!g_loop.started());
   CHECK(all_zero(link.sent));
   CHECK(link.sent_torque_off);
-  g_loop.tick(link, LoopRequest::fault_reset, false);
+  cycle(link, LoopRequest::fault_reset, false);
   CHECK(g_loop.faulted());  // the link is still in FAULT
   link.is_fault = false;
-  g_loop.tick(link, LoopRequest::fault_reset, false);
+  cycle(link, LoopRequest::fault_reset, false);
   CHECK(!g_loop.faulted());
 }
 
 TEST(ControlLoop, APlanExecutesAndWhenItIsDoneTheLawHolds) {
   configure();
   ScriptedLink link;
-  link.is_active = true;
   link.applied = gravity_at(link);
-  const wiper::Point2<float> tool =
-      g_loop.tick(link, LoopRequest::none, false).law.tool_plane.head<2>();
+  power_up(link);
+  const wiper::Point2<float> tool = cycle(link, LoopRequest::none, false).law.tool_plane.head<2>();
   // One copy whose stroke starts where the tool is, unbraked: the scripted arm never moves, and
   // the plan still ends after one period and the filter's settling.
   const auto models = wiper::test::synthetic_stroke_models<float, 16>();
   const wiper::Point2<float> anchor(models[0].evaluate(0.0f), models[1].evaluate(0.0f));
   const std::array<wiper::ExecutionCopy<float>, 1> copies{{{tool, 0.0f, 1.0f, 0, 0}}};
-  Loop::Execution execution;
-  execution.models = &models;
-  execution.generator.oscillator.step = 0.001f / 0.5f;
-  execution.generator.oscillator.braking_gain = 0.0f;
-  execution.copies = copies;
-  execution.anchor = anchor;
-  CHECK_EQUAL(Status::ok, g_loop.tick(link, LoopRequest::execute, false, &execution).request);
+  wiper::TrajectoryGeneratorParameters<float> generator;
+  generator.oscillator.step = 0.001f / 0.5f;
+  generator.oscillator.braking_gain = 0.0f;
+  static Loop::Plan plan;
+  CHECK_EQUAL(Status::ok, plan.prepare(models, generator, copies, {}, anchor));
+  CHECK_EQUAL(Status::ok, cycle(link, LoopRequest::execute, false, &plan).request);
   CHECK(g_loop.last_tick().law.mode == wiper::ImpedanceMode::execute);
   int ticks = 0;
   while (g_loop.controller().executing() && ticks < 5000) {
-    g_loop.tick(link, LoopRequest::none, false);
+    cycle(link, LoopRequest::none, false);
     ++ticks;
   }
   CHECK_TEXT(!g_loop.controller().executing(), "the plan ends");
   CHECK(ticks > 400);  // one period of 500 ticks, less the filter's lead
-  g_loop.tick(link, LoopRequest::none, false);
+  cycle(link, LoopRequest::none, false);
   CHECK(g_loop.last_tick().law.mode == wiper::ImpedanceMode::hold);
+}
+
+TEST(ControlLoop, TheDampingIsDesignedInTheBackgroundAtItsOwnRate) {
+  configure();
+  ScriptedLink link;
+  link.applied = gravity_at(link);
+  power_up(link);
+  // Ticks alone never design: without the background the damping stays as it was, however the
+  // pose moves.
+  const Loop::Controller::Impedance::Matrix6 before = g_loop.controller().impedance().damping();
+  for (int k = 0; k < 30; ++k) {
+    link.q[1] = -0.73f + 0.01f * static_cast<float>(k);
+    (void)g_loop.tick(link, LoopRequest::none, false);
+  }
+  CHECK(g_loop.controller().impedance().damping() == before);
+  CHECK(g_loop.background_due());
+  CHECK(g_loop.background());  // the newest request only
+  CHECK(!g_loop.background_due());
+  // One design per kDampingPeriodTicks ticks, taken in by the tick after it.
+  int designs = 0;
+  for (std::uint32_t k = 0; k < 10 * Loop::kDampingPeriodTicks; ++k) {
+    (void)g_loop.tick(link, LoopRequest::none, false);
+    designs += g_loop.background() ? 1 : 0;
+  }
+  CHECK_EQUAL(10, designs);
+  (void)g_loop.tick(link, LoopRequest::none, false);
+  // It is the design for the pose the tick measured and the stiffness in effect (HOLD's):
+  // designed here again, independently of the loop.
+  const Loop::Vector q = vector_of(link.q);
+  Loop::Controller::Damping expected;
+  CHECK_EQUAL(Status::ok,
+              g_loop.controller().design_damping(g_loop.controller().damping_request(q), expected));
+  CHECK(g_loop.controller().impedance().damping().isApprox(expected.damping, 1e-6f));
+  CHECK(!(g_loop.controller().impedance().damping() == before));
 }

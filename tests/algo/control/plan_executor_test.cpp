@@ -10,6 +10,7 @@ namespace {
 
 constexpr std::size_t kKernels = 16;
 using Executor = wiper::PlanExecutor<double, kKernels, 8, 8>;
+using Plan = Executor::Plan;
 using Point = Executor::Point;
 using Copy = wiper::ExecutionCopy<double>;
 using wiper::ExecutionState;
@@ -32,6 +33,14 @@ Point stroke_anchor() {
   return Point(m[0].evaluate(0.0), m[1].evaluate(0.0));
 }
 
+// Prepares `copies` and `via` into a static plan (large: off the target stack) and starts it.
+Status start(Executor& executor, std::span<const Copy> copies, std::span<const Point> via,
+             const Point& measured) {
+  static Plan plan;
+  WIPER_TRY(plan.prepare(models(), parameters(), copies, via, stroke_anchor()));
+  return executor.start(plan, measured);
+}
+
 double distance_to_segment(const Point& p, const Point& a, const Point& b) {
   const Point ab = b - a;
   const double t = std::fmax(0.0, std::fmin(1.0, (p - a).dot(ab) / ab.squaredNorm()));
@@ -49,8 +58,7 @@ TEST(PlanExecutor, OnePeriodPerCopyInOrderWithHSwitchedAtTheWrap) {
                                     {Point(0.6, 0.5), -1.0, 0.9, 0, 0}}};
   static Executor executor;  // large: keep it off the 32 KiB target stack
   const Point start = copies[0].anchor;
-  CHECK_EQUAL(Status::ok,
-              executor.start(models(), parameters(), copies, {}, stroke_anchor(), start));
+  CHECK_EQUAL(Status::ok, ::start(executor, copies, {}, start));
   Point measured = start;
   Point measured_velocity = Point::Zero();
   int wraps = 0;
@@ -84,8 +92,7 @@ TEST(PlanExecutor, ATransitFollowsItsWaypointsAtTheTransitSpeed) {
   const std::array<Copy, 2> copies{
       {{Point(0.3, 0.2), 0.0, 1.0, 0, 0}, {Point(0.8, 0.2), 0.0, 1.0, 0, 2}}};
   static Executor executor;
-  CHECK_EQUAL(Status::ok, executor.start(models(), parameters(), copies, via, stroke_anchor(),
-                                         copies[0].anchor));
+  CHECK_EQUAL(Status::ok, start(executor, copies, via, copies[0].anchor));
   Point measured = copies[0].anchor;
   std::array<double, 2> closest{1.0, 1.0};
   double fastest = 0.0;
@@ -118,8 +125,7 @@ TEST(PlanExecutor, AHeldArmHaltsThePhaseAndTheTransit) {
   const std::array<Copy, 2> copies{
       {{Point(0.3, 0.2), 0.0, 1.0, 0, 0}, {Point(0.8, 0.2), 0.0, 1.0, 0, 1}}};
   static Executor executor;
-  CHECK_EQUAL(Status::ok, executor.start(models(), parameters(), copies, via, stroke_anchor(),
-                                         copies[0].anchor));
+  CHECK_EQUAL(Status::ok, start(executor, copies, via, copies[0].anchor));
   Point measured = copies[0].anchor;
   for (int k = 0; k < 300; ++k) {
     measured = executor.step(measured)->desired;
@@ -134,27 +140,61 @@ TEST(PlanExecutor, AHeldArmHaltsThePhaseAndTheTransit) {
   CHECK(last - phase > 0.0);
 }
 
-TEST(PlanExecutor, BadPlansAreRefusedAndNothingStarts) {
+TEST(PlanExecutor, BadPlansAreRefusedAndNothingChanges) {
   static Executor executor;
+  static Plan plan;
   const std::array<Copy, 1> one{{{Point(0.3, 0.2), 0.0, 1.0, 0, 0}}};
+  const std::array<Copy, 2> two{
+      {{Point(0.3, 0.2), 0.0, 1.0, 0, 0}, {Point(0.5, 0.2), 0.0, 1.0, 0, 1}}};
   const std::array<Copy, 1> bad_via{{{Point(0.3, 0.2), 0.0, 1.0, 0, 3}}};
   const std::array<Copy, 1> bad_scale{{{Point(0.3, 0.2), 0.0, 0.0, 0, 0}}};
   const std::array<Copy, 1> nan_anchor{{{Point(NAN, 0.2), 0.0, 1.0, 0, 0}}};
   const std::array<Point, 1> via{{Point(0.1, 0.1)}};
   const Point start(0.3, 0.2);
   CHECK_EQUAL(Status::invalid_state, executor.step(start).status());
-  CHECK_EQUAL(Status::empty_input,
-              executor.start(models(), parameters(), {}, {}, stroke_anchor(), start));
+  CHECK_EQUAL(Status::empty_input, executor.start(plan, start));  // not prepared
+  CHECK_EQUAL(Status::ok, plan.prepare(models(), parameters(), two, via, stroke_anchor()));
+  CHECK_EQUAL(Status::empty_input, plan.prepare(models(), parameters(), {}, {}, stroke_anchor()));
   CHECK_EQUAL(Status::out_of_range,
-              executor.start(models(), parameters(), bad_via, via, stroke_anchor(), start));
+              plan.prepare(models(), parameters(), bad_via, via, stroke_anchor()));
   CHECK_EQUAL(Status::out_of_range,
-              executor.start(models(), parameters(), bad_scale, {}, stroke_anchor(), start));
+              plan.prepare(models(), parameters(), bad_scale, {}, stroke_anchor()));
   CHECK_EQUAL(Status::non_finite_input,
-              executor.start(models(), parameters(), nan_anchor, {}, stroke_anchor(), start));
+              plan.prepare(models(), parameters(), nan_anchor, {}, stroke_anchor()));
   std::array<Copy, 9> too_many{};
   CHECK_EQUAL(Status::over_capacity,
-              executor.start(models(), parameters(), too_many, {}, stroke_anchor(), start));
+              plan.prepare(models(), parameters(), too_many, {}, stroke_anchor()));
+  wiper::ExecutionLimits<double> stopped;
+  stopped.transit_speed_m_s = 0.0;
+  CHECK_EQUAL(Status::out_of_range,
+              plan.prepare(models(), parameters(), one, {}, stroke_anchor(), stopped));
+  // The plan prepared first is intact: its copies, waypoints and the transition's length.
+  CHECK_EQUAL(2u, plan.size());
+  CHECK_EQUAL(1u, plan.copy(1).via_count);
+  DOUBLES_EQUAL((two[1].anchor - via[0]).norm(), plan.via_length(1), 1e-12);
+  DOUBLES_EQUAL(0.0, plan.via_length(0), 0.0);
   CHECK_EQUAL(Status::invalid_state, executor.step(start).status());
-  CHECK_EQUAL(Status::ok, executor.start(models(), parameters(), one, {}, stroke_anchor(), start));
+  CHECK_EQUAL(Status::non_finite_input, executor.start(plan, Point(NAN, 0.0)));
+  CHECK_EQUAL(Status::invalid_state, executor.step(start).status());
+  CHECK_EQUAL(Status::ok, executor.start(plan, start));
   CHECK_EQUAL(Status::non_finite_input, executor.step(Point(0.0, INFINITY)).status());
+}
+
+TEST(PlanExecutor, ThePreparedHIsEquation7ForEachCopy) {
+  // H maps the stroke's anchor onto the copy's anchor, rotated and scaled about it.
+  static Plan plan;
+  const std::array<Copy, 2> copies{
+      {{Point(0.3, 0.2), 0.0, 1.0, 0, 0}, {Point(0.6, -0.1), 0.7, 1.3, 0, 0}}};
+  CHECK_EQUAL(Status::ok, plan.prepare(models(), parameters(), copies, {}, stroke_anchor()));
+  const Point a = stroke_anchor();
+  const Point off(0.02, -0.01);
+  for (std::size_t i = 0; i < copies.size(); ++i) {
+    const Point at = plan.transform(i).apply<2>(a);
+    CHECK((at - copies[i].anchor).norm() < 1e-12);
+    const double c = std::cos(copies[i].rotation_rad) * copies[i].scale;
+    const double s = std::sin(copies[i].rotation_rad) * copies[i].scale;
+    const Point expected =
+        copies[i].anchor + Point(c * off.x() - s * off.y(), s * off.x() + c * off.y());
+    CHECK((plan.transform(i).apply<2>(Point(a + off)) - expected).norm() < 1e-12);
+  }
 }

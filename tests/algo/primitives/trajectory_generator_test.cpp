@@ -198,3 +198,31 @@ TEST(TrajectoryGenerator, TheFiltersLagIsNotATrackingErrorWhenTheArmsVelocityIsG
   const Vector bad(NAN, 0.0);
   CHECK_EQUAL(wiper::Status::non_finite_input, with_velocity.step(y_with, bad).status());
 }
+
+TEST(TrajectoryGenerator, ARestartRunsAsAFreshlyCreatedGenerator) {
+  // A plan restarts its one prepared generator at every stroke: it must run step for step as
+  // one created there, whatever it ran before (phase, filter, queued H).
+  const Generator::Models models = circle_models();
+  const auto h = wiper::PlanarTransform<double>::create(0.4, -0.1, 0.5, 1.1).value();
+  const Vector start(0.31, -0.07);
+  Generator fresh = Generator::create(models, parameters(2.0), h, start, 0.25).value();
+  Generator reused = make_generator(2.0);
+  for (int k = 0; k < 700; ++k) {
+    (void)reused.step(reused.goal() + Vector(0.01, 0.0));
+  }
+  reused.set_next_transform(wiper::PlanarTransform<double>::create(1.0, 1.0, 0.0, 1.0).value());
+  CHECK_EQUAL(wiper::Status::ok, reused.restart(h, start, 0.25));
+  CHECK(!reused.transform_pending());
+  Vector measured = start;
+  for (int k = 0; k < 3000; ++k) {
+    const auto a = fresh.step(measured);
+    const auto b = reused.step(measured);
+    CHECK(a.ok() && b.ok());
+    CHECK(a->desired == b->desired);
+    CHECK(a->phase == b->phase);
+    CHECK(a->wrapped == b->wrapped);
+    measured = a->desired;
+  }
+  CHECK_EQUAL(wiper::Status::non_finite_input, reused.restart(h, Vector(NAN, 0.0)));
+  CHECK_EQUAL(wiper::Status::out_of_range, reused.restart(h, start, 1.0));
+}

@@ -40,6 +40,14 @@ struct ImpedanceOutput {
   TorqueLimitReport limits;
 };
 
+/// D designed on the task inertia Λ(q) for a stiffness (CartesianImpedanceController::
+/// design_damping), and that Λ, which also feeds the set-point's acceleration forward.
+template <typename Scalar>
+struct TaskDamping {
+  Eigen::Matrix<Scalar, 6, 6> damping = Eigen::Matrix<Scalar, 6, 6>::Zero();
+  Eigen::Matrix<Scalar, 6, 6> inertia = Eigen::Matrix<Scalar, 6, 6>::Zero();
+};
+
 /// Cartesian impedance control of a torque-controlled arm (the paper's [1]; notes §1.2):
 ///   τ = Jᵀ(K·e + D·(ẋ_d − ẋ) + Λ·ẍ_d + F_ff) + N·τ₀ + τ_limits + c(q, q̇) + g(q),
 /// e = [p_d − p; 2·vec(q_d·q⁻¹)] (hemisphere-corrected, so q_d and −q_d give the same τ), K and
@@ -88,14 +96,24 @@ class CartesianImpedanceController {
     if (!q.allFinite() || !mass.allFinite() || !applied.allFinite()) {
       return Status::non_finite_input;
     }
-    const ImpedanceGains<Scalar> before = gains_;
-    gains_ = parameters_.gains(mode);
-    const Status designed = design_damping(q, mass);
-    if (designed != Status::ok) {
-      gains_ = before;
-      return designed;
+    TaskDamping<Scalar> designed;
+    WIPER_TRY(design_damping(q, mass, stiffness_matrix(parameters_.gains(mode)), designed));
+    WIPER_TRY(use_damping(designed));
+    return start(q, applied, mode);
+  }
+
+  /// The same with the damping already in use (use_damping(), designed elsewhere, e.g. in the
+  /// background): the 1 ms tick then only computes the pose. invalid_state before a damping is
+  /// in use; non_finite_input (nothing changes) for NaN/Inf.
+  Status start(const Vector& q, const Vector& applied, ImpedanceMode mode) {
+    if (!q.allFinite() || !applied.allFinite()) {
+      return Status::non_finite_input;
+    }
+    if (!has_damping_) {
+      return Status::invalid_state;
     }
     WIPER_TRY(limiter_.restart_from(applied));
+    gains_ = parameters_.gains(mode);
     mode_ = mode;
     posture_ = q;
     target_ = pose_of(q);
@@ -137,11 +155,21 @@ class CartesianImpedanceController {
     return Status::ok;
   }
 
-  /// Redesigns D for the current gains on the task inertia Λ = (J·M⁻¹·Jᵀ)⁻¹. Λ changes slowly:
-  /// call it at a lower rate than step() (every 10 cycles in the executor). Regularised near
-  /// singularities. non_finite_input / degenerate_input (D unchanged) for a bad M or pose.
+  /// Redesigns D for the current gains on the task inertia Λ = (J·M⁻¹·Jᵀ)⁻¹ and uses it. Λ
+  /// changes slowly: call it at a lower rate than step(). Errors as below (D unchanged).
   Status design_damping(const Vector& q, const MassMatrix& mass) {
-    if (!q.allFinite() || !mass.allFinite()) {
+    TaskDamping<Scalar> designed;
+    WIPER_TRY(design_damping(q, mass, stiffness_matrix(), designed));
+    return use_damping(designed);
+  }
+
+  /// Designs D for `stiffness` on Λ(q) = (J·M⁻¹·Jᵀ + λ²I)⁻¹ (regularised near singularities) by
+  /// double diagonalisation. Reads only the configuration (chain, parameters), never the state
+  /// the tick changes, so the background may run it while the tick runs. non_finite_input /
+  /// degenerate_input (`out` untouched) for a bad M, pose or stiffness.
+  Status design_damping(const Vector& q, const MassMatrix& mass, const Matrix6& stiffness,
+                        TaskDamping<Scalar>& out) const {
+    if (!q.allFinite() || !mass.allFinite() || !stiffness.allFinite()) {
       return Status::non_finite_input;
     }
     const Eigen::LLT<MassMatrix> mass_cholesky(mass);
@@ -162,12 +190,31 @@ class CartesianImpedanceController {
     }
     const Matrix6 inertia = inertia_cholesky.solve(Matrix6::Identity());
     Matrix6 designed;
-    WIPER_TRY((DampingDesign<Scalar, 6>::design(stiffness_matrix(), inertia,
-                                                parameters_.damping_ratio, designed)));
-    damping_ = designed;
-    inertia_ = inertia;
+    WIPER_TRY((
+        DampingDesign<Scalar, 6>::design(stiffness, inertia, parameters_.damping_ratio, designed)));
+    out.damping = designed;
+    out.inertia = inertia;
     return Status::ok;
   }
+
+  /// The law uses `designed` from the next step on (also before start()). non_finite_input
+  /// (nothing changes) for NaN/Inf.
+  Status use_damping(const TaskDamping<Scalar>& designed) {
+    if (!designed.damping.allFinite() || !designed.inertia.allFinite()) {
+      return Status::non_finite_input;
+    }
+    damping_ = designed.damping;
+    inertia_ = designed.inertia;
+    has_damping_ = true;
+    return Status::ok;
+  }
+
+  /// The stiffness a damping designed now is for: the gains in effect, HOLD's before start().
+  Matrix6 design_stiffness() const {
+    return stiffness_matrix(started_ ? gains_ : parameters_.gains(ImpedanceMode::hold));
+  }
+
+  bool has_damping() const { return has_damping_; }
 
   /// One cycle from the measured q, q̇ and the bias c(q, q̇)·q̇ + g(q). non_finite_input (nothing
   /// changes, the last torque stands) for NaN/Inf; invalid_state before start().
@@ -290,10 +337,11 @@ class CartesianImpedanceController {
   }
 
   // K in the base frame: the table-frame diagonal rotated by A = [u v n]; rotation isotropic.
-  Matrix6 stiffness_matrix() const {
+  Matrix6 stiffness_matrix() const { return stiffness_matrix(gains_); }
+  Matrix6 stiffness_matrix(const ImpedanceGains<Scalar>& gains) const {
     Matrix6 k = Matrix6::Zero();
-    k.template block<3, 3>(0, 0) = axes_ * gains_.stiffness_n_m.asDiagonal() * axes_.transpose();
-    k.template block<3, 3>(3, 3).diagonal().setConstant(gains_.rotational_stiffness_nm_rad);
+    k.template block<3, 3>(0, 0) = axes_ * gains.stiffness_n_m.asDiagonal() * axes_.transpose();
+    k.template block<3, 3>(3, 3).diagonal().setConstant(gains.rotational_stiffness_nm_rad);
     return k;
   }
 
@@ -367,6 +415,7 @@ class CartesianImpedanceController {
   Vector posture_ = Vector::Zero();
   Vector3 last_position_ = Vector3::Zero();
   Quaternion last_orientation_ = Quaternion::Identity();
+  bool has_damping_ = false;
   bool started_ = false;
 };
 

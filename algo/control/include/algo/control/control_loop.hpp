@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <concepts>
 #include <cstddef>
@@ -8,27 +9,13 @@
 #include <span>
 
 #include "algo/control/wiping_controller.hpp"
-#include "algo/core/point2.hpp"
+#include "algo/core/double_buffer.hpp"
 #include "algo/core/status.hpp"
-#include "algo/primitives/kernel_model.hpp"
-#include "algo/primitives/trajectory_generator.hpp"
 
 namespace wiper {
 
 /// What the application asks of the control loop for one tick.
 enum class LoopRequest : std::uint8_t { none, teach, hold, execute, fault_reset };
-
-/// A plan to execute from where the tool is (WipingController::execute): the stroke's models,
-/// the generator's parameters, the copies in execution order with their waypoints, the stroke's
-/// phase-0 point. The spans must stay valid while the plan executes.
-template <typename Scalar, std::size_t MaxKernels>
-struct ExecutionOrder {
-  const std::array<KernelModel<Scalar, MaxKernels>, 2>* models = nullptr;
-  TrajectoryGeneratorParameters<Scalar> generator{};
-  std::span<const ExecutionCopy<Scalar>> copies;
-  std::span<const Point2<Scalar>> via;
-  Point2<Scalar> anchor = Point2<Scalar>::Zero();
-};
 
 /// The board's side of the joint-torque bus as the loop drives it, one cycle at a time
 /// (hal::bus::BoardLink; a concept, so that algo/ depends on nothing but Eigen): begin a cycle
@@ -55,6 +42,21 @@ struct LoopTick {
   WipingTick<Scalar> law{};
 };
 
+/// The worst cost so far of each part of the loop's tick, in the units of the clock given to
+/// ControlLoop::profile_with (the board's nanoseconds; instructions under QEMU -icount shift=0).
+struct LoopProfile {
+  enum Part : std::uint8_t {
+    link,      ///< the link's cycle: the newest state received, the link state machine
+    request,   ///< starting the law, the application's request (teach, hold, execute)
+    law,       ///< the wiping controller's tick: kinematics, bias, executor, impedance law
+    send,      ///< the command within the link's envelope, encoded and sent
+    handover,  ///< the damping's double buffers: the design taken in, the next one asked for
+    parts,
+  };
+  std::array<std::uint32_t, parts> worst{};
+  std::uint32_t whole = 0;  ///< the worst tick (not the sum of the worst parts)
+};
+
 /// The body of the board's 1 kHz control tick, the one loop the firmware runs in its tick
 /// interrupt and the host simulation runs against the simulated arm: the link's cycle (the
 /// newest state, the link state machine), the application's request, the wiping controller's
@@ -65,14 +67,21 @@ struct LoopTick {
 /// fault_reset request finds the link out of FAULT. While the link does not command torque the
 /// law is kept on the measured pose (the link's set-point sync), so ACTIVE resumes without a
 /// jump; a wipe in progress is abandoned then. When the plan is done the law holds.
-/// Allocation-free; make it static (it holds the controller).
+///
+/// Nothing in the tick grows with the plan, the stroke or a solver's iterations: the plan is
+/// prepared before it is asked for (ExecutionPlan), and the damping design on M(q) (Λ(q)
+/// changes slowly) runs in background(), which the tick asks for every kDampingPeriodTicks
+/// through one double buffer and takes the result of through another. Allocation-free; make it
+/// static (it holds the controller).
 template <typename Scalar, std::size_t MaxKernels, std::size_t MaxCopies, std::size_t MaxVia>
 class ControlLoop {
  public:
   using Controller = WipingController<Scalar, MaxKernels, MaxCopies, MaxVia>;
   using Vector = typename Controller::Vector;
-  using Execution = ExecutionOrder<Scalar, MaxKernels>;
+  using Plan = typename Controller::Executor::Plan;
   using Tick = LoopTick<Scalar>;
+  /// The tick asks for a damping design this often (and every tick until it has one).
+  static constexpr std::uint32_t kDampingPeriodTicks = 10;
 
   /// The law for `dynamics` on `table` (WipingController::configure's errors; nothing changes
   /// on one). The loop starts over: the law restarts at the next state.
@@ -82,21 +91,33 @@ class ControlLoop {
     started_ = false;
     synced_ = false;
     faulted_ = false;
+    since_damping_request_ = kDampingPeriodTicks;
     return Status::ok;
   }
 
-  /// One cycle. `hold`: the application asks the link for HOLD (the tick overran). `execution`:
-  /// what an execute request starts. Bounded time, never waits.
+  /// One cycle. `hold`: the application asks the link for HOLD (the tick overran). `plan`: what
+  /// an execute request starts (prepared, and unchanged while it executes). Bounded time, never
+  /// waits.
   template <JointLink Link>
-  const Tick& tick(Link& link, LoopRequest request, bool hold,
-                   const Execution* execution = nullptr) {
+  const Tick& tick(Link& link, LoopRequest request, bool hold, const Plan* plan = nullptr) {
+    Stopwatch watch(clock_);
+    typename Controller::Damping designed;
+    if (designs_.take(designed, design_seen_)) {
+      (void)controller_.use_damping(designed);  // designed from finite states only
+    }
+    watch.lap(LoopProfile::handover);
     tick_.law_ran = false;
     tick_.law_failed = false;
     tick_.request = Status::ok;
     const bool reset = request == LoopRequest::fault_reset;
-    link.begin_cycle(
-        {.enable = !reset, .fault_reset = reset, .hold = hold, .setpoint_synced = synced_});
+    // Torque is asked for only once the law can take over (a damping designed, the set-point on
+    // the measured pose): the link's first ACTIVE cycle then runs the law as any other.
+    link.begin_cycle({.enable = !reset && synced_,
+                      .fault_reset = reset,
+                      .hold = hold,
+                      .setpoint_synced = synced_});
     tick_.answered = link.answered();
+    watch.lap(LoopProfile::link);
     if (reset && !link.fault()) {
       faulted_ = false;
     }
@@ -112,9 +133,12 @@ class ControlLoop {
           tick_.answered && controller_.start(q, vector_of(link.applied_torque_nm())) == Status::ok;
     } else {
       if (!started_) {
-        started_ = controller_.start(q, vector_of(link.applied_torque_nm())) == Status::ok;
+        // The set-point sync of the last tick before ACTIVE started the law then.
+        started_ =
+            synced_ || controller_.start(q, vector_of(link.applied_torque_nm())) == Status::ok;
       }
-      tick_.request = apply(request, execution);
+      tick_.request = apply(request, plan);
+      watch.lap(LoopProfile::request);
       const Result<typename Controller::Tick> law =
           controller_.tick(q, vector_of(link.velocity_rad_s()));
       if (!law.ok()) {
@@ -128,6 +152,7 @@ class ControlLoop {
         }
       }
     }
+    watch.lap(tick_.law_ran ? LoopProfile::law : LoopProfile::request);
     std::array<float, 7> torque{};
     if (tick_.law_ran && !faulted_) {
       for (std::size_t j = 0; j < torque.size(); ++j) {
@@ -138,12 +163,46 @@ class ControlLoop {
       tick_.law_failed = true;  // a torque the wire refuses: none from the next tick on
       enter_fault();
     }
-    // After the command is out: Λ(q) changes slowly, so the damping follows every few ticks.
-    if (started_ && controller_.damping_due()) {
-      (void)controller_.redesign_damping();
+    watch.lap(LoopProfile::send);
+    // After the command is out: Λ(q) changes slowly, so the damping follows every few ticks,
+    // designed in the background.
+    if (++since_damping_request_ >= kDampingPeriodTicks || !controller_.has_damping()) {
+      if (tick_.answered && q.allFinite()) {
+        damping_requests_.publish(controller_.damping_request(q));
+        since_damping_request_ = 0;
+      }
     }
+    watch.lap(LoopProfile::handover);
+    watch.finish(profile_);
     return tick_;
   }
+
+  /// Times each part of every tick with `clock` (nullptr: none) and keeps the worst of each in
+  /// profile(). Costs two clock reads a part.
+  void profile_with(std::uint64_t (*clock)()) {
+    clock_ = clock;
+    profile_ = {};
+  }
+  const LoopProfile& profile() const { return profile_; }
+
+  /// The background's share of the loop: the damping design the tick last asked for, handed to
+  /// the tick for its next cycle. Call it from a context the tick preempts (on the board the
+  /// deferred interrupt, right after the tick; on the host after each tick). Returns whether it
+  /// designed one.
+  bool background() {
+    typename Controller::DampingRequest request;
+    if (!damping_requests_.take(request, request_seen_)) {
+      return false;
+    }
+    typename Controller::Damping designed;
+    if (controller_.design_damping(request, designed) == Status::ok) {
+      designs_.publish(designed);
+    }
+    return true;
+  }
+
+  /// Whether the tick has asked for a design background() has not taken yet.
+  bool background_due() const { return damping_requests_.published() != request_seen_; }
 
   /// The link is ACTIVE and the law runs.
   bool started() const { return started_; }
@@ -153,22 +212,54 @@ class ControlLoop {
   const Tick& last_tick() const { return tick_; }
 
  private:
+  // Laps of one tick, summed per part, then kept as the worst.
+  class Stopwatch {
+   public:
+    explicit Stopwatch(std::uint64_t (*clock)()) : clock_(clock), start_(clock ? clock() : 0) {
+      last_ = start_;
+    }
+    void lap(LoopProfile::Part part) {
+      if (clock_ != nullptr) {
+        const std::uint64_t now = clock_();
+        spent_[part] += now - last_;
+        last_ = now;
+      }
+    }
+    void finish(LoopProfile& profile) const {
+      if (clock_ == nullptr) {
+        return;
+      }
+      for (std::size_t p = 0; p < spent_.size(); ++p) {
+        profile.worst[p] = std::max(profile.worst[p], clipped(spent_[p]));
+      }
+      profile.whole = std::max(profile.whole, clipped(last_ - start_));
+    }
+
+   private:
+    static std::uint32_t clipped(std::uint64_t v) {
+      return v < 0xFFFFFFFFu ? static_cast<std::uint32_t>(v) : 0xFFFFFFFFu;
+    }
+    std::uint64_t (*clock_)();
+    std::uint64_t start_;
+    std::uint64_t last_ = 0;
+    std::array<std::uint64_t, LoopProfile::parts> spent_{};
+  };
+
   static Vector vector_of(const std::array<float, 7>& a) {
     return Eigen::Map<const Eigen::Matrix<float, 7, 1>>(a.data()).template cast<Scalar>();
   }
 
-  Status apply(LoopRequest request, const Execution* execution) {
+  Status apply(LoopRequest request, const Plan* plan) {
     switch (request) {
       case LoopRequest::teach:
         return controller_.teach();
       case LoopRequest::hold:
         return controller_.hold();
       case LoopRequest::execute:
-        if (execution == nullptr || execution->models == nullptr) {
+        if (plan == nullptr) {
           return Status::invalid_state;
         }
-        return controller_.execute(*execution->models, execution->generator, execution->copies,
-                                   execution->via, execution->anchor);
+        return controller_.execute(*plan);
       default:
         return Status::ok;
     }
@@ -181,6 +272,13 @@ class ControlLoop {
   }
 
   Controller controller_;
+  DoubleBuffer<typename Controller::DampingRequest> damping_requests_;  // tick → background
+  DoubleBuffer<typename Controller::Damping> designs_;                  // background → tick
+  std::uint32_t request_seen_ = 0;                                      // the background's
+  std::uint32_t design_seen_ = 0;                                       // the tick's
+  std::uint32_t since_damping_request_ = kDampingPeriodTicks;
+  std::uint64_t (*clock_)() = nullptr;
+  LoopProfile profile_{};
   Tick tick_{};
   bool started_ = false;
   bool synced_ = false;

@@ -6,26 +6,11 @@
 #include <optional>
 #include <span>
 
+#include "algo/control/execution_plan.hpp"
 #include "algo/core/result.hpp"
-#include "algo/core/static_vector.hpp"
-#include "algo/geometry/convex_hull.hpp"
-#include "algo/primitives/phase_oscillator.hpp"
-#include "algo/primitives/planar_transform.hpp"
 #include "algo/primitives/trajectory_generator.hpp"
 
 namespace wiper {
-
-/// One copy of the plan in execution order: H of Eq. (7) as the world point where the
-/// stroke's anchor (its phase-0 point) goes, rotation and scale, and the waypoints of the
-/// transition into it (`via[first_via … first_via + via_count)`, around keep-outs).
-template <typename Scalar>
-struct ExecutionCopy {
-  Point2<Scalar> anchor = Point2<Scalar>::Zero();
-  Scalar rotation_rad = Scalar(0);
-  Scalar scale = Scalar(1);
-  std::uint16_t first_via = 0;
-  std::uint16_t via_count = 0;
-};
 
 enum class ExecutionState : std::uint8_t {
   transit,  ///< following a transition's waypoints to the next copy's start
@@ -45,19 +30,13 @@ struct ExecutionStep {
   bool wrapped;  ///< a period ended this step
 };
 
-/// Speed of the executor's own set-point on transits (m/s). The strokes' speed limit is the
-/// filter's max_speed (§III-C).
-template <typename Scalar>
-struct ExecutionLimits {
-  Scalar transit_speed_m_s = Scalar(0.15);
-};
-
 /// Runs a plan (§III-C): the generator wipes one period per copy; at each phase wrap H switches
 /// to the next copy and the filter (Eqs. (8)-(9)) carries the set-point over while the braking
 /// (Eq. (4)) holds the phase until the arm has arrived. A transition with waypoints (routed
 /// around a keep-out) is followed instead by the executor's own set-point at the transit
 /// speed, braked by the same law, and the next copy's stroke starts at rest at its end.
-/// Allocation-free: the plan is copied in, the capacities are template parameters.
+/// The plan is prepared ahead (ExecutionPlan) and read in place, so a step, a start and a copy
+/// switch each cost a bounded amount however long the plan. Allocation-free.
 template <typename Scalar, std::size_t MaxKernels, std::size_t MaxCopies, std::size_t MaxVia>
 class PlanExecutor {
  public:
@@ -65,59 +44,20 @@ class PlanExecutor {
   using Point = Point2<Scalar>;
   using Step = ExecutionStep<Scalar>;
 
-  /// Starts at the measured position: first the transit into copy 0 (through its waypoints).
-  /// empty_input for no copies; over_capacity; out_of_range for a via range outside `via`, a
-  /// scale <= 0 or a transit speed <= 0; non_finite_input for NaN/Inf; the generator's errors
-  /// pass through. Nothing changes on an error.
-  Status start(const typename Generator::Models& models,
-               const TrajectoryGeneratorParameters<Scalar>& parameters,
-               std::span<const ExecutionCopy<Scalar>> copies, std::span<const Point> via,
-               const Point& stroke_anchor, const Point& measured,
-               const ExecutionLimits<Scalar>& limits = {}) {
-    if (copies.empty()) {
+  using Plan = ExecutionPlan<Scalar, MaxKernels, MaxCopies, MaxVia>;
+
+  /// Starts `plan` at the measured position: first the transit into copy 0 (through its
+  /// waypoints). The plan is read in place until the executor is started again: it must not
+  /// change meanwhile. empty_input for a plan not prepared; non_finite_input for NaN/Inf.
+  /// Nothing changes on an error.
+  Status start(const Plan& plan, const Point& measured) {
+    if (plan.empty()) {
       return Status::empty_input;
     }
-    if (copies.size() > MaxCopies || via.size() > MaxVia) {
-      return Status::over_capacity;
-    }
-    if (!stroke_anchor.allFinite() || !measured.allFinite() ||
-        !is_finite(limits.transit_speed_m_s)) {
+    if (!measured.allFinite()) {
       return Status::non_finite_input;
     }
-    if (!(limits.transit_speed_m_s > Scalar(0))) {
-      return Status::out_of_range;
-    }
-    for (const Point& p : via) {
-      if (!p.allFinite()) {
-        return Status::non_finite_input;
-      }
-    }
-    for (const ExecutionCopy<Scalar>& c : copies) {
-      Result<PlanarTransform<Scalar>> h = transform_of(c, stroke_anchor);
-      if (!h.ok()) {
-        return h.status();
-      }
-      if (static_cast<std::size_t>(c.first_via) + c.via_count > via.size()) {
-        return Status::out_of_range;
-      }
-    }
-    Result<Generator> probe =
-        Generator::create(models, parameters, PlanarTransform<Scalar>(), measured);
-    if (!probe.ok()) {
-      return probe.status();
-    }
-    Result<PhaseOscillator<Scalar>> transit_brake =
-        PhaseOscillator<Scalar>::create(parameters.oscillator);
-    if (!transit_brake.ok()) {
-      return transit_brake.status();
-    }
-    models_ = models;
-    parameters_ = parameters;
-    WIPER_TRY(copies_.assign(copies));
-    WIPER_TRY(via_.assign(via));
-    stroke_anchor_ = stroke_anchor;
-    limits_ = limits;
-    transit_brake_ = transit_brake.value();
+    plan_ = &plan;
     generator_.reset();
     current_ = 0;
     set_point_ = measured;
@@ -132,20 +72,19 @@ class PlanExecutor {
     if (!measured.allFinite() || !measured_velocity.allFinite()) {
       return Status::non_finite_input;
     }
-    if (copies_.empty()) {
+    if (plan_ == nullptr) {
       return Status::invalid_state;
     }
     Step out{set_point_, Point::Zero(), Point::Zero(),
              Scalar(0),  Scalar(1),     static_cast<std::uint16_t>(current_),
              state_,     false};
     if (state_ == ExecutionState::transit) {
-      out.braking = transit_brake_->braking_factor((set_point_ - measured).norm());
-      travelled_ +=
-          limits_.transit_speed_m_s * static_cast<Scalar>(parameters_.filter.dt) * out.braking;
+      out.braking = plan_->transit_brake().braking_factor((set_point_ - measured).norm());
+      travelled_ += plan_->limits().transit_speed_m_s * dt() * out.braking;
       const Point previous = set_point_;
-      set_point_ = point_along(travelled_);
+      set_point_ = advance_along_path(travelled_);
       out.desired = set_point_;
-      out.velocity = (set_point_ - previous) / static_cast<Scalar>(parameters_.filter.dt);
+      out.velocity = (set_point_ - previous) / dt();
       if (!(travelled_ < path_length_)) {
         begin_stroke(current_);
       }
@@ -166,8 +105,7 @@ class PlanExecutor {
     // The filter's velocity is smooth (Eqs. (8)-(9)): its difference is the acceleration,
     // except across a stroke's first step (from rest) and an H switch (the goal jumps).
     if (stroke_steps_ > 0 && !g->transform_switched) {
-      out.acceleration =
-          (g->velocity - stroke_velocity_) / static_cast<Scalar>(parameters_.filter.dt);
+      out.acceleration = (g->velocity - stroke_velocity_) / dt();
     }
     stroke_velocity_ = g->velocity;
     ++stroke_steps_;
@@ -180,7 +118,7 @@ class PlanExecutor {
 
   ExecutionState state() const { return state_; }
   std::size_t placement() const { return current_; }
-  std::size_t copies() const { return copies_.size(); }
+  std::size_t copies() const { return plan_ != nullptr ? plan_->size() : 0; }
   const Point& set_point() const { return set_point_; }
 
   /// The period at which a stroke taught with `period_s`, placed at up to `scale_max`, keeps
@@ -205,65 +143,49 @@ class PlanExecutor {
     return speed > allowed ? period_s * speed / allowed : period_s;
   }
 
-  /// H of Eq. (7) for a copy: the stroke's anchor goes to the copy's anchor.
-  static Result<PlanarTransform<Scalar>> transform_of(const ExecutionCopy<Scalar>& copy,
-                                                      const Point& stroke_anchor) {
-    if (!copy.anchor.allFinite() || !is_finite(copy.rotation_rad) || !is_finite(copy.scale)) {
-      return Status::non_finite_input;
-    }
-    double sine = 0.0;
-    double cosine = 0.0;
-    sin_cos(static_cast<double>(copy.rotation_rad), sine, cosine);
-    const double a = static_cast<double>(copy.scale) * cosine;
-    const double b = static_cast<double>(copy.scale) * sine;
-    const double ax = static_cast<double>(stroke_anchor.x());
-    const double ay = static_cast<double>(stroke_anchor.y());
-    return PlanarTransform<Scalar>::create(static_cast<double>(copy.anchor.x()) - (a * ax - b * ay),
-                                           static_cast<double>(copy.anchor.y()) - (b * ax + a * ay),
-                                           static_cast<double>(copy.rotation_rad),
-                                           static_cast<double>(copy.scale));
-  }
-
  private:
   // The period of copy `current_` ended at `end`: the next copy follows by the filter (H was
   // queued and has switched now) or by a transit along its waypoints.
   void finish_period(const Point& end) {
-    if (current_ + 1 >= copies_.size()) {
+    if (current_ + 1 >= plan_->size()) {
       state_ = ExecutionState::done;
       set_point_ = end;
       return;
     }
     ++current_;
-    if (copies_[current_].via_count > 0) {
+    if (plan_->copy(current_).via_count > 0) {
       begin_transit(current_, end);
     } else {
       queue_next();
     }
   }
 
+  // The transit's path: from where it starts through the copy's waypoints to its anchor.
+  std::size_t path_points() const { return plan_->copy(current_).via_count + std::size_t{2}; }
+  Point path_point(std::size_t k) const {
+    const ExecutionCopy<Scalar>& c = plan_->copy(current_);
+    if (k == 0) {
+      return transit_from_;
+    }
+    return k <= c.via_count ? plan_->via(c.first_via + k - 1) : c.anchor;
+  }
+
   void begin_transit(std::size_t copy, const Point& from) {
     state_ = ExecutionState::transit;
     current_ = copy;
-    path_.clear();
-    (void)path_.push_back(from);
-    const ExecutionCopy<Scalar>& c = copies_[copy];
-    for (std::size_t k = 0; k < c.via_count; ++k) {
-      (void)path_.push_back(via_[c.first_via + k]);
-    }
-    (void)path_.push_back(c.anchor);  // the stroke's phase-0 point under this copy's H
-    path_length_ = Scalar(0);
-    for (std::size_t k = 1; k < path_.size(); ++k) {
-      path_length_ += (path_[k] - path_[k - 1]).norm();
-    }
+    transit_from_ = from;
+    path_length_ = (path_point(1) - from).norm() + plan_->via_length(copy);
     travelled_ = Scalar(0);
+    segment_ = 1;
+    segment_begin_ = Scalar(0);
     if (!(path_length_ > Scalar(0))) {
       begin_stroke(copy);
     }
   }
 
   void begin_stroke(std::size_t copy) {
-    const PlanarTransform<Scalar> h = transform_of(copies_[copy], stroke_anchor_).value();
-    generator_ = Generator::create(models_, parameters_, h, set_point_, Scalar(0)).value();
+    generator_ = plan_->generator();  // prepared: a copy, no discretisation
+    (void)generator_->restart(plan_->transform(copy), set_point_);  // a finite set-point
     state_ = ExecutionState::stroke;
     stroke_steps_ = 0;
     stroke_velocity_ = Point::Zero();
@@ -273,35 +195,39 @@ class PlanExecutor {
 
   void queue_next() {
     const std::size_t next = current_ + 1;
-    if (next < copies_.size() && copies_[next].via_count == 0) {
-      generator_->set_next_transform(transform_of(copies_[next], stroke_anchor_).value());
+    if (next < plan_->size() && plan_->copy(next).via_count == 0) {
+      generator_->set_next_transform(plan_->transform(next));
     }
   }
 
-  Point point_along(Scalar distance) const {
-    for (std::size_t k = 1; k < path_.size(); ++k) {
-      const Point segment = path_[k] - path_[k - 1];
+  // The point `distance` along the transit's path. The distance only grows, so the segment
+  // it lies on is found from the last one: one segment a tick at transit speeds.
+  Point advance_along_path(Scalar distance) {
+    for (; segment_ < path_points(); ++segment_) {
+      const Point from = path_point(segment_ - 1);
+      const Point segment = path_point(segment_) - from;
       const Scalar length = segment.norm();
-      if (distance <= length && length > Scalar(0)) {
-        return path_[k - 1] + segment * (distance / length);
+      if (distance - segment_begin_ <= length && length > Scalar(0)) {
+        return from + segment * ((distance - segment_begin_) / length);
       }
-      distance -= length;
+      if (segment_ + 1 == path_points()) {
+        break;
+      }
+      segment_begin_ += length;
     }
-    return path_[path_.size() - 1];
+    return path_point(path_points() - 1);
   }
 
-  typename Generator::Models models_{};
-  TrajectoryGeneratorParameters<Scalar> parameters_{};
-  StaticVector<ExecutionCopy<Scalar>, MaxCopies> copies_;
-  StaticVector<Point, MaxVia> via_;
-  StaticVector<Point, MaxVia + 2> path_;
-  Point stroke_anchor_ = Point::Zero();
-  ExecutionLimits<Scalar> limits_{};
-  std::optional<PhaseOscillator<Scalar>> transit_brake_;  // Eq. (4)'s factor for transits
+  Scalar dt() const { return static_cast<Scalar>(plan_->parameters().filter.dt); }
+
+  const Plan* plan_ = nullptr;
   std::optional<Generator> generator_;
   std::size_t current_ = 0;
   ExecutionState state_ = ExecutionState::done;
   Point set_point_ = Point::Zero();
+  Point transit_from_ = Point::Zero();
+  std::size_t segment_ = 1;           // the transit's path segment [segment_ - 1, segment_]
+  Scalar segment_begin_ = Scalar(0);  // the distance along the path where it begins
   Scalar path_length_ = Scalar(0);
   Scalar travelled_ = Scalar(0);
   Point stroke_velocity_ = Point::Zero();

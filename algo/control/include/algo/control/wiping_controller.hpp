@@ -32,7 +32,9 @@ struct WipingTick {
 /// The board's control law for one 1 ms tick, between the bus's receive and send: the bias
 /// c(q, q̇)·q̇ + g(q), the tool's kinematics, the plan executor (in EXECUTE) mapped through the table
 /// frame to a Cartesian set-point pressing into the table, and the impedance controller. The
-/// damping is redesigned on M(q) every `damping_period` ticks. Allocation-free; make it static.
+/// damping is designed on M(q) apart from the tick (design_damping(), which only reads the
+/// configuration, so the background runs it) and taken in by use_damping(); the control loop
+/// schedules it (control_loop.hpp). Allocation-free; make it static.
 template <typename Scalar, std::size_t MaxKernels, std::size_t MaxCopies, std::size_t MaxVia>
 class WipingController {
  public:
@@ -42,18 +44,21 @@ class WipingController {
   using Impedance = CartesianImpedanceController<Scalar, 7>;
   using Executor = PlanExecutor<Scalar, MaxKernels, MaxCopies, MaxVia>;
   using Tick = WipingTick<Scalar>;
+  using Damping = TaskDamping<Scalar>;
 
-  /// Errors of the impedance parameters pass through; out_of_range for damping_period < 1 and
-  /// non_finite_input for a NaN/Inf gravity. Nothing changes on an error.
+  /// What a damping design is for: the measured q and the stiffness in effect.
+  struct DampingRequest {
+    Vector q = Vector::Zero();
+    typename Impedance::Matrix6 stiffness = Impedance::Matrix6::Zero();
+  };
+
+  /// Errors of the impedance parameters pass through; non_finite_input for a NaN/Inf gravity.
+  /// Nothing changes on an error.
   Status configure(const Dynamics& dynamics, const TableFrame<Scalar>& table,
                    const ImpedanceParameters<Scalar>& parameters,
-                   const Vector3& gravity_world = Vector3(Scalar(0), Scalar(0), Scalar(-9.81)),
-                   int damping_period = 10) {
+                   const Vector3& gravity_world = Vector3(Scalar(0), Scalar(0), Scalar(-9.81))) {
     if (!gravity_world.allFinite()) {
       return Status::non_finite_input;
-    }
-    if (damping_period < 1) {
-      return Status::out_of_range;
     }
     Result<Impedance> impedance = Impedance::create(dynamics.chain(), table, parameters);
     if (!impedance.ok()) {
@@ -63,31 +68,28 @@ class WipingController {
     impedance_ = impedance.value();
     table_ = table;
     gravity_world_ = gravity_world;
-    damping_period_ = damping_period;
     executing_ = false;
     started_ = false;
     return Status::ok;
   }
 
-  /// Takes the arm over at its measured state in HOLD; the torque ramps from `applied`.
-  /// invalid_state before configure(); the impedance controller's errors pass through.
+  /// Takes the arm over at its measured state in HOLD with the damping in use (use_damping()):
+  /// the pose only, so it fits the tick. The torque ramps from `applied`. invalid_state before
+  /// configure() or before a damping is in use; the impedance controller's errors pass through.
   Status start(const Vector& q, const Vector& applied) {
     if (!impedance_) {
       return Status::invalid_state;
     }
-    typename Dynamics::MassMatrix mass;
     if (!q.allFinite()) {
       return Status::non_finite_input;
     }
-    dynamics_->mass_matrix(q, mass);
-    WIPER_TRY(impedance_->start(q, mass, applied, ImpedanceMode::hold));
-    const CartesianTarget<Scalar> pose = impedance_->pose_of(q);
+    WIPER_TRY(impedance_->start(q, applied, ImpedanceMode::hold));
+    const CartesianTarget<Scalar> pose = impedance_->target();
     last_q_ = q;
     last_plane_ = table_->to_plane(pose.position);
     last_orientation_ = pose.orientation;
     executing_ = false;
     started_ = true;
-    ticks_ = 0;
     return Status::ok;
   }
 
@@ -113,17 +115,15 @@ class WipingController {
     return impedance_->set_mode(ImpedanceMode::hold);
   }
 
-  /// EXECUTE a plan from where the tool is: the executor starts there (see PlanExecutor::
-  /// start for the errors; nothing changes on one).
-  Status execute(const typename Executor::Generator::Models& models,
-                 const TrajectoryGeneratorParameters<Scalar>& parameters,
-                 std::span<const ExecutionCopy<Scalar>> copies, std::span<const Point2<Scalar>> via,
-                 const Point2<Scalar>& stroke_anchor, const ExecutionLimits<Scalar>& limits = {}) {
+  /// EXECUTE a prepared plan from where the tool is: the executor starts there and reads the
+  /// plan in place while it executes (see PlanExecutor::start for the errors; nothing changes
+  /// on one). Bounded time: the plan was prepared in the background.
+  Status execute(const typename Executor::Plan& plan) {
     if (!started_) {
       return Status::invalid_state;
     }
     const Point2<Scalar> here(last_plane_.x(), last_plane_.y());
-    WIPER_TRY(executor_.start(models, parameters, copies, via, stroke_anchor, here, limits));
+    WIPER_TRY(executor_.start(plan, here));
     WIPER_TRY(impedance_->set_mode(ImpedanceMode::execute));
     pressing_orientation_ =
         Eigen::Quaternion<Scalar>(table_->tool_rotation_near(last_orientation_.toRotationMatrix()));
@@ -189,32 +189,55 @@ class WipingController {
     last_plane_ = plane;
     last_orientation_ = Eigen::Quaternion<Scalar>(rotation);
     last_q_ = q;
-    if (ticks_ < damping_period_) {
-      ++ticks_;
-    }
     out.impedance = law.value();
     out.torque = law->torque;
     out.mode = impedance_->mode();
     return out;
   }
 
-  /// Whether `damping_period` ticks have passed since the damping was last designed.
-  bool damping_due() const { return started_ && ticks_ >= damping_period_; }
-
-  /// Redesigns the damping on M(q) at the last tick's q: Λ(q) changes slowly, so this runs at a
-  /// lower rate and outside the 1 ms tick (≈ 40 000 instructions on the M4, four times a
-  /// tick's law); the host simulation calls it every `damping_period` ticks. invalid_state
-  /// before start(); the design's errors pass through (the last design stays).
-  Status redesign_damping() {
-    if (!started_) {
-      return Status::invalid_state;
+  /// What a damping designed now at `q` is for (the stiffness in effect; HOLD's before start()).
+  DampingRequest damping_request(const Vector& q) const {
+    DampingRequest request;
+    request.q = q;
+    if (impedance_) {
+      request.stiffness = impedance_->design_stiffness();
     }
-    ticks_ = 0;
-    typename Dynamics::MassMatrix mass;
-    dynamics_->mass_matrix(last_q_, mass);
-    return impedance_->design_damping(last_q_, mass);
+    return request;
   }
 
+  /// D for a request on M(q) and Λ(q) (≈ 40 000 instructions on the M4, more than two ticks'
+  /// law). Reads only the configuration, never what the tick changes, so the background runs
+  /// it while ticks preempt it. invalid_state before configure(); the design's errors pass
+  /// through (`out` untouched).
+  Status design_damping(const DampingRequest& request, Damping& out) const {
+    if (!impedance_ || !dynamics_) {
+      return Status::invalid_state;
+    }
+    if (!request.q.allFinite()) {
+      return Status::non_finite_input;
+    }
+    typename Dynamics::MassMatrix mass;
+    dynamics_->mass_matrix(request.q, mass);
+    return impedance_->design_damping(request.q, mass, request.stiffness, out);
+  }
+
+  /// The law uses `damping` from the next tick (and start() needs one). invalid_state before
+  /// configure(); non_finite_input (nothing changes) for NaN/Inf.
+  Status use_damping(const Damping& damping) {
+    if (!impedance_) {
+      return Status::invalid_state;
+    }
+    return impedance_->use_damping(damping);
+  }
+
+  /// Designs at the last tick's q and uses it at once: for single-threaded callers (tests).
+  Status redesign_damping() {
+    Damping designed;
+    WIPER_TRY(design_damping(damping_request(last_q_), designed));
+    return use_damping(designed);
+  }
+
+  bool has_damping() const { return impedance_ && impedance_->has_damping(); }
   bool executing() const { return executing_; }
   const Executor& executor() const { return executor_; }
   const Impedance& impedance() const { return *impedance_; }
@@ -230,8 +253,6 @@ class WipingController {
   Vector last_q_ = Vector::Zero();
   Eigen::Quaternion<Scalar> last_orientation_ = Eigen::Quaternion<Scalar>::Identity();
   Eigen::Quaternion<Scalar> pressing_orientation_ = Eigen::Quaternion<Scalar>::Identity();
-  int damping_period_ = 10;
-  int ticks_ = 0;
   bool executing_ = false;
   bool started_ = false;
 };

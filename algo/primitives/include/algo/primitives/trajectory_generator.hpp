@@ -110,6 +110,25 @@ class TrajectoryGenerator {
         phase->braking,     phase->wrapped,     switched};
   }
 
+  /// Starts over at `start` (the filter at rest there) on phase `initial_phase` under
+  /// `transform`, with the models and parameters kept: no filter discretisation (double
+  /// precision matrix exponentials, tens of thousands of instructions without a double FPU),
+  /// so a plan switches strokes within the 1 ms tick. non_finite_input / out_of_range
+  /// (nothing changes) for a NaN/Inf start or a phase outside [0, 1).
+  Status restart(const PlanarTransform<Scalar>& transform, const Vector& start,
+                 Scalar initial_phase = Scalar(0)) {
+    Result<PhaseOscillator<Scalar>> oscillator =
+        PhaseOscillator<Scalar>::create(oscillator_.parameters(), initial_phase);
+    WIPER_TRY(oscillator.status());
+    WIPER_TRY(filter_.reset(start, Vector::Zero()));
+    oscillator_ = oscillator.value();
+    transform_ = transform;
+    next_transform_pending_ = false;
+    window_hints_ = {};
+    goal_ = goal_at(oscillator_.phase());
+    return Status::ok;
+  }
+
   /// Queues H for the next wrap (§III-C: the plan moves to its next copy when the oscillator
   /// takes its backward step). A second call before the wrap replaces the first.
   void set_next_transform(const PlanarTransform<Scalar>& transform) {
