@@ -214,7 +214,7 @@ target_include_directories(control_bench PRIVATE support)
 wiper_image(control_bench ${bench_image})
 
 add_executable(bus_bench ${bench_build} bench/bus_bench.cpp)
-target_link_libraries(bus_bench PRIVATE wiper_hal wiper_warnings)
+target_link_libraries(bus_bench PRIVATE wiper_hal_mock wiper_warnings)
 target_include_directories(bus_bench PRIVATE support)
 wiper_image(bus_bench ${bench_image})
 

@@ -1,7 +1,5 @@
 #include "hal/bus/cobs.hpp"
 
-#include <cstring>
-
 namespace wiper::hal {
 
 std::size_t cobs_encode(std::span<const std::byte> input, std::span<std::byte> output) {
@@ -32,31 +30,35 @@ std::size_t cobs_encode(std::span<const std::byte> input, std::span<std::byte> o
 Status cobs_decode(std::span<const std::byte> input, std::span<std::byte> output,
                    std::size_t& size) {
   size = 0;
-  std::size_t in = 0;
-  std::size_t out = 0;
-  while (in < input.size()) {
-    const auto code = static_cast<std::uint8_t>(input[in++]);
+  const std::byte* in = input.data();
+  const std::byte* const end = in + input.size();
+  std::byte* out = output.data();
+  std::byte* const out_end = out + output.size();
+  while (in != end) {
+    const auto code = static_cast<std::uint8_t>(*in++);
     const std::size_t block = code - std::size_t{1};  // the data bytes that follow the code
-    if (code == 0 || in + block > input.size()) {
+    if (code == 0 || block > static_cast<std::size_t>(end - in)) {
       return Status::bad_encoding;
     }
-    if (std::memchr(input.data() + in, 0, block) != nullptr) {
-      return Status::bad_encoding;  // a zero inside a block
-    }
-    if (out + block > output.size()) {
+    // Checked once a block; blocks are short where a frame has many zero bytes, so a plain
+    // loop beats a call per block.
+    if (block > static_cast<std::size_t>(out_end - out)) {
       return Status::over_capacity;
     }
-    std::memcpy(output.data() + out, input.data() + in, block);
-    in += block;
-    out += block;
-    if (code != 0xFF && in < input.size()) {  // a zero ended the block, unless it was the last
-      if (out == output.size()) {
+    for (const std::byte* const block_end = in + block; in != block_end; ++in, ++out) {
+      if (*in == std::byte{0}) {
+        return Status::bad_encoding;  // a zero inside a block
+      }
+      *out = *in;
+    }
+    if (code != 0xFF && in != end) {  // a zero ended the block, unless it was the last
+      if (out == out_end) {
         return Status::over_capacity;
       }
-      output[out++] = std::byte{0};
+      *out++ = std::byte{0};
     }
   }
-  size = out;
+  size = static_cast<std::size_t>(out - output.data());
   return Status::ok;
 }
 

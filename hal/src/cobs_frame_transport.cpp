@@ -22,52 +22,81 @@ bool CobsFrameTransport::do_send(std::span<const std::byte> frame) {
   return true;
 }
 
+// COBS is undone as the bytes arrive, in one pass: a code byte opens a block of code − 1 data
+// bytes, and the zero it stands for is written when the next block opens (the last block's
+// is not part of the frame). The state lives in locals while a chunk is scanned: stores of
+// std::byte may alias the members, which would be reloaded at every byte otherwise.
 std::size_t CobsFrameTransport::do_receive(std::span<std::byte> buffer) {
+  std::size_t run = run_;
+  std::size_t size = in_size_;
+  std::uint32_t block_left = block_left_;
+  bool zero_pending = zero_pending_;
+  bool discarding = discarding_;
+  std::byte* const decoded = in_.data();
+  const std::size_t capacity = in_.size();
   for (;;) {
     if (chunk_next_ == chunk_filled_) {
       chunk_filled_ = stream_.read(chunk_);
       chunk_next_ = 0;
       if (chunk_filled_ == 0) {
-        return 0;
+        break;
       }
     }
-    // The run up to the next delimiter in this chunk (or the chunk's end), taken whole.
-    const std::byte* from = chunk_.data() + chunk_next_;
-    const std::size_t left = chunk_filled_ - chunk_next_;
-    const void* zero = std::memchr(from, 0, left);
-    const std::size_t run =
-        zero != nullptr ? static_cast<std::size_t>(static_cast<const std::byte*>(zero) - from)
-                        : left;
-    chunk_next_ += zero != nullptr ? run + 1 : run;
-    if (!discarding_) {
-      if (in_size_ + run > in_.size()) {
+    const std::byte* at = chunk_.data() + chunk_next_;
+    const std::byte* const end = chunk_.data() + chunk_filled_;
+    for (; at != end && *at != std::byte{0}; ++at) {
+      if (discarding) {
+        continue;
+      }
+      if (++run > capacity) {
         ++counters_.overrun;  // longer than any frame: dropped to the next delimiter
-        discarding_ = true;
-        in_size_ = 0;
+        discarding = true;
+      } else if (block_left > 0) {
+        decoded[size++] = *at;
+        --block_left;
       } else {
-        std::memcpy(in_.data() + in_size_, from, run);
-        in_size_ += run;
+        if (zero_pending) {
+          decoded[size++] = std::byte{0};
+        }
+        const auto code = static_cast<std::uint32_t>(*at);
+        block_left = code - 1u;
+        zero_pending = code != 0xFFu;
       }
     }
-    if (zero == nullptr) {
+    chunk_next_ = static_cast<std::size_t>(at - chunk_.data());
+    if (at == end) {
+      continue;  // the run goes on in the next chunk
+    }
+    ++chunk_next_;  // past the delimiter: one run ends
+    const bool whole = !discarding && run > 0 && block_left == 0;
+    const bool broken = !discarding && run > 0 && !whole;
+    const std::size_t frame = size;
+    discarding = false;
+    run = 0;
+    size = 0;
+    block_left = 0;
+    zero_pending = false;
+    if (broken || (whole && frame > buffer.size())) {
+      ++counters_.bad_stuffing;  // a block cut short by the delimiter, or too long a frame
       continue;
     }
-    // A delimiter: one run ends.
-    const std::size_t encoded = in_size_;
-    in_size_ = 0;
-    if (discarding_ || encoded == 0) {
-      discarding_ = false;
-      continue;
+    if (whole) {
+      std::memcpy(buffer.data(), decoded, frame);
+      ++counters_.frames_received;
+      run_ = run;
+      in_size_ = size;
+      block_left_ = block_left;
+      zero_pending_ = zero_pending;
+      discarding_ = discarding;
+      return frame;
     }
-    std::size_t size = 0;
-    if (cobs_decode(std::span<const std::byte>(in_.data(), encoded), buffer, size) !=
-        Status::ok) {
-      ++counters_.bad_stuffing;
-      continue;
-    }
-    ++counters_.frames_received;
-    return size;
   }
+  run_ = run;
+  in_size_ = size;
+  block_left_ = block_left;
+  zero_pending_ = zero_pending;
+  discarding_ = discarding;
+  return 0;
 }
 
 }  // namespace wiper::hal::bus

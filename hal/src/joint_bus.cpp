@@ -8,11 +8,14 @@ Status torque_to_wire(float newton_metres, std::int32_t& milli_newton_metres) {
   if (!std::isfinite(newton_metres)) {
     return Status::non_finite_input;
   }
-  const double mnm = static_cast<double>(newton_metres) * 1000.0;
-  if (!(std::fabs(mnm) <= 2147483647.0)) {
+  // In float: the board's FPU is single precision (double is a library call per operation,
+  // ~250 instructions a joint on a Cortex-M4), and the wire's 1 mN·m is far above float's
+  // resolution at any torque a joint can take. 2.1e9 mN·m: the largest float below 2^31.
+  const float mnm = newton_metres * 1000.0f;
+  if (!(std::fabs(mnm) <= 2147483520.0f)) {
     return Status::out_of_range;
   }
-  milli_newton_metres = static_cast<std::int32_t>(std::lround(mnm));
+  milli_newton_metres = static_cast<std::int32_t>(std::lroundf(mnm));
   return Status::ok;
 }
 

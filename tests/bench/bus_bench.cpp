@@ -8,9 +8,14 @@
 #include <array>
 
 #include "bench.hpp"
+#include "hal/bus/board_link.hpp"
 #include "hal/bus/cobs.hpp"
+#include "hal/bus/cobs_frame_transport.hpp"
 #include "hal/bus/link_state_machine.hpp"
 #include "hal/bus/receiver.hpp"
+#include "hal/mock/byte_pipe.hpp"
+#include "hal/mock/joint_plant.hpp"
+#include "hal/mock/simulated_joints.hpp"
 
 namespace {
 
@@ -101,6 +106,37 @@ int main() {
                       Reception::accepted;
         wiper::bench::keep(link.step(in));
       });
+  // The board's whole bus cycle as the firmware runs it: BoardLink over COBS over a byte
+  // stream (the UART's ring), against the simulated joints; only the board's calls are timed.
+  {
+    static wiper::hal::mock::BytePipe<1024> pipe;
+    static CobsFrameTransport board_frames(pipe.first());
+    static CobsFrameTransport arm_frames(pipe.second());
+    static wiper::hal::mock::IndependentJoints plant;
+    static wiper::hal::mock::SimulatedJoints joints(arm_frames, plant, {});
+    static BoardLink board(board_frames);
+    std::array<float, kJoints> torque{};
+    std::uint64_t spent = 0;
+    std::uint64_t worst = 0;
+    constexpr std::uint32_t kCycles = 2000;
+    std::uint32_t active = 0;
+    for (std::uint32_t k = 0; k < kCycles; ++k) {
+      const std::uint64_t start = wiper::board::now_ns();
+      board.begin_cycle(
+          {.enable = true, .fault_reset = false, .hold = false, .setpoint_synced = true});
+      torque[0] = board.active() ? 0.1f * static_cast<float>(k % 10u) : 0.0f;
+      (void)board.send(torque, false);
+      const std::uint64_t took = wiper::board::now_ns() - start;
+      spent += took;
+      worst = took > worst ? took : worst;
+      active += board.active() ? 1u : 0u;
+      joints.step();  // the arm's side, not timed
+    }
+    out << "  board link cycle over COBS (receive, link, send): mean "
+        << static_cast<std::uint32_t>(spent / kCycles) << " ns, worst "
+        << static_cast<std::uint32_t>(worst) << " ns (" << kCycles << " cycles, " << active
+        << " active)\n";
+  }
   out << "  accepted: commands " << arm.counters().accepted << ", states "
       << master.counters().accepted << " (jumps " << master.counters().position_jump << ", stale "
       << master.counters().stale << ", old " << master.counters().duplicate_or_old << "), link "

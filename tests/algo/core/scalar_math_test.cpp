@@ -57,3 +57,28 @@ TEST(ScalarMath, SineAndCosineWithoutLibmMatchLibmToAFewUlps) {
   DOUBLES_EQUAL(0.0, sine, 0.0);
   DOUBLES_EQUAL(1.0, cosine, 0.0);
 }
+
+TEST(ScalarMath, FloatSineAndCosineWithoutLibmAreWithinAQuarterMillionth) {
+  // Against the double reference (itself within 1e-15 of libm above), over the joints' range
+  // and well past it, through every quadrant boundary.
+  double worst = 0.0;
+  for (double a = -1000.0; a <= 1000.0; a += 0.0123457) {
+    const auto angle = static_cast<float>(a);
+    float sine = 0.0f;
+    float cosine = 0.0f;
+    wiper::sin_cos(angle, sine, cosine);
+    double exact_sine = 0.0;
+    double exact_cosine = 0.0;
+    wiper::sin_cos(static_cast<double>(angle), exact_sine, exact_cosine);
+    worst = std::fmax(worst, std::fabs(static_cast<double>(sine) - exact_sine));
+    worst = std::fmax(worst, std::fabs(static_cast<double>(cosine) - exact_cosine));
+  }
+  CHECK_TEXT(worst < 2.5e-7, "within 2.5e-7");
+  for (const float quarter : {0.0f, 1.5707964f, 3.1415927f, -1.5707964f}) {
+    float sine = 0.0f;
+    float cosine = 0.0f;
+    wiper::sin_cos(quarter, sine, cosine);
+    DOUBLES_EQUAL(std::sin(static_cast<double>(quarter)), sine, 2.5e-7);
+    DOUBLES_EQUAL(std::cos(static_cast<double>(quarter)), cosine, 2.5e-7);
+  }
+}

@@ -164,6 +164,7 @@ class ArmDynamics {
     // which puts every weight into those inertial forces (no separate gravity term).
     std::array<Vector3, kJoints> forces;   // m a_c
     std::array<Vector3, kJoints> moments;  // I ω̇ + ω × I ω, about the centre of mass
+    std::array<Vector3, kJoints> centres;  // of mass, base frame
     Vector3 omega = Vector3::Zero();
     Vector3 alpha = Vector3::Zero();
     Vector3 accel = -gravity_world;  // of `reference`, a point moving with the previous link
@@ -184,7 +185,8 @@ class ArmDynamics {
       alpha += axis * qdd(i) + omega.cross(axis * qd(i));
       omega += axis * qd(i);
       const Matrix3 rotation = frames[k].template topLeftCorner<3, 3>();
-      const Vector3 arm = rotation * body.com + frames[k].template topRightCorner<3, 1>() - point;
+      centres[k] = rotation * body.com + frames[k].template topRightCorner<3, 1>();
+      const Vector3 arm = centres[k] - point;
       forces[k] = body.mass * (accel + alpha.cross(arm) + omega.cross(omega.cross(arm)));
       // Euler's equation where the inertia is constant (the link frame), turned back to base.
       const Vector3 w = rotation.transpose() * omega;
@@ -200,9 +202,8 @@ class ArmDynamics {
     for (int i = Joints - 1; i >= 0; --i) {
       const auto k = static_cast<std::size_t>(i);
       chain_.joint_axis(frames, i, axis, point);
-      const Vector3 com = frames[k].template topLeftCorner<3, 3>() * bodies_[k].com +
-                          frames[k].template topRightCorner<3, 1>();
-      moment += moments[k] + (com - point).cross(forces[k]) + (outer_point - point).cross(force);
+      moment +=
+          moments[k] + (centres[k] - point).cross(forces[k]) + (outer_point - point).cross(force);
       force += forces[k];
       outer_point = point;
       tau(i) = axis.dot(moment);

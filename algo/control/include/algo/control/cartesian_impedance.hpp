@@ -264,8 +264,18 @@ class CartesianImpedanceController {
     velocity_error.template head<3>() = target_.velocity - twist.template head<3>();
     velocity_error.template tail<3>() = -twist.template tail<3>();
 
-    Vector6 wrench = stiffness_matrix() * error + (damping_ + floor_matrix()) * velocity_error +
-                     inertia_.template leftCols<3>() * target_.acceleration;
+    // K·e + D_floor·ė without forming either 6×6: both are diag(k) in the table frame A = [u v
+    // n] for the translation and isotropic for the rotation.
+    Vector6 wrench =
+        damping_ * velocity_error + inertia_.template leftCols<3>() * target_.acceleration;
+    const Vector3 in_table =
+        gains_.stiffness_n_m.cwiseProduct(axes_.transpose() * error.template head<3>()) +
+        gains_.damping_floor_n_s_m.cwiseProduct(axes_.transpose() *
+                                                velocity_error.template head<3>());
+    wrench.template head<3>() += axes_ * in_table;
+    wrench.template tail<3>() +=
+        gains_.rotational_stiffness_nm_rad * error.template tail<3>() +
+        gains_.rotational_damping_floor_nm_s_rad * velocity_error.template tail<3>();
     wrench.template head<3>() += pressing_force(position, twist.template head<3>(), out);
 
     // τ₀ = K_n(q_n − q) − D_n·q̇, projected: N·τ₀ = τ₀ − Jᵀ(J·Jᵀ + λ²I)⁻¹·J·τ₀.
@@ -274,7 +284,8 @@ class CartesianImpedanceController {
     Matrix6 jjt = jacobian * jacobian.transpose();
     jjt.diagonal().array() +=
         parameters_.pseudo_inverse_damping * parameters_.pseudo_inverse_damping;
-    const Vector6 task_part = Eigen::LDLT<Matrix6>(jjt).solve(jacobian * posture);
+    // J·Jᵀ + λ²I is symmetric positive definite: Cholesky, no pivoting.
+    const Vector6 task_part = Eigen::LLT<Matrix6>(jjt).solve(jacobian * posture);
     Vector nullspace = posture - jacobian.transpose() * task_part;
     const Scalar nullspace_peak = nullspace.cwiseAbs().maxCoeff();
     if (nullspace_peak > parameters_.nullspace_torque_max_nm) {
@@ -343,14 +354,6 @@ class CartesianImpedanceController {
     k.template block<3, 3>(0, 0) = axes_ * gains.stiffness_n_m.asDiagonal() * axes_.transpose();
     k.template block<3, 3>(3, 3).diagonal().setConstant(gains.rotational_stiffness_nm_rad);
     return k;
-  }
-
-  Matrix6 floor_matrix() const {
-    Matrix6 d = Matrix6::Zero();
-    d.template block<3, 3>(0, 0) =
-        axes_ * gains_.damping_floor_n_s_m.asDiagonal() * axes_.transpose();
-    d.template block<3, 3>(3, 3).diagonal().setConstant(gains_.rotational_damping_floor_nm_s_rad);
-    return d;
   }
 
   // F_ff = −F_n·n, faded by the approach speed toward the table; below the table plane by more

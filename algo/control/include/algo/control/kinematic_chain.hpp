@@ -174,8 +174,9 @@ class KinematicChain {
     const auto k = static_cast<std::size_t>(i);
     const DhRow<Scalar>& r = model_.rows[k];
     const Scalar theta = q + r.theta_offset;
-    const Scalar ct = std::cos(theta);
-    const Scalar st = std::sin(theta);
+    Scalar st;
+    Scalar ct;
+    sin_cos(theta, st, ct);  // not libm: fast on the board, the same bits on the host
     const Scalar ca = cos_alpha_[k];
     const Scalar sa = sin_alpha_[k];
     Transform t;

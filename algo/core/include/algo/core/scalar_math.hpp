@@ -164,4 +164,47 @@ inline void sin_cos(double angle, double& sine, double& cosine) {
   }
 }
 
+/// The float counterpart for the control tick's kinematics (a joint's angle plus its offset,
+/// |angle| <= 1000 rad): newlib's sinf and cosf cost the Cortex-M4 over a hundred instructions
+/// each, seven of each a tick. Reduction by π/2 in three float parts (each product with the
+/// quadrant exact below 2^10 quadrants), then Taylor polynomials to r⁹ and r¹⁰ on |r| <= π/4
+/// (truncation below 3e-9). Within 2.5e-7 of the exact values (tested); no libm: the same bits
+/// on host and target.
+inline void sin_cos(float angle, float& sine, float& cosine) {
+  constexpr float kTwoOverPi = 0.636619772f;
+  constexpr float kHalfPi1 = 1.5703125f;  // π/2 = 1 + 2 + 3, the first two short in bits
+  constexpr float kHalfPi2 = 4.838407039642334e-4f;
+  constexpr float kHalfPi3 = -1.3909067675399456e-08f;
+  const float scaled = angle * kTwoOverPi;
+  const int quadrant = static_cast<int>(scaled + (scaled >= 0.0f ? 0.5f : -0.5f));
+  const auto q = static_cast<float>(quadrant);
+  const float r = ((angle - q * kHalfPi1) - q * kHalfPi2) - q * kHalfPi3;
+  const float r2 = r * r;
+  const float sin_r =
+      r * (1.0f + r2 * (-1.0f / 6.0f +
+                        r2 * (1.0f / 120.0f + r2 * (-1.0f / 5040.0f + r2 * (1.0f / 362880.0f)))));
+  const float cos_r =
+      1.0f +
+      r2 * (-0.5f + r2 * (1.0f / 24.0f + r2 * (-1.0f / 720.0f + r2 * (1.0f / 40320.0f +
+                                                                      r2 * (-1.0f / 3628800.0f)))));
+  switch (quadrant & 3) {  // two's complement: the quadrant mod 4, also below zero
+    case 0:
+      sine = sin_r;
+      cosine = cos_r;
+      break;
+    case 1:
+      sine = cos_r;
+      cosine = -sin_r;
+      break;
+    case 2:
+      sine = -sin_r;
+      cosine = -cos_r;
+      break;
+    default:
+      sine = -cos_r;
+      cosine = sin_r;
+      break;
+  }
+}
+
 }  // namespace wiper
