@@ -163,16 +163,33 @@ if(WIPER_RUN_IN_QEMU)
     RUN_SERIAL TRUE)
 endif()
 
-# Firmware in the loop (issue 7): the application image in QEMU against the host's simulated
-# LWR4 with a scripted person, over the command protocol (tests/sil/sil_test.py). On the m4
-# only: one board is enough for the whole pipeline, and the others run the same code.
+# Firmware in the loop (issue 7, paced by the tick interrupt since issue 16): the application
+# image in QEMU against the host's simulated LWR4 with a scripted person, over the command
+# protocol (tests/sil/sil_test.py). On the m4 only: one board is enough for the whole pipeline,
+# and the others run the same code. The worst tick's gate is the figure measured (21,410 and
+# 21,710 instructions, 2026-12-21) with 5 % headroom: a regression fails; the goal is 20,000
+# (docs/firmware.md, "Tick budget").
 if(WIPER_RUN_IN_QEMU AND WIPER_BOARD STREQUAL "mps2-an386")
+  set(sil_tick_gate 22800)
   add_test(NAME sil.teach_learn_plan_wipe
     COMMAND ${WIPER_HOST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sil/sil_test.py
             ${PROJECT_SOURCE_DIR}/build/host/bin/arm_sim $<TARGET_FILE:wiper-firmware> m4
-            ${CMAKE_CURRENT_SOURCE_DIR}/tools/data/elliptic_stroke.csv)
-  # RUN_SERIAL: lock-step, but its teach window follows wall time (docs/firmware.md).
-  set_tests_properties(sil.teach_learn_plan_wipe PROPERTIES LABELS sil TIMEOUT 600 RUN_SERIAL TRUE)
+            ${CMAKE_CURRENT_SOURCE_DIR}/tools/data/elliptic_stroke.csv
+            --tick-budget ${sil_tick_gate})
+  set_tests_properties(sil.teach_learn_plan_wipe PROPERTIES LABELS "sil;perf" TIMEOUT 600)
+  # A second recording (a robot's circles on a car rim, ~2.6 s a period) on a table with a
+  # keep-out, where CI lays the shared recordings beside the clone.
+  set(sil_second_recording ${PROJECT_SOURCE_DIR}/../shared/data/robot_wipe_circles.csv)
+  if(EXISTS ${sil_second_recording})
+    add_test(NAME sil.second_recording_around_a_keep_out
+      COMMAND ${WIPER_HOST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sil/sil_test.py
+              ${PROJECT_SOURCE_DIR}/build/host/bin/arm_sim $<TARGET_FILE:wiper-firmware> m4
+              ${sil_second_recording}
+              --region ${CMAKE_CURRENT_SOURCE_DIR}/sil/data/table_with_keep_out.json
+              --tick-budget ${sil_tick_gate})
+    set_tests_properties(sil.second_recording_around_a_keep_out PROPERTIES LABELS "sil;perf"
+      TIMEOUT 600)
+  endif()
 endif()
 
 add_subdirectory(platform)

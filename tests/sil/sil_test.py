@@ -5,27 +5,38 @@ QEMU 7.2 feeds the emulated UART one byte per main-loop turn, about 30 bus cycle
 UART path has its own slower test, bus.uart_against_simulated_joints) to the host's simulated
 LWR4 (arm_sim --plant lwr4), its UART1 (the command port) on a pty, driven here over
 docs/commands.md: teach from a recorded demonstration, learn, plan a table, wipe with a push in
-the middle. Checks swept coverage >= 99 %, the mean normal force within 10 % of the target, that
-the push halts the phase and the stroke resumes, and no bus fault.
+the middle of a stroke.
 
-Pacing is lock-step on the bus: the arm takes one 1 ms step per command frame, so the arm's time
-is the board's tick count however fast QEMU runs; the bench's script (the demonstration, the
-push) runs on the arm's time.
+Pacing is the board's: the tick interrupt (SysTick, 1 kHz of QEMU's virtual time) runs the
+control loop, the deferred interrupt the damping design, the main loop learning and planning,
+preempted by ticks as on hardware. QEMU runs with `-icount shift=2,sleep=off`: 4 ns of virtual
+time per instruction, a 250 MHz controller (the stm32h743 runs at 480 MHz, a Cortex-M4 at
+168-250), and idle time skipped. The tick's reading of the arm's answer blocks in semihosting,
+host time that the virtual clock does not see: the arm steps once per tick, on the board's time.
 
-    sil_test.py ARM_SIM IMAGE PRESET DEMO_CSV
+    sil_test.py ARM_SIM IMAGE PRESET DEMO_CSV [--region R.json] [--tick-budget N]
 
-Coverage and force are judged on the board's strokes only: each `event wrap` gives the
-period's begin and end on the bus clock (the transits to a copy are before the begin).
+--region: the table (`outline`, optional `keep_out`, table-plane metres: the format of `wipe
+plan --region`); default a 0.4 m x 0.2 m table on the table frame's origin. --tick-budget: the
+worst tick allowed, in instructions (default 20,000: docs/firmware.md, "Tick budget").
 
-Measured (2026-12-18, five runs, 8-12 s of wall time each): learnt period 1.2118 s, 6-7
-copies on the 0.4 m x 0.2 m table, wipe at the speed-limited 2.73 s, swept coverage 1.000,
-mean force 9.88-10.00 N (RMS error 1.1-1.9 N), phase advance 0.000 over the 1 s push (0.37
-unbraked), no bus errors. The copies differ between runs because the teach window does: the
-`teach` command and the demonstration's start, and the demonstration's end and `learn`, are a
-wall-clock moment apart while the board keeps ticking.
+Checks (each printed, and the figures as one JSON line whose keys stay): swept coverage >= 99 %
+of the table, the mean normal force within 2 % of the target and its RMS error below 3 N, the
+learnt period within 2 % of the demonstration's (autocorrelation of the recording, computed
+here), the phase advance during a 1 s push that starts half a period after a wrap at most 1 % of
+a period, every copy wiped after the push, the worst tick within the budget, no overrun, no
+frame lost and at most 3 answers missed, no bus fault, a clean exit. Coverage and force are
+judged on the board's strokes only: each `event wrap` gives the period's begin and end on the
+bus clock (the transits to a copy are before the begin).
 
-WIPER_SIL_TRACE=PATH keeps arm_sim's per-cycle trace (arm_sim --trace).
+The teach window still follows the bench's wall clock (the `teach` command and the
+demonstration's start, the demonstration's end and `learn`, are a wall-clock moment apart while
+the board keeps ticking), so the copies of two runs can differ.
+
+WIPER_SIL_TRACE=PATH keeps arm_sim's per-cycle trace (arm_sim --trace); WIPER_SIL_ICOUNT
+replaces the -icount option (e.g. "shift=0,sleep=off": 1 ns per instruction).
 """
+import argparse
 import json
 import os
 import select
@@ -41,7 +52,46 @@ FORCE_N = 10.0  # the firmware's default normal force
 # A 0.4 m × 0.2 m table, centred on the table frame's origin (table-plane metres): within the
 # LWR4's reach with the tool down (the board refuses a 0.5 m × 0.3 m one: its corners stretch
 # the arm).
-TABLE = [(-0.2, -0.1), (0.2, -0.1), (0.2, 0.1), (-0.2, 0.1)]
+DEFAULT_REGION = {"outline": [[-0.2, -0.1], [0.2, -0.1], [0.2, 0.1], [-0.2, 0.1]]}
+ICOUNT = os.environ.get("WIPER_SIL_ICOUNT", "shift=2,sleep=off")
+
+
+def ns_per_instruction(icount):
+    for part in icount.split(","):
+        if part.startswith("shift=") and part[6:].isdigit():
+            return 2 ** int(part[6:])
+    raise SystemExit(f"sil_test: -icount '{icount}' needs a fixed shift=N")
+
+
+def demonstration_period(path):
+    """The recording's period from its upward crossings of the mean, in x and in y (with a
+    hysteresis of a fifth of the amplitude against noise): the mean spacing of the crossings,
+    averaged over the two axes. Independent of the board's period extraction."""
+    rows = []
+    with open(path) as f:
+        header = f.readline().strip().split(",")
+        it, ix, iy = header.index("t"), header.index("x"), header.index("y")
+        for line in f:
+            cells = line.strip().split(",")
+            if len(cells) == len(header):
+                rows.append((float(cells[it]), float(cells[ix]), float(cells[iy])))
+    periods = []
+    for axis in (1, 2):
+        values = [r[axis] for r in rows]
+        mean = sum(values) / len(values)
+        band = 0.2 * (max(values) - min(values)) / 2
+        crossings, armed = [], False
+        for a, b in zip(rows, rows[1:]):
+            if a[axis] < mean - band:
+                armed = True
+            if armed and a[axis] < mean <= b[axis]:
+                crossings.append(a[0] + (mean - a[axis]) / (b[axis] - a[axis]) * (b[0] - a[0]))
+                armed = False
+        if len(crossings) >= 2:
+            periods.append((crossings[-1] - crossings[0]) / (len(crossings) - 1))
+    if not periods:
+        raise SystemExit(f"sil_test: '{path}' holds less than one period")
+    return sum(periods) / len(periods)
 
 
 class Failure(Exception):
@@ -52,9 +102,9 @@ class SimulationSession(QemuSession):
     """QemuSession whose semihosting carries `argument` as the image's command line."""
 
     def __init__(self, image, preset, argument, output):
-        # -icount shift=0: the board's clock counts instructions, so its longest tick
-        # (status tick_max_ns) is the tick's cost in instructions.
-        super().__init__(image, preset=preset, output=output, extra_args=["-icount", os.environ.get("WIPER_SIL_ICOUNT", "shift=0,sleep=off")])
+        # -icount: the board's clock counts instructions (2^shift ns each), so its longest tick
+        # (status tick_max_ns) is the tick's cost in instructions; sleep=off skips idle time.
+        super().__init__(image, preset=preset, output=output, extra_args=["-icount", ICOUNT])
         self.argument = argument
 
     def command(self):
@@ -104,7 +154,7 @@ def field(line, key):
     raise Failure(f"no {key}= in '{line}'")
 
 
-def run(arm_sim, image, preset, demo):
+def run(arm_sim, image, preset, demo, region, tick_budget):
     log = lambda text: print(text, flush=True)  # noqa: E731
     started = time.monotonic()
     # The simulation bus: two FIFOs the firmware opens by semihosting (-append-like argument).
@@ -154,22 +204,28 @@ def run(arm_sim, image, preset, demo):
         board.wait_for("event state idle", 30)
 
         # PLAN the table.
-        send("table " + " ".join(f"{x},{y}" for x, y in TABLE))
+        send("table " + " ".join(f"{x},{y}" for x, y in region["outline"]))
         board.wait_for("ok table", 10)
+        for keep_out in region.get("keep_out", []):
+            send("keepout " + " ".join(f"{x},{y}" for x, y in keep_out))
+            board.wait_for("ok keepout", 10)
         send("plan 1 100000")
         planned = board.wait_for("event planned", 600)
         board.wait_for("event state idle", 30)
         copies = int(field(planned, "copies"))
         cell_m = field(planned, "cell_m")
 
-        # EXECUTE, measured by the bench; a push 5 cm aside for a second after three periods.
-        with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as region:
-            json.dump({"outline": [list(p) for p in TABLE]}, region)
-        script(f"measure {region.name} {cell_m} {FORCE_N}")
+        # EXECUTE, measured by the bench; a push 5 cm aside for a second, half a period into
+        # the stroke after the third wrap (on the bus clock: mid-stroke whatever the bench's
+        # own timing).
+        with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as region_file:
+            json.dump(region, region_file)
+        script(f"measure {region_file.name} {cell_m} {FORCE_N}")
         bench.wait_for("measuring", 10)
         board.queue.clear()  # the events of teach, learn and plan, already seen
         send("wipe")
         wiping = board.wait_for("ok wipe", 10)
+        period_us = int(field(wiping, "period_s") * 1e6)
         board.wait_for("event state execute", 10)
         pushed = None
         done = None
@@ -178,10 +234,12 @@ def run(arm_sim, image, preset, demo):
             if line.startswith("event wrap"):
                 script(f"stroke-end {int(field(line, 'time_us'))} {int(field(line, 'begin_us'))}")
                 if pushed is None and field(line, "periods") >= 3:
+                    at_us = int(field(line, "time_us")) + period_us // 2
+                    script(f"push 0.05,0 1.0 {at_us}")
+                    bench.wait_for("push scheduled", 10)
+                    bench.wait_for("push started", 120)
                     send("status")
                     before = board.wait_for("ok status", 10)
-                    script("push 0.05,0 1.0")
-                    bench.wait_for("push started", 10)
                     bench.wait_for("push released", 120)
                     send("status")
                     after = board.wait_for("ok status", 10)
@@ -193,7 +251,7 @@ def run(arm_sim, image, preset, demo):
                 raise Failure(f"the wipe ended in '{line}'")
         script("report")
         report = json.loads(bench.wait_for("{", 60))
-        os.unlink(region.name)
+        os.unlink(region_file.name)
         send("status")
         final = board.wait_for("ok status", 10)
         send("exit")
@@ -208,6 +266,8 @@ def run(arm_sim, image, preset, demo):
     advance = progress(pushed[1]) - progress(pushed[0])
     period = field(wiping, "period_s")
     pushed_s = (field(pushed[1], "time_us") - field(pushed[0], "time_us")) * 1e-6
+    per_instruction = ns_per_instruction(ICOUNT)
+    demo_period = demonstration_period(demo)
     figures = {
         "period_s": period, "nrms": field(learned, "nrms"), "copies": copies,
         "raster_coverage": field(planned, "coverage"),
@@ -215,35 +275,58 @@ def run(arm_sim, image, preset, demo):
         "force_rms_err_n": report["force_rms_err_n"], "periods": field(done, "periods"),
         "phase_advance_during_push": advance, "pushed_s": pushed_s,
         "unbraked_advance": pushed_s / period, "period_taught_s": field(learned, "period_s"),
-        "tick_max_instructions": field(final, "tick_max_ns"),
-        "tick_max_execute_instructions": field(final, "tick_max_execute_ns"),
+        "demonstration_period_s": round(demo_period, 5),
+        "tick_max_instructions": field(final, "tick_max_ns") / per_instruction,
+        "tick_max_execute_instructions": field(final, "tick_max_execute_ns") / per_instruction,
+        "tick_parts_instructions": [int(v) // per_instruction for v in
+                                    final.split("tick_parts_ns=")[1].split()[0].split(",")],
         "board_ticks": field(final, "ticks"), "overruns": field(final, "overruns"),
         "bus_missed": field(final, "missed"), "arm_cycles": summary["cycles"],
         "bus_crc_errors": summary["crc"], "bus_lost": summary["lost"],
         "joint_fault": summary["joint_fault"], "qemu_exit": status,
-        "wall_s": round(time.monotonic() - started, 1)}
+        "icount": ICOUNT, "wall_s": round(time.monotonic() - started, 1)}
     print(json.dumps(figures), flush=True)
+    taught = figures["period_taught_s"]
     checks = [
         (figures["swept_coverage"] >= 0.99, "swept coverage >= 99 %"),
-        (abs(figures["force_mean_n"] - FORCE_N) <= 0.1 * FORCE_N, "mean force within 10 %"),
-        (advance < 0.25 * figures["unbraked_advance"], "the push halts the phase"),
+        (abs(figures["force_mean_n"] - FORCE_N) <= 0.02 * FORCE_N, "mean force within 2 %"),
+        (figures["force_rms_err_n"] <= 3.0, "RMS force error <= 3 N"),
+        (abs(taught - demo_period) <= 0.02 * demo_period,
+         f"learnt period {taught:.4f} s within 2 % of the demonstration's {demo_period:.4f} s"),
+        (advance <= 0.01, f"the push halts the phase (advance {advance:.4f} <= 0.01 period)"),
         (figures["periods"] >= copies, "every copy wiped after the push (the stroke resumed)"),
+        (figures["tick_max_instructions"] <= tick_budget,
+         f"worst tick {figures['tick_max_instructions']:.0f} <= {tick_budget} instructions"),
+        (figures["overruns"] == 0, "no tick overran"),
+        (figures["bus_lost"] == 0 and figures["bus_missed"] <= 3,
+         "no frame lost, at most 3 answers missed"),
         ("link=active" in final and "state=done" in final, "no bus fault, wipe done"),
         (summary["joint_fault"] == 0 and summary["crc"] == 0, "the joints saw no fault"),
         (status == 0, "the firmware exits cleanly"),
     ]
     failed = [what for ok, what in checks if not ok]
-    for what in failed:
-        print(f"FAILED: {what}", flush=True)
+    for ok, what in checks:
+        print(f"{'ok' if ok else 'FAILED'}: {what}", flush=True)
     return 1 if failed else 0
 
 
 def main(argv):
-    if len(argv) != 5:
-        print(__doc__, file=sys.stderr)
-        return 2
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("arm_sim")
+    parser.add_argument("image")
+    parser.add_argument("preset")
+    parser.add_argument("demo_csv")
+    parser.add_argument("--region", help="the table: outline and keep_out, table-plane metres")
+    parser.add_argument("--tick-budget", type=int, default=20000,
+                        help="the worst tick allowed, instructions")
+    args = parser.parse_args(argv[1:])
+    region = DEFAULT_REGION
+    if args.region:
+        with open(args.region) as f:
+            region = json.load(f)
     try:
-        return run(*argv[1:])
+        return run(args.arm_sim, args.image, args.preset, args.demo_csv, region,
+                   args.tick_budget)
     except Failure as failure:
         print(f"FAILED: {failure}", flush=True)
         return 1

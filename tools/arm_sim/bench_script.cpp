@@ -38,8 +38,17 @@ std::string BenchScript::command(const std::string& line, const sim::SimulatedAr
     double dx = 0.0;
     double dy = 0.0;
     if (std::sscanf(offset.c_str(), "%lf,%lf", &dx, &dy) != 2 || !std::isfinite(dx) ||
-        !std::isfinite(dy) || !(seconds > 0.0)) {
-      throw InputError("push needs DX,DY SECONDS");
+        !std::isfinite(dy) || !(seconds > 0.0) || !(seconds < 3600.0)) {
+      throw InputError("push needs DX,DY SECONDS [AT_US]");
+    }
+    std::int64_t at_us = -1;
+    if (in >> at_us) {
+      if (at_us < 0 || at_us > 0xFFFFFFFFLL) {
+        throw InputError("push: AT_US must be bus microseconds, 0 to 2^32 - 1");
+      }
+      pending_push_ =
+          PendingPush{Eigen::Vector2d(dx, dy), seconds, static_cast<std::uint32_t>(at_us)};
+      return "push scheduled at_us=" + std::to_string(at_us);
     }
     person_.push(Eigen::Vector2d(dx, dy), now_s_ + seconds, arm.tool_position());
     return "push started";
@@ -97,6 +106,12 @@ Eigen::Vector3d BenchScript::force(double time_s, const sim::SimulatedArm& arm) 
 }
 
 void BenchScript::observe(const sim::SimulatedArm& arm, std::uint32_t command_time_us) {
+  // Serial order on the 32-bit bus clock: the push is due at its stamp or after.
+  if (pending_push_ && static_cast<std::int32_t>(command_time_us - pending_push_->at_us) >= 0) {
+    person_.push(pending_push_->offset_m, now_s_ + pending_push_->seconds, arm.tool_position());
+    pending_push_.reset();
+    push_started_ = true;
+  }
   if (!swept_) {
     return;
   }
@@ -137,6 +152,10 @@ void BenchScript::flush_stroke(std::uint32_t begin_us, std::uint32_t end_us) {
 std::vector<std::string> BenchScript::take_events() {
   const sim::BenchPerson::Events events = person_.take_events();
   std::vector<std::string> lines;
+  if (push_started_) {
+    lines.emplace_back("push started");
+    push_started_ = false;
+  }
   if (events.demo_done) {
     lines.emplace_back("demo done");
   }

@@ -20,12 +20,14 @@ class BenchScript {
  public:
   BenchScript(const TableFrame<double>& table, double dt_s) : table_(table), person_(table, dt_s) {}
 
-  /// One control line: `demo PATH`, `push DX,DY SECONDS`, `measure REGION_JSON BAND_M FORCE_N`,
-  /// `stroke-end TIME_US [BEGIN_US]`, `report`. Returns the reply line (a JSON object for
-  /// report). A stroke is the contact between BEGIN_US (default: the previous stroke's end) and
-  /// TIME_US on the board's bus clock; only strokes count toward coverage and force, so the
-  /// transits between copies and the rest after the last one are left out.
-  /// Throws InputError for a line it cannot use.
+  /// One control line: `demo PATH`, `push DX,DY SECONDS [AT_US]`, `measure REGION_JSON BAND_M
+  /// FORCE_N`, `stroke-end TIME_US [BEGIN_US]`, `report`. A push with AT_US starts with the
+  /// first step the board stamps AT_US or later (bus microseconds: a moment on the board's and
+  /// the arm's time, not the bench's), and says "push started" then. Returns the reply line (a JSON
+  /// object for report). A stroke is the contact between BEGIN_US (default: the previous stroke's
+  /// end) and TIME_US on the board's bus clock; only strokes count toward coverage and force, so
+  /// the transits between copies and the rest after the last one are left out. Throws InputError
+  /// for a line it cannot use.
   std::string command(const std::string& line, const sim::SimulatedArm& arm);
 
   /// The person's force on the tool for the step about to be taken at arm time `time_s`.
@@ -47,9 +49,17 @@ class BenchScript {
 
   void flush_stroke(std::uint32_t begin_us, std::uint32_t end_us);
 
+  struct PendingPush {
+    Eigen::Vector2d offset_m;
+    double seconds;
+    std::uint32_t at_us;
+  };
+
   TableFrame<double> table_;
   sim::BenchPerson person_;
   double now_s_ = 0.0;
+  std::optional<PendingPush> pending_push_;
+  bool push_started_ = false;  // a scheduled push began: "push started" is due
   // Measuring.
   std::optional<SweptCoverage> swept_;
   double force_target_n_ = 0.0;
