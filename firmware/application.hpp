@@ -66,11 +66,15 @@ class Application {
     std::atomic<std::uint32_t> tick_max_execute_ns{0};
     /// When the longest tick ran (the bus clock, µs), to find what it did in a trace.
     std::atomic<std::uint32_t> tick_max_at_us{0};
+    /// The longest tick in the core's cycles (the stm32h743's DWT CYCCNT; host I/O included on
+    /// the emulator's simulation bus, where tick_max_ns leaves it out).
+    std::atomic<std::uint32_t> tick_max_cycles{0};
   };
 
   /// What one control_tick took, as the caller (the tick interrupt or the lock-step loop)
-  /// timed it: kept as the maxima in counters().
-  void note_tick_duration(std::uint64_t ns);
+  /// timed it, in ns and in the core's cycles (board::cycle_count; 0 without a counter): kept
+  /// as the maxima in counters().
+  void note_tick_duration(std::uint64_t ns, std::uint32_t cycles = 0);
 
   /// Repeated overruns after which the tick asks for HOLD.
   static constexpr std::uint32_t kOverrunsToHold = 3;

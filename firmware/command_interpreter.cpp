@@ -80,7 +80,8 @@ void Application::command_status() {
       << " tool=" << hal::Decimal{tool_x_.load(), 5} << "," << hal::Decimal{tool_y_.load(), 5}
       << " time_us=" << time_us_.load() << " tick_max_ns=" << counters_.tick_max_ns.load()
       << " tick_max_execute_ns=" << counters_.tick_max_execute_ns.load()
-      << " tick_max_at_us=" << counters_.tick_max_at_us.load() << " tick_parts_ns=";
+      << " tick_max_at_us=" << counters_.tick_max_at_us.load()
+      << " tick_max_cycles=" << counters_.tick_max_cycles.load() << " tick_parts_ns=";
   // Word-sized figures the tick writes: each is read whole (a diagnostic, not a control input).
   const LoopProfile& parts = loop_.profile();
   for (std::size_t p = 0; p < parts.worst.size(); ++p) {

@@ -121,7 +121,10 @@ LoopRequest Application::to_loop(Request request) {
   return LoopRequest::none;
 }
 
-void Application::note_tick_duration(std::uint64_t ns) {
+void Application::note_tick_duration(std::uint64_t ns, std::uint32_t cycles) {
+  if (cycles > counters_.tick_max_cycles.load()) {
+    counters_.tick_max_cycles.store(cycles);
+  }
   const auto clipped = static_cast<std::uint32_t>(ns < 0xFFFFFFFFu ? ns : 0xFFFFFFFFu);
   if (clipped > counters_.tick_max_ns.load()) {
     counters_.tick_max_ns.store(clipped);

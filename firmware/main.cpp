@@ -31,10 +31,12 @@ std::uint64_t board_time_ns() {
 // the simulation bus's host I/O.
 void timed_tick(bool previous_overran) {
   const std::uint64_t start = wiper::board::now_ns();
+  const std::uint32_t start_cycles = wiper::board::cycle_count();
   const std::uint64_t io_before = host_io_ns();
   g_application.control_tick(previous_overran);
+  const std::uint32_t cycles = wiper::board::cycle_count() - start_cycles;
   const std::uint64_t io = host_io_ns() - io_before;
-  g_application.note_tick_duration(wiper::board::now_ns() - start - io);
+  g_application.note_tick_duration(wiper::board::now_ns() - start - io, cycles);
 }
 
 // Whether the board has a deferred interrupt (set_deferred_handler); without one the main loop

@@ -146,6 +146,9 @@ void request_deferred() {}
 StackUsage stack_usage() {
   return {0, 0};
 }
+std::uint32_t cycle_count() {
+  return 0;  // no cycle counter: wall time only (now_ns)
+}
 std::uint64_t now_ns() {
   return g_ticks.elapsed_ns();
 }

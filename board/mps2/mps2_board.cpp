@@ -147,6 +147,10 @@ StackUsage stack_usage() {
   return cortex_m::stack_usage();
 }
 
+std::uint32_t cycle_count() {
+  return kCycleCounter.cycles();
+}
+
 std::uint64_t now_ns() {
   static_assert(1'000'000'000u % config::kCoreHz == 0, "whole nanoseconds per core cycle");
   // The timer has the exact cycle count modulo 2^32 (171 s at 25 MHz); the tick count, started

@@ -191,6 +191,10 @@ void kick_watchdog() {
   reg(kIwdgKr) = kIwdgKeyReload;
 }
 
+std::uint32_t cycle_count() {
+  return reg(kDwtCyccnt);
+}
+
 std::uint64_t now_ns() {
   if (g_cycles_per_tick == 0) {
     return 0;  // before init()

@@ -15,19 +15,19 @@ inline void keep(const T& value) {
 }
 
 /// Runs `operation` `iterations` times and prints the mean cost per call as
-/// "<name>: <ns> ns/op". In QEMU under `-icount shift=0` (scripts/bench) one ns is one
-/// instruction, so the figure reads as instructions per call.
+/// "<name>: <ns> ns/op"; returns it. In QEMU under `-icount shift=0` (scripts/bench,
+/// tests/perf) one ns is one instruction, so the figure reads as instructions per call.
 template <typename Operation>
-void measure(hal::ConsoleStream& out, std::string_view name, std::uint32_t iterations,
-             Operation&& operation) {
+double measure(hal::ConsoleStream& out, std::string_view name, std::uint32_t iterations,
+               Operation&& operation) {
   const std::uint64_t start = board::now_ns();
   for (std::uint32_t i = 0; i < iterations; ++i) {
     operation();
   }
   const std::uint64_t elapsed = board::now_ns() - start;
-  out << name << ": "
-      << hal::Decimal{static_cast<double>(elapsed) / static_cast<double>(iterations), 4}
-      << " ns/op (" << iterations << " runs)\n";
+  const double per_call = static_cast<double>(elapsed) / static_cast<double>(iterations);
+  out << name << ": " << hal::Decimal{per_call, 4} << " ns/op (" << iterations << " runs)\n";
+  return per_call;
 }
 
 }  // namespace wiper::bench

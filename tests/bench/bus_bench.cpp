@@ -21,6 +21,10 @@ namespace {
 
 using namespace wiper::hal::bus;
 
+wiper::hal::Decimal hal_decimal(double v) {
+  return wiper::hal::Decimal{v, 4};
+}
+
 JointLimits limits() {
   return JointLimits::uniform(3000000, 2000000, 200000);
 }
@@ -50,20 +54,21 @@ int main() {
   std::uint32_t board_cycle = 0;
   StateFrame incoming = state;
   std::array<std::byte, kMaxFrameBytes> state_wire{};
-  wiper::bench::measure(out, "  board (encode command, receive state, link step)", 10'000, [&] {
-    ++board_cycle;
-    command.header.sequence = board_cycle;
-    command.torque_mnm[0] = static_cast<std::int32_t>(board_cycle % 1000u);
-    wiper::bench::keep(encode(command, wire));
-    incoming.header.sequence = board_cycle;
-    incoming.header.time_us = board_cycle * 1000u;
-    incoming.sample_counter = board_cycle;
-    const std::size_t n = encode(incoming, state_wire);  // the arm's work: not timed apart
-    StateFrame received;
-    in.answered = master.receive(std::span<const std::byte>(state_wire.data(), n), received) ==
-                  Reception::accepted;
-    wiper::bench::keep(link.step(in));
-  });
+  const double with_arm =
+      wiper::bench::measure(out, "  board (encode command, receive state, link step)", 10'000, [&] {
+        ++board_cycle;
+        command.header.sequence = board_cycle;
+        command.torque_mnm[0] = static_cast<std::int32_t>(board_cycle % 1000u);
+        wiper::bench::keep(encode(command, wire));
+        incoming.header.sequence = board_cycle;
+        incoming.header.time_us = board_cycle * 1000u;
+        incoming.sample_counter = board_cycle;
+        const std::size_t n = encode(incoming, state_wire);  // the arm's work: not timed apart
+        StateFrame received;
+        in.answered = master.receive(std::span<const std::byte>(state_wire.data(), n), received) ==
+                      Reception::accepted;
+        wiper::bench::keep(link.step(in));
+      });
   master.configure(0x0102, 0x1234, limits());
   wiper::bench::measure(out, "  encoding a command alone", 10'000, [&] {
     ++command.header.sequence;
@@ -79,11 +84,13 @@ int main() {
   int nothing = 0;
   wiper::bench::measure(out, "  an empty measurement (the loop's own cost)", 10'000,
                         [&] { wiper::bench::keep(++nothing); });
-  wiper::bench::measure(out, "  encoding the arm's state alone (to subtract)", 10'000, [&] {
-    ++board_cycle;
-    incoming.header.sequence = board_cycle;
-    wiper::bench::keep(encode(incoming, state_wire));
-  });
+  const double arm_share =
+      wiper::bench::measure(out, "  encoding the arm's state alone (to subtract)", 10'000, [&] {
+        ++board_cycle;
+        incoming.header.sequence = board_cycle;
+        wiper::bench::keep(encode(incoming, state_wire));
+      });
+  out << "  bus cycle, the board's share: " << hal_decimal(with_arm - arm_share) << "\n";
   wiper::bench::measure(
       out, "  both ends (command and state each encoded and received)", 10'000, [&] {
         ++cycle;

@@ -106,7 +106,8 @@ void default_table(wiper::hal::ConsoleStream& out) {
       << ", path " << wiper::hal::Decimal{m.path_length_m, 4} << " m, iterations "
       << static_cast<unsigned long>(m.iterations) << '\n'
       << "  whole plan: " << wiper::hal::Decimal{static_cast<double>(elapsed) / 1e6, 5}
-      << " ms (QEMU: million instructions)\n";
+      << " ms (QEMU: million instructions)\n"
+      << "  whole plan, instructions: " << static_cast<unsigned long long>(elapsed) << '\n';
 }
 
 }  // namespace

@@ -255,7 +255,12 @@ def run(arm_sim, image, preset, demo, region, tick_budget):
         send("status")
         final = board.wait_for("ok status", 10)
         send("exit")
-        board.wait_for("ok exit", 10)
+        try:
+            board.wait_for("ok exit", 10)
+        except Failure as failure:
+            # The board may be gone before QEMU passed the reply on: its exit status says.
+            if "closed" not in str(failure):
+                raise
         status = session.wait(timeout=30)
         arm.stdin.close()
         summary = json.loads(bench.wait_for('{"bad_stuffing"', 90))

@@ -93,6 +93,10 @@ void wait_for_interrupt();
 /// it is virtual time, which under `-icount shift=0` advances exactly 1 ns per instruction.
 std::uint64_t now_ns();
 
+/// The core's cycle counter, modulo 2^32 (DWT CYCCNT on the stm32h743; on the MPS2 boards the
+/// CMSDK timer, which counts the core clock; 0 on the host, which has none): for figures a
+/// bench compares with a datasheet's cycles. info().core_hz converts.
+std::uint32_t cycle_count();
 /// Current stack use (high-water mark on target; zero on the host, where the OS owns the stack).
 StackUsage stack_usage();
 
