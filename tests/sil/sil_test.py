@@ -5,7 +5,7 @@ QEMU 7.2 feeds the emulated UART one byte per main-loop turn, about 30 bus cycle
 UART path has its own slower test, bus.uart_against_simulated_joints) to the host's simulated
 LWR4 (arm_sim --plant lwr4), its UART1 (the command port) on a pty, driven here over
 docs/commands.md: teach from a recorded demonstration, learn, plan a table, wipe with a push in
-the middle of a stroke.
+the middle of a stroke; then stop, a bus dropout that faults the link, and the reset.
 
 Pacing is the board's: the tick interrupt (SysTick, 1 kHz of QEMU's virtual time) runs the
 control loop, the deferred interrupt the damping design, the main loop learning and planning,
@@ -24,8 +24,9 @@ Checks (each printed, and the figures as one JSON line whose keys stay): swept c
 of the table, the mean normal force within 2 % of the target and its RMS error below 3 N, the
 learnt period within 2 % of the demonstration's (autocorrelation of the recording, computed
 here), the phase advance during a 1 s push that starts half a period after a wrap at most 1 % of
-a period, every copy wiped after the push, the worst tick within the budget, no overrun, no
-frame lost and at most 3 answers missed, no bus fault, a clean exit. Coverage and force are
+a period, every copy wiped after the push, the worst tick within the budget over the whole
+run (the fault and the reset included), no overrun, no frame lost and at most 3 answers missed
+until the dropout, the link back after the reset, a clean exit. Coverage and force are
 judged on the board's strokes only: each `event wrap` gives the period's begin and end on the
 bus clock (the transits to a copy are before the begin).
 
@@ -54,6 +55,7 @@ FORCE_N = 10.0  # the firmware's default normal force
 # the arm).
 DEFAULT_REGION = {"outline": [[-0.2, -0.1], [0.2, -0.1], [0.2, 0.1], [-0.2, 0.1]]}
 ICOUNT = os.environ.get("WIPER_SIL_ICOUNT", "shift=2,sleep=off")
+DROPOUT_CYCLES = 40  # commands answered by nothing: HOLD after 3, FAULT after 20 (bus rules)
 
 
 def ns_per_instruction(icount):
@@ -184,14 +186,17 @@ def run(arm_sim, image, preset, demo, region, tick_budget):
             arm.stdin.flush()
 
         board.wait_for("event ready", 30)
-        for _ in range(200):  # the link comes up once arm_sim answers
-            send("status")
-            status = board.wait_for("ok status", 10)
-            if "link=active" in status:
-                break
-            time.sleep(0.2)
-        else:
-            raise Failure("the bus link did not come up")
+        def link_up(when):
+            """Polls `status` until the link is ACTIVE (it arms once the arm answers)."""
+            for _ in range(200):
+                send("status")
+                status = board.wait_for("ok status", 10)
+                if "link=active" in status:
+                    return status
+                time.sleep(0.1)
+            raise Failure(f"the bus link did not come up {when}")
+
+        link_up("at start")
 
         # TEACH: the hand replays the recorded demonstration.
         send("teach")
@@ -253,7 +258,20 @@ def run(arm_sim, image, preset, demo, region, tick_budget):
         report = json.loads(bench.wait_for("{", 60))
         os.unlink(region_file.name)
         send("status")
-        final = board.wait_for("ok status", 10)
+        wiped = board.wait_for("ok status", 10)
+
+        # Stop, then a bus dropout: the link holds, then faults (torque off); `reset` brings it
+        # back to idle. Its ticks count toward the worst tick too.
+        send("stop")
+        board.wait_for("event state idle", 30)
+        script(f"silence {DROPOUT_CYCLES}")
+        bench.wait_for("silence", 10)
+        board.wait_for("event state fault", 60)
+        bench.wait_for("silence done", 60)
+        send("reset")
+        board.wait_for("ok reset", 10)
+        board.wait_for("event state idle", 60)
+        final = link_up("after the reset")
         send("exit")
         try:
             board.wait_for("ok exit", 10)
@@ -300,12 +318,13 @@ def run(arm_sim, image, preset, demo, region, tick_budget):
          f"learnt period {taught:.4f} s within 2 % of the demonstration's {demo_period:.4f} s"),
         (advance <= 0.01, f"the push halts the phase (advance {advance:.4f} <= 0.01 period)"),
         (figures["periods"] >= copies, "every copy wiped after the push (the stroke resumed)"),
+        ("state=done" in wiped, "the wipe ended done"),
         (figures["tick_max_instructions"] <= tick_budget,
          f"worst tick {figures['tick_max_instructions']:.0f} <= {tick_budget} instructions"),
         (figures["overruns"] == 0, "no tick overran"),
-        (figures["bus_lost"] == 0 and figures["bus_missed"] <= 3,
-         "no frame lost, at most 3 answers missed"),
-        ("link=active" in final and "state=done" in final, "no bus fault, wipe done"),
+        (figures["bus_lost"] == DROPOUT_CYCLES and field(wiped, "missed") <= 3,
+         "no frame lost, at most 3 answers missed (but the dropout's)"),
+        ("link=active" in final and "state=idle" in final, "the link is back after the reset"),
         (summary["joint_fault"] == 0 and summary["crc"] == 0, "the joints saw no fault"),
         (status == 0, "the firmware exits cleanly"),
     ]

@@ -12,16 +12,21 @@
 // --plant joints (default): seven independent joints. --plant lwr4: the rigid-body KUKA LWR4
 // over the firmware's default table (the one cell, algo/control/lwr4_cell.hpp), the tool
 // hovering 5 cm over the table's origin; a scripted person at the bench takes lines on stdin
-// (BenchScript: demo, push, measure, stroke-end, report) and answers on stdout, one line each; the
-// end of stdin ends the session. --trace (lwr4) writes one row per cycle: t_s (arm time),
-// bus_time_us (the board's stamp on the command), x_m, y_m, height_m (the tool in the table frame),
-// contact_n (the table's normal force on the tool), hand_n (the person's force's size).
+// (BenchScript: demo, push, measure, stroke-end, report; and `silence N`: N commands answered by
+// nothing, a bus dropout, the arm standing still meanwhile) and answers on stdout, one line
+// each; the end of stdin ends the session. --trace (lwr4) writes one row per cycle: t_s (arm
+// time), bus_time_us (the board's stamp on the command), x_m, y_m, height_m (the tool in the
+// table frame), contact_n (the table's normal force on the tool), hand_n (the person's force's
+// size).
 
 #include <poll.h>
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <iostream>
 #include <memory>
@@ -79,6 +84,9 @@ class StdinLines {
 
 int main(int argc, char** argv) {
   using wiper::tools::CommandLine;
+  // The board may end (QEMU exits) while an answer is on its way: the write then fails, and the
+  // session still ends with its summary instead of dying by SIGPIPE.
+  (void)std::signal(SIGPIPE, SIG_IGN);
   try {
     const CommandLine options(std::vector<std::string>(argv + 1, argv + argc),
                               {"tty", "fifo", "plant", "cycles", "idle-timeout-ms", "trace"});
@@ -147,11 +155,21 @@ int main(int argc, char** argv) {
     Eigen::Vector3d hand = Eigen::Vector3d::Zero();
     StdinLines script;
     long served = 0;
+    long silent = 0;  // `silence N`: cycles still to answer with nothing (a bus dropout)
     auto last = std::chrono::steady_clock::now();
     while (served < cycles) {
       if (person) {
         std::string request;
         while (script.next(request)) {
+          if (request.rfind("silence ", 0) == 0) {
+            char* end = nullptr;
+            silent = std::strtol(request.c_str() + 8, &end, 10);
+            if (end == request.c_str() + 8 || *end != '\0' || silent < 1 || silent > 100000) {
+              throw wiper::tools::InputError("silence needs 1 to 100000 cycles");
+            }
+            std::cout << "silence " << silent << std::endl;
+            continue;
+          }
           std::cout << person->command(request, *arm) << std::endl;
         }
         if (script.closed()) {
@@ -159,6 +177,24 @@ int main(int argc, char** argv) {
         }
         hand = person->force(static_cast<double>(served) * kDt, *arm);
         arm->set_external_force(hand);
+      }
+      if (silent > 0) {
+        // The bus drops out: each command is taken and answered by a lone delimiter, so the
+        // board's read returns and finds no state (a missed answer); the arm stands still.
+        std::array<std::byte, wiper::hal::bus::kMaxFrameBytes> command{};
+        bool commanded = false;
+        while (frames.receive(command) > 0) {
+          commanded = true;
+        }
+        if (commanded) {
+          const std::byte delimiter{0};
+          (void)line->write(std::span<const std::byte>(&delimiter, 1));
+          last = std::chrono::steady_clock::now();
+          if (--silent == 0) {
+            std::cout << "silence done" << std::endl;
+          }
+        }
+        continue;
       }
       if (joints.step_when_commanded()) {
         ++served;
