@@ -125,6 +125,32 @@ Scalar integer_power(Scalar x, int n) {
   return result;
 }
 
+namespace detail {
+/// sin and cos of r + quadrant·π/2 from those of r.
+template <typename Scalar>
+inline void place_in_quadrant(int quadrant, Scalar sin_r, Scalar cos_r, Scalar& sine,
+                              Scalar& cosine) {
+  switch (quadrant) {
+    case 0:
+      sine = sin_r;
+      cosine = cos_r;
+      break;
+    case 1:
+      sine = cos_r;
+      cosine = -sin_r;
+      break;
+    case 2:
+      sine = -sin_r;
+      cosine = -cos_r;
+      break;
+    default:
+      sine = -cos_r;
+      cosine = sin_r;
+      break;
+  }
+}
+}  // namespace detail
+
 /// sin and cos of `angle` (radians, |angle| < 1e6) from IEEE double arithmetic alone — no libm —
 /// so host and target get the same bits: quadrant reduction by π/2 (split in two for
 /// precision), then Taylor series to x¹⁷ on |r| <= π/4 (truncation below 1e-17).
@@ -144,24 +170,7 @@ inline void sin_cos(double angle, double& sine, double& cosine) {
     cos_r = 1.0 - r2 / static_cast<double>((2 * k - 1) * (2 * k)) * cos_r;
   }
   sin_r *= r;
-  switch (((quadrant % 4) + 4) % 4) {
-    case 0:
-      sine = sin_r;
-      cosine = cos_r;
-      break;
-    case 1:
-      sine = cos_r;
-      cosine = -sin_r;
-      break;
-    case 2:
-      sine = -sin_r;
-      cosine = -cos_r;
-      break;
-    default:
-      sine = -cos_r;
-      cosine = sin_r;
-      break;
-  }
+  detail::place_in_quadrant(static_cast<int>(((quadrant % 4) + 4) % 4), sin_r, cos_r, sine, cosine);
 }
 
 /// The float counterpart for the control tick's kinematics (a joint's angle plus its offset,
@@ -187,24 +196,8 @@ inline void sin_cos(float angle, float& sine, float& cosine) {
       1.0f +
       r2 * (-0.5f + r2 * (1.0f / 24.0f + r2 * (-1.0f / 720.0f + r2 * (1.0f / 40320.0f +
                                                                       r2 * (-1.0f / 3628800.0f)))));
-  switch (quadrant & 3) {  // two's complement: the quadrant mod 4, also below zero
-    case 0:
-      sine = sin_r;
-      cosine = cos_r;
-      break;
-    case 1:
-      sine = cos_r;
-      cosine = -sin_r;
-      break;
-    case 2:
-      sine = -sin_r;
-      cosine = -cos_r;
-      break;
-    default:
-      sine = -cos_r;
-      cosine = sin_r;
-      break;
-  }
+  // Two's complement: quadrant & 3 is the quadrant mod 4, also below zero.
+  detail::place_in_quadrant(quadrant & 3, sin_r, cos_r, sine, cosine);
 }
 
 }  // namespace wiper
