@@ -178,7 +178,7 @@ class ControlLoop {
   }
 
   /// Times each part of every tick with `clock` (nullptr: none) and keeps the worst of each in
-  /// profile(). Costs two clock reads a part.
+  /// profile(). Costs one clock read a part and one at the start.
   void profile_with(std::uint64_t (*clock)()) {
     clock_ = clock;
     profile_ = {};
