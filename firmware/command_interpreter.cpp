@@ -87,6 +87,10 @@ void Application::command_status() {
   for (std::size_t p = 0; p < parts.worst.size(); ++p) {
     out << (p > 0 ? "," : "") << parts.worst[p];
   }
+  out << " tick_worst_parts_ns=";
+  for (std::size_t p = 0; p < parts.of_worst_tick.size(); ++p) {
+    out << (p > 0 ? "," : "") << parts.of_worst_tick[p];
+  }
   out << "\n";
 }
 

@@ -27,9 +27,14 @@ std::size_t cobs_encode(std::span<const std::byte> input, std::span<std::byte> o
   return out;
 }
 
-Status cobs_decode(std::span<const std::byte> input, std::span<std::byte> output,
-                   std::size_t& size) {
-  size = 0;
+namespace {
+
+// The blocks of `input` into `out`. Unchecked: `out` has room for input.size() − 1 bytes,
+// which any frame fits (see cobs_decode), so no block needs a capacity check, half of a short
+// block's cost (frames of small integers are mostly short blocks).
+template <bool kCheckCapacity>
+Status decode_blocks(std::span<const std::byte> input, std::span<std::byte> output,
+                     std::size_t& size) {
   const std::byte* in = input.data();
   const std::byte* const end = in + input.size();
   std::byte* out = output.data();
@@ -40,19 +45,21 @@ Status cobs_decode(std::span<const std::byte> input, std::span<std::byte> output
     if (code == 0 || block > static_cast<std::size_t>(end - in)) {
       return Status::bad_encoding;
     }
-    // Checked once a block; blocks are short where a frame has many zero bytes, so a plain
-    // loop beats a call per block.
-    if (block > static_cast<std::size_t>(out_end - out)) {
+    if (kCheckCapacity && block > static_cast<std::size_t>(out_end - out)) {
       return Status::over_capacity;
     }
-    for (const std::byte* const block_end = in + block; in != block_end; ++in, ++out) {
-      if (*in == std::byte{0}) {
+    for (const std::byte* const block_end = in + block; in != block_end;) {
+      const std::byte b = *in++;
+      if (b == std::byte{0}) {
         return Status::bad_encoding;  // a zero inside a block
       }
-      *out = *in;
+      *out++ = b;
     }
-    if (code != 0xFF && in != end) {  // a zero ended the block, unless it was the last
-      if (out == out_end) {
+    if (in == end) {
+      break;
+    }
+    if (code != 0xFF) {  // a zero ended the block (not the last)
+      if (kCheckCapacity && out == out_end) {
         return Status::over_capacity;
       }
       *out++ = std::byte{0};
@@ -60,6 +67,20 @@ Status cobs_decode(std::span<const std::byte> input, std::span<std::byte> output
   }
   size = static_cast<std::size_t>(out - output.data());
   return Status::ok;
+}
+
+}  // namespace
+
+Status cobs_decode(std::span<const std::byte> input, std::span<std::byte> output,
+                   std::size_t& size) {
+  size = 0;
+  // A block of code c takes c bytes of the input and gives at most c (its c − 1 data bytes and
+  // a zero unless it is the last), and the first code byte is overhead: a frame is at least a
+  // byte shorter than its encoding.
+  if (output.size() + 1 >= input.size()) {
+    return decode_blocks<false>(input, output, size);
+  }
+  return decode_blocks<true>(input, output, size);
 }
 
 }  // namespace wiper::hal

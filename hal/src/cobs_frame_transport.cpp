@@ -22,81 +22,68 @@ bool CobsFrameTransport::do_send(std::span<const std::byte> frame) {
   return true;
 }
 
-// COBS is undone as the bytes arrive, in one pass: a code byte opens a block of code − 1 data
-// bytes, and the zero it stands for is written when the next block opens (the last block's
-// is not part of the frame). The state lives in locals while a chunk is scanned: stores of
-// std::byte may alias the members, which would be reloaded at every byte otherwise.
+// A run (the bytes between two delimiters) is found with memchr and decoded block by block
+// straight into the caller's buffer (cobs_decode) once its delimiter is in: from the chunk
+// itself when the run lies whole in it, the usual case, from in_ when it came over several
+// reads. Byte by byte, the stuffing's state machine cost ~16 instructions a byte on a
+// Cortex-M4 and a copy of the frame; this is about a third of that.
 std::size_t CobsFrameTransport::do_receive(std::span<std::byte> buffer) {
-  std::size_t run = run_;
-  std::size_t size = in_size_;
-  std::uint32_t block_left = block_left_;
-  bool zero_pending = zero_pending_;
-  bool discarding = discarding_;
-  std::byte* const decoded = in_.data();
-  const std::size_t capacity = in_.size();
   for (;;) {
     if (chunk_next_ == chunk_filled_) {
       chunk_filled_ = stream_.read(chunk_);
       chunk_next_ = 0;
       if (chunk_filled_ == 0) {
-        break;
+        return 0;
       }
     }
-    const std::byte* at = chunk_.data() + chunk_next_;
-    const std::byte* const end = chunk_.data() + chunk_filled_;
-    for (; at != end && *at != std::byte{0}; ++at) {
-      if (discarding) {
-        continue;
-      }
-      if (++run > capacity) {
-        ++counters_.overrun;  // longer than any frame: dropped to the next delimiter
-        discarding = true;
-      } else if (block_left > 0) {
-        decoded[size++] = *at;
-        --block_left;
-      } else {
-        if (zero_pending) {
-          decoded[size++] = std::byte{0};
-        }
-        const auto code = static_cast<std::uint32_t>(*at);
-        block_left = code - 1u;
-        zero_pending = code != 0xFFu;
-      }
+    const std::byte* const begin = chunk_.data() + chunk_next_;
+    const std::size_t left = chunk_filled_ - chunk_next_;
+    const auto* const delimiter = static_cast<const std::byte*>(std::memchr(begin, 0, left));
+    const std::size_t length =
+        delimiter != nullptr ? static_cast<std::size_t>(delimiter - begin) : left;
+    chunk_next_ += delimiter != nullptr ? length + 1 : length;
+    if (!discarding_ && run_ + length > in_.size()) {
+      ++counters_.overrun;  // longer than any frame: dropped to the next delimiter
+      discarding_ = true;
+      run_ = 0;
     }
-    chunk_next_ = static_cast<std::size_t>(at - chunk_.data());
-    if (at == end) {
-      continue;  // the run goes on in the next chunk
-    }
-    ++chunk_next_;  // past the delimiter: one run ends
-    const bool whole = !discarding && run > 0 && block_left == 0;
-    const bool broken = !discarding && run > 0 && !whole;
-    const std::size_t frame = size;
-    discarding = false;
-    run = 0;
-    size = 0;
-    block_left = 0;
-    zero_pending = false;
-    if (broken || (whole && frame > buffer.size())) {
-      ++counters_.bad_stuffing;  // a block cut short by the delimiter, or too long a frame
+    if (delimiter == nullptr) {
+      if (!discarding_) {
+        std::memcpy(in_.data() + run_, begin, length);  // the run goes on in the next chunk
+        run_ += length;
+      }
       continue;
     }
-    if (whole) {
-      std::memcpy(buffer.data(), decoded, frame);
-      ++counters_.frames_received;
-      run_ = run;
-      in_size_ = size;
-      block_left_ = block_left;
-      zero_pending_ = zero_pending;
-      discarding_ = discarding;
+    if (discarding_) {
+      discarding_ = false;
+      continue;
+    }
+    std::size_t frame = 0;
+    if (run_ == 0) {
+      frame = decoded(std::span<const std::byte>(begin, length), buffer);
+    } else {
+      std::memcpy(in_.data() + run_, begin, length);
+      frame = decoded(std::span<const std::byte>(in_.data(), run_ + length), buffer);
+      run_ = 0;
+    }
+    if (frame > 0) {
       return frame;
     }
   }
-  run_ = run;
-  in_size_ = size;
-  block_left_ = block_left;
-  zero_pending_ = zero_pending;
-  discarding_ = discarding;
-  return 0;
+}
+
+std::size_t CobsFrameTransport::decoded(std::span<const std::byte> run,
+                                        std::span<std::byte> buffer) {
+  if (run.empty()) {
+    return 0;  // two delimiters in a row: the line's idle fill, not a frame
+  }
+  std::size_t size = 0;
+  if (cobs_decode(run, buffer, size) != Status::ok || size == 0) {
+    ++counters_.bad_stuffing;  // a block cut short by the delimiter, or too long a frame
+    return 0;
+  }
+  ++counters_.frames_received;
+  return size;
 }
 
 }  // namespace wiper::hal::bus

@@ -123,7 +123,8 @@ int main() {
     static wiper::hal::mock::SimulatedJoints joints(arm_frames, plant, {});
     static BoardLink board(board_frames);
     std::array<float, kJoints> torque{};
-    std::uint64_t spent = 0;
+    std::uint64_t received = 0;
+    std::uint64_t sent = 0;
     std::uint64_t worst = 0;
     constexpr std::uint32_t kCycles = 2000;
     std::uint32_t active = 0;
@@ -131,16 +132,20 @@ int main() {
       const std::uint64_t start = wiper::board::now_ns();
       board.begin_cycle(
           {.enable = true, .fault_reset = false, .hold = false, .setpoint_synced = true});
+      const std::uint64_t begun = wiper::board::now_ns();
       torque[0] = board.active() ? 0.1f * static_cast<float>(k % 10u) : 0.0f;
       (void)board.send(torque, false);
-      const std::uint64_t took = wiper::board::now_ns() - start;
-      spent += took;
-      worst = took > worst ? took : worst;
+      const std::uint64_t end = wiper::board::now_ns();
+      received += begun - start;
+      sent += end - begun;
+      worst = end - start > worst ? end - start : worst;
       active += board.active() ? 1u : 0u;
       joints.step();  // the arm's side, not timed
     }
     out << "  board link cycle over COBS (receive, link, send): mean "
-        << static_cast<std::uint32_t>(spent / kCycles) << " ns, worst "
+        << static_cast<std::uint32_t>((received + sent) / kCycles) << " ns (receive and link "
+        << static_cast<std::uint32_t>(received / kCycles) << ", send "
+        << static_cast<std::uint32_t>(sent / kCycles) << "), worst "
         << static_cast<std::uint32_t>(worst) << " ns (" << kCycles << " cycles, " << active
         << " active)\n";
   }

@@ -2,6 +2,7 @@
 // on the wire, and the whole closed loop over it.
 #include <array>
 #include <cstring>
+#include <initializer_list>
 
 #include "hal/bus/cobs_frame_transport.hpp"
 #include "hal/bus/joint_bus.hpp"
@@ -79,6 +80,66 @@ TEST(BusStream, DamageOnTheWireCostsOnlyTheFramesItHits) {
   }
   LONGS_EQUAL(0, whole);  // every undamaged frame arrived
   CHECK(damaged > 20);
+}
+
+namespace {
+
+// A stream that hands out at most one byte a read: every run spans many reads.
+class TrickleTransport final : public wiper::hal::ByteTransport {
+ public:
+  explicit TrickleTransport(wiper::hal::ByteTransport& inner) : inner_(inner) {}
+
+ private:
+  std::size_t do_write(std::span<const std::byte> bytes) override { return inner_.write(bytes); }
+  std::size_t do_read(std::span<std::byte> buffer) override {
+    return inner_.read(buffer.first(buffer.empty() ? 0 : 1));
+  }
+  wiper::hal::ByteTransport& inner_;
+};
+
+void write_bytes(wiper::hal::ByteTransport& to, std::initializer_list<std::uint8_t> bytes) {
+  for (const std::uint8_t b : bytes) {
+    const std::byte one{b};
+    CHECK(to.write(std::span<const std::byte>(&one, 1)) == 1);
+  }
+}
+
+}  // namespace
+
+TEST(BusStream, RunsOverManyReadsAndWhatIsRefusedIsCounted) {
+  static wiper::hal::mock::BytePipe<2048> pipe;
+  static CobsFrameTransport sender(pipe.first());
+  static TrickleTransport trickle(pipe.second());
+  static CobsFrameTransport receiver(trickle);
+  StateFrame state;
+  state.header.sequence = 77;
+  state.position_urad[2] = -123456;
+  const std::size_t n = encode(state, g_frame);
+  // Idle fill, a block cut short by the delimiter, a run longer than any frame, then a frame
+  // byte by byte: only the frame comes out, and each refusal is counted once.
+  write_bytes(pipe.first(), {0x00, 0x00, 0x05, 0x11, 0x22, 0x00});
+  for (std::size_t k = 0; k < CobsFrameTransport::kEncodedBytes + 10; ++k) {
+    write_bytes(pipe.first(), {0x42});
+  }
+  write_bytes(pipe.first(), {0x00});
+  CHECK(sender.send(std::span<const std::byte>(g_frame.data(), n)));
+  std::size_t got = 0;
+  for (int reads = 0; got == 0 && reads < 2000; ++reads) {
+    got = receiver.receive(g_received);
+  }
+  UNSIGNED_LONGS_EQUAL(n, got);
+  CHECK(std::memcmp(g_frame.data(), g_received.data(), n) == 0);
+  UNSIGNED_LONGS_EQUAL(1, receiver.counters().frames_received);
+  UNSIGNED_LONGS_EQUAL(1, receiver.counters().bad_stuffing);
+  UNSIGNED_LONGS_EQUAL(1, receiver.counters().overrun);
+  UNSIGNED_LONGS_EQUAL(0, receiver.receive(g_received));
+  // A frame longer than the caller's buffer is refused, not cut.
+  CHECK(sender.send(std::span<const std::byte>(g_frame.data(), n)));
+  std::array<std::byte, 16> small{};
+  for (int reads = 0; reads < 2000; ++reads) {
+    UNSIGNED_LONGS_EQUAL(0, receiver.receive(small));
+  }
+  UNSIGNED_LONGS_EQUAL(2, receiver.counters().bad_stuffing);
 }
 
 TEST(BusStream, TheClosedLoopRunsOverTheStream) {

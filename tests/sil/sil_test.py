@@ -303,6 +303,10 @@ def run(arm_sim, image, preset, demo, region, tick_budget):
         "tick_max_execute_instructions": field(final, "tick_max_execute_ns") / per_instruction,
         "tick_parts_instructions": [int(v) // per_instruction for v in
                                     final.split("tick_parts_ns=")[1].split()[0].split(",")],
+        "tick_worst_parts_instructions": [
+            int(v) // per_instruction
+            for v in final.split("tick_worst_parts_ns=")[1].split()[0].split(",")],
+        "tick_max_at_s": field(final, "tick_max_at_us") * 1e-6,
         "board_ticks": field(final, "ticks"), "overruns": field(final, "overruns"),
         "bus_missed": field(final, "missed"), "arm_cycles": summary["cycles"],
         "bus_crc_errors": summary["crc"], "bus_lost": summary["lost"],

@@ -34,15 +34,14 @@ class CobsFrameTransport final : public FrameTransport {
  private:
   bool do_send(std::span<const std::byte> frame) override;
   std::size_t do_receive(std::span<std::byte> buffer) override;
+  // The frame a delimited run decodes to, into `buffer`; 0 (counted) if it is not one.
+  std::size_t decoded(std::span<const std::byte> run, std::span<std::byte> buffer);
 
   ByteTransport& stream_;
   std::uint32_t write_spins_ = 0;
   std::array<std::byte, kEncodedBytes> out_{};
-  std::array<std::byte, kEncodedBytes> in_{};  // the run so far, decoded
-  std::size_t in_size_ = 0;
-  std::size_t run_ = 0;           // encoded bytes of the run so far
-  std::uint32_t block_left_ = 0;  // data bytes still to come in the open block
-  bool zero_pending_ = false;     // the open block ends in a zero, if another follows
+  std::array<std::byte, kEncodedBytes> in_{};  // a run that came over several reads, encoded
+  std::size_t run_ = 0;                        // its bytes so far
   // Bytes read from the stream in one call and not yet looked at: reads go by the chunk, not
   // by the byte (a call through the transport's layers per byte cost the tick ~100
   // instructions a byte); what follows a frame's delimiter waits here for the next receive.

@@ -55,6 +55,7 @@ struct LoopProfile {
   };
   std::array<std::uint32_t, parts> worst{};
   std::uint32_t whole = 0;  ///< the worst tick (not the sum of the worst parts)
+  std::array<std::uint32_t, parts> of_worst_tick{};  ///< the parts of that tick
 };
 
 /// The body of the board's 1 kHz control tick, the one loop the firmware runs in its tick
@@ -232,7 +233,13 @@ class ControlLoop {
       for (std::size_t p = 0; p < spent_.size(); ++p) {
         profile.worst[p] = std::max(profile.worst[p], clipped(spent_[p]));
       }
-      profile.whole = std::max(profile.whole, clipped(last_ - start_));
+      const std::uint32_t whole = clipped(last_ - start_);
+      if (whole > profile.whole) {
+        profile.whole = whole;
+        for (std::size_t p = 0; p < spent_.size(); ++p) {
+          profile.of_worst_tick[p] = clipped(spent_[p]);
+        }
+      }
     }
 
    private:

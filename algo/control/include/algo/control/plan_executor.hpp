@@ -58,7 +58,7 @@ class PlanExecutor {
       return Status::non_finite_input;
     }
     plan_ = &plan;
-    generator_.reset();
+    generator_ = plan.generator();  // prepared: the one copy of its models, here and not later
     current_ = 0;
     set_point_ = measured;
     begin_transit(0, measured);
@@ -184,7 +184,7 @@ class PlanExecutor {
   }
 
   void begin_stroke(std::size_t copy) {
-    generator_ = plan_->generator();  // prepared: a copy, no discretisation
+    // Restarted in place: a stroke start neither copies the models nor discretises them.
     (void)generator_->restart(plan_->transform(copy), set_point_);  // a finite set-point
     state_ = ExecutionState::stroke;
     stroke_steps_ = 0;

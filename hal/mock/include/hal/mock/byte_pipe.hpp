@@ -1,7 +1,9 @@
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
+#include <cstring>
 
 #include "hal/byte_transport.hpp"
 
@@ -22,21 +24,24 @@ class BytePipe {
     End(Ring& out, Ring& in) : out_(out), in_(in) {}
 
    private:
+    // By the span (at most two copies, around the ring's end): a benchmark through the pipe
+    // then costs what a UART driver's ring or DMA buffer does, not a loop per byte.
     std::size_t do_write(std::span<const std::byte> bytes) override {
-      std::size_t taken = 0;
-      while (taken < bytes.size() && out_.count < Capacity) {
-        out_.bytes[(out_.head + out_.count) % Capacity] = bytes[taken++];
-        ++out_.count;
-      }
+      const std::size_t taken = std::min(bytes.size(), Capacity - out_.count);
+      const std::size_t tail = (out_.head + out_.count) % Capacity;
+      const std::size_t first = std::min(taken, Capacity - tail);
+      std::memcpy(out_.bytes.data() + tail, bytes.data(), first);
+      std::memcpy(out_.bytes.data(), bytes.data() + first, taken - first);
+      out_.count += taken;
       return taken;
     }
     std::size_t do_read(std::span<std::byte> buffer) override {
-      std::size_t given = 0;
-      while (given < buffer.size() && in_.count > 0) {
-        buffer[given++] = in_.bytes[in_.head];
-        in_.head = (in_.head + 1) % Capacity;
-        --in_.count;
-      }
+      const std::size_t given = std::min(buffer.size(), in_.count);
+      const std::size_t first = std::min(given, Capacity - in_.head);
+      std::memcpy(buffer.data(), in_.bytes.data() + in_.head, first);
+      std::memcpy(buffer.data() + first, in_.bytes.data(), given - first);
+      in_.head = (in_.head + given) % Capacity;
+      in_.count -= given;
       return given;
     }
     Ring& out_;
