@@ -42,6 +42,7 @@ function(wiper_add_mps2_board board_dir)
     ${common}/cortex-m/semihosting_console.cpp
     ${common}/cortex-m/systick.cpp
     ${common}/cortex-m/deferred.cpp
+    ${common}/cortex-m/simulation_link.cpp
     ${common}/cmsdk/cmsdk_uart.cpp
     ${common}/mps2/mps2_board.cpp)
   target_include_directories(wiper_board PRIVATE ${common}/cortex-m ${common}/cmsdk)

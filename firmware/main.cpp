@@ -96,7 +96,7 @@ int main() {
   }
 
   // The bus: COBS-framed JTB v1 on the serial port (docs/bus-protocol.md), or on the
-  // emulator's simulation bus, which is lock-step by nature.
+  // emulator's simulation link (docs/firmware.md), whose command port is then the board's too.
   hal::ByteTransport* const simulated = board::simulation_bus();
   static std::optional<firmware::TimedTransport> timed_simulation;
   if (simulated != nullptr) {

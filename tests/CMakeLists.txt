@@ -114,7 +114,7 @@ wiper_add_unit_tests(control_tests
 wiper_add_unit_tests(hal_tests
   SOURCES hal/console_stream_test.cpp hal/bus_frame_test.cpp hal/bus_link_test.cpp
           hal/bus_closed_loop_test.cpp hal/bus_stream_test.cpp hal/ram_flash_test.cpp
-          hal/record_store_test.cpp
+          hal/record_store_test.cpp hal/sim_link_records_test.cpp
   LIBRARIES wiper_hal_mock)
 
 wiper_add_unit_tests(firmware_tests
@@ -123,8 +123,9 @@ wiper_add_unit_tests(firmware_tests
   LIBRARIES wiper_firmware_app)
 
 wiper_add_unit_tests(board_tests
-  SOURCES board/board_test.cpp
+  SOURCES board/board_test.cpp board/byte_ring_test.cpp
   LIBRARIES wiper_board_interface)
+target_include_directories(board_tests PRIVATE ${PROJECT_SOURCE_DIR}/board/cortex-m)
 if(NOT CMAKE_CROSSCOMPILING)
   wiper_add_unit_tests(pty_tests
     SOURCES board/pty_transport_test.cpp
@@ -175,7 +176,7 @@ if(WIPER_RUN_IN_QEMU AND WIPER_BOARD STREQUAL "mps2-an386")
     COMMAND ${WIPER_HOST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sil/sil_test.py
             ${PROJECT_SOURCE_DIR}/build/host/bin/arm_sim $<TARGET_FILE:wiper-firmware> m4
             ${CMAKE_CURRENT_SOURCE_DIR}/tools/data/elliptic_stroke.csv
-            --tick-budget ${sil_tick_gate})
+            --tick-budget ${sil_tick_gate} --runs 2)
   set_tests_properties(sil.teach_learn_plan_wipe PROPERTIES LABELS "sil;perf" TIMEOUT 600)
   # A second recording (a robot's circles on a car rim, ~2.6 s a period) on a table with a
   # keep-out, where CI lays the shared recordings beside the clone.
@@ -186,7 +187,7 @@ if(WIPER_RUN_IN_QEMU AND WIPER_BOARD STREQUAL "mps2-an386")
               ${PROJECT_SOURCE_DIR}/build/host/bin/arm_sim $<TARGET_FILE:wiper-firmware> m4
               ${sil_second_recording}
               --region ${CMAKE_CURRENT_SOURCE_DIR}/sil/data/table_with_keep_out.json
-              --tick-budget ${sil_tick_gate})
+              --tick-budget ${sil_tick_gate} --runs 2)
     set_tests_properties(sil.second_recording_around_a_keep_out PROPERTIES LABELS "sil;perf"
       TIMEOUT 600)
   endif()

@@ -16,7 +16,7 @@
 #include "hal/console_stream.hpp"
 #include "semihosting.hpp"
 #include "semihosting_console.hpp"
-#include "semihosting_pipe.hpp"
+#include "simulation_link.hpp"
 #include "startup.hpp"
 #include "systick.hpp"
 
@@ -85,14 +85,17 @@ hal::TickSource& ticks() {
 hal::ByteTransport& serial() {
   return g_uart;
 }
-hal::ByteTransport* simulation_bus() {
-  static SemihostingPipe pipe;
+namespace {
+
+// The simulation link, when QEMU was started with "bus=TO_ARM,FROM_ARM" among the
+// semihosting arguments (anywhere on the line, paths without spaces); nullptr otherwise.
+SimulationLink* simulation_link() {
+  static SimulationLink link;
   static bool opened = [] {
     std::array<char, 256> line{};
     if (!semihosting::command_line(line)) {
       return false;
     }
-    // "bus=TO_ARM,FROM_ARM" anywhere on the line, paths without spaces.
     const std::string_view text(line.data());
     const std::size_t at = text.find("bus=");
     if (at == std::string_view::npos) {
@@ -112,12 +115,20 @@ hal::ByteTransport* simulation_bus() {
     for (++i; i < text.size() && text[i] != ' ' && n + 1 < from_arm.size(); ++i) {
       from_arm[n++] = text[i];
     }
-    return pipe.open(to_arm.data(), from_arm.data());
+    return link.open(to_arm.data(), from_arm.data());
   }();
-  return opened ? &pipe : nullptr;
+  return opened ? &link : nullptr;
+}
+
+}  // namespace
+
+hal::ByteTransport* simulation_bus() {
+  SimulationLink* const link = simulation_link();
+  return link != nullptr ? &link->bus() : nullptr;
 }
 hal::ByteTransport& command_port() {
-  return g_command_uart;
+  SimulationLink* const link = simulation_link();
+  return link != nullptr ? link->commands() : static_cast<hal::ByteTransport&>(g_command_uart);
 }
 hal::FlashStorage& storage() {
   static EmulatedFlash flash(

@@ -3,9 +3,10 @@
 simulation bus (two host FIFOs opened by semihosting: board::simulation_bus, arm_sim --fifo;
 QEMU 7.2 feeds the emulated UART one byte per main-loop turn, about 30 bus cycles/s, so the
 UART path has its own slower test, bus.uart_against_simulated_joints) to the host's simulated
-LWR4 (arm_sim --plant lwr4), its UART1 (the command port) on a pty, driven here over
-docs/commands.md: teach from a recorded demonstration, learn, plan a table, wipe with a push in
-the middle of a stroke; then stop, a bus dropout that faults the link, and the reset.
+LWR4 (arm_sim --plant lwr4), its command port on the same link, typed through arm_sim (`say`)
+and driven here over docs/commands.md: teach from a recorded demonstration, learn, plan a table,
+wipe with a push in the middle of a stroke; then stop, a bus dropout that faults the link, and
+the reset.
 
 Pacing is the board's: the tick interrupt (SysTick, 1 kHz of QEMU's virtual time) runs the
 control loop, the deferred interrupt the damping design, the main loop learning and planning,
@@ -14,11 +15,13 @@ time per instruction, a 250 MHz controller (the stm32h743 runs at 480 MHz, a Cor
 168-250), and idle time skipped. The tick's reading of the arm's answer blocks in semihosting,
 host time that the virtual clock does not see: the arm steps once per tick, on the board's time.
 
-    sil_test.py ARM_SIM IMAGE PRESET DEMO_CSV [--region R.json] [--tick-budget N]
+    sil_test.py ARM_SIM IMAGE PRESET DEMO_CSV [--region R.json] [--tick-budget N] [--runs N]
 
 --region: the table (`outline`, optional `keep_out`, table-plane metres: the format of `wipe
 plan --region`); default a 0.4 m x 0.2 m table on the table frame's origin. --tick-budget: the
 worst tick allowed, in instructions (default 20,000: docs/firmware.md, "Tick budget").
+--runs: the whole script this many times (default 1); each run must give the same figures
+(forces to 1e-3 N, everything else exactly, wall time aside).
 
 Checks (each printed, and the figures as one JSON line whose keys stay): swept coverage >= 99 %
 of the table, the mean normal force within 2 % of the target and its RMS error below 3 N, the
@@ -30,9 +33,10 @@ until the dropout, the link back after the reset, a clean exit. Coverage and for
 judged on the board's strokes only: each `event wrap` gives the period's begin and end on the
 bus clock (the transits to a copy are before the begin).
 
-The teach window still follows the bench's wall clock (the `teach` command and the
-demonstration's start, the demonstration's end and `learn`, are a wall-clock moment apart while
-the board keeps ticking), so the copies of two runs can differ.
+The bench runs on the board's time (arm_sim --bench-clock board): after a cycle in which
+arm_sim printed a board line or a bench event, it holds the board's answer, so the board's time
+stands still, until this script says `go`; every command here is sent while it is held, in reply
+to what was read. The script acts only on what it read, so two runs are the same run.
 
 WIPER_SIL_TRACE=PATH keeps arm_sim's per-cycle trace (arm_sim --trace); WIPER_SIL_ICOUNT
 replaces the -icount option (e.g. "shift=0,sleep=off": 1 ns per instruction).
@@ -47,7 +51,7 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "scripts"))
-from qemu_session import QemuSession, open_raw  # noqa: E402
+from qemu_session import QemuSession  # noqa: E402
 
 FORCE_N = 10.0  # the firmware's default normal force
 # A 0.4 m × 0.2 m table, centred on the table frame's origin (table-plane metres): within the
@@ -116,36 +120,73 @@ class SimulationSession(QemuSession):
         return argv
 
 
-class Lines:
-    """Lines from a file descriptor. wait_for takes the first line with a prefix and leaves the
-    others queued for later waits (an event is never lost while a reply is awaited)."""
+class Bench:
+    """arm_sim's end of the bench: its stdout (the board's lines as `board: LINE`, the bench's
+    replies and events, `@ N` when it holds the board's time) and its stdin. wait_for takes the
+    first line with a prefix and leaves the others queued for later waits (an event is never
+    lost while a reply is awaited); it says `go` only when it needs more lines, so whatever the
+    script sends in reply to a line reaches the board at the tick that line was printed."""
 
-    def __init__(self, fd, name, log):
-        self.fd, self.name, self.log, self.buffer, self.queue = fd, name, log, b"", []
+    BOARD = "board: "
 
-    def wait_for(self, prefix, timeout):
+    def __init__(self, arm, log):
+        self.arm, self.log, self.buffer, self.queue, self.held = arm, log, b"", [], False
+
+    def _write(self, text):
+        self.arm.stdin.write((text + "\n").encode())
+        self.arm.stdin.flush()
+
+    def say(self, text):
+        """A command line for the board's command port."""
+        self.log(f"> {text}")
+        self._write("say " + text)
+
+    def script(self, text):
+        """A bench line for arm_sim's person (BenchScript) or the bus (silence)."""
+        self.log(f"bench> {text}")
+        self._write(text)
+
+    def ask(self, text, prefix, timeout=10):
+        """A bench line and arm_sim's reply to it, which comes while the board's time is held:
+        no `go` for it."""
+        self.script(text)
+        return self.wait_for(prefix, timeout, resume=False)
+
+    def forget_board_lines(self):
+        self.queue = [text for text in self.queue if not text.startswith(self.BOARD)]
+
+    def board(self, prefix, timeout):
+        return self.wait_for(self.BOARD + prefix, timeout)[len(self.BOARD):]
+
+    def wait_for(self, prefix, timeout, resume=True):
         deadline = time.monotonic() + timeout
         while True:
             for i, text in enumerate(self.queue):
                 if text.startswith(prefix):
                     del self.queue[i]
                     return text
-                if text.startswith("error") or text.startswith("event error"):
-                    raise Failure(f"{self.name} answered '{text}' while waiting for '{prefix}'")
+                if text.startswith(self.BOARD + "error") or text.startswith(
+                        self.BOARD + "event error"):
+                    raise Failure(f"the board answered '{text}' while waiting for '{prefix}'")
+            if self.held and resume:
+                self._write("go")
+                self.held = False
             left = deadline - time.monotonic()
             if left <= 0:
-                raise Failure(f"no '{prefix}' from {self.name} in {timeout:.0f} s")
-            ready, _, _ = select.select([self.fd], [], [], min(left, 1.0))
+                raise Failure(f"no '{prefix}' from arm_sim in {timeout:.0f} s")
+            ready, _, _ = select.select([self.arm.stdout], [], [], min(left, 1.0))
             if ready:
-                data = os.read(self.fd, 4096)
+                data = os.read(self.arm.stdout.fileno(), 65536)
                 if not data:
-                    raise Failure(f"{self.name} closed while waiting for '{prefix}'")
+                    raise Failure(f"arm_sim closed while waiting for '{prefix}'")
                 self.buffer += data
                 while b"\n" in self.buffer:
                     line, self.buffer = self.buffer.split(b"\n", 1)
                     text = line.decode(errors="replace").strip()
-                    if text:
-                        self.log(f"{self.name}: {text}")
+                    if text.startswith("@ "):
+                        self.held = True
+                    elif text:
+                        self.log(text if text.startswith(self.BOARD) else f"arm: {text}")
                         self.queue.append(text)
 
 
@@ -168,55 +209,46 @@ def run(arm_sim, image, preset, demo, region, tick_budget):
     trace = ["--trace", os.environ["WIPER_SIL_TRACE"]] if os.environ.get("WIPER_SIL_TRACE") else []
     with SimulationSession(image, preset, f"bus={to_arm},{from_arm}",
                            output=lambda line: log("qemu: " + line.rstrip())) as session:
-        bus, command = session.start()
+        session.start()  # its UARTs stay idle: the bus and the command port are on the link
         arm = subprocess.Popen([arm_sim, "--fifo", f"{to_arm},{from_arm}", "--plant", "lwr4",
-                                "--idle-timeout-ms", "600000"] + trace,
+                                "--bench-clock", "board", "--idle-timeout-ms", "600000"] + trace,
                                stdin=subprocess.PIPE, stdout=subprocess.PIPE, bufsize=0)
         session._peers.append(arm)
-        board = Lines(open_raw(command), "board", log)
-        bench = Lines(arm.stdout.fileno(), "arm", log)
+        bench = Bench(arm, log)
+        send = bench.say
 
-        def send(text):
-            log(f"> {text}")
-            os.write(board.fd, (text + "\n").encode())
+        bench.board("event ready", 30)
 
-        def script(text):
-            log(f"bench> {text}")
-            arm.stdin.write((text + "\n").encode())
-            arm.stdin.flush()
-
-        board.wait_for("event ready", 30)
         def link_up(when):
-            """Polls `status` until the link is ACTIVE (it arms once the arm answers)."""
-            for _ in range(200):
+            """Polls `status` until the link is ACTIVE (it arms once the arm answers): a poll
+            every few ticks of the board's time, a few seconds of it at most."""
+            for _ in range(2000):
                 send("status")
-                status = board.wait_for("ok status", 10)
+                status = bench.board("ok status", 10)
                 if "link=active" in status:
                     return status
-                time.sleep(0.1)
             raise Failure(f"the bus link did not come up {when}")
 
         link_up("at start")
 
         # TEACH: the hand replays the recorded demonstration.
         send("teach")
-        board.wait_for("event state teach", 10)
-        script(f"demo {demo}")
-        bench.wait_for("demo started", 10)
+        bench.board("event state teach", 10)
+        bench.ask(f"demo {demo}", "demo started")
         bench.wait_for("demo done", 300)
         send("learn")
-        learned = board.wait_for("event learned", 300)
-        board.wait_for("event state idle", 30)
+        learned = bench.board("event learned", 300)
+        bench.board("event state idle", 30)
 
         # PLAN the table.
         send("table " + " ".join(f"{x},{y}" for x, y in region["outline"]))
-        board.wait_for("ok table", 10)
+        bench.board("ok table", 10)
         for keep_out in region.get("keep_out", []):
             send("keepout " + " ".join(f"{x},{y}" for x, y in keep_out))
-            board.wait_for("ok keepout", 10)
+            bench.board("ok keepout", 10)
         send("plan 1 100000")
-        planned = board.wait_for("event planned", 600)
-        board.wait_for("event state idle", 30)
+        planned = bench.board("event planned", 600)
+        bench.board("event state idle", 30)
         copies = int(field(planned, "copies"))
         cell_m = field(planned, "cell_m")
 
@@ -225,63 +257,56 @@ def run(arm_sim, image, preset, demo, region, tick_budget):
         # own timing).
         with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as region_file:
             json.dump(region, region_file)
-        script(f"measure {region_file.name} {cell_m} {FORCE_N}")
-        bench.wait_for("measuring", 10)
-        board.queue.clear()  # the events of teach, learn and plan, already seen
+        bench.ask(f"measure {region_file.name} {cell_m} {FORCE_N}", "measuring")
+        bench.forget_board_lines()  # the events of teach, learn and plan, already seen
         send("wipe")
-        wiping = board.wait_for("ok wipe", 10)
+        wiping = bench.board("ok wipe", 10)
         period_us = int(field(wiping, "period_s") * 1e6)
-        board.wait_for("event state execute", 10)
+        bench.board("event state execute", 10)
         pushed = None
         done = None
         while done is None:
-            line = board.wait_for("event", 900)
+            line = bench.board("event", 900)
             if line.startswith("event wrap"):
-                script(f"stroke-end {int(field(line, 'time_us'))} {int(field(line, 'begin_us'))}")
+                bench.ask(f"stroke-end {int(field(line, 'time_us'))} {int(field(line, 'begin_us'))}",
+                          "stroke ")
                 if pushed is None and field(line, "periods") >= 3:
                     at_us = int(field(line, "time_us")) + period_us // 2
-                    script(f"push 0.05,0 1.0 {at_us}")
-                    bench.wait_for("push scheduled", 10)
+                    bench.ask(f"push 0.05,0 1.0 {at_us}", "push scheduled")
                     bench.wait_for("push started", 120)
                     send("status")
-                    before = board.wait_for("ok status", 10)
+                    before = bench.board("ok status", 10)
                     bench.wait_for("push released", 120)
                     send("status")
-                    after = board.wait_for("ok status", 10)
+                    after = bench.board("ok status", 10)
                     bench.wait_for("push done", 120)  # and a second to settle
                     pushed = (before, after)
             elif line.startswith("event state done"):
                 done = line
             elif line.startswith("event state"):
                 raise Failure(f"the wipe ended in '{line}'")
-        script("report")
-        report = json.loads(bench.wait_for("{", 60))
+        report = json.loads(bench.ask("report", "{"))
         os.unlink(region_file.name)
         send("status")
-        wiped = board.wait_for("ok status", 10)
+        wiped = bench.board("ok status", 10)
 
         # Stop, then a bus dropout: the link holds, then faults (torque off); `reset` brings it
         # back to idle. Its ticks count toward the worst tick too.
         send("stop")
-        board.wait_for("event state idle", 30)
-        script(f"silence {DROPOUT_CYCLES}")
-        bench.wait_for("silence", 10)
-        board.wait_for("event state fault", 60)
+        bench.board("event state idle", 30)
+        bench.ask(f"silence {DROPOUT_CYCLES}", "silence ")
+        bench.board("event state fault", 60)
         bench.wait_for("silence done", 60)
         send("reset")
-        board.wait_for("ok reset", 10)
-        board.wait_for("event state idle", 60)
+        bench.board("ok reset", 10)
+        bench.board("event state idle", 60)
         final = link_up("after the reset")
         send("exit")
-        try:
-            board.wait_for("ok exit", 10)
-        except Failure as failure:
-            # The board may be gone before QEMU passed the reply on: its exit status says.
-            if "closed" not in str(failure):
-                raise
+        bench.board("ok exit", 10)
+        # arm_sim sums up once the board has closed the link (QEMU ended).
+        summary = json.loads(bench.wait_for('{"bad_stuffing"', 90))
         status = session.wait(timeout=30)
         arm.stdin.close()
-        summary = json.loads(bench.wait_for('{"bad_stuffing"', 90))
 
     # The push: phase advance over the second it lasted (the status replies come a few ticks
     # after the bench's events), against the period the wipe runs at.
@@ -335,7 +360,22 @@ def run(arm_sim, image, preset, demo, region, tick_budget):
     failed = [what for ok, what in checks if not ok]
     for ok, what in checks:
         print(f"{'ok' if ok else 'FAILED'}: {what}", flush=True)
-    return 1 if failed else 0
+    return (1 if failed else 0), figures
+
+
+def differences(first, other):
+    """The figures in which two runs differ: forces by more than 1e-3 N, anything else at all
+    (wall time aside)."""
+    found = []
+    for key, value in first.items():
+        if key == "wall_s":
+            continue
+        theirs = other.get(key)
+        close = (abs(value - theirs) <= 1e-3 if key.startswith("force_") and
+                 isinstance(value, float) and isinstance(theirs, float) else value == theirs)
+        if not close:
+            found.append(f"{key} {value} against {theirs}")
+    return found
 
 
 def main(argv):
@@ -347,14 +387,28 @@ def main(argv):
     parser.add_argument("--region", help="the table: outline and keep_out, table-plane metres")
     parser.add_argument("--tick-budget", type=int, default=20000,
                         help="the worst tick allowed, instructions")
+    parser.add_argument("--runs", type=int, default=1,
+                        help="run the script this many times: every run must give the same figures")
     args = parser.parse_args(argv[1:])
     region = DEFAULT_REGION
     if args.region:
         with open(args.region) as f:
             region = json.load(f)
     try:
-        return run(args.arm_sim, args.image, args.preset, args.demo_csv, region,
-                   args.tick_budget)
+        status, first = 0, None
+        for k in range(1, max(args.runs, 1) + 1):
+            print(f"--- run {k} of {args.runs}", flush=True)
+            failed, figures = run(args.arm_sim, args.image, args.preset, args.demo_csv, region,
+                                  args.tick_budget)
+            status |= failed
+            if first is None:
+                first = figures
+                continue
+            found = differences(first, figures)
+            print(f"{'FAILED' if found else 'ok'}: run {k} gives run 1's figures" +
+                  (": " + "; ".join(found) if found else ""), flush=True)
+            status |= 1 if found else 0
+        return status
     except Failure as failure:
         print(f"FAILED: {failure}", flush=True)
         return 1

@@ -6,17 +6,24 @@
 //
 //   arm_sim --tty /dev/pts/N [--plant joints|lwr4] [--cycles N] [--idle-timeout-ms T]
 //           [--trace CSV]
-//   arm_sim --fifo TO_ARM,FROM_ARM ...   (the simulation bus of firmware started with
-//                                         -append bus=TO_ARM,FROM_ARM: docs/firmware.md)
+//   arm_sim --fifo TO_ARM,FROM_ARM [--bench-clock board|wall] ...   (the simulation link of
+//   firmware
+//           whose semihosting arguments hold bus=TO_ARM,FROM_ARM: docs/firmware.md)
 //
 // --plant joints (default): seven independent joints. --plant lwr4: the rigid-body KUKA LWR4
 // over the firmware's default table (the one cell, algo/control/lwr4_cell.hpp), the tool
 // hovering 5 cm over the table's origin; a scripted person at the bench takes lines on stdin
 // (BenchScript: demo, push, measure, stroke-end, report; and `silence N`: N commands answered by
 // nothing, a bus dropout, the arm standing still meanwhile) and answers on stdout, one line
-// each; the end of stdin ends the session. --trace (lwr4) writes one row per cycle: t_s (arm
-// time), bus_time_us (the board's stamp on the command), x_m, y_m, height_m (the tool in the
-// table frame), contact_n (the table's normal force on the tool), hand_n (the person's force's
+// each; the end of stdin ends the session. On the simulation link (--fifo) the board's command
+// port comes through arm_sim too: `say TEXT` types TEXT and a newline to it, and each line the
+// board writes is printed as `board: LINE`. --bench-clock board (with --fifo; default wall) runs
+// the bench on the board's time:
+// after a cycle in which arm_sim printed anything it prints `@ CYCLE` and holds the answer
+// (so the board's time stands still) while it takes stdin's lines, until `go`; a script that
+// acts only on what it read is then the same on every run. --trace (lwr4) writes one row per cycle:
+// t_s (arm time), bus_time_us (the board's stamp on the command), x_m, y_m, height_m (the tool in
+// the table frame), contact_n (the table's normal force on the tool), hand_n (the person's force's
 // size).
 
 #include <poll.h>
@@ -38,25 +45,26 @@
 #include "algo/control/lwr4_cell.hpp"
 #include "bench_script.hpp"
 #include "command_line.hpp"
-#include "fifo_transport.hpp"
 #include "hal/bus/cobs_frame_transport.hpp"
 #include "hal/mock/simulated_joints.hpp"
 #include "output_file.hpp"
 #include "pty_transport.hpp"
 #include "sim/bench_loop.hpp"
 #include "sim/lwr4_arm.hpp"
+#include "simulation_link_end.hpp"
 
 namespace {
 
 using wiper::sim::SimulatedArm;
 constexpr double kDt = 0.001;
 
-// Lines from stdin without blocking (the bench's script).
+// Lines from stdin (the bench's script): without waiting, or waiting for the next (wait).
 class StdinLines {
  public:
-  bool next(std::string& line) {
+  bool next(std::string& line, bool wait = false) {
     pollfd in{STDIN_FILENO, POLLIN, 0};
-    while (!closed_ && ::poll(&in, 1, 0) > 0 && (in.revents & (POLLIN | POLLHUP)) != 0) {
+    while (!closed_ && (wait ? pending_.find('\n') == std::string::npos : true) &&
+           ::poll(&in, 1, wait ? -1 : 0) > 0 && (in.revents & (POLLIN | POLLHUP)) != 0) {
       char buffer[256];
       const ssize_t n = ::read(STDIN_FILENO, buffer, sizeof buffer);
       if (n <= 0) {
@@ -88,8 +96,9 @@ int main(int argc, char** argv) {
   // session still ends with its summary instead of dying by SIGPIPE.
   (void)std::signal(SIGPIPE, SIG_IGN);
   try {
-    const CommandLine options(std::vector<std::string>(argv + 1, argv + argc),
-                              {"tty", "fifo", "plant", "cycles", "idle-timeout-ms", "trace"});
+    const CommandLine options(
+        std::vector<std::string>(argv + 1, argv + argc),
+        {"tty", "fifo", "plant", "cycles", "idle-timeout-ms", "trace", "bench-clock"});
     const std::string tty = options.text("tty").value_or("");
     const std::string fifo = options.text("fifo").value_or("");
     if (tty.empty() == fifo.empty()) {
@@ -102,7 +111,7 @@ int main(int argc, char** argv) {
     const long cycles = options.integer("cycles", 1000000000L, 1, 1000000000L);
     const long idle_ms = options.integer("idle-timeout-ms", 5000, 1, 3600000);
     std::optional<wiper::board::PtyTransport> pty;
-    std::optional<wiper::tools::FifoTransport> pipes;
+    std::optional<wiper::tools::SimulationLinkEnd> link;
     wiper::hal::ByteTransport* line = nullptr;
     if (!tty.empty()) {
       pty.emplace(tty);
@@ -115,11 +124,11 @@ int main(int argc, char** argv) {
       if (comma == std::string::npos) {
         throw wiper::tools::UsageError("--fifo needs TO_ARM,FROM_ARM");
       }
-      pipes.emplace(fifo.substr(0, comma), fifo.substr(comma + 1));
-      if (!pipes->ok()) {
+      link.emplace(fifo.substr(0, comma), fifo.substr(comma + 1));
+      if (!link->ok()) {
         throw wiper::tools::InputError("cannot open the FIFOs '" + fifo + "'");
       }
-      line = &*pipes;
+      line = &link->bus();
     }
     wiper::hal::bus::CobsFrameTransport frames(*line, 100000);
     const bool arm_plant = plant_name == "lwr4";
@@ -153,28 +162,77 @@ int main(int argc, char** argv) {
     }
     const wiper::TableFrame<double> table = wiper::Lwr4Cell<double>::default_table();
     Eigen::Vector3d hand = Eigen::Vector3d::Zero();
+    const std::string bench_clock = options.text("bench-clock").value_or("wall");
+    if (bench_clock != "wall" && bench_clock != "board") {
+      throw wiper::tools::UsageError("--bench-clock must be board or wall, got '" + bench_clock +
+                                     "'");
+    }
+    const bool on_board_time = bench_clock == "board";
+    if (on_board_time && !link) {
+      throw wiper::tools::UsageError("--bench-clock board needs --fifo");
+    }
     StdinLines script;
     long served = 0;
-    long silent = 0;  // `silence N`: cycles still to answer with nothing (a bus dropout)
+    long silent = 0;    // `silence N`: cycles still to answer with nothing (a bus dropout)
+    bool said = false;  // this cycle printed a board line or a bench event
+    const auto print = [&](const std::string& text) {
+      std::cout << text << std::endl;
+      said = true;
+    };
+    // One bench line (replies are printed, not counted as said); false for `go`.
+    const auto take = [&](const std::string& request) {
+      if (request == "go") {
+        return false;
+      }
+      if (request.rfind("say ", 0) == 0) {
+        if (!link) {
+          throw wiper::tools::InputError("say needs the simulation link (--fifo)");
+        }
+        link->type(request.substr(4) + "\n");
+      } else if (request.rfind("silence ", 0) == 0) {
+        char* end = nullptr;
+        silent = std::strtol(request.c_str() + 8, &end, 10);
+        if (end == request.c_str() + 8 || *end != '\0' || silent < 1 || silent > 100000) {
+          throw wiper::tools::InputError("silence needs 1 to 100000 cycles");
+        }
+        std::cout << "silence " << silent << std::endl;
+      } else if (person) {
+        std::cout << person->command(request, *arm) << std::endl;
+      } else {
+        throw wiper::tools::InputError("bench line '" + request + "' needs --plant lwr4");
+      }
+      return true;
+    };
+    std::string console;  // the board's command port output, not yet a whole line
     auto last = std::chrono::steady_clock::now();
     while (served < cycles) {
-      if (person) {
+      said = false;
+      if (link) {
+        const wiper::tools::SimulationLinkEnd::Wait wait =
+            link->next_cycle(console, std::chrono::milliseconds(idle_ms));
+        for (std::size_t end = console.find('\n'); end != std::string::npos;
+             end = console.find('\n')) {
+          std::string board_line = console.substr(0, end);
+          console.erase(0, end + 1);
+          if (!board_line.empty() && board_line.back() == '\r') {
+            board_line.pop_back();
+          }
+          print("board: " + board_line);
+        }
+        if (wait != wiper::tools::SimulationLinkEnd::Wait::cycle) {
+          break;  // the board closed the link (QEMU ended) or went silent
+        }
+      }
+      if (!on_board_time) {
         std::string request;
         while (script.next(request)) {
-          if (request.rfind("silence ", 0) == 0) {
-            char* end = nullptr;
-            silent = std::strtol(request.c_str() + 8, &end, 10);
-            if (end == request.c_str() + 8 || *end != '\0' || silent < 1 || silent > 100000) {
-              throw wiper::tools::InputError("silence needs 1 to 100000 cycles");
-            }
-            std::cout << "silence " << silent << std::endl;
-            continue;
-          }
-          std::cout << person->command(request, *arm) << std::endl;
+          (void)take(request);
         }
         if (script.closed()) {
           break;  // the bench's script ended: so does the session
         }
+      }
+      if (person) {
         hand = person->force(static_cast<double>(served) * kDt, *arm);
         arm->set_external_force(hand);
       }
@@ -191,12 +249,10 @@ int main(int argc, char** argv) {
           (void)line->write(std::span<const std::byte>(&delimiter, 1));
           last = std::chrono::steady_clock::now();
           if (--silent == 0) {
-            std::cout << "silence done" << std::endl;
+            print("silence done");
           }
         }
-        continue;
-      }
-      if (joints.step_when_commanded()) {
+      } else if (joints.step_when_commanded()) {
         ++served;
         last = std::chrono::steady_clock::now();
         if (trace) {
@@ -211,11 +267,26 @@ int main(int argc, char** argv) {
         if (person) {
           person->observe(*arm, joints.command_time_us());
           for (const std::string& event : person->take_events()) {
-            std::cout << event << std::endl;
+            print(event);
           }
         }
-      } else if (std::chrono::steady_clock::now() - last > std::chrono::milliseconds(idle_ms)) {
+      } else if (!link &&
+                 std::chrono::steady_clock::now() - last > std::chrono::milliseconds(idle_ms)) {
         break;
+      }
+      if (link) {
+        if (on_board_time && said) {
+          // The board waits for this answer: its time stands still while the bench reads what
+          // was printed and answers it.
+          std::cout << "@ " << served << std::endl;
+          std::string request;
+          while (script.next(request, true) && take(request)) {
+          }
+          if (script.closed()) {
+            break;
+          }
+        }
+        link->answer();
       }
     }
     const auto& c = joints.counters();

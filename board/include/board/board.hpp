@@ -68,12 +68,15 @@ void request_deferred();
 /// The serial port to the arm: the joint-torque bus (CMSDK UART0 on the MPS2 boards).
 hal::ByteTransport& serial();
 
-/// The bus to a simulated arm, where the emulator offers one: an MPS2 image started by QEMU
-/// with `-append bus=TO_ARM,FROM_ARM` talks to `arm_sim --fifo` through those host FIFOs by
-/// semihosting, in lock-step (docs/firmware.md). nullptr otherwise, and on hardware.
+/// The bus to a simulated arm, where the emulator offers one: an MPS2 image whose semihosting
+/// arguments hold `bus=TO_ARM,FROM_ARM` talks to `arm_sim --fifo` through those host FIFOs
+/// (the simulation link, docs/firmware.md), the arm stepping once per tick on the board's time.
+/// nullptr otherwise, and on hardware.
 hal::ByteTransport* simulation_bus();
 
-/// The bench's command port (docs/commands.md): CMSDK UART1 on the MPS2 boards.
+/// The bench's command port (docs/commands.md): CMSDK UART1 on the MPS2 boards, or the
+/// simulation link's command channel when there is one (the bench then types through arm_sim,
+/// on the board's time).
 hal::ByteTransport& command_port();
 
 /// Non-volatile storage for the application's records (docs/persistence.md).

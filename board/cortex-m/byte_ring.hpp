@@ -3,9 +3,10 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <span>
 
-namespace wiper::board::stm32h743 {
+namespace wiper::board {
 
 /// A single-producer, single-consumer byte queue between thread code and an interrupt handler,
 /// over caller-owned storage whose size is a power of two. Each index is written by one side
@@ -26,9 +27,7 @@ class ByteRing {
     const std::uint32_t used = head - tail_.load(std::memory_order_acquire);
     const std::size_t room = storage_.size() - used;
     const std::size_t count = bytes.size() < room ? bytes.size() : room;
-    for (std::size_t k = 0; k < count; ++k) {
-      storage_[(head + k) & mask()] = bytes[k];
-    }
+    copy_in(head & mask(), bytes.first(count));
     head_.store(head + static_cast<std::uint32_t>(count), std::memory_order_release);
     return count;
   }
@@ -39,15 +38,27 @@ class ByteRing {
     const std::uint32_t tail = tail_.load(std::memory_order_relaxed);
     const std::uint32_t used = head_.load(std::memory_order_acquire) - tail;
     const std::size_t count = out.size() < used ? out.size() : used;
-    for (std::size_t k = 0; k < count; ++k) {
-      out[k] = storage_[(tail + k) & mask()];
-    }
+    copy_out(tail & mask(), out.first(count));
     tail_.store(tail + static_cast<std::uint32_t>(count), std::memory_order_release);
     return count;
   }
   bool pop(std::byte& byte) { return pop(std::span(&byte, 1)) == 1; }
 
  private:
+  // In at most two copies, around the storage's end: a line or a frame costs about what a
+  // memcpy of it does, not a loop step per byte.
+  void copy_in(std::size_t at, std::span<const std::byte> bytes) {
+    const std::size_t first =
+        bytes.size() < storage_.size() - at ? bytes.size() : storage_.size() - at;
+    std::memcpy(storage_.data() + at, bytes.data(), first);
+    std::memcpy(storage_.data(), bytes.data() + first, bytes.size() - first);
+  }
+  void copy_out(std::size_t at, std::span<std::byte> out) const {
+    const std::size_t first = out.size() < storage_.size() - at ? out.size() : storage_.size() - at;
+    std::memcpy(out.data(), storage_.data() + at, first);
+    std::memcpy(out.data() + first, storage_.data(), out.size() - first);
+  }
+
   std::uint32_t mask() const { return static_cast<std::uint32_t>(storage_.size() - 1); }
 
   std::span<std::byte> storage_;
@@ -57,4 +68,4 @@ class ByteRing {
   static_assert(std::atomic<std::uint32_t>::is_always_lock_free);
 };
 
-}  // namespace wiper::board::stm32h743
+}  // namespace wiper::board
