@@ -1,5 +1,6 @@
 #include "algo/control/cartesian_impedance.hpp"
 
+#include <Eigen/SVD>
 #include <cmath>
 
 #include "algo/control/arm_models.hpp"
@@ -238,6 +239,47 @@ TEST(CartesianImpedance, AModeSwitchFiltersTheGainsAndNeverStepsTheTorque) {
   CHECK(largest_step <= 1.0 + 1e-12);
   DOUBLES_EQUAL(2000.0, controller.gains().stiffness_n_m.x(), 1.0);
   DOUBLES_EQUAL(10.0, controller.gains().normal_force_n, 0.01);
+}
+
+TEST(CartesianImpedance, ThePostureTorqueIsProjectedIntoTheNullSpaceOfTheDesignsJacobian) {
+  // No Cartesian spring (teach, no rotational stiffness) and the arm at rest: the torque is the
+  // posture torque τ₀ = K_n·(q_start − q) through N = I − Jᵀ(J·Jᵀ + λ²I)⁻¹J, N's weight from
+  // the damping designed at q. Expected: N from J's SVD, V·diag(λ²/(σ² + λ²))·Vᵀ plus the
+  // directions J does not see.
+  wiper::ImpedanceParameters<double> parameters;
+  parameters.teach.rotational_stiffness_nm_rad = 0.0;
+  parameters.teach.rotational_damping_floor_nm_s_rad = 1.0;  // a compliant axis needs one
+  Controller controller = make(parameters);
+  const Vector start = wiping_posture();
+  CHECK_EQUAL(Status::ok,
+              controller.start(start, test_mass(), Vector::Zero(), ImpedanceMode::teach));
+  Vector q = start;
+  q << 0.08, 0.55, -0.1, -1.3, 0.12, 0.95, -0.05;
+  CHECK_EQUAL(Status::ok, controller.design_damping(q, test_mass()));
+  wiper::Result<Controller::Output> out = controller.step(q, Vector::Zero(), Vector::Zero());
+  for (int n = 0; n < 200; ++n) {  // the torque ramps at 1 N·m a cycle
+    out = controller.step(q, Vector::Zero(), Vector::Zero());
+    CHECK_EQUAL(Status::ok, out.status());
+  }
+  Controller::Jacobian jacobian;
+  V3 position;
+  Eigen::Matrix3d rotation;
+  controller.tool_kinematics(q, jacobian, position, rotation);
+  const Eigen::JacobiSVD<Eigen::Matrix<double, 7, 6>> svd(jacobian.transpose(),
+                                                          Eigen::ComputeFullU);
+  const double lambda = parameters.pseudo_inverse_damping;
+  Eigen::Matrix<double, 7, 7> projector = Eigen::Matrix<double, 7, 7>::Identity();
+  for (int k = 0; k < 6; ++k) {
+    const double s = svd.singularValues()(k);
+    projector -= (s * s / (s * s + lambda * lambda)) * svd.matrixU().col(k) *
+                 svd.matrixU().col(k).transpose();
+  }
+  const Vector expected = projector * (parameters.nullspace_stiffness_nm_rad * (start - q));
+  CHECK(expected.norm() > 0.1);  // a torque worth checking, below the 5 N·m cap
+  CHECK(expected.cwiseAbs().maxCoeff() < parameters.nullspace_torque_max_nm);
+  CHECK((out->torque - expected).cwiseAbs().maxCoeff() < 1e-9);
+  // The task barely feels it: J·N·τ₀ = λ²(J·Jᵀ + λ²I)⁻¹·J·τ₀.
+  CHECK((jacobian * out->torque).norm() < 0.05 * (jacobian * (start - q) * 10.0).norm());
 }
 
 TEST(CartesianImpedance, HoldKeepsTheLastMeasuredPoseAndRefusesTargets) {

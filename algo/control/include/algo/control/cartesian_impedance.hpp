@@ -10,6 +10,7 @@
 #include "algo/control/table_frame.hpp"
 #include "algo/control/tool_point.hpp"
 #include "algo/control/torque_limiter.hpp"
+#include "algo/core/double_buffer.hpp"
 #include "algo/core/result.hpp"
 
 namespace wiper {
@@ -41,18 +42,22 @@ struct ImpedanceOutput {
 };
 
 /// D designed on the task inertia Λ(q) for a stiffness (CartesianImpedanceController::
-/// design_damping), and that Λ, which also feeds the set-point's acceleration forward.
+/// design_damping), that Λ, which also feeds the set-point's acceleration forward, and the
+/// null-space projector's weight (J·Jᵀ + λ²I)⁻¹ at the same q: all three change slowly with q,
+/// so the tick takes them from a design a few milliseconds old.
 template <typename Scalar>
 struct TaskDamping {
   Eigen::Matrix<Scalar, 6, 6> damping = Eigen::Matrix<Scalar, 6, 6>::Zero();
   Eigen::Matrix<Scalar, 6, 6> inertia = Eigen::Matrix<Scalar, 6, 6>::Zero();
+  Eigen::Matrix<Scalar, 6, 6> projector_weight = Eigen::Matrix<Scalar, 6, 6>::Zero();
 };
 
 /// Cartesian impedance control of a torque-controlled arm (the paper's [1]; notes §1.2):
 ///   τ = Jᵀ(K·e + D·(ẋ_d − ẋ) + Λ·ẍ_d + F_ff) + N·τ₀ + τ_limits + c(q, q̇) + g(q),
 /// e = [p_d − p; 2·vec(q_d·q⁻¹)] (hemisphere-corrected, so q_d and −q_d give the same τ), K and
 /// D from the mode's gains in the table frame, D by double diagonalisation on Λ(q) plus a floor,
-/// N = I − Jᵀ(J·Jᵀ + λ²I)⁻¹J the damped null-space projector of the posture torque τ₀. Gains
+/// N = I − Jᵀ(J·Jᵀ + λ²I)⁻¹J the damped null-space projector of the posture torque τ₀ (Λ, D
+/// and N's weight from the last damping design, at a lower rate than the law). Gains
 /// are filtered toward the mode's, the error is clipped, joints near a limit are pushed back,
 /// the normal force fades with approach speed, and the torque limiter has the last word.
 /// Allocation-free; the bias c + g and M(q) come from
@@ -192,19 +197,33 @@ class CartesianImpedanceController {
     Matrix6 designed;
     WIPER_TRY((
         DampingDesign<Scalar, 6>::design(stiffness, inertia, parameters_.damping_ratio, designed)));
-    out.damping = designed;
-    out.inertia = inertia;
+    // J·Jᵀ + λ²I is symmetric positive definite: Cholesky, no pivoting.
+    Matrix6 jjt = jacobian * jacobian.transpose();
+    jjt.diagonal().array() +=
+        parameters_.pseudo_inverse_damping * parameters_.pseudo_inverse_damping;
+    const Eigen::LLT<Matrix6> jjt_cholesky(jjt);
+    if (jjt_cholesky.info() != Eigen::Success) {
+      return Status::degenerate_input;
+    }
+    TaskDamping<Scalar> result;
+    result.damping = designed;
+    result.inertia = inertia;
+    result.projector_weight = jjt_cholesky.solve(Matrix6::Identity());
+    // Checked here, in the background, so that the tick takes a design as it is (take_damping).
+    if (!finite(result)) {
+      return Status::degenerate_input;
+    }
+    out = result;
     return Status::ok;
   }
 
   /// The law uses `designed` from the next step on (also before start()). non_finite_input
   /// (nothing changes) for NaN/Inf.
   Status use_damping(const TaskDamping<Scalar>& designed) {
-    if (!designed.damping.allFinite() || !designed.inertia.allFinite()) {
+    if (!finite(designed)) {
       return Status::non_finite_input;
     }
-    damping_ = designed.damping;
-    inertia_ = designed.inertia;
+    design_ = designed;
     has_damping_ = true;
     return Status::ok;
   }
@@ -212,6 +231,17 @@ class CartesianImpedanceController {
   /// The stiffness a damping designed now is for: the gains in effect, HOLD's before start().
   Matrix6 design_stiffness() const {
     return stiffness_matrix(started_ ? gains_ : parameters_.gains(ImpedanceMode::hold));
+  }
+
+  /// The tick's way in: the newest design published to `designs` after the one `seen` names,
+  /// straight into the law (one copy, no check: design_damping checked it), used from the next
+  /// step. False when nothing newer came.
+  bool take_damping(const DoubleBuffer<TaskDamping<Scalar>>& designs, std::uint32_t& seen) {
+    if (!designs.take(design_, seen)) {
+      return false;
+    }
+    has_damping_ = true;
+    return true;
   }
 
   bool has_damping() const { return has_damping_; }
@@ -266,8 +296,8 @@ class CartesianImpedanceController {
 
     // K·e + D_floor·ė without forming either 6×6: both are diag(k) in the table frame A = [u v
     // n] for the translation and isotropic for the rotation.
-    Vector6 wrench =
-        damping_ * velocity_error + inertia_.template leftCols<3>() * target_.acceleration;
+    Vector6 wrench = design_.damping * velocity_error +
+                     design_.inertia.template leftCols<3>() * target_.acceleration;
     const Vector3 in_table =
         gains_.stiffness_n_m.cwiseProduct(axes_.transpose() * error.template head<3>()) +
         gains_.damping_floor_n_s_m.cwiseProduct(axes_.transpose() *
@@ -278,14 +308,12 @@ class CartesianImpedanceController {
         gains_.rotational_damping_floor_nm_s_rad * velocity_error.template tail<3>();
     wrench.template head<3>() += pressing_force(position, twist.template head<3>(), out);
 
-    // τ₀ = K_n(q_n − q) − D_n·q̇, projected: N·τ₀ = τ₀ − Jᵀ(J·Jᵀ + λ²I)⁻¹·J·τ₀.
+    // τ₀ = K_n(q_n − q) − D_n·q̇, projected: N·τ₀ = τ₀ − Jᵀ(J·Jᵀ + λ²I)⁻¹·J·τ₀, the weight
+    // (J·Jᵀ + λ²I)⁻¹ from the damping's design (a few ms old: J moves little meanwhile, and
+    // forming and factoring J·Jᵀ here was a quarter of the law).
     const Vector posture = parameters_.nullspace_stiffness_nm_rad * (posture_ - q) -
                            parameters_.nullspace_damping_nm_s_rad * qd;
-    Matrix6 jjt = jacobian * jacobian.transpose();
-    jjt.diagonal().array() +=
-        parameters_.pseudo_inverse_damping * parameters_.pseudo_inverse_damping;
-    // J·Jᵀ + λ²I is symmetric positive definite: Cholesky, no pivoting.
-    const Vector6 task_part = Eigen::LLT<Matrix6>(jjt).solve(jacobian * posture);
+    const Vector6 task_part = design_.projector_weight * (jacobian * posture);
     Vector nullspace = posture - jacobian.transpose() * task_part;
     const Scalar nullspace_peak = nullspace.cwiseAbs().maxCoeff();
     if (nullspace_peak > parameters_.nullspace_torque_max_nm) {
@@ -324,7 +352,7 @@ class CartesianImpedanceController {
   ImpedanceMode mode() const { return mode_; }
   const ImpedanceGains<Scalar>& gains() const { return gains_; }
   const CartesianTarget<Scalar>& target() const { return target_; }
-  const Matrix6& damping() const { return damping_; }
+  const Matrix6& damping() const { return design_.damping; }
   const TableFrame<Scalar>& table() const { return table_; }
   const ImpedanceParameters<Scalar>& parameters() const { return parameters_; }
   const Vector& torque() const { return limiter_.output(); }
@@ -339,6 +367,11 @@ class CartesianImpedanceController {
     axes_.col(0) = table.u();
     axes_.col(1) = table.v();
     axes_.col(2) = table.normal();
+  }
+
+  static bool finite(const TaskDamping<Scalar>& design) {
+    return design.damping.allFinite() && design.inertia.allFinite() &&
+           design.projector_weight.allFinite();
   }
 
   static Vector3 clip(const Vector3& v, Scalar limit, bool& clipped) {
@@ -412,8 +445,7 @@ class CartesianImpedanceController {
   Matrix3 axes_ = Matrix3::Identity();
   ImpedanceMode mode_ = ImpedanceMode::hold;
   ImpedanceGains<Scalar> gains_{};
-  Matrix6 damping_ = Matrix6::Zero();
-  Matrix6 inertia_ = Matrix6::Zero();  // Λ of the last damping design
+  TaskDamping<Scalar> design_;  // D, Λ and N's weight of the last damping design
   CartesianTarget<Scalar> target_{};
   Vector posture_ = Vector::Zero();
   Vector3 last_position_ = Vector3::Zero();

@@ -102,10 +102,7 @@ class ControlLoop {
   template <JointLink Link>
   const Tick& tick(Link& link, LoopRequest request, bool hold, const Plan* plan = nullptr) {
     Stopwatch watch(clock_);
-    typename Controller::Damping designed;
-    if (designs_.take(designed, design_seen_)) {
-      (void)controller_.use_damping(designed);  // designed from finite states only
-    }
+    (void)controller_.take_damping(designs_, design_seen_);
     watch.lap(LoopProfile::handover);
     tick_.law_ran = false;
     tick_.law_failed = false;

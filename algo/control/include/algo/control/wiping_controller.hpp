@@ -230,6 +230,12 @@ class WipingController {
     return impedance_->use_damping(damping);
   }
 
+  /// The newest design in `designs` after `seen` (CartesianImpedanceController::take_damping):
+  /// the tick's way in. False before configure() or when nothing newer came.
+  bool take_damping(const DoubleBuffer<Damping>& designs, std::uint32_t& seen) {
+    return impedance_ && impedance_->take_damping(designs, seen);
+  }
+
   /// Designs at the last tick's q and uses it at once: for single-threaded callers (tests).
   Status redesign_damping() {
     Damping designed;
