@@ -164,33 +164,40 @@ if(WIPER_RUN_IN_QEMU)
     RUN_SERIAL TRUE)
 endif()
 
-# Firmware in the loop (issue 7, paced by the tick interrupt since issue 16): the application
-# image in QEMU against the host's simulated LWR4 with a scripted person, over the command
-# protocol (tests/sil/sil_test.py). On the m4 only: one board is enough for the whole pipeline,
-# and the others run the same code. The worst tick's gate is the figure measured (21,410 and
-# 21,710 instructions, 2026-12-21) with 5 % headroom: a regression fails; the goal is 20,000
-# (docs/firmware.md, "Tick budget").
+# Firmware in the loop (issue 7; paced by the tick interrupt and deterministic since issue 16):
+# the application image in QEMU against the host's simulated LWR4 with a scripted person, over
+# the command protocol on the simulation link (tests/sil/sil_test.py), each recording run twice
+# and its figures compared. On the m4 both recordings; on the m7 the shipped one, once (the
+# same code on a faster core: its own worst tick). The worst tick's gates are the figures
+# measured (docs/firmware.md, "Tick budget") with 5 % headroom, within the 20,000-instruction
+# goal: a regression fails.
+set(sil_script ${CMAKE_CURRENT_SOURCE_DIR}/sil/sil_test.py)
+set(sil_arm ${PROJECT_SOURCE_DIR}/build/host/bin/arm_sim)
+set(sil_shipped_recording ${CMAKE_CURRENT_SOURCE_DIR}/tools/data/elliptic_stroke.csv)
 if(WIPER_RUN_IN_QEMU AND WIPER_BOARD STREQUAL "mps2-an386")
-  set(sil_tick_gate 22800)
+  set(sil_tick_gate 19150)
   add_test(NAME sil.teach_learn_plan_wipe
-    COMMAND ${WIPER_HOST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sil/sil_test.py
-            ${PROJECT_SOURCE_DIR}/build/host/bin/arm_sim $<TARGET_FILE:wiper-firmware> m4
-            ${CMAKE_CURRENT_SOURCE_DIR}/tools/data/elliptic_stroke.csv
-            --tick-budget ${sil_tick_gate} --runs 2)
+    COMMAND ${WIPER_HOST_PYTHON} ${sil_script} ${sil_arm} $<TARGET_FILE:wiper-firmware> m4
+            ${sil_shipped_recording} --tick-budget ${sil_tick_gate} --runs 2)
   set_tests_properties(sil.teach_learn_plan_wipe PROPERTIES LABELS "sil;perf" TIMEOUT 600)
   # A second recording (a robot's circles on a car rim, ~2.6 s a period) on a table with a
   # keep-out, where CI lays the shared recordings beside the clone.
   set(sil_second_recording ${PROJECT_SOURCE_DIR}/../shared/data/robot_wipe_circles.csv)
   if(EXISTS ${sil_second_recording})
     add_test(NAME sil.second_recording_around_a_keep_out
-      COMMAND ${WIPER_HOST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sil/sil_test.py
-              ${PROJECT_SOURCE_DIR}/build/host/bin/arm_sim $<TARGET_FILE:wiper-firmware> m4
+      COMMAND ${WIPER_HOST_PYTHON} ${sil_script} ${sil_arm} $<TARGET_FILE:wiper-firmware> m4
               ${sil_second_recording}
               --region ${CMAKE_CURRENT_SOURCE_DIR}/sil/data/table_with_keep_out.json
               --tick-budget ${sil_tick_gate} --runs 2)
     set_tests_properties(sil.second_recording_around_a_keep_out PROPERTIES LABELS "sil;perf"
       TIMEOUT 600)
   endif()
+elseif(WIPER_RUN_IN_QEMU AND WIPER_BOARD STREQUAL "mps2-an500")
+  add_test(NAME sil.teach_learn_plan_wipe_on_the_m7
+    COMMAND ${WIPER_HOST_PYTHON} ${sil_script} ${sil_arm} $<TARGET_FILE:wiper-firmware> m7
+            ${sil_shipped_recording} --tick-budget 18400)
+  set_tests_properties(sil.teach_learn_plan_wipe_on_the_m7 PROPERTIES LABELS "sil;perf"
+    TIMEOUT 600)
 endif()
 
 add_subdirectory(platform)

@@ -66,7 +66,7 @@ class SimulationLink {
 
   Bus bus_{*this};
   Commands commands_{*this};
-  static constexpr std::size_t kReadBytes = 1024;
+  static constexpr std::size_t kReadBytes = 512;  // an answer is 170 bytes, the typed 15
 
   hal::SimRecordReader<kReadBytes> records_;
   std::array<std::byte, kReadBytes> answer_{};  // the last bus record's payload

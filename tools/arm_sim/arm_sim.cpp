@@ -223,7 +223,7 @@ int main(int argc, char** argv) {
           break;  // the board closed the link (QEMU ended) or went silent
         }
       }
-      if (!on_board_time) {
+      if (!on_board_time && person) {  // on the wall clock stdin is the person's script
         std::string request;
         while (script.next(request)) {
           (void)take(request);

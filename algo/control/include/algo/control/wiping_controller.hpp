@@ -205,7 +205,7 @@ class WipingController {
     return request;
   }
 
-  /// D for a request on M(q) and Λ(q) (≈ 40 000 instructions on the M4, more than two ticks'
+  /// D for a request on M(q) and Λ(q), and N's weight (≈ 44 500 instructions on the M4, four ticks'
   /// law). Reads only the configuration, never what the tick changes, so the background runs
   /// it while ticks preempt it. invalid_state before configure(); the design's errors pass
   /// through (`out` untouched).
