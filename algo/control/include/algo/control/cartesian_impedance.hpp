@@ -48,7 +48,9 @@ struct ImpedanceOutput {
 template <typename Scalar>
 struct TaskDamping {
   Eigen::Matrix<Scalar, 6, 6> damping = Eigen::Matrix<Scalar, 6, 6>::Zero();
-  Eigen::Matrix<Scalar, 6, 6> inertia = Eigen::Matrix<Scalar, 6, 6>::Zero();
+  /// Λ's translational columns: the set-point's acceleration (translational only) goes through
+  /// them, and the rest of Λ is not needed in the tick.
+  Eigen::Matrix<Scalar, 6, 3> inertia = Eigen::Matrix<Scalar, 6, 3>::Zero();
   Eigen::Matrix<Scalar, 6, 6> projector_weight = Eigen::Matrix<Scalar, 6, 6>::Zero();
 };
 
@@ -168,6 +170,12 @@ class CartesianImpedanceController {
     return use_damping(designed);
   }
 
+  /// The same for `gains` (K in the table frame, as the modes give it).
+  Status design_damping(const Vector& q, const MassMatrix& mass,
+                        const ImpedanceGains<Scalar>& gains, TaskDamping<Scalar>& out) const {
+    return design_damping(q, mass, stiffness_matrix(gains), out);
+  }
+
   /// Designs D for `stiffness` on Λ(q) = (J·M⁻¹·Jᵀ + λ²I)⁻¹ (regularised near singularities) by
   /// double diagonalisation. Reads only the configuration (chain, parameters), never the state
   /// the tick changes, so the background may run it while the tick runs. non_finite_input /
@@ -207,7 +215,7 @@ class CartesianImpedanceController {
     }
     TaskDamping<Scalar> result;
     result.damping = designed;
-    result.inertia = inertia;
+    result.inertia = inertia.template leftCols<3>();
     result.projector_weight = jjt_cholesky.solve(Matrix6::Identity());
     // Checked here, in the background, so that the tick takes a design as it is (take_damping).
     if (!finite(result)) {
@@ -228,9 +236,9 @@ class CartesianImpedanceController {
     return Status::ok;
   }
 
-  /// The stiffness a damping designed now is for: the gains in effect, HOLD's before start().
-  Matrix6 design_stiffness() const {
-    return stiffness_matrix(started_ ? gains_ : parameters_.gains(ImpedanceMode::hold));
+  /// The gains a damping designed now is for: those in effect, HOLD's before start().
+  ImpedanceGains<Scalar> design_gains() const {
+    return started_ ? gains_ : parameters_.gains(ImpedanceMode::hold);
   }
 
   /// The tick's way in: the newest design published to `designs` after the one `seen` names,
@@ -296,8 +304,7 @@ class CartesianImpedanceController {
 
     // K·e + D_floor·ė without forming either 6×6: both are diag(k) in the table frame A = [u v
     // n] for the translation and isotropic for the rotation.
-    Vector6 wrench = design_.damping * velocity_error +
-                     design_.inertia.template leftCols<3>() * target_.acceleration;
+    Vector6 wrench = design_.damping * velocity_error + design_.inertia * target_.acceleration;
     const Vector3 in_table =
         gains_.stiffness_n_m.cwiseProduct(axes_.transpose() * error.template head<3>()) +
         gains_.damping_floor_n_s_m.cwiseProduct(axes_.transpose() *

@@ -46,10 +46,10 @@ class WipingController {
   using Tick = WipingTick<Scalar>;
   using Damping = TaskDamping<Scalar>;
 
-  /// What a damping design is for: the measured q and the stiffness in effect.
+  /// What a damping design is for: the measured q and the gains in effect.
   struct DampingRequest {
     Vector q = Vector::Zero();
-    typename Impedance::Matrix6 stiffness = Impedance::Matrix6::Zero();
+    ImpedanceGains<Scalar> gains{};  ///< K in the table frame (4 numbers, not a 6 × 6)
   };
 
   /// Errors of the impedance parameters pass through; non_finite_input for a NaN/Inf gravity.
@@ -195,12 +195,12 @@ class WipingController {
     return out;
   }
 
-  /// What a damping designed now at `q` is for (the stiffness in effect; HOLD's before start()).
+  /// What a damping designed now at `q` is for (the gains in effect; HOLD's before start()).
   DampingRequest damping_request(const Vector& q) const {
     DampingRequest request;
     request.q = q;
     if (impedance_) {
-      request.stiffness = impedance_->design_stiffness();
+      request.gains = impedance_->design_gains();
     }
     return request;
   }
@@ -218,7 +218,7 @@ class WipingController {
     }
     typename Dynamics::MassMatrix mass;
     dynamics_->mass_matrix(request.q, mass);
-    return impedance_->design_damping(request.q, mass, request.stiffness, out);
+    return impedance_->design_damping(request.q, mass, request.gains, out);
   }
 
   /// The law uses `damping` from the next tick (and start() needs one). invalid_state before
