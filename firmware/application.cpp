@@ -171,6 +171,11 @@ void Application::run_planning() {
     const Point2<float>& at = workspace_.planner.unreachable_at();
     out << "event error plan unreachable at=" << hal::Decimal{at.x(), 4} << ","
         << hal::Decimal{at.y(), 4} << "\n";
+  } else if (report.status() == Status::over_capacity &&
+             workspace_.planner.copies_needed() > TablePlanner::kCopyCapacity) {
+    // The stroke is too small for the table: say how many copies it would take.
+    out << "event error plan over_capacity needs=" << workspace_.planner.copies_needed()
+        << " capacity=" << TablePlanner::kCopyCapacity << "\n";
   } else {
     out << "event error plan " << wiper::to_string(report.status()) << "\n";
   }

@@ -51,6 +51,10 @@ class TablePlanner {
 
   /// After `plan` failed with unreachable on the arm's reach: the table point.
   const Point2<float>& unreachable_at() const { return unreachable_at_; }
+  /// The fewest copies the last table needed (WipingPlanner::copies_needed): the number to tell
+  /// when plan() refused it with over_capacity.
+  std::size_t copies_needed() const { return planner_.copies_needed(); }
+  static constexpr std::size_t kCopyCapacity = Capacity::copies;
 
   /// The cells along the longer side that keep a w × h box within kMaxCells and a stroke of
   /// diameter `stroke_m` within the sprites' rows (the paper's 100 at most).

@@ -121,6 +121,34 @@ class PlanContract(unittest.TestCase):
         self.assertEqual(len(plan["placements"]), 256)
         self.expect_failure(PLAIN.read_text(), "--copies", "257", exit_code=2)
 
+    def test_scale_range(self):
+        summary, plan, _ = self.plan(PLAIN, "--scale-range", "1.1,1.1", "--iterations", "20000",
+                                     name="scaled.json")
+        self.assertEqual(len(plan["scale_range"]), 2)
+        for bound in plan["scale_range"]:
+            self.assertAlmostEqual(bound, 1.1, places=5)
+        for placement in plan["placements"]:
+            self.assertAlmostEqual(placement["scale"], 1.1, places=5)
+        square = json.dumps({"outline": [[0, 0], [1, 0], [1, 1], [0, 1]]})
+        for bad in ("1.3,0.9", "0,1", "1", "a,b", "1,11"):
+            self.expect_failure(square, "--scale-range", bad, exit_code=2)
+
+    def test_a_table_too_large_for_the_footprint_says_how_many_copies_it_needs(self):
+        # 4 m x 4 m on 1.1 cm cells: no copy wipes more than the stroke's hull at scale 1.3, so
+        # at least the table's area over that many copies are needed, more than the 256 it holds.
+        with open(self.primitive) as file:
+            hull = json.load(file)["hull"]
+        hull_area = abs(sum(a[0] * b[1] - b[0] * a[1]
+                            for a, b in zip(hull, hull[1:] + hull[:1]))) / 2
+        by_area = 16.0 * 0.995 / (1.3 * 1.3 * hull_area)
+        self.assertGreater(by_area, 256)
+        line = self.expect_failure(
+            json.dumps({"outline": [[0, 0], [4, 0], [4, 4], [0, 4]]}), "--raster", "350")
+        needed = int(line.split("at least ")[1].split()[0])
+        self.assertGreaterEqual(needed, by_area)
+        self.assertLessEqual(needed, 2 * by_area)
+        self.assertIn("more than the planner holds (256)", line)
+
     def test_a_mask_region(self):
         rows = ["0000000000"] + ["0111111110"] * 6 + ["0000000000"]
         rows[3] = "0111221110"

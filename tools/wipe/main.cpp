@@ -32,7 +32,8 @@ constexpr Subcommand kSubcommands[] = {
     {"plan",
      "wipe plan --region REGION.json --primitive primitive.json [--raster N] [--seed S]\n"
      "          [--budget-ms T] [--start X,Y] [--out plan.json] [--tool-radius R]\n"
-     "          [--coverage C] [--iterations I] [--copies N] [--optimizer sa|ga]\n",
+     "          [--coverage C] [--iterations I] [--copies N] [--optimizer sa|ga]\n"
+     "          [--scale-range LO,HI]\n",
      "copies of the stroke covering a table, ordered into a path"},
     {"sim",
      "wipe sim --primitive primitive.json --plan plan.json [--push T0,T1,DX,DY]\n"

@@ -121,16 +121,21 @@ void load_region(const nlohmann::json& json, const std::string& path, int raster
   check(RegionType::from_polygons(outline, spans, options, region), "'" + path + "'");
 }
 
-Point parse_point(const std::string& text, const std::string& option) {
+// Two finite numbers "A,B" (`form` names them in the error).
+Point parse_pair(const std::string& text, const std::string& option, const std::string& form) {
   std::istringstream in(text);
   double x = 0.0;
   double y = 0.0;
   char comma = 0;
   if (!(in >> x >> comma >> y) || comma != ',' || !in.eof() || !std::isfinite(x) ||
       !std::isfinite(y)) {
-    throw UsageError("--" + option + " must be X,Y in metres, got '" + text + "'");
+    throw UsageError("--" + option + " must be " + form + ", got '" + text + "'");
   }
   return Point(static_cast<float>(x), static_cast<float>(y));
+}
+
+Point parse_point(const std::string& text, const std::string& option) {
+  return parse_pair(text, option, "X,Y in metres");
 }
 
 struct ProgressState {
@@ -169,9 +174,9 @@ nlohmann::json points_json(std::span<const Point> points) {
 }  // namespace
 
 int run_plan(const std::vector<std::string>& arguments) {
-  const CommandLine options(arguments,
-                            {"region", "primitive", "raster", "seed", "budget-ms", "start", "out",
-                             "tool-radius", "coverage", "iterations", "copies", "optimizer"});
+  const CommandLine options(
+      arguments, {"region", "primitive", "raster", "seed", "budget-ms", "start", "out",
+                  "tool-radius", "coverage", "iterations", "copies", "optimizer", "scale-range"});
   const std::string region_path = options.required_text("region");
   const std::string primitive_path = options.required_text("primitive");
   const auto raster = static_cast<int>(options.integer("raster", 100, 4, 4096));
@@ -205,6 +210,14 @@ int run_plan(const std::vector<std::string>& arguments) {
   if (const auto start = options.text("start")) {
     planner_options.has_start = true;
     planner_options.start = parse_point(*start, "start");
+  }
+  if (const auto range = options.text("scale-range")) {
+    const Point low_high = parse_pair(*range, "scale-range", "LO,HI");
+    if (!(low_high.x() > 0.0f) || !(low_high.x() <= low_high.y()) || !(low_high.y() <= 10.0f)) {
+      throw UsageError("--scale-range must be LO,HI with 0 < LO <= HI <= 10, got '" + *range + "'");
+    }
+    planner_options.sprites.min_scale = low_high.x();
+    planner_options.sprites.max_scale = low_high.y();
   }
 
   const nlohmann::json region_json = read_json(region_path);
@@ -243,6 +256,13 @@ int run_plan(const std::vector<std::string>& arguments) {
   const Status planned = planner->plan(*region, footprint.span(), anchor, planner_options, *plan);
   if (progress.terminal) {
     std::fprintf(stderr, "\r%60s\r", "");
+  }
+  if (planned == Status::over_capacity && planner->copies_needed() > Capacity::copies) {
+    throw InputError("cannot plan '" + region_path + "': the table needs at least " +
+                     std::to_string(planner->copies_needed()) +
+                     " copies of this footprint, more than the planner holds (" +
+                     std::to_string(Capacity::copies) +
+                     "): teach a larger stroke, raise --scale-range or plan a smaller region");
   }
   check(planned, "cannot plan '" + region_path + "'");
   const double time_ms =
@@ -298,6 +318,7 @@ int run_plan(const std::vector<std::string>& arguments) {
   document["anchor"] = {anchor.x(), anchor.y()};
   document["footprint"] = points_json(footprint.span());
   document["tool_radius_m"] = tool_radius;  // the footprint is the stroke's hull grown by it
+  document["scale_range"] = {planner_options.sprites.min_scale, planner_options.sprites.max_scale};
   document["raster"] = {{"cells_along_longer_side", raster},
                         {"cell_m", grid.cell_m},
                         {"columns", grid.columns},

@@ -146,3 +146,26 @@ TEST(WipingPlanner, BadInputIsRefused) {
   CHECK_EQUAL(wiper::Status::unreachable,
               g_planner.plan(g_region, g_stroke, Point(0.1f, 0.0f), options, g_plan));
 }
+
+TEST(WipingPlanner, ATableTooLargeForTheFootprintIsRefusedWithTheCopiesItNeeds) {
+  // A plan that reached its target has at least the bound's copies.
+  make_table();
+  CHECK_EQUAL(wiper::Status::ok,
+              g_planner.plan(g_region, g_stroke, Point(0.1f, 0.0f), options_with_seed(3), g_plan));
+  CHECK(g_planner.copies_needed() > 0);
+  CHECK(g_plan.copies.size() >= g_planner.copies_needed());
+  const std::uint32_t before = digest(g_plan);
+  // 2.0 m × 1.5 m: no copy wipes more than the largest ellipse, π·0.13·0.078 m² at scale 1.3,
+  // so at least 3 m² × 0.995 / that ≈ 94 copies are needed, more than the 48 this planner holds.
+  const auto large = wiper::test::rectangle<float>(0.0, 0.0, 2.0, 1.5);
+  wiper::RegionOptions<float> region_options;
+  region_options.cells_along_longer_side = 40;
+  CHECK_EQUAL(wiper::Status::ok,
+              Planner::RegionType::from_polygons(large, {}, region_options, g_region));
+  CHECK_EQUAL(wiper::Status::over_capacity,
+              g_planner.plan(g_region, g_stroke, Point(0.1f, 0.0f), options_with_seed(3), g_plan));
+  const double by_area = 3.0 * 0.995 / (3.14159265 * 0.13 * 0.078);
+  CHECK(static_cast<double>(g_planner.copies_needed()) >= by_area);
+  CHECK(static_cast<double>(g_planner.copies_needed()) <= 3.0 * by_area);
+  UNSIGNED_LONGS_EQUAL(before, digest(g_plan));  // the refused plan left the last one as it was
+}

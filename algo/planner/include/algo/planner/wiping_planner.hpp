@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -105,7 +106,8 @@ class WipingPlanner {
   /// coordinates, counter-clockwise), placed by `anchor` (the stroke's point at phase 0: the
   /// tool passes it at every phase wrap, so transitions run between anchors).
   /// Errors (the plan is then untouched): those of the sprites, the search options, the
-  /// ordering and the routes (unreachable: keep-outs cut the copies apart), over_capacity.
+  /// ordering and the routes (unreachable: keep-outs cut the copies apart), over_capacity (also
+  /// when the table needs more copies of this footprint than the capacity: copies_needed()).
   Status plan(const RegionType& region, std::span<const Point> hull, const Point& anchor,
               const PlannerOptions<Scalar>& options, Plan& out) {
     if (!is_finite(anchor.x()) || !is_finite(anchor.y()) || !is_finite(options.gamma_m) ||
@@ -131,6 +133,13 @@ class WipingPlanner {
     WIPER_TRY(layout_.reset(region, sprites_, options.weights));
     LayoutSearchOptions search = options.search;
     search.coverage_target = raster_target(region, options.search.coverage_target);
+    // No layout reaches the target with fewer copies than its share of the required cells over
+    // the largest footprint's: more than the capacity is a plan that cannot be made here.
+    copies_needed_ =
+        least_copies(layout_.counts(), sprites_.largest_inner_cells(), search.coverage_target);
+    if (copies_needed_ > Capacity::copies) {
+      return Status::over_capacity;
+    }
     LayoutSearchReport report;
     if (options.optimizer == LayoutOptimizer::genetic) {
       WIPER_TRY(genetic_.run(layout_, search, report));
@@ -219,6 +228,19 @@ class WipingPlanner {
 
   const Layout& layout() const { return layout_; }
   const Sprites& sprites() const { return sprites_; }
+  /// The fewest copies the last plan() could have reached its target with (the required cells
+  /// at the target over the largest footprint's whole cells, rounded up): when plan() refuses
+  /// with over_capacity because this is more than Capacity::copies, the number a bench needs
+  /// to hear.
+  std::size_t copies_needed() const { return copies_needed_; }
+
+  static std::size_t least_copies(const CoverageCounts& sums, std::int64_t largest_inner_cells,
+                                  double raster_target) {
+    const double required = static_cast<double>(sums.inside - sums.next_to_keep_out);
+    const double largest = static_cast<double>(largest_inner_cells > 0 ? largest_inner_cells : 1);
+    const double least = std::ceil(required * raster_target / largest - 1e-9);
+    return least > 0.0 ? static_cast<std::size_t>(least) : 0;
+  }
 
   /// The raster coverage that guarantees `target` of the real surface: uncovered real area is
   /// at most the uncovered cells' area, and the inside cells' area A_cells is at least the
@@ -258,6 +280,7 @@ class WipingPlanner {
   TransitionCosts<Scalar, Capacity::copies> costs_;
   AStarOrdering<Scalar, Capacity::copies, Capacity::open_set> astar_;
   Ordering<Capacity::copies> ordering_;
+  std::size_t copies_needed_ = 0;
 };
 
 }  // namespace wiper
