@@ -1,16 +1,16 @@
 #include "hal/bus/crc32c.hpp"
 
 #include <array>
-#include <bit>
-#include <cstring>
+
+#include "hal/little_endian.hpp"
 
 namespace wiper::hal {
 namespace {
 
 // Slicing by 4: table[k][b] is the CRC of byte b followed by k zero bytes, so four bytes are
 // folded in one step (4 KiB of tables in flash). The four bytes come in one little-endian
-// word load (unaligned loads are fine on the Cortex-M3/M4/M7): about 4 instructions a byte on
-// a Cortex-M4, against 7 with the bytes loaded one by one.
+// word load (LittleEndianReader) (unaligned loads are fine on the Cortex-M3/M4/M7): about 4
+// instructions a byte on a Cortex-M4, against 7 with the bytes loaded one by one.
 constexpr std::array<std::array<std::uint32_t, 256>, 4> make_tables() {
   std::array<std::array<std::uint32_t, 256>, 4> table{};
   for (std::uint32_t i = 0; i < 256; ++i) {
@@ -34,24 +34,14 @@ std::uint32_t byte_at(std::span<const std::byte> bytes, std::size_t i) {
   return static_cast<std::uint32_t>(bytes[i]);
 }
 
-std::uint32_t little_endian_word_at(std::span<const std::byte> bytes, std::size_t i) {
-  if constexpr (std::endian::native == std::endian::little) {
-    std::uint32_t word;
-    std::memcpy(&word, bytes.data() + i, sizeof word);
-    return word;
-  } else {
-    return byte_at(bytes, i) | byte_at(bytes, i + 1) << 8 | byte_at(bytes, i + 2) << 16 |
-           byte_at(bytes, i + 3) << 24;
-  }
-}
-
 }  // namespace
 
 std::uint32_t crc32c(std::span<const std::byte> bytes, std::uint32_t previous) {
   std::uint32_t crc = previous ^ 0xFFFFFFFFu;
   std::size_t i = 0;
+  LittleEndianReader words(bytes);
   for (; i + 4 <= bytes.size(); i += 4) {
-    crc ^= little_endian_word_at(bytes, i);
+    crc ^= words.u32();
     crc = kTables[3][crc & 0xFFu] ^ kTables[2][(crc >> 8) & 0xFFu] ^
           kTables[1][(crc >> 16) & 0xFFu] ^ kTables[0][crc >> 24];
   }

@@ -63,7 +63,7 @@ class StdinLines {
  public:
   bool next(std::string& line, bool wait = false) {
     pollfd in{STDIN_FILENO, POLLIN, 0};
-    while (!closed_ && (wait ? pending_.find('\n') == std::string::npos : true) &&
+    while (!closed_ && (!wait || pending_.find('\n') == std::string::npos) &&
            ::poll(&in, 1, wait ? -1 : 0) > 0 && (in.revents & (POLLIN | POLLHUP)) != 0) {
       char buffer[256];
       const ssize_t n = ::read(STDIN_FILENO, buffer, sizeof buffer);

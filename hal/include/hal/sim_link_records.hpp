@@ -6,6 +6,8 @@
 #include <cstring>
 #include <span>
 
+#include "hal/little_endian.hpp"
+
 namespace wiper::hal {
 
 /// What a record of the emulator's simulation link carries (docs/firmware.md, "The simulation
@@ -21,9 +23,9 @@ inline constexpr std::size_t kSimRecordHeaderBytes = 3;
 /// Writes the header of a record of `length` payload bytes (at most 65 535) at `out`.
 inline void put_sim_record_header(SimChannel channel, std::size_t length,
                                   std::span<std::byte, kSimRecordHeaderBytes> out) {
-  out[0] = static_cast<std::byte>(channel);
-  out[1] = static_cast<std::byte>(length & 0xFFu);
-  out[2] = static_cast<std::byte>((length >> 8) & 0xFFu);
+  LittleEndianWriter header(out);
+  header.u8(static_cast<std::uint8_t>(channel));
+  header.u16(static_cast<std::uint16_t>(length));
 }
 
 /// One record as SimRecordReader gives it: the payload stays valid until the next space().
