@@ -31,6 +31,7 @@ Status Application::init(const Ports& ports) {
   parameters.execute.normal_force_n = force_n_;
   WIPER_TRY(loop_.configure(dynamics.value(), table, parameters));
   loop_.profile_with(ports.clock_ns);
+  clock_ns_ = ports.clock_ns;
   ReachLimits<float> reach_limits;
   reach_limits.joint_margin_rad = parameters.joint_limit_zone_rad;
   const Result<TablePlanner::Reach> reach =
@@ -164,7 +165,9 @@ void Application::run_planning() {
         << " path_m=" << hal::Decimal{m.path_length_m, 4} << " via=" << plan_.via.size()
         << " raster=" << report->columns << "x" << report->rows
         << " cell_m=" << hal::Decimal{report->cell_m, 4}
-        << " unreachable=" << hal::Decimal{report->unreachable, 4} << "\n";
+        << " unreachable=" << hal::Decimal{report->unreachable, 4}
+        << " iterations=" << static_cast<std::uint32_t>(m.iterations)
+        << " search_stopped=" << (m.search_stopped ? 1 : 0) << "\n";
     save_records();
   } else if (report.status() == Status::unreachable) {
     // Beyond the arm, or too near a joint limit or a singularity (ReachLimits).

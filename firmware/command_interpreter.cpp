@@ -173,7 +173,7 @@ void Application::command_plan(const ConsoleCommand& command) {
     return;
   }
   std::uint32_t seed = 1;
-  std::uint32_t iterations = 300000;
+  std::uint32_t iterations = 0;  // none given: the search ends itself (or on the time budget)
   if ((command.count > 0 && parse_unsigned(command.arguments[0], seed) != Status::ok) ||
       (command.count > 1 &&
        (parse_unsigned(command.arguments[1], iterations) != Status::ok || iterations == 0))) {
@@ -181,7 +181,8 @@ void Application::command_plan(const ConsoleCommand& command) {
     return;
   }
   table_.seed = seed;
-  table_.iterations = iterations;
+  table_.iterations = iterations > 0 ? iterations : kUnboundedIterations;
+  table_.clock_ns = clock_ns_;
   (void)transition(now, AppState::plan);
   hal::ConsoleStream(*reply_port_) << "ok plan\n";
 }

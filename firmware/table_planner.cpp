@@ -115,6 +115,15 @@ Result<TablePlanReport> TablePlanner::plan(const TableRequest& table, const Prim
   options.sprites.max_scale = kMaxScale;
   options.search.seed = table.seed;
   options.search.iterations = table.iterations;
+  if (table.clock_ns != nullptr) {  // the time budget, on the board's clock
+    deadline_ = {table.clock_ns,
+                 table.clock_ns() + static_cast<std::uint64_t>(table.budget_ms) * 1000000u};
+    options.search.progress = [](void* context, const SearchProgress& /*progress*/) {
+      const auto* deadline = static_cast<const PlanDeadline*>(context);
+      return deadline->clock_ns() < deadline->deadline_ns;
+    };
+    options.search.progress_context = &deadline_;
+  }
   options.search.coverage_target = static_cast<double>(table.coverage);
   options.has_start = true;
   options.start = start;

@@ -15,8 +15,12 @@ struct TableRequest {
   StaticVector<Point2<float>, kMaxOutlineVertices> outline;
   StaticVector<Polygon, kMaxKeepOuts> keep_outs;
   std::uint32_t seed = 1;
-  std::uint32_t iterations = 300000;
+  std::uint64_t iterations = kUnboundedIterations;  ///< an upper bound (the search ends itself)
   float coverage = 0.995f;
+  /// The board's clock (board::now_ns; none: no time budget) and the most the search may take
+  /// by it: then the best plan so far stands (metrics.search_stopped).
+  std::uint64_t (*clock_ns)() = nullptr;
+  std::uint32_t budget_ms = 60000;
 };
 
 struct TablePlanReport {
@@ -65,10 +69,16 @@ class TablePlanner {
  private:
   Status forbid_unreachable_cells(const Reach& reach);
 
+  struct PlanDeadline {
+    std::uint64_t (*clock_ns)() = nullptr;
+    std::uint64_t deadline_ns = 0;
+  };
+
   Planner::RegionType region_;
   Planner planner_;
   Planner::Plan result_;
   Point2<float> unreachable_at_ = Point2<float>::Zero();
+  PlanDeadline deadline_{};
 };
 
 }  // namespace wiper::firmware

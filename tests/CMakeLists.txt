@@ -87,7 +87,7 @@ wiper_add_unit_tests(algo_tests
 wiper_add_unit_tests(planner_tests
   SOURCES algo/geometry/convex_hull_test.cpp algo/geometry/polygon_test.cpp
           algo/geometry/convex_raster_test.cpp algo/planner/region_test.cpp
-          algo/planner/coverage_map_test.cpp
+          algo/planner/coverage_map_test.cpp algo/planner/raster_resolution_test.cpp
   LIBRARIES wiper_algo_planner)
 wiper_add_unit_tests(layout_tests
   SOURCES algo/geometry/hull_simplification_test.cpp algo/planner/footprint_sprites_test.cpp

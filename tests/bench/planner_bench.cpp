@@ -2,7 +2,7 @@
 // incrementally (the sprite's spans against the count raster) against a full recompute of ERR
 // (every copy rasterised again into a cleared raster), on 100 × 100 cells with N = 30 copies;
 // and the whole plan of the default table (1.2 m × 0.8 m, a 0.25 m × 0.15 m elliptic stroke,
-// raster 100, the default budget of 300 000 iterations). Prints, asserts nothing.
+// raster 100, the search ending on its own target). Prints, asserts nothing.
 //
 //   host:  planner_bench                 (wall clock)
 //   QEMU:  scripts/bench                 (-icount shift=0: one ns is one instruction)

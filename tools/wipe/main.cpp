@@ -30,7 +30,7 @@ constexpr Subcommand kSubcommands[] = {
     {"learn", "wipe learn --demo DEMO.csv [--kernels N] [--out primitive.json]\n",
      "a demonstration's period and stroke, fitted with Gauss kernels"},
     {"plan",
-     "wipe plan --region REGION.json --primitive primitive.json [--raster N] [--seed S]\n"
+     "wipe plan --region REGION.json --primitive primitive.json [--raster N|auto] [--seed S]\n"
      "          [--budget-ms T] [--start X,Y] [--out plan.json] [--tool-radius R]\n"
      "          [--coverage C] [--iterations I] [--copies N] [--optimizer sa|ga]\n"
      "          [--scale-range LO,HI]\n",

@@ -12,6 +12,7 @@
 
 #include "algo/geometry/footprint.hpp"
 #include "algo/geometry/hull_simplification.hpp"
+#include "algo/planner/raster_resolution.hpp"
 #include "algo/planner/wiping_planner.hpp"
 #include "command_line.hpp"
 #include "host_capacities.hpp"
@@ -69,8 +70,37 @@ void check(Status status, const std::string& what) {
 // REGION.json: {"outline": [[x, y], …], "keep_out": [[[x, y], …], …]}, or a raster mask
 // {"mask": {"cell_m": s, "origin": [x, y], "rows": ["0112…", …]}} (row 0 at the origin; 0
 // outside, 1 to wipe, 2 forbidden).
-void load_region(const nlohmann::json& json, const std::string& path, int raster,
-                 RegionType& region) {
+// How finely to raster the outline's box: `raster` cells along its longer side, or (0) from the
+// footprint (raster_resolution.hpp). Returns the cells along the longer side used.
+int raster_for(const std::vector<Point>& outline, const std::vector<std::vector<Point>>& keep_outs,
+               int raster, const FootprintExtent<float>& footprint,
+               const SpriteOptions<float>& scales) {
+  if (raster > 0) {
+    return raster;
+  }
+  Point low = outline.front();
+  Point high = outline.front();
+  for (const Point& p : outline) {
+    low = low.cwiseMin(p);
+    high = high.cwiseMax(p);
+  }
+  RasterRequest request;
+  request.max_cells = Capacity::cells;
+  request.max_sprite_rows = Capacity::sprite_rows;
+  const Result<int> cells =
+      cells_along_longer_side_for(high.x() - low.x(), high.y() - low.y(), footprint,
+                                  scales.min_scale, scales.max_scale, !keep_outs.empty(), request);
+  // Fails only on a degenerate or non-finite box: the paper's 100, and the region says what is
+  // wrong with the outline.
+  return cells.ok() ? *cells : 100;
+}
+
+// REGION.json: {"outline": [[x, y], …], "keep_out": [[[x, y], …], …]}, or a raster mask
+// {"mask": {"cell_m": s, "origin": [x, y], "rows": ["0112…", …]}} (row 0 at the origin; 0
+// outside, 1 to wipe, 2 forbidden). Returns the cells along the longer side (a mask's own).
+int load_region(const nlohmann::json& json, const std::string& path, int raster,
+                const FootprintExtent<float>& footprint, const SpriteOptions<float>& scales,
+                RegionType& region) {
   if (json.contains("mask")) {
     const nlohmann::json& mask = json["mask"];
     if (!mask.is_object() || !mask.contains("cell_m") || !mask["cell_m"].is_number() ||
@@ -100,7 +130,7 @@ void load_region(const nlohmann::json& json, const std::string& path, int raster
     check(RegionType::from_mask(static_cast<int>(columns), static_cast<int>(mask["rows"].size()),
                                 mask["cell_m"].get<float>(), origin.x(), origin.y(), cells, region),
           "'" + path + "'");
-    return;
+    return std::max(region.grid().columns, region.grid().rows);
   }
   if (!json.contains("outline")) {
     throw InputError("'" + path + "' has no \"outline\" (or \"mask\")");
@@ -117,8 +147,11 @@ void load_region(const nlohmann::json& json, const std::string& path, int raster
   }
   std::vector<std::span<const Point>> spans(keep_outs.begin(), keep_outs.end());
   RegionOptions<float> options;
-  options.cells_along_longer_side = raster;
+  // (Fewer than three vertices: from_polygons says so.)
+  options.cells_along_longer_side =
+      outline.size() < 3 ? 100 : raster_for(outline, keep_outs, raster, footprint, scales);
   check(RegionType::from_polygons(outline, spans, options, region), "'" + path + "'");
+  return options.cells_along_longer_side;
 }
 
 // Two finite numbers "A,B" (`form` names them in the error).
@@ -137,6 +170,8 @@ Point parse_pair(const std::string& text, const std::string& option, const std::
 Point parse_point(const std::string& text, const std::string& option) {
   return parse_pair(text, option, "X,Y in metres");
 }
+
+constexpr long kDefaultBudgetMs = 10000;
 
 struct ProgressState {
   std::chrono::steady_clock::time_point started;
@@ -174,18 +209,24 @@ nlohmann::json points_json(std::span<const Point> points) {
 }  // namespace
 
 int run_plan(const std::vector<std::string>& arguments) {
-  const CommandLine options(
-      arguments, {"region", "primitive", "raster", "seed", "budget-ms", "start", "out",
-                  "tool-radius", "coverage", "iterations", "copies", "optimizer", "scale-range"});
+  const CommandLine options(arguments, {"region", "primitive", "raster", "seed", "budget-ms",
+                                        "start", "out", "tool-radius", "coverage", "iterations",
+                                        "copies", "optimizer", "scale-range", "weights"});
   const std::string region_path = options.required_text("region");
   const std::string primitive_path = options.required_text("primitive");
-  const auto raster = static_cast<int>(options.integer("raster", 100, 4, 4096));
+  // 0: auto, from the footprint (raster_resolution.hpp).
+  int raster = 0;
+  if (const auto text = options.text("raster"); text && *text != "auto") {
+    raster = static_cast<int>(options.integer("raster", 0, 4, 4096));
+  }
   const auto seed = static_cast<std::uint32_t>(options.integer("seed", 1, 0, 4294967295L));
-  const long budget_ms = options.integer("budget-ms", 0, 0, 86400000L);
-  // Both budgets bind: the iterations set the cooling schedule (and make the plan reproducible
-  // from the seed), the time cuts the search short where it is.
+  // The search ends on its target (N found and polished); the time (0: none) and the moves
+  // bound it from above. Ended by time, the plan is the best so far and not reproducible.
+  const long budget_ms = options.integer("budget-ms", kDefaultBudgetMs, 0, 86400000L);
   const auto iterations =
-      static_cast<std::uint64_t>(options.integer("iterations", 300000, 1, 1000000000L));
+      options.text("iterations")
+          ? static_cast<std::uint64_t>(options.integer("iterations", 1, 1, 100000000000L))
+          : kUnboundedIterations;
   const double coverage = options.number("coverage", 0.995, 1e-6, 1.0);
   const auto tool_radius = static_cast<float>(options.number("tool-radius", 0.0, 0.0, 10.0));
   const std::string out = options.text("out").value_or("plan.json");
@@ -220,10 +261,6 @@ int run_plan(const std::vector<std::string>& arguments) {
     planner_options.sprites.max_scale = low_high.y();
   }
 
-  const nlohmann::json region_json = read_json(region_path);
-  const auto region = std::make_unique<RegionType>();
-  load_region(region_json, region_path, raster, *region);
-
   // The stroke: its hull (one period, stroke coordinates) and its phase-0 point, the anchor.
   const nlohmann::json primitive = read_json(primitive_path);
   if (!primitive.contains("hull") || !primitive.contains("model") ||
@@ -241,6 +278,30 @@ int run_plan(const std::vector<std::string>& arguments) {
   const auto grow = std::make_unique<GrownFootprint>();
   GrownFootprint::Vertices footprint;
   check(grow->compute(simplified.span(), tool_radius, footprint), "'" + primitive_path + "' hull");
+  const Result<FootprintExtent<float>> extent = extent_of<float>(footprint.span());
+  check(extent.status(), "'" + primitive_path + "' hull");
+
+  if (const auto weights = options.text("weights")) {
+    // Eq. (10)'s d₁, d₂, d₃: an uncovered inside cell, a cover beyond the first, a spilled one.
+    std::istringstream in(*weights);
+    long d1 = 0;
+    long d2 = 0;
+    long d3 = 0;
+    char c1 = 0;
+    char c2 = 0;
+    if (!(in >> d1 >> c1 >> d2 >> c2 >> d3) || c1 != ',' || c2 != ',' || !in.eof() || d1 < 1 ||
+        d2 < 0 || d3 < 0 || d1 > 10000 || d2 > 10000 || d3 > 10000) {
+      throw UsageError(
+          "--weights must be D1,D2,D3, integers with 1 <= D1 and 0 <= D2, D3 <= "
+          "10000, got '" +
+          *weights + "'");
+    }
+    planner_options.weights = {static_cast<std::int32_t>(d1), static_cast<std::int32_t>(d2),
+                               static_cast<std::int32_t>(d3)};
+  }
+  const nlohmann::json region_json = read_json(region_path);
+  const auto region = std::make_unique<RegionType>();
+  raster = load_region(region_json, region_path, raster, *extent, planner_options.sprites, *region);
 
   ProgressState progress;
   progress.terminal = isatty(STDERR_FILENO) != 0;
@@ -338,7 +399,9 @@ int run_plan(const std::vector<std::string>& arguments) {
   std::cout << summary.dump() << '\n';
   if (!m.reached_target) {
     std::cerr << "wipe plan: warning: coverage " << m.required_coverage << " is below the target "
-              << m.raster_target << " (raise --iterations or --budget-ms)\n";
+              << m.raster_target
+              << (m.search_stopped ? " (the search ran out of --budget-ms or --iterations)\n"
+                                   : " (the copies ran out: the capacity, or keep-outs)\n");
   }
   return 0;
 }

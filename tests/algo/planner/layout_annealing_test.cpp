@@ -124,6 +124,45 @@ TEST(LayoutAnnealing, TheSearchFindsACountReachingTheTargetAndKeepsClearOfTheVas
   CHECK(layout_is_consistent());
 }
 
+// No bound on the moves: the search ends on its own once N is found and polished, and the
+// polish is exactly polish_moves_per_copy per copy of the N found (this footprint is under the
+// reference size, so unscaled).
+TEST(LayoutAnnealing, WithoutABoundTheSearchEndsOnceNIsFoundAndPolished) {
+  make_table(false);
+  CHECK(g_sprites.largest_inner_cells() <= wiper::kReferenceFootprintCells);
+  wiper::LayoutSearchOptions options;
+  options.polish_moves_per_copy = 3000;
+  wiper::LayoutSearchReport report;
+  CHECK_EQUAL(wiper::Status::ok, g_annealer.run(g_layout, options, report));
+  CHECK(report.reached_target);
+  CHECK_FALSE(report.stopped);
+  const std::uint64_t polish = 3000u * g_layout.size();
+  CHECK(report.iterations > polish);
+  // Every stage before the polish is moves_per_copy per copy of a count no larger than the
+  // capacity: the stages bound the N search's moves.
+  CHECK(report.iterations - polish <= (report.stages - 1) * 400u * 64u);
+  // A bound below that ends the search there, with the same seed's moves up to it.
+  wiper::LayoutSearchOptions bounded = options;
+  bounded.iterations = report.iterations / 2;
+  CHECK_EQUAL(wiper::Status::ok, g_annealer.run(g_layout, bounded, report));
+  UNSIGNED_LONGS_EQUAL(bounded.iterations, report.iterations);
+}
+
+// Copies cannot reach the target (the capacity is below the area bound): the N search gives up
+// after stalled_stages stages that cover nothing more, polishes, and ends on its own.
+TEST(LayoutAnnealing, ASearchThatCannotReachTheTargetEndsOnItsOwn) {
+  make_table(false);
+  using Small = wiper::LayoutAnnealer<Layout, 4>;
+  static Small small;
+  wiper::LayoutSearchOptions options;
+  wiper::LayoutSearchReport report;
+  CHECK_EQUAL(wiper::Status::ok, small.run(g_layout, options, report));
+  CHECK_FALSE(report.reached_target);
+  CHECK_FALSE(report.stopped);
+  UNSIGNED_LONGS_EQUAL(4, g_layout.size());
+  CHECK(layout_is_consistent());
+}
+
 TEST(LayoutAnnealing, TheSameSeedGivesTheSameLayoutAndAnotherSeedAnother) {
   make_table(false);
   wiper::LayoutSearchOptions options;

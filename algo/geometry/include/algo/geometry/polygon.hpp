@@ -149,19 +149,31 @@ class Polygon {
     if (other.empty()) {
       return false;
     }
-    if (!boxes_meet(bounds(), bounds_of(other), distance)) {
+    const Box<Scalar> mine = bounds();
+    if (!boxes_meet(mine, bounds_of(other), distance)) {
       return false;
     }
-    if (touches_polygon(other)) {
+    if (contains(other[0]) || contains_point(other, vertex(0))) {
       return true;
     }
+    // Edge pairs whose boxes are farther apart than `distance` can neither cross nor come
+    // closer (a planned copy beside a keep-out meets a few of its edges, not all).
     const Scalar limit = distance * distance;
-    for (std::size_t i = 0; i < size(); ++i) {
-      for (std::size_t k = 0; k < other.size(); ++k) {
-        const Point& a = other[k];
-        const Point& b = other[(k + 1) % other.size()];
-        if (squared_distance_to_point(vertex(i), a, b) < limit ||
-            squared_distance_to_point(a, vertex(i), vertex(i + 1)) < limit) {
+    for (std::size_t k = 0; k < other.size(); ++k) {
+      const Point& a = other[k];
+      const Point& b = other[(k + 1) % other.size()];
+      const Box<Scalar> edge = segment_box(a, b);
+      if (!boxes_meet(edge, mine, distance)) {
+        continue;
+      }
+      for (std::size_t i = 0; i < size(); ++i) {
+        const Point& c = vertex(i);
+        const Point& d = vertex(i + 1);
+        if (!boxes_meet(segment_box(c, d), edge, distance)) {
+          continue;
+        }
+        if (segments_touch(c, d, a, b) || squared_distance_to_point(c, a, b) < limit ||
+            squared_distance_to_point(a, c, d) < limit) {
           return true;
         }
       }
@@ -206,6 +218,11 @@ class Polygon {
              std::max(box.max_y, p.y())};
     }
     return box;
+  }
+
+  static Box<Scalar> segment_box(const Point& a, const Point& b) {
+    return {std::min(a.x(), b.x()), std::min(a.y(), b.y()), std::max(a.x(), b.x()),
+            std::max(a.y(), b.y())};
   }
 
   /// Whether two boxes come within `gap` of each other.

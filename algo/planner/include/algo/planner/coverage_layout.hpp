@@ -40,6 +40,7 @@ class CoverageLayout {
     copies_.clear();
     off_grid_ = 0;
     has_keep_outs_ = false;
+    has_cleared_ = false;  // another region or other sprites
     for (int r = 0; r < region.grid().rows && !has_keep_outs_; ++r) {
       for (int c = 0; c < region.grid().columns; ++c) {
         has_keep_outs_ = has_keep_outs_ || region.cell(c, r) == CellClass::forbidden;
@@ -108,6 +109,8 @@ class CoverageLayout {
           return Status::keep_out_contact;
         }
       }
+      cleared_ = to;  // move() need not test it again
+      has_cleared_ = true;
     }
     // Row by row straight from the two sprites, no raster built (most proposals are refused).
     delta = MoveDelta{};
@@ -146,7 +149,8 @@ class CoverageLayout {
     }
     std::int32_t off_new = 0;
     WIPER_TRY(rasterize(to, scratch_, off_new));
-    if (touches_keep_out(to, scratch_)) {
+    // move_delta's exact test of this very placement stands (the keep-outs do not change).
+    if (!(has_cleared_ && to == cleared_) && touches_keep_out(to, scratch_)) {
       return Status::keep_out_contact;
     }
     std::int32_t off_old = 0;
@@ -262,6 +266,8 @@ class CoverageLayout {
   const Sprites* sprites_ = nullptr;
   StaticVector<CopyPlacement, MaxCopies> copies_;
   std::int64_t off_grid_ = 0;
+  CopyPlacement cleared_{};  // the last placement move_delta found clear of every keep-out
+  bool has_cleared_ = false;
   bool has_keep_outs_ = false;  // when no cell is forbidden, moves skip the keep-out test
   Raster scratch_;
   Raster previous_;

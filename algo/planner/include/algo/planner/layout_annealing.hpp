@@ -23,22 +23,39 @@ struct SearchProgress {
 /// the board. Returning false stops the search (a time budget); the best layout so far stands.
 using SearchProgressCallback = bool (*)(void* context, const SearchProgress& progress);
 
-/// Budget and goal of a layout search. The iteration budget makes it reproducible: the same
-/// seed and budget give the same layout on every platform. A time budget (the callback
-/// returning false) stops it wherever it is.
+/// No bound on the moves: the search ends when its own work is done or the callback stops it.
+inline constexpr std::uint64_t kUnboundedIterations = ~std::uint64_t{0};
+
+/// Budget and goal of a layout search. The search ends on its target: N found (the first count
+/// of copies reaching the coverage target), then a polish of `polish_moves_per_copy` per copy;
+/// its stages scale with the copies and with the footprint's size in cells (a finer raster
+/// needs more moves to settle). `iterations` bounds the moves from above, and the progress
+/// callback returning false (a time budget) stops the search wherever it is. Without a stop by
+/// time the search is reproducible: the same seed gives the same layout on every platform.
 struct LayoutSearchOptions {
-  std::uint64_t iterations = 300000;
+  std::uint64_t iterations = kUnboundedIterations;  ///< an upper bound on the moves
   double coverage_target = 0.995;  ///< N is the first count of copies reaching this
   std::size_t fixed_copies = 0;    ///< > 0: anneal exactly this many copies, no N search
   /// Start of the linear cooling, in ERR units; 0 picks d₁·√(cells of the largest footprint):
   /// a translation by a few cells changes ERR by about that much.
   float initial_temperature = 0.0f;
-  std::uint32_t moves_per_copy = 400;  ///< one annealing stage: this many moves per copy
+  /// One annealing stage of the N search: this many moves per copy, for a footprint of
+  /// kReferenceFootprintCells whole cells (√-scaled for others).
+  std::uint32_t moves_per_copy = 400;
+  /// The polish once N is found (and the whole search with fixed_copies), scaled the same way.
+  std::uint32_t polish_moves_per_copy = 5000;
+  /// The N search gives up growing after this many stages without covering more required
+  /// cells (the target is then out of reach, say beyond the capacity): it polishes what it has.
+  std::uint32_t stalled_stages = 8;
   std::uint32_t seed = 1;
   std::uint64_t progress_interval = 4096;
   SearchProgressCallback progress = nullptr;
   void* progress_context = nullptr;
 };
+
+/// The footprint size (whole cells) the moves per copy are given for: the paper's 100-cell
+/// raster on a 1.2 m table under a 0.25 × 0.15 m stroke.
+inline constexpr std::int64_t kReferenceFootprintCells = 150;
 
 struct LayoutSearchReport {
   std::uint64_t iterations = 0;
@@ -56,7 +73,8 @@ inline Status validate(const LayoutSearchOptions& options) {
   }
   if (!(options.coverage_target > 0.0) || options.coverage_target > 1.0 ||
       options.iterations == 0 || options.initial_temperature < 0.0f ||
-      options.moves_per_copy == 0 || options.progress_interval == 0) {
+      options.moves_per_copy == 0 || options.polish_moves_per_copy == 0 ||
+      options.stalled_stages == 0 || options.progress_interval == 0) {
     return Status::out_of_range;
   }
   return Status::ok;
@@ -256,30 +274,52 @@ class LayoutAnnealer {
       shrinking,
       polishing
     } phase = options.fixed_copies > 0 ? Phase::polishing : Phase::growing;
+    // Stages scale with the footprint's cells: a finer raster has more positions to settle.
+    const float cells_scale =
+        sqrt(static_cast<float>(sprites.largest_inner_cells() > kReferenceFootprintCells
+                                    ? sprites.largest_inner_cells()
+                                    : kReferenceFootprintCells) /
+             static_cast<float>(kReferenceFootprintCells));
+    auto moves_for = [&](std::uint32_t per_copy) {
+      const std::uint64_t copies = layout.size() > 0 ? layout.size() : 1;
+      return static_cast<std::uint64_t>(static_cast<float>(per_copy) * cells_scale) * copies;
+    };
     const float initial = options_.initial_temperature;
     float start_temperature = initial;
-    while (report.iterations < options.iterations && !report.stopped) {
-      const std::uint64_t stage =
-          phase == Phase::polishing
-              ? options.iterations - report.iterations
-              : std::min<std::uint64_t>(options.iterations - report.iterations,
-                                        static_cast<std::uint64_t>(options.moves_per_copy) *
-                                            (layout.size() > 0 ? layout.size() : 1));
+    std::uint32_t stalled = 0;
+    std::int64_t least_uncovered = best_score_.uncovered;
+    bool polished = false;
+    while (!polished && report.iterations < options.iterations && !report.stopped) {
+      const std::uint64_t left = options.iterations - report.iterations;
+      const std::uint64_t wanted = moves_for(
+          phase == Phase::polishing ? options.polish_moves_per_copy : options.moves_per_copy);
+      const std::uint64_t stage = wanted < left ? wanted : left;
+      const std::uint64_t to_come =
+          phase == Phase::polishing ? 0 : moves_for(options.polish_moves_per_copy);
+      planned_end_ = report.iterations + stage + to_come;
       anneal(layout, stage, start_temperature,
              phase == Phase::polishing && options.fixed_copies == 0, report);
       ++report.stages;
       // Reached at any point of the stage: the best layout then has this many copies.
       const bool reached = best_score_.reached && best_score_.copies == layout.size();
-      if (phase == Phase::growing) {
+      if (phase == Phase::polishing) {
+        polished = true;
+      } else if (phase == Phase::growing) {
+        stalled = best_score_.uncovered < least_uncovered ? 0 : stalled + 1;
+        least_uncovered =
+            best_score_.uncovered < least_uncovered ? best_score_.uncovered : least_uncovered;
         if (reached) {
           phase = Phase::shrinking;
           WIPER_TRY(layout.replace(best_.span()));
           WIPER_TRY(remove_weakest(layout));
-        } else if (layout.size() < MaxCopies) {
+        } else if (layout.size() < MaxCopies && stalled < options.stalled_stages) {
           WIPER_TRY(add_copies_at_gaps(layout, copies_needed(layout), random_));
+        } else {  // out of copies, or no stage covers more: polish the best there is
+          phase = Phase::polishing;
+          WIPER_TRY(layout.replace(best_.span()));
         }
         start_temperature = initial / 8.0f;
-      } else if (phase == Phase::shrinking) {
+      } else {
         WIPER_TRY(layout.replace(best_.span()));  // the fewest copies that reached the target
         if (reached) {
           WIPER_TRY(remove_weakest(layout));
@@ -357,10 +397,11 @@ class LayoutAnnealer {
       MoveDelta delta;
       const Status tested = layout.move_delta(i, to, delta);
       if (tested == Status::ok) {
-        // Polishing keeps the coverage target: it trades overlap and spill, never coverage.
+        // Polishing keeps the coverage target (or, short of it, what is covered): it trades
+        // overlap and spill, never coverage.
         const CoverageCounts& now = layout.counts();
         const bool allowed =
-            !keep_target ||
+            !keep_target || delta.uncovered <= 0 ||
             now.uncovered - now.uncovered_next_to_keep_out + delta.uncovered <= allowed_uncovered;
         const bool accept =
             allowed && (delta.error <= 0 ||
@@ -377,7 +418,9 @@ class LayoutAnnealer {
       }
       ++report.iterations;
       if (report.iterations % options_.progress_interval == 0 && options_.progress != nullptr) {
-        const SearchProgress progress{report.iterations, options_.iterations, layout.size(),
+        const std::uint64_t budget =
+            planned_end_ < options_.iterations ? planned_end_ : options_.iterations;
+        const SearchProgress progress{report.iterations, budget, layout.size(),
                                       layout.required_coverage(), layout.error()};
         if (!options_.progress(options_.progress_context, progress)) {
           report.stopped = true;
@@ -390,6 +433,7 @@ class LayoutAnnealer {
   LayoutSearchOptions options_{};
   Xorshift32 random_{1u};
   int reach_ = 1;
+  std::uint64_t planned_end_ = 0;  ///< where the search expects to end (for progress)
   StaticVector<CopyPlacement, MaxCopies> best_;
   LayoutScore best_score_{};
   bool have_best_ = false;

@@ -40,7 +40,13 @@ class LayoutGenetic {
       WIPER_TRY(members_[k].assign(layout.copies()));
       scores_[k] = score_of(layout, options.coverage_target);
     }
-    while (report.iterations < options.iterations) {
+    // A child costs about what 256 annealing moves cost: without a bound, as many children as
+    // the annealer's polish would make moves.
+    const std::uint64_t children =
+        options.iterations != kUnboundedIterations
+            ? options.iterations
+            : static_cast<std::uint64_t>(options.polish_moves_per_copy) * n / 256 + 1;
+    while (report.iterations < children) {
       const std::size_t a = tournament();
       const std::size_t b = tournament();
       WIPER_TRY(crossover(layout, members_[a], members_[b], n));
@@ -53,13 +59,12 @@ class LayoutGenetic {
         ++report.accepted;
       }
       ++report.iterations;
-      // A child costs about what 256 annealing moves cost: report as often in time.
+      // Report as often in time as the annealer.
       const std::uint64_t interval =
           options.progress_interval > 256 ? options.progress_interval / 256 : 1;
       if (report.iterations % interval == 0 && options.progress != nullptr) {
         const std::size_t best = best_member();
-        const SearchProgress progress{report.iterations, options.iterations, n, 1.0,
-                                      scores_[best].error};
+        const SearchProgress progress{report.iterations, children, n, 1.0, scores_[best].error};
         if (!options.progress(options.progress_context, progress)) {
           report.stopped = true;
           break;
