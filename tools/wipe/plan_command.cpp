@@ -236,6 +236,10 @@ int run_plan(const std::vector<std::string>& arguments) {
   if (optimizer != "sa" && optimizer != "ga") {
     throw UsageError("--optimizer must be sa or ga, got '" + optimizer + "'");
   }
+  const std::string start_layout = options.text("start-layout").value_or("lattice");
+  if (start_layout != "lattice" && start_layout != "gaps") {
+    throw UsageError("--start-layout must be lattice or gaps, got '" + start_layout + "'");
+  }
   if (optimizer == "ga" && copies == 0) {
     throw UsageError("--optimizer ga needs --copies N (the genetic optimiser has no N search)");
   }
@@ -246,6 +250,7 @@ int run_plan(const std::vector<std::string>& arguments) {
   planner_options.search.coverage_target = coverage;
   planner_options.tool_radius_m = tool_radius;
   planner_options.search.fixed_copies = copies;
+  planner_options.search.start = start_layout == "gaps" ? LayoutStart::gaps : LayoutStart::lattice;
   planner_options.optimizer =
       optimizer == "ga" ? LayoutOptimizer::genetic : LayoutOptimizer::annealing;
   if (const auto start = options.text("start")) {

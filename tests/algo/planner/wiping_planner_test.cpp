@@ -125,7 +125,7 @@ TEST(WipingPlanner, TheSameSeedGivesTheSamePlanBitForBitOnHostAndTarget) {
               g_planner.plan(g_region, g_stroke, Point(0.1f, 0.0f), options_with_seed(11), g_plan));
   UNSIGNED_LONGS_EQUAL(first, digest(g_plan));
   // The value the host computed: the board must compute the same plan.
-  UNSIGNED_LONGS_EQUAL(0xbf893ff0u, first);
+  UNSIGNED_LONGS_EQUAL(0xacf426a1u, first);
 }
 
 TEST(WipingPlanner, BadInputIsRefused) {

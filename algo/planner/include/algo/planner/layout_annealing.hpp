@@ -7,6 +7,7 @@
 #include "algo/core/static_vector.hpp"
 #include "algo/core/xorshift.hpp"
 #include "algo/planner/coverage_layout.hpp"
+#include "algo/planner/lattice_start.hpp"
 
 namespace wiper {
 
@@ -32,6 +33,10 @@ inline constexpr std::uint64_t kUnboundedIterations = ~std::uint64_t{0};
 /// needs more moves to settle). `iterations` bounds the moves from above, and the progress
 /// callback returning false (a time budget) stops the search wherever it is. Without a stop by
 /// time the search is reproducible: the same seed gives the same layout on every platform.
+/// Where the N search starts: the densest covering lattice laid over the region (issue 17),
+/// or copies at gaps up to the area bound (the first planner's start, kept for comparison).
+enum class LayoutStart : std::uint8_t { lattice, gaps };
+
 struct LayoutSearchOptions {
   std::uint64_t iterations = kUnboundedIterations;  ///< an upper bound on the moves
   double coverage_target = 0.995;  ///< N is the first count of copies reaching this
@@ -47,6 +52,7 @@ struct LayoutSearchOptions {
   /// The N search gives up growing after this many stages without covering more required
   /// cells (the target is then out of reach, say beyond the capacity): it polishes what it has.
   std::uint32_t stalled_stages = 8;
+  LayoutStart start = LayoutStart::lattice;
   std::uint32_t seed = 1;
   std::uint64_t progress_interval = 4096;
   SearchProgressCallback progress = nullptr;
@@ -229,7 +235,7 @@ CopyPlacement neighbour_of(const CopyPlacement& copy, const Sprites& sprites, in
 /// the coverage target is reached; then copies are removed while the target still holds (the
 /// first N reaching it, not the least ERR), and the rest of the budget polishes that layout.
 /// No stage anneals from scratch: each continues from the running layout.
-template <typename Layout, std::size_t MaxCopies>
+template <typename Layout, std::size_t MaxCopies, std::size_t MaxLatticeClasses = 1024>
 class LayoutAnnealer {
  public:
   /// Searches from `layout` (empty, or a start to continue from) and leaves the best layout
@@ -253,6 +259,9 @@ class LayoutAnnealer {
     }
     if (options.fixed_copies > 0 && layout.size() != options.fixed_copies) {
       WIPER_TRY(layout.replace({}));
+    }
+    if (layout.size() == 0 && options.fixed_copies == 0 && options.start == LayoutStart::lattice) {
+      WIPER_TRY(lattice_.lay(layout));  // empty when no lattice fits: then from gaps
     }
     if (layout.size() == 0) {
       const std::int64_t inside = layout.counts().inside;
@@ -434,6 +443,7 @@ class LayoutAnnealer {
   Xorshift32 random_{1u};
   int reach_ = 1;
   std::uint64_t planned_end_ = 0;  ///< where the search expects to end (for progress)
+  LatticeStart<Layout, MaxCopies, MaxLatticeClasses> lattice_;
   StaticVector<CopyPlacement, MaxCopies> best_;
   LayoutScore best_score_{};
   bool have_best_ = false;

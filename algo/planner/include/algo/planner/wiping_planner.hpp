@@ -271,7 +271,7 @@ class WipingPlanner {
   StaticVector<Point, Capacity::hull_vertices> relative_;
   Sprites sprites_;
   Layout layout_;
-  LayoutAnnealer<Layout, Capacity::copies> annealer_;
+  LayoutAnnealer<Layout, Capacity::copies, Capacity::sprite_rows * Capacity::sprite_rows> annealer_;
   LayoutGenetic<Layout, Capacity::copies> genetic_;
   TransitionRouter<Scalar, Capacity::outline_vertices, Capacity::keep_outs, Capacity::cells>
       router_;
