@@ -125,7 +125,7 @@ TEST(WipingPlanner, TheSameSeedGivesTheSamePlanBitForBitOnHostAndTarget) {
               g_planner.plan(g_region, g_stroke, Point(0.1f, 0.0f), options_with_seed(11), g_plan));
   UNSIGNED_LONGS_EQUAL(first, digest(g_plan));
   // The value the host computed: the board must compute the same plan.
-  UNSIGNED_LONGS_EQUAL(0xacf426a1u, first);
+  UNSIGNED_LONGS_EQUAL(0x54c527f2u, first);
 }
 
 TEST(WipingPlanner, BadInputIsRefused) {
@@ -168,4 +168,41 @@ TEST(WipingPlanner, ATableTooLargeForTheFootprintIsRefusedWithTheCopiesItNeeds) 
   CHECK(static_cast<double>(g_planner.copies_needed()) >= by_area);
   CHECK(static_cast<double>(g_planner.copies_needed()) <= 3.0 * by_area);
   UNSIGNED_LONGS_EQUAL(before, digest(g_plan));  // the refused plan left the last one as it was
+}
+
+// The tray of issue 17: 0.42 m × 0.26 m, a mug of 8 cm 7 cm from its edge, a 2 cm tool, and
+// a stroke whose phase-0 point lies on the edge of its (grown) footprint, just outside the
+// inscribed polygon a learnt hull is simplified to. A copy clear of the mug could still have
+// its anchor within the tool's radius of it, where no route starts; such a copy is never laid
+// out, so every seed plans, and every anchor keeps the route's clearance (the distance is
+// checked here on the polygon, independently).
+TEST(WipingPlanner, EveryAnchorIsClearOfTheKeepOutsSoEverySeedPlansTheTray) {
+  const auto tray = wiper::test::rectangle<float>(0.0, 0.0, 0.42, 0.26);
+  const auto mug = wiper::test::ellipse<float, 16>(0.11, 0.13, 0.04, 0.04);
+  const std::array<std::span<const Point>, 1> keep_outs{mug};
+  wiper::RegionOptions<float> region_options;
+  region_options.cells_along_longer_side = 40;
+  WIPER_ASSERT(Planner::RegionType::from_polygons(tray, keep_outs, region_options, g_region) ==
+               wiper::Status::ok);
+  // A 0.08 m disc grown by the tool (0.1 m), the anchor 1.5 mm outside its edge.
+  const auto footprint = wiper::test::ellipse<float, 24>(0.0, 0.0, 0.05, 0.05);
+  const Point anchor(0.0515f, 0.0f);
+  const float route_clearance = 0.02f + g_region.keep_out_clearance() / 2.0f;
+  for (std::uint32_t seed = 1; seed <= 6; ++seed) {
+    wiper::PlannerOptions<float> options = options_with_seed(seed);
+    options.tool_radius_m = 0.02f;
+    options.search.iterations = 40000;
+    CHECK_EQUAL(wiper::Status::ok, g_planner.plan(g_region, footprint, anchor, options, g_plan));
+    for (const auto& copy : g_plan.copies) {
+      double nearest = 1e9;
+      for (std::size_t i = 0; i < mug.size(); ++i) {
+        const Eigen::Vector2d a = mug[i].cast<double>();
+        const Eigen::Vector2d b = mug[(i + 1) % mug.size()].cast<double>();
+        const Eigen::Vector2d p = copy.anchor.cast<double>();
+        const double t = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+        nearest = std::min(nearest, (a + t * (b - a) - p).norm());
+      }
+      CHECK(nearest >= static_cast<double>(route_clearance));
+    }
+  }
 }

@@ -31,6 +31,8 @@ template <typename Sprites, typename Region, std::size_t MaxCells, std::size_t M
 class CoverageLayout {
  public:
   using Raster = ConvexFootprintRaster<MaxRows>;
+  using Point = typename Sprites::Point;
+  using Scalar = typename Point::Scalar;
 
   /// No copies, on `region`'s raster; `sprites` must outlive the layout.
   Status reset(const Region& region, const Sprites& sprites, const ErrorWeights& weights = {}) {
@@ -41,6 +43,7 @@ class CoverageLayout {
     off_grid_ = 0;
     has_keep_outs_ = false;
     has_cleared_ = false;  // another region or other sprites
+    anchor_clearance_ = 0;
     for (int r = 0; r < region.grid().rows && !has_keep_outs_; ++r) {
       for (int c = 0; c < region.grid().columns; ++c) {
         has_keep_outs_ = has_keep_outs_ || region.cell(c, r) == CellClass::forbidden;
@@ -57,7 +60,7 @@ class CoverageLayout {
     }
     std::int32_t off_grid = 0;
     WIPER_TRY(rasterize(copy, scratch_, off_grid));
-    if (touches_keep_out(copy, scratch_)) {
+    if (anchor_blocked(copy) || touches_keep_out(copy, scratch_)) {
       return Status::keep_out_contact;
     }
     WIPER_TRY(map_.add(scratch_));
@@ -94,6 +97,9 @@ class CoverageLayout {
     const auto& b = sprites_->sprite(to.sprite);
     // Keep-outs first: the raster test on the touched cells, the exact one only on contact.
     if (has_keep_outs_) {
+      if (anchor_blocked(to)) {
+        return Status::keep_out_contact;
+      }
       bool near = false;
       for (std::uint16_t k = 0; k < b.rows && !near; ++k) {
         const int row = to.row + b.first_row + k;
@@ -150,7 +156,8 @@ class CoverageLayout {
     std::int32_t off_new = 0;
     WIPER_TRY(rasterize(to, scratch_, off_new));
     // move_delta's exact test of this very placement stands (the keep-outs do not change).
-    if (!(has_cleared_ && to == cleared_) && touches_keep_out(to, scratch_)) {
+    if (!(has_cleared_ && to == cleared_) &&
+        (anchor_blocked(to) || touches_keep_out(to, scratch_))) {
       return Status::keep_out_contact;
     }
     std::int32_t off_old = 0;
@@ -231,6 +238,38 @@ class CoverageLayout {
     return sprites_->place(copy.sprite, copy.column, copy.row, region_->grid(), out, off_grid);
   }
 
+  /// How far a copy's anchor must keep from every keep-out (0: no test of its own). The tool
+  /// passes the anchor and transitions run between anchors, so a router keeping the tool's
+  /// radius from keep-outs must find every anchor clear — and the footprint may not hold its
+  /// anchor that deep: a learnt hull simplified to an inscribed polygon can leave the stroke's
+  /// phase-0 point on or just outside its edge.
+  void set_anchor_clearance(Scalar clearance) { anchor_clearance_ = clearance; }
+
+  /// Whether the copy's anchor comes within the anchor clearance of a keep-out.
+  bool anchor_blocked(const CopyPlacement& copy) const {
+    if (!(anchor_clearance_ > Scalar(0))) {
+      return false;
+    }
+    const auto& grid = region_->grid();
+    const Point anchor(
+        grid.origin_x + grid.cell_m * (static_cast<Scalar>(copy.column) + Scalar(0.5)),
+        grid.origin_y + grid.cell_m * (static_cast<Scalar>(copy.row) + Scalar(0.5)));
+    const Scalar limit = anchor_clearance_ * anchor_clearance_;
+    for (const auto& keep_out : region_->keep_outs()) {
+      const auto box = keep_out.bounds();
+      if (anchor.x() < box.min_x - anchor_clearance_ ||
+          anchor.x() > box.max_x + anchor_clearance_ ||
+          anchor.y() < box.min_y - anchor_clearance_ ||
+          anchor.y() > box.max_y + anchor_clearance_) {
+        continue;
+      }
+      if (keep_out.squared_distance_to_segment(anchor, anchor) < limit) {
+        return true;
+      }
+    }
+    return false;
+  }
+
   /// Whether the copy at `copy` (rasterised as `raster`) touches a keep-out.
   bool touches_keep_out(const CopyPlacement& copy, const Raster& raster) {
     if (!has_keep_outs_ || map_.forbidden_cells(raster) == 0) {
@@ -240,7 +279,6 @@ class CoverageLayout {
       return true;
     }
     const auto& grid = region_->grid();
-    using Point = typename Sprites::Point;
     const Point anchor(
         grid.origin_x + grid.cell_m * (static_cast<decltype(grid.cell_m)>(copy.column) + 0.5f),
         grid.origin_y + grid.cell_m * (static_cast<decltype(grid.cell_m)>(copy.row) + 0.5f));
@@ -266,6 +304,7 @@ class CoverageLayout {
   const Sprites* sprites_ = nullptr;
   StaticVector<CopyPlacement, MaxCopies> copies_;
   std::int64_t off_grid_ = 0;
+  Scalar anchor_clearance_ = 0;
   CopyPlacement cleared_{};  // the last placement move_delta found clear of every keep-out
   bool has_cleared_ = false;
   bool has_keep_outs_ = false;  // when no cell is forbidden, moves skip the keep-out test

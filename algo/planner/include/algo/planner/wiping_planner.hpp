@@ -128,9 +128,12 @@ class WipingPlanner {
     WIPER_TRY(sprites_.build(relative_.span(), region.grid().cell_m, options.sprites));
     // The anchor is on the tool's path, a tool radius inside the footprint, which keeps the
     // region's clearance from keep-outs: routes keep the radius and half the clearance.
-    WIPER_TRY(
-        router_.build(region, options.tool_radius_m + region.keep_out_clearance() / Scalar(2)));
+    const Scalar route_clearance = options.tool_radius_m + region.keep_out_clearance() / Scalar(2);
+    WIPER_TRY(router_.build(region, route_clearance));
     WIPER_TRY(layout_.reset(region, sprites_, options.weights));
+    // Every anchor clear for the router (a copy whose anchor is not is no copy: moved, never
+    // planned), a little more than it asks so the cell next to the anchor is free too.
+    layout_.set_anchor_clearance(route_clearance + region.grid().cell_m * Scalar(0.75));
     LayoutSearchOptions search = options.search;
     search.coverage_target = raster_target(region, options.search.coverage_target);
     // No layout reaches the target with fewer copies than its share of the required cells over
