@@ -32,11 +32,7 @@ Status Application::init(const Ports& ports) {
   WIPER_TRY(loop_.configure(dynamics.value(), table, parameters));
   loop_.profile_with(ports.clock_ns);
   clock_ns_ = ports.clock_ns;
-  ReachLimits<float> reach_limits;
-  reach_limits.joint_margin_rad = parameters.joint_limit_zone_rad;
-  const Result<TablePlanner::Reach> reach =
-      TablePlanner::Reach::create(dynamics->chain(), table, parameters.tool_length_m,
-                                  arm_models::kuka_lwr4_tool_down<float>(), reach_limits);
+  const Result<TablePlanner::Reach> reach = Cell::reach_check(*dynamics, table);
   WIPER_TRY(reach.status());
   reach_.emplace(reach.value());
   link_.emplace(*ports.bus);

@@ -29,35 +29,15 @@ int TablePlanner::cells_along_longer_side(float width_m, float height_m, float s
 }
 
 Status TablePlanner::forbid_unreachable_cells(const Reach& reach) {
-  const GridGeometry<float>& grid = region_.grid();
-  if (grid.columns > static_cast<int>(kMaxGridColumns)) {
+  if (region_.grid().columns > static_cast<int>(kMaxGridColumns)) {
     return Status::over_capacity;
   }
-  // The reach at the cells' corners, row of corners by row; a cell is forbidden if any corner
-  // is unreachable.
-  std::array<bool, kMaxGridColumns + 1> below{};
-  std::array<bool, kMaxGridColumns + 1> here{};
   Reach::Reach found;
-  for (int row = 0; row <= grid.rows; ++row) {
-    for (int column = 0; column <= grid.columns; ++column) {
-      const Point2<float> corner(grid.origin_x + static_cast<float>(column) * grid.cell_m,
-                                 grid.origin_y + static_cast<float>(row) * grid.cell_m);
-      const Status status = reach.at(corner, found);
-      if (status == Status::non_finite_input) {
-        return status;
-      }
-      here[static_cast<std::size_t>(column)] = status == Status::ok;
-      if (status != Status::ok) {
-        unreachable_at_ = corner;
-      }
-    }
-    for (int column = 0; row > 0 && column < grid.columns; ++column) {
-      const auto c = static_cast<std::size_t>(column);
-      if (!(below[c] && below[c + 1] && here[c] && here[c + 1])) {
-        WIPER_TRY(region_.forbid(column, row - 1));
-      }
-    }
-    below = here;
+  ReachMaskReport<float> report;
+  WIPER_TRY(block_unreachable_cells<kMaxGridColumns + 1>(
+      region_, [&](const Point2<float>& p) { return reach.at(p, found); }, 1, report));
+  if (report.any_unreachable) {
+    unreachable_at_ = report.unreachable_at;
   }
   return Status::ok;
 }

@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "algo/control/reach_check.hpp"
+#include "algo/planner/reach_mask.hpp"
 #include "algo/planner/wiping_planner.hpp"
 #include "stored_data.hpp"
 

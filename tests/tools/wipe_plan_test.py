@@ -158,6 +158,39 @@ class PlanContract(unittest.TestCase):
         summary, plan, _ = self.plan(mask, "--iterations", "50000", name="mask_plan.json")
         self.assertGreater(len(plan["placements"]), 0)
 
+    def test_reach_aware_planning_is_wiped_by_the_simulation(self):
+        # A 0.9 m × 0.5 m desk: the LWR4 reaches a band about 0.35 m deep with the tool down.
+        # Without --arm the simulation refuses the plan; with it the cells beyond reach are
+        # blocked (metrics.unreachable), and wipe sim, asking the same reach check at the table
+        # origin the plan records, wipes what was planned.
+        desk = os.path.join(self.directory.name, "reach_desk.json")
+        with open(desk, "w") as file:
+            json.dump({"outline": [[0, 0], [0.9, 0], [0.9, 0.5], [0, 0.5]]}, file)
+        _, blind, blind_path = self.plan(desk, "--iterations", "30000", name="blind.json")
+        self.assertIsNone(blind["arm"])
+        self.assertEqual(blind["metrics"]["unreachable"], 0.0)
+        refused = run("sim", "--primitive", self.primitive, "--plan", blind_path,
+                      "--out", os.path.join(self.directory.name, "blind.csv"))
+        self.assertEqual(refused.returncode, 1, refused.stderr)
+        self.assertIn("beyond the LWR4's reach", refused.stderr)
+        summary, plan, path = self.plan(desk, "--arm", "lwr4", name="reach.json")
+        self.assertEqual(plan["arm"]["model"], "lwr4")
+        self.assertEqual(len(plan["arm"]["table_origin"]), 3)
+        self.assertGreater(summary["unreachable"], 0.05)
+        self.assertLess(summary["unreachable"], 0.95)
+        self.assertEqual(summary["unreachable"], plan["metrics"]["unreachable"])
+        wiped = run("sim", "--primitive", self.primitive, "--plan", path,
+                    "--out", os.path.join(self.directory.name, "reach.csv"))
+        self.assertEqual(wiped.returncode, 0, wiped.stderr)
+        result = json.loads(wiped.stdout.strip().splitlines()[-1])
+        self.assertTrue(result["completed"])
+        self.assertEqual(result["copies"], summary["copies"])
+        # Usage: another arm, or a table origin without an arm.
+        self.assertEqual(run("plan", "--region", desk, "--primitive", self.primitive, "--arm",
+                             "ur5").returncode, 2)
+        self.assertEqual(run("plan", "--region", desk, "--primitive", self.primitive,
+                             "--table-origin", "0.5,0,0.2").returncode, 2)
+
     def expect_failure(self, region_text, *extra, exit_code=1):
         with tempfile.TemporaryDirectory() as directory:
             region = os.path.join(directory, "region.json")

@@ -2,18 +2,22 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "algo/geometry/footprint.hpp"
 #include "algo/geometry/hull_simplification.hpp"
 #include "algo/planner/raster_resolution.hpp"
+#include "algo/planner/reach_mask.hpp"
 #include "algo/planner/wiping_planner.hpp"
+#include "arm_reach.hpp"
 #include "command_line.hpp"
 #include "host_capacities.hpp"
 #include "json_input.hpp"
@@ -209,9 +213,10 @@ nlohmann::json points_json(std::span<const Point> points) {
 }  // namespace
 
 int run_plan(const std::vector<std::string>& arguments) {
-  const CommandLine options(arguments, {"region", "primitive", "raster", "seed", "budget-ms",
-                                        "start", "out", "tool-radius", "coverage", "iterations",
-                                        "copies", "optimizer", "scale-range", "weights"});
+  const CommandLine options(
+      arguments, {"region", "primitive", "raster", "seed", "budget-ms", "start", "out",
+                  "tool-radius", "coverage", "iterations", "copies", "optimizer", "scale-range",
+                  "weights", "start-layout", "arm", "table-origin"});
   const std::string region_path = options.required_text("region");
   const std::string primitive_path = options.required_text("primitive");
   // 0: auto, from the footprint (raster_resolution.hpp).
@@ -308,6 +313,39 @@ int run_plan(const std::vector<std::string>& arguments) {
   const auto region = std::make_unique<RegionType>();
   raster = load_region(region_json, region_path, raster, *extent, planner_options.sprites, *region);
 
+  // The arm's reach (--arm lwr4): cells beyond it are blocked as the board blocks them, at the
+  // corners of blocks about the board's cells (a corner grid of about its 1000 cells).
+  std::optional<ArmReach> arm;
+  ReachMaskReport<float> reach_report;
+  if (const auto model = options.text("arm")) {
+    if (*model != "lwr4") {
+      throw UsageError("--arm must be lwr4, got '" + *model + "'");
+    }
+    const auto& grid = region->grid();
+    const double cell = static_cast<double>(grid.cell_m);
+    const Eigen::Vector2d centre(static_cast<double>(grid.origin_x) + 0.5 * cell * grid.columns,
+                                 static_cast<double>(grid.origin_y) + 0.5 * cell * grid.rows);
+    arm.emplace(options.text("table-origin")
+                    ? ArmReach::parse_origin(*options.text("table-origin"), "table-origin")
+                    : ArmReach::centring(centre));
+    const int stride = std::max(
+        1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(grid.cells()) / 1000.0))));
+    check(block_unreachable_cells<kMaxCells + 2>(
+              *region, [&](const Point& p) { return arm->at(p); }, stride, reach_report),
+          "the arm's reach");
+    if (region->inside_cells() == 0) {
+      char where[64];
+      std::snprintf(where, sizeof where, "(%.3f, %.3f)",
+                    static_cast<double>(reach_report.unreachable_at.x()),
+                    static_cast<double>(reach_report.unreachable_at.y()));
+      throw InputError("cannot plan '" + region_path +
+                       "': the whole table is beyond the LWR4's reach (at " + where +
+                       "); give --table-origin");
+    }
+  } else if (options.text("table-origin")) {
+    throw UsageError("--table-origin needs --arm lwr4");
+  }
+
   ProgressState progress;
   progress.terminal = isatty(STDERR_FILENO) != 0;
   progress.has_deadline = budget_ms > 0;
@@ -361,6 +399,24 @@ int run_plan(const std::vector<std::string>& arguments) {
                           {"via", points_json(std::span<const Point>(
                                       plan->via.data() + copy.first_via, copy.via_count))}});
   }
+  // The path the arm will follow, point by point, as the board checks it: each transit's
+  // waypoints and each copy's footprint vertices.
+  if (arm) {
+    for (const auto& placement : placements) {
+      for (const char* key : {"via", "hull"}) {
+        for (const auto& point : placement[key]) {
+          const Point p(point[0].get<float>(), point[1].get<float>());
+          if (arm->at(p) != Status::ok) {
+            char where[64];
+            std::snprintf(where, sizeof where, "(%.3f, %.3f)", static_cast<double>(p.x()),
+                          static_cast<double>(p.y()));
+            throw InputError("cannot plan '" + region_path + "': the plan's path at " + where +
+                             " is beyond the LWR4's reach (give --table-origin)");
+          }
+        }
+      }
+    }
+  }
   const PlanMetrics& m = plan->metrics;
   const nlohmann::json metrics = {{"coverage", m.coverage},
                                   {"required_coverage", m.required_coverage},
@@ -375,7 +431,8 @@ int run_plan(const std::vector<std::string>& arguments) {
                                   {"raster_coverage_target", m.raster_target},
                                   {"reached_target", m.reached_target},
                                   {"search_stopped", m.search_stopped},
-                                  {"ordering_open_set_full", m.open_set_full}};
+                                  {"ordering_open_set_full", m.open_set_full},
+                                  {"unreachable", reach_report.unreachable()}};
   const auto& grid = region->grid();
   nlohmann::json document;
   document["format"] = "wiper.plan/1";
@@ -390,6 +447,11 @@ int run_plan(const std::vector<std::string>& arguments) {
                         {"columns", grid.columns},
                         {"rows", grid.rows},
                         {"origin", {grid.origin_x, grid.origin_y}}};
+  document["arm"] =
+      arm ? nlohmann::json(
+                {{"model", "lwr4"},
+                 {"table_origin", {arm->origin().x(), arm->origin().y(), arm->origin().z()}}})
+          : nlohmann::json(nullptr);
   document["seed"] = seed;
   document["start"] = planner_options.has_start
                           ? nlohmann::json({planner_options.start.x(), planner_options.start.y()})

@@ -8,11 +8,13 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 
 #include "algo/control/control_loop.hpp"
 #include "algo/control/lwr4_cell.hpp"
+#include "arm_reach.hpp"
 #include "command_line.hpp"
 #include "csv_table.hpp"
 #include "host_capacities.hpp"
@@ -44,18 +46,6 @@ void check(Status status, const std::string& what) {
   if (status != Status::ok) {
     throw InputError(what + " (" + std::string(to_string(status)) + ")");
   }
-}
-
-V3 parse_vector3(const std::string& text, const std::string& what) {
-  std::array<double, 3> v{};
-  char c1 = 0;
-  char c2 = 0;
-  std::istringstream in(text);
-  if (!(in >> v[0] >> c1 >> v[1] >> c2 >> v[2]) || c1 != ',' || c2 != ',' || !in.eof() ||
-      !std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2])) {
-    throw UsageError("--" + what + " needs X,Y,Z in metres, got '" + text + "'");
-  }
-  return V3(v[0], v[1], v[2]);
 }
 
 struct Push {
@@ -132,6 +122,10 @@ struct LoadedPlan {
   double tool_radius_m = 0.0;
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();
   std::vector<Eigen::Vector2d> outline;  ///< the table's corners (or the copies' anchors)
+  /// What the arm must reach, as the board checks a plan: every waypoint and every copy's
+  /// footprint vertex.
+  std::vector<Eigen::Vector2d> path;
+  std::optional<Eigen::Vector3d> arm_origin;  ///< the table origin `wipe plan --arm` planned at
 };
 
 LoadedPlan load_plan(const std::string& path) {
@@ -142,6 +136,14 @@ LoadedPlan load_plan(const std::string& path) {
   }
   LoadedPlan plan;
   plan.region = json["region"];
+  if (json.contains("arm") && json["arm"].is_object() && json["arm"].contains("table_origin")) {
+    const nlohmann::json& o = json["arm"]["table_origin"];
+    if (!o.is_array() || o.size() != 3 || !o[0].is_number() || !o[1].is_number() ||
+        !o[2].is_number()) {
+      throw InputError("'" + path + "': arm.table_origin must be [x, y, z]");
+    }
+    plan.arm_origin = Eigen::Vector3d(o[0].get<double>(), o[1].get<double>(), o[2].get<double>());
+  }
   plan.cell_m = json["raster"].value("cell_m", 0.0);
   plan.tool_radius_m = json.value("tool_radius_m", 0.0);
   if (json["placements"].empty() || json["placements"].size() > kMaxCopies) {
@@ -161,6 +163,14 @@ LoadedPlan load_plan(const std::string& path) {
     }
     copy.via_count = static_cast<std::uint16_t>(plan.via.size() - copy.first_via);
     plan.copies.push_back(copy);
+    for (std::size_t i = copy.first_via; i < plan.via.size(); ++i) {
+      plan.path.push_back(plan.via[i]);
+    }
+    if (p.contains("hull")) {
+      for (const Point2<float>& v : points_from_json(p.at("hull"), "hull")) {
+        plan.path.push_back(v.cast<double>());
+      }
+    }
   }
   // The region's middle: it goes to the arm's working centre.
   const nlohmann::json outline =
@@ -185,13 +195,6 @@ LoadedPlan load_plan(const std::string& path) {
   return plan;
 }
 
-// The table frame's origin that puts plane point `centre` at the cell's default table origin,
-// the middle of the LWR4's comfortable band with the tool down (u = base −y, v = base x).
-V3 origin_for(const Eigen::Vector2d& centre) {
-  return LwrCell::default_table_origin() - V3(0.0, -1.0, 0.0) * centre.x() -
-         V3::UnitX() * centre.y();
-}
-
 // The cell's arm, its table and where the tool starts: over plane point `over`, pointing down.
 struct Setup {
   Arm::Dynamics dynamics;
@@ -200,7 +203,7 @@ struct Setup {
 };
 
 Setup make_setup(const V3& table_origin, const Eigen::Vector2d& over,
-                 const std::vector<Eigen::Vector2d>& must_reach) {
+                 const std::vector<Eigen::Vector2d>& must_reach, bool as_the_board = false) {
   const Result<Arm::Dynamics> dynamics = LwrCell::dynamics();
   check(dynamics.status(), "the arm model");
   const Result<TableFrame<double>> table = LwrCell::table_at(table_origin);
@@ -210,19 +213,26 @@ Setup make_setup(const V3& table_origin, const Eigen::Vector2d& over,
   if (!start.ok()) {
     throw InputError("the table is beyond the arm's reach (give --table-origin)");
   }
-  // Every point that must be wiped must be reachable with the tool down on the table.
+  // Every point the arm must follow: as the board checks a plan (ArmReach: the pose, the joint
+  // margins, the conditioning) for a plan made for the arm; else reachable at all by inverse
+  // kinematics with the tool down.
+  const ArmReach reach(table_origin);
   const InverseKinematics<double, 7> ik = LwrCell::inverse_kinematics();
   const Eigen::Matrix3d seed_rotation =
       dynamics->chain().forward(arm_models::kuka_lwr4_tool_down<double>()).topLeftCorner<3, 3>();
   for (const Eigen::Vector2d& p : must_reach) {
     Vector q;
-    if (ik.solve(dynamics->chain(), table->to_world(p.x(), p.y()),
-                 table->tool_rotation_near(seed_rotation), *start, q) != Status::ok) {
+    const bool reached =
+        as_the_board ? reach.at(p.cast<float>()) == Status::ok
+                     : ik.solve(dynamics->chain(), table->to_world(p.x(), p.y()),
+                                table->tool_rotation_near(seed_rotation), *start, q) == Status::ok;
+    if (!reached) {
       char where[96];
       std::snprintf(where, sizeof where, "(%.3f, %.3f)", p.x(), p.y());
       throw InputError(std::string("the table point ") + where +
                        " is beyond the LWR4's reach with the tool down (a band about 0.35 m "
-                       "deep in front of the arm; give --table-origin or a smaller region)");
+                       "deep in front of the arm; give --table-origin, a smaller region, or plan "
+                       "with wipe plan --arm lwr4)");
     }
   }
   return {dynamics.value(), table.value(), start.value()};
@@ -298,8 +308,8 @@ int run_teach(const CommandLine& options, bool terminal) {
     high = high.cwiseMax(p);
   }
   const V3 origin = options.has("table-origin")
-                        ? parse_vector3(*options.text("table-origin"), "table-origin")
-                        : origin_for(centre);
+                        ? ArmReach::parse_origin(*options.text("table-origin"), "table-origin")
+                        : ArmReach::centring(centre);
   const Setup setup =
       make_setup(origin, centre, {low, high, {low.x(), high.y()}, {high.x(), low.y()}});
   auto cell = make_cell(setup, 0.0);
@@ -351,10 +361,15 @@ int run_plan(const CommandLine& options, bool terminal) {
   const double band = plan.cell_m > 0.0 ? plan.cell_m : 0.01;
   SweptCoverage swept(plan.region, band, options.number("resolution", 0.002, 0.0005, 0.05));
 
+  // The table where it was planned for the arm (wipe plan --arm), else centred in its band.
   const V3 origin = options.has("table-origin")
-                        ? parse_vector3(*options.text("table-origin"), "table-origin")
-                        : origin_for(plan.centre);
-  const Setup setup = make_setup(origin, plan.centre, plan.outline);
+                        ? ArmReach::parse_origin(*options.text("table-origin"), "table-origin")
+                        : plan.arm_origin.value_or(ArmReach::centring(plan.centre));
+  // A plan made for the arm: its whole path, as the board checks it (what wipe plan --arm
+  // accepted, this accepts). A plan made without: the table's corners.
+  const bool for_the_arm = plan.arm_origin.has_value() && !plan.path.empty();
+  const Setup setup =
+      make_setup(origin, plan.centre, for_the_arm ? plan.path : plan.outline, for_the_arm);
   auto cell = make_cell(setup, force_n);
   settle(*cell, 1000);
   double scale_max = 0.0;

@@ -81,6 +81,7 @@ std::int64_t reference_error() {
           sum += 5 * p;
           break;
         case wiper::CellClass::forbidden:
+        case wiper::CellClass::blocked:
           break;
       }
     }

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "algo/planner/reach_mask.hpp"
 #include "unit_test.hpp"
 
 namespace {
@@ -136,4 +137,68 @@ TEST(Region, RefusesEveryKindOfBadRegionAndKeepsTheOldOne) {
   CHECK_EQUAL(wiper::Status::zero_area, Region::from_mask(2, 2, 0.01, 0, 0, empty, g_region));
   // The first region is still there.
   UNSIGNED_LONGS_EQUAL(100 * 67, g_region.inside_cells());
+}
+
+// The arm reaches a disc of 0.5 m about (0.2, 0.1): the mask asks at the corners of every
+// stride × stride block and blocks a block with any corner outside; the test asks the same
+// question of every block itself.
+TEST(Region, CellsBeyondReachAreBlockedBlockByBlock) {
+  auto reaches = [](double x, double y) {
+    return (x - 0.2) * (x - 0.2) + (y - 0.1) * (y - 0.1) <= 0.25;
+  };
+  for (const int stride : {1, 3}) {
+    wiper::RegionOptions<double> options;
+    options.cells_along_longer_side = 60;
+    CHECK_EQUAL(wiper::Status::ok, Region::from_polygons(kTable, {}, options, g_region));
+    const std::size_t inside = g_region.inside_cells();
+    wiper::ReachMaskReport<double> report;
+    auto reachable = [&](const Point& p) {
+      return reaches(p.x(), p.y()) ? wiper::Status::ok : wiper::Status::unreachable;
+    };
+    CHECK_EQUAL(wiper::Status::ok,
+                wiper::block_unreachable_cells<64>(g_region, reachable, stride, report));
+    const auto& grid = g_region.grid();
+    std::size_t expected = 0;
+    for (int r = 0; r < grid.rows; ++r) {
+      for (int c = 0; c < grid.columns; ++c) {
+        const int c0 = c / stride * stride;
+        const int r0 = r / stride * stride;
+        const int c1 = std::min(c0 + stride, grid.columns);
+        const int r1 = std::min(r0 + stride, grid.rows);
+        bool all = true;
+        for (const int cc : {c0, c1}) {
+          for (const int rr : {r0, r1}) {
+            all =
+                all && reaches(grid.origin_x + cc * grid.cell_m, grid.origin_y + rr * grid.cell_m);
+          }
+        }
+        CHECK_EQUAL(all, g_region.cell(c, r) == CellClass::inside);
+        expected += all ? 0u : 1u;
+      }
+    }
+    UNSIGNED_LONGS_EQUAL(expected, report.blocked);
+    UNSIGNED_LONGS_EQUAL(inside - expected, g_region.inside_cells());
+    DOUBLES_EQUAL(static_cast<double>(expected) / static_cast<double>(inside), report.unreachable(),
+                  1e-12);
+    CHECK(report.any_unreachable);
+    CHECK_FALSE(reaches(report.unreachable_at.x(), report.unreachable_at.y()));
+    // A blocked cell is not forbidden later by a keep-out's weaker class.
+    CHECK_EQUAL(wiper::Status::ok, g_region.forbid(grid.columns - 1, grid.rows - 1));
+    CHECK(CellClass::blocked == g_region.cell(grid.columns - 1, grid.rows - 1));
+  }
+}
+
+TEST(Region, TheReachMaskRefusesBadStridesAndNonFinitePoints) {
+  wiper::RegionOptions<double> options;
+  options.cells_along_longer_side = 60;
+  CHECK_EQUAL(wiper::Status::ok, Region::from_polygons(kTable, {}, options, g_region));
+  wiper::ReachMaskReport<double> report;
+  auto ok = [](const Point&) { return wiper::Status::ok; };
+  CHECK_EQUAL(wiper::Status::out_of_range,
+              wiper::block_unreachable_cells<64>(g_region, ok, 0, report));
+  CHECK_EQUAL(wiper::Status::out_of_range,
+              wiper::block_unreachable_cells<8>(g_region, ok, 1, report));
+  auto nan = [](const Point&) { return wiper::Status::non_finite_input; };
+  CHECK_EQUAL(wiper::Status::non_finite_input,
+              wiper::block_unreachable_cells<64>(g_region, nan, 1, report));
 }

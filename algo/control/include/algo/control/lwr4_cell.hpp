@@ -6,6 +6,7 @@
 #include "algo/control/arm_models.hpp"
 #include "algo/control/impedance_parameters.hpp"
 #include "algo/control/inverse_kinematics.hpp"
+#include "algo/control/reach_check.hpp"
 #include "algo/control/table_frame.hpp"
 #include "algo/core/result.hpp"
 
@@ -69,6 +70,19 @@ struct Lwr4Cell {
     WIPER_TRY(inverse_kinematics().solve(dynamics.chain(), table.to_world(x, y, height_m),
                                          table.tool_rotation_near(seed_rotation), seed, q));
     return q;
+  }
+
+  /// The reach check every planner of this cell asks (the board's `plan`, `wipe plan --arm
+  /// lwr4`, `wipe sim`): the tool normal to `table` from the tool-down seed, the impedance
+  /// law's tool length, joints kept out of the law's joint-limit zone. The errors of
+  /// ReachCheck::create.
+  static Result<ReachCheck<Scalar, 7>> reach_check(const Dynamics& dynamics,
+                                                   const TableFrame<Scalar>& table) {
+    const ImpedanceParameters<Scalar> parameters;
+    ReachLimits<Scalar> limits;
+    limits.joint_margin_rad = parameters.joint_limit_zone_rad;
+    return ReachCheck<Scalar, 7>::create(dynamics.chain(), table, parameters.tool_length_m,
+                                         arm_models::kuka_lwr4_tool_down<Scalar>(), limits);
   }
 
   /// Where the tool starts: kStartHeightM over the table's origin.

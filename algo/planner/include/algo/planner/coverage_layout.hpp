@@ -46,7 +46,7 @@ class CoverageLayout {
     anchor_clearance_ = 0;
     for (int r = 0; r < region.grid().rows && !has_keep_outs_; ++r) {
       for (int c = 0; c < region.grid().columns; ++c) {
-        has_keep_outs_ = has_keep_outs_ || region.cell(c, r) == CellClass::forbidden;
+        has_keep_outs_ = has_keep_outs_ || is_forbidden(region.cell(c, r));
       }
     }
     return Status::ok;
@@ -275,8 +275,8 @@ class CoverageLayout {
     if (!has_keep_outs_ || map_.forbidden_cells(raster) == 0) {
       return false;
     }
-    if (region_->keep_outs().empty()) {
-      return true;
+    if (region_->keep_outs().empty() || map_.blocked_cells(raster) > 0) {
+      return true;  // no polygon to say where in the cell the obstacle is
     }
     const auto& grid = region_->grid();
     const Point anchor(

@@ -80,7 +80,7 @@ class CoverageMap {
         beside += beside_keep_out_[i];
         kinds_[i] = classes_[i] == CellClass::outside
                         ? kOutside
-                        : (classes_[i] == CellClass::forbidden
+                        : (is_forbidden(classes_[i])
                                ? kForbidden
                                : (beside_keep_out_[i] != 0 ? kBestEffort : kRequired));
       }
@@ -195,7 +195,7 @@ class CoverageMap {
   bool forbidden_in(int row, int first, int end) const {
     const CellClass* kind = classes_.data() + index(0, row);
     for (int c = first; c < end; ++c) {
-      if (kind[c] == CellClass::forbidden) {
+      if (is_forbidden(kind[c])) {
         return true;
       }
     }
@@ -237,11 +237,23 @@ class CoverageMap {
   /// Count of forbidden cells among a footprint's touched cells (to test a move before it).
   template <std::size_t Rows>
   std::int64_t forbidden_cells(const ConvexFootprintRaster<Rows>& footprint) const {
+    return touched_where(footprint, [](CellClass kind) { return is_forbidden(kind); });
+  }
+
+  /// Count of blocked cells among a footprint's touched cells.
+  template <std::size_t Rows>
+  std::int64_t blocked_cells(const ConvexFootprintRaster<Rows>& footprint) const {
+    return touched_where(footprint, [](CellClass kind) { return kind == CellClass::blocked; });
+  }
+
+  /// Count of a footprint's touched cells whose class passes `test`.
+  template <std::size_t Rows, typename Test>
+  std::int64_t touched_where(const ConvexFootprintRaster<Rows>& footprint, Test test) const {
     std::int64_t hits = 0;
     for (std::size_t k = 0; k < footprint.outer.size(); ++k) {
       const int row = footprint.first_row + static_cast<int>(k);
       for (int c = footprint.outer[k].first; c < footprint.outer[k].end; ++c) {
-        hits += classes_[index(c, row)] == CellClass::forbidden ? 1 : 0;
+        hits += test(classes_[index(c, row)]) ? 1 : 0;
       }
     }
     return hits;
@@ -262,6 +274,7 @@ class CoverageMap {
       case CellClass::outside:
         return static_cast<std::int64_t>(weights_.outside) * p;
       case CellClass::forbidden:
+      case CellClass::blocked:
         return 0;  // never covered in a valid layout; contacts are counted apart
     }
     return 0;

@@ -49,8 +49,9 @@ struct LayoutSearchOptions {
   std::uint32_t moves_per_copy = 400;
   /// The polish once N is found (and the whole search with fixed_copies), scaled the same way.
   std::uint32_t polish_moves_per_copy = 5000;
-  /// The N search gives up growing after this many stages without covering more required
-  /// cells (the target is then out of reach, say beyond the capacity): it polishes what it has.
+  /// The N search gives up growing after this many stages that cover fewer than a sixteenth of
+  /// a footprint's cells more (the target is then out of reach: the capacity, or cells no copy
+  /// can cover whole clear of keep-outs and the arm's reach): it polishes what it has.
   std::uint32_t stalled_stages = 8;
   LayoutStart start = LayoutStart::lattice;
   std::uint32_t seed = 1;
@@ -314,9 +315,11 @@ class LayoutAnnealer {
       if (phase == Phase::polishing) {
         polished = true;
       } else if (phase == Phase::growing) {
-        stalled = best_score_.uncovered < least_uncovered ? 0 : stalled + 1;
-        least_uncovered =
-            best_score_.uncovered < least_uncovered ? best_score_.uncovered : least_uncovered;
+        // Progress: a sixteenth of a footprint's cells newly covered since the last progress
+        // (copies that close less than that are not worth their overlap).
+        const std::int64_t worth = sprites.largest_inner_cells() / 16 + 1;
+        stalled = best_score_.uncovered <= least_uncovered - worth ? 0 : stalled + 1;
+        least_uncovered = stalled == 0 ? best_score_.uncovered : least_uncovered;
         if (reached) {
           phase = Phase::shrinking;
           WIPER_TRY(layout.replace(best_.span()));

@@ -16,7 +16,15 @@ enum class CellClass : std::uint8_t {
   outside = 0,    ///< off the region: wiping it is spill (the paper's R̄, a soft cost)
   inside = 1,     ///< to be wiped (the paper's R)
   forbidden = 2,  ///< touches a keep-out (a vase, a laptop): no copy may touch it, ever
+  /// Forbidden with no polygon to test a copy against exactly (beyond the arm's reach): a copy
+  /// touching it at all is refused.
+  blocked = 3,
 };
+
+/// Whether no copy may touch the cell (a keep-out's, or blocked).
+inline bool is_forbidden(CellClass kind) {
+  return kind == CellClass::forbidden || kind == CellClass::blocked;
+}
 
 /// How a region is rasterised.
 template <typename Scalar>
@@ -184,7 +192,13 @@ class Region {
   /// Forbids a cell after the fact (the arm cannot reach it, say): no copy may touch it, an
   /// inside cell leaves what is to be wiped, and the inside cells beside it become best effort.
   /// out_of_range (nothing changed) for a cell off the grid.
-  Status forbid(int column, int row) {
+  Status forbid(int column, int row) { return exclude(column, row, CellClass::forbidden); }
+  /// As forbid(), but the cell is blocked: no polygon says where in it the obstacle is (the
+  /// arm's reach), so a copy touching it at all is refused.
+  Status block(int column, int row) { return exclude(column, row, CellClass::blocked); }
+
+ private:
+  Status exclude(int column, int row, CellClass kind) {
     if (column < 0 || row < 0 || column >= grid_.columns || row >= grid_.rows) {
       return Status::out_of_range;
     }
@@ -192,7 +206,10 @@ class Region {
     if (classes_[at] == CellClass::inside) {
       --inside_cells_;
     }
-    classes_[at] = CellClass::forbidden;
+    if (classes_[at] == CellClass::blocked) {
+      return Status::ok;  // the stronger class stays
+    }
+    classes_[at] = kind;
     best_effort_[at] = 0;
     for (int r = row - 1; r <= row + 1; ++r) {
       for (int c = column - 1; c <= column + 1; ++c) {
@@ -205,6 +222,7 @@ class Region {
     return Status::ok;
   }
 
+ public:
   const GridGeometry<Scalar>& grid() const { return grid_; }
   CellClass cell(int column, int row) const { return classes_[grid_.index(column, row)]; }
   /// An inside cell so close to a keep-out (its clearance and a cell) that covering it whole
