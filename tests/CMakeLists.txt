@@ -285,6 +285,16 @@ if(NOT CMAKE_CROSSCOMPILING)
     COMMAND ${WIPER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/wipe_plan_test.py
             $<TARGET_FILE:wipe> $<TARGET_FILE:plan_judge>)
   set_tests_properties(tools.wipe_plan PROPERTIES LABELS tools TIMEOUT 600)
+  # Issue 17's planner quality on the real geometry: 6 tables × 3 seeds, judged by plan_judge
+  # at 1 mm; no time budget, so the plans are the seeds' own (a slow machine changes nothing).
+  add_test(NAME tools.planner_quality
+    COMMAND ${WIPER_PYTHON} ${PROJECT_SOURCE_DIR}/tools/bench/planner_quality.py
+            $<TARGET_FILE:wipe> $<TARGET_FILE:plan_judge>
+            ${PROJECT_SOURCE_DIR}/tools/wipe/data/demo_stroke.csv --seeds 3
+            --only bench_top,counter_l,desk,round_900,round_with_vase,skewed --assert
+            --bounds ${CMAKE_CURRENT_SOURCE_DIR}/tools/planner_quality_bounds.json
+            -- --budget-ms 0)
+  set_tests_properties(tools.planner_quality PROPERTIES LABELS tools TIMEOUT 900)
   add_test(NAME tools.wipe_frame
     COMMAND ${WIPER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/wipe_frame_test.py
             $<TARGET_FILE:wipe>)
