@@ -22,7 +22,8 @@ Region g_region;
 Sprites g_sprites;
 Layout g_layout;
 Start g_start;
-std::array<std::uint8_t, 40 * 40> g_classes;
+std::array<std::uint32_t, 40 * 40 / 32> g_classes;
+wiper::StaticVector<wiper::CopyPlacement, 128> g_best;
 
 void build_sprites(std::span<const Point> hull, float cell_m, int rotations, int scales) {
   wiper::SpriteOptions<float> options;
@@ -91,7 +92,7 @@ TEST(LatticeStart, TheCoveringTestAgreesWithBruteForce) {
     const int dy = 1 + static_cast<int>(random.below(10));
     const int ox = static_cast<int>(random.below(static_cast<std::uint32_t>(dx)));
     const bool fast =
-        wiper::lattice_covers(g_sprites, id, dx, ox, dy, std::span<std::uint8_t>(g_classes));
+        wiper::lattice_covers(g_sprites, id, dx, ox, dy, std::span<std::uint32_t>(g_classes));
     CHECK_EQUAL(covers_by_brute_force(id, dx, ox, dy), fast);
     covering += fast ? 1 : 0;
   }
@@ -107,7 +108,7 @@ TEST(LatticeStart, ASquareTilesThePlane) {
   build_sprites(square, 0.02f, 1, 1);
   UNSIGNED_LONGS_EQUAL(100, g_sprites.sprite(0).inner_cells);
   const wiper::CellLattice lattice =
-      wiper::densest_lattice(g_sprites, std::span<std::uint8_t>(g_classes));
+      wiper::densest_lattice(g_sprites, std::span<std::uint32_t>(g_classes));
   LONGS_EQUAL(100, lattice.cells_per_copy());
   CHECK(covers_by_brute_force(lattice.sprite, lattice.dx, lattice.ox, lattice.dy));
 }
@@ -119,7 +120,7 @@ TEST(LatticeStart, ADiscGetsANearHexagonalCovering) {
   const auto disc = wiper::test::ellipse<float, 48>(0.0, 0.0, 0.15, 0.15);
   build_sprites(disc, 0.01f, 1, 1);
   const wiper::CellLattice lattice =
-      wiper::densest_lattice(g_sprites, std::span<std::uint8_t>(g_classes));
+      wiper::densest_lattice(g_sprites, std::span<std::uint32_t>(g_classes));
   CHECK(covers_by_brute_force(lattice.sprite, lattice.dx, lattice.ox, lattice.dy));
   const double disc_cells = 3.14159265 * 15.0 * 15.0;
   CHECK(static_cast<double>(lattice.cells_per_copy()) >= 0.70 * disc_cells);
@@ -131,7 +132,7 @@ TEST(LatticeStart, ADiscGetsANearHexagonalCovering) {
 TEST(LatticeStart, ThePlainTableIsCoveredWholeFromTheStart) {
   make_plain_table();
   WIPER_ASSERT(g_layout.reset(g_region, g_sprites) == wiper::Status::ok);
-  CHECK_EQUAL(wiper::Status::ok, g_start.lay(g_layout));
+  CHECK_EQUAL(wiper::Status::ok, g_start.lay(g_layout, g_best));
   LONGS_EQUAL(0, g_layout.counts().uncovered);
   // No more copies than the lattice's own over the grid grown by a copy's reach.
   const auto& grid = g_region.grid();
@@ -149,6 +150,7 @@ TEST(LatticeStart, ALatticeBeyondTheCapacityLeavesTheLayoutEmpty) {
   static SmallLayout small_layout;
   static wiper::LatticeStart<SmallLayout, 8, 40 * 40> small_start;
   WIPER_ASSERT(small_layout.reset(g_region, g_sprites) == wiper::Status::ok);
-  CHECK_EQUAL(wiper::Status::ok, small_start.lay(small_layout));
+  static wiper::StaticVector<wiper::CopyPlacement, 8> small_best;
+  CHECK_EQUAL(wiper::Status::ok, small_start.lay(small_layout, small_best));
   UNSIGNED_LONGS_EQUAL(0, small_layout.size());
 }

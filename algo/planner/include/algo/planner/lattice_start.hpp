@@ -24,15 +24,15 @@ struct CellLattice {
 
 /// Whether the sprite's whole cells, repeated on the lattice, cover every cell of the plane:
 /// every class of Z² modulo the lattice (dx·dy of them) must hold a cell of the sprite.
-/// `classes` is scratch of at least dx·dy entries.
+/// `classes` is scratch of at least dx·dy bits.
 template <typename Sprites>
 bool lattice_covers(const Sprites& sprites, std::uint16_t id, int dx, int ox, int dy,
-                    std::span<std::uint8_t> classes) {
+                    std::span<std::uint32_t> classes) {
   const std::size_t count = static_cast<std::size_t>(dx) * static_cast<std::size_t>(dy);
-  if (dx < 1 || dy < 1 || count > classes.size()) {
+  if (dx < 1 || dy < 1 || count > 32 * classes.size()) {
     return false;
   }
-  for (std::size_t i = 0; i < count; ++i) {
+  for (std::size_t i = 0; i < (count + 31) / 32; ++i) {
     classes[i] = 0;
   }
   const auto& sprite = sprites.sprite(id);
@@ -46,11 +46,11 @@ bool lattice_covers(const Sprites& sprites, std::uint16_t id, int dx, int ox, in
     for (int column = inner.first; column < inner.end; ++column) {
       int c = (column - band * ox) % dx;
       c = c < 0 ? c + dx : c;
-      std::uint8_t& mark =
-          classes[static_cast<std::size_t>(in_band) * static_cast<std::size_t>(dx) +
-                  static_cast<std::size_t>(c)];
-      hit += mark == 0 ? 1u : 0u;
-      mark = 1;
+      const std::size_t at = static_cast<std::size_t>(in_band) * static_cast<std::size_t>(dx) +
+                             static_cast<std::size_t>(c);
+      const std::uint32_t bit = 1u << (at % 32);
+      hit += (classes[at / 32] & bit) == 0 ? 1u : 0u;
+      classes[at / 32] |= bit;
     }
   }
   return hit == count;
@@ -60,9 +60,9 @@ bool lattice_covers(const Sprites& sprites, std::uint16_t id, int dx, int ox, in
 /// x axis: the row spacing dy over half to all of the sprite's rows, dx likewise over its
 /// widest row, the shift ox ∈ {0, ⌊dx/2⌋, ⌈dx/2⌉} (rectangular or staggered: for a rounded
 /// footprint the staggered lattice is the hexagonal covering's). A lattice needs dx·dy ≤
-/// classes.size(); none found: dx = 0.
+/// 32 · classes.size() (bits); none found: dx = 0.
 template <typename Sprites>
-CellLattice densest_lattice(const Sprites& sprites, std::span<std::uint8_t> classes) {
+CellLattice densest_lattice(const Sprites& sprites, std::span<std::uint32_t> classes) {
   CellLattice best;
   for (std::uint16_t id = 0; id < sprites.size(); ++id) {
     const auto& sprite = sprites.sprite(id);
@@ -99,7 +99,8 @@ CellLattice densest_lattice(const Sprites& sprites, std::span<std::uint8_t> clas
 /// turning with them), at several phases; copies that cover no inside cell not already
 /// covered, or that would touch a keep-out, are left out. The candidate with the fewest copies
 /// (then the least ERR) stays in the layout; N is taken from it and the annealer refines it
-/// (gaps next to keep-outs are its to fill). MaxClasses bounds dx·dy of the lattice.
+/// (gaps next to keep-outs are its to fill). MaxClasses bounds dx·dy of the lattice. The
+/// best candidate is kept in the caller's storage (the annealer's, unused until it starts).
 template <typename Layout, std::size_t MaxCopies, std::size_t MaxClasses>
 class LatticeStart {
  public:
@@ -107,10 +108,10 @@ class LatticeStart {
   static constexpr int kDirections = 4;  ///< the grid's x axis and the 3 longest edges
 
   /// ok with the best candidate in `layout` (empty if none fits MaxCopies or no lattice
-  /// exists: then the caller starts otherwise). Errors are the layout's.
-  Status lay(Layout& layout) {
+  /// exists: then the caller starts otherwise); `best_` is scratch. Errors are the layout's.
+  Status lay(Layout& layout, StaticVector<CopyPlacement, MaxCopies>& best_) {
     const auto& sprites = layout.sprites();
-    const CellLattice lattice = densest_lattice(sprites, std::span<std::uint8_t>(classes_));
+    const CellLattice lattice = densest_lattice(sprites, std::span<std::uint32_t>(classes_));
     lattice_ = lattice;
     WIPER_TRY(layout.replace({}));
     if (lattice.dx == 0) {
@@ -260,8 +261,7 @@ class LatticeStart {
     return Status::ok;
   }
 
-  std::array<std::uint8_t, MaxClasses> classes_{};
-  StaticVector<CopyPlacement, MaxCopies> best_;
+  std::array<std::uint32_t, (MaxClasses + 31) / 32> classes_{};  // one bit a class
   CellLattice lattice_{};
 };
 

@@ -262,7 +262,7 @@ class LayoutAnnealer {
       WIPER_TRY(layout.replace({}));
     }
     if (layout.size() == 0 && options.fixed_copies == 0 && options.start == LayoutStart::lattice) {
-      WIPER_TRY(lattice_.lay(layout));  // empty when no lattice fits: then from gaps
+      WIPER_TRY(lattice_.lay(layout, best_));  // empty when no lattice fits: then from gaps
     }
     if (layout.size() == 0) {
       const std::int64_t inside = layout.counts().inside;
