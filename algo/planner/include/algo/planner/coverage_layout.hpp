@@ -42,11 +42,13 @@ class CoverageLayout {
     copies_.clear();
     off_grid_ = 0;
     has_keep_outs_ = false;
+    has_blocked_ = false;
     has_cleared_ = false;  // another region or other sprites
     anchor_clearance_ = 0;
-    for (int r = 0; r < region.grid().rows && !has_keep_outs_; ++r) {
+    for (int r = 0; r < region.grid().rows; ++r) {
       for (int c = 0; c < region.grid().columns; ++c) {
         has_keep_outs_ = has_keep_outs_ || is_forbidden(region.cell(c, r));
+        has_blocked_ = has_blocked_ || region.cell(c, r) == CellClass::blocked;
       }
     }
     return Status::ok;
@@ -275,7 +277,7 @@ class CoverageLayout {
     if (!has_keep_outs_ || map_.forbidden_cells(raster) == 0) {
       return false;
     }
-    if (region_->keep_outs().empty() || map_.blocked_cells(raster) > 0) {
+    if (region_->keep_outs().empty() || (has_blocked_ && map_.blocked_cells(raster) > 0)) {
       return true;  // no polygon to say where in the cell the obstacle is
     }
     const auto& grid = region_->grid();
@@ -307,7 +309,9 @@ class CoverageLayout {
   Scalar anchor_clearance_ = 0;
   CopyPlacement cleared_{};  // the last placement move_delta found clear of every keep-out
   bool has_cleared_ = false;
-  bool has_keep_outs_ = false;  // when no cell is forbidden, moves skip the keep-out test
+  bool has_keep_outs_ = false;
+  bool has_blocked_ = false;  // when no cell is blocked, the contact test skips that count  // when
+                              // no cell is forbidden, moves skip the keep-out test
   Raster scratch_;
   Raster previous_;
   StaticVector<typename Sprites::Point, Sprites::max_vertices> hull_;
