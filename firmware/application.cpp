@@ -31,7 +31,7 @@ Status Application::init(const Ports& ports) {
   parameters.execute.normal_force_n = force_n_;
   WIPER_TRY(loop_.configure(dynamics.value(), table, parameters));
   loop_.profile_with(ports.clock_ns);
-  clock_ns_ = ports.clock_ns;
+  table_.clock_ns = ports.clock_ns;  // the planner's time budget
   const Result<TablePlanner::Reach> reach = Cell::reach_check(*dynamics, table);
   WIPER_TRY(reach.status());
   reach_.emplace(reach.value());

@@ -195,7 +195,6 @@ class Application {
   bool has_primitive_ = false;
   Plan plan_;
   bool has_plan_ = false;
-  std::uint64_t (*clock_ns_)() = nullptr;  ///< Ports::clock_ns: the planner's time budget
   TableRequest table_;
   float force_n_ = 10.0f;
 

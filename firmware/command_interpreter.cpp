@@ -182,7 +182,6 @@ void Application::command_plan(const ConsoleCommand& command) {
   }
   table_.seed = seed;
   table_.iterations = iterations > 0 ? iterations : kUnboundedIterations;
-  table_.clock_ns = clock_ns_;
   (void)transition(now, AppState::plan);
   hal::ConsoleStream(*reply_port_) << "ok plan\n";
 }

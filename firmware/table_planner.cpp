@@ -28,7 +28,7 @@ int TablePlanner::cells_along_longer_side(float width_m, float height_m, float s
   return n;
 }
 
-Status TablePlanner::forbid_unreachable_cells(const Reach& reach) {
+Status TablePlanner::block_cells_beyond_reach(const Reach& reach) {
   if (region_.grid().columns > static_cast<int>(kMaxGridColumns)) {
     return Status::over_capacity;
   }
@@ -83,7 +83,7 @@ Result<TablePlanReport> TablePlanner::plan(const TableRequest& table, const Prim
       std::span<const std::span<const Point2<float>>>(keep_outs.data(), table.keep_outs.size()),
       region_options, region_));
   const std::size_t inside_cells = region_.inside_cells();
-  WIPER_TRY(forbid_unreachable_cells(reach));
+  WIPER_TRY(block_cells_beyond_reach(reach));
   if (region_.inside_cells() == 0) {
     return Status::unreachable;  // unreachable_at_: a corner of the region's cells
   }

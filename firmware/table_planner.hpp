@@ -68,7 +68,7 @@ class TablePlanner {
   static constexpr std::size_t kMaxGridColumns = 100;  ///< cells_along_longer_side's most
 
  private:
-  Status forbid_unreachable_cells(const Reach& reach);
+  Status block_cells_beyond_reach(const Reach& reach);
 
   struct PlanDeadline {
     std::uint64_t (*clock_ns)() = nullptr;

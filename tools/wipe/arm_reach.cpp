@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "command_line.hpp"
@@ -34,6 +35,12 @@ Status ArmReach::at(const Point2<float>& p) const {
 Eigen::Vector3d ArmReach::centring(const Eigen::Vector2d& centre) {
   return Lwr4Cell<double>::default_table_origin() - Eigen::Vector3d(0.0, -1.0, 0.0) * centre.x() -
          Eigen::Vector3d::UnitX() * centre.y();
+}
+
+std::string ArmReach::where(double x, double y) {
+  char text[64];
+  std::snprintf(text, sizeof text, "(%.3f, %.3f)", x, y);
+  return text;
 }
 
 Eigen::Vector3d ArmReach::parse_origin(const std::string& text, const std::string& option) {

@@ -28,6 +28,9 @@ class ArmReach {
   /// middle of the band the LWR4 reaches with the tool down (plane x = base −y, y = base x).
   static Eigen::Vector3d centring(const Eigen::Vector2d& centre);
 
+  /// "(x, y)" to the millimetre, for the messages that name a point beyond reach.
+  static std::string where(double x, double y);
+
   /// "X,Y,Z" in metres, finite, for option --`option`; throws UsageError otherwise.
   static Eigen::Vector3d parse_origin(const std::string& text, const std::string& option);
 

@@ -334,13 +334,10 @@ int run_plan(const std::vector<std::string>& arguments) {
               *region, [&](const Point& p) { return arm->at(p); }, stride, reach_report),
           "the arm's reach");
     if (region->inside_cells() == 0) {
-      char where[64];
-      std::snprintf(where, sizeof where, "(%.3f, %.3f)",
-                    static_cast<double>(reach_report.unreachable_at.x()),
-                    static_cast<double>(reach_report.unreachable_at.y()));
-      throw InputError("cannot plan '" + region_path +
-                       "': the whole table is beyond the LWR4's reach (at " + where +
-                       "); give --table-origin");
+      throw InputError(
+          "cannot plan '" + region_path + "': the whole table is beyond the LWR4's reach (at " +
+          ArmReach::where(reach_report.unreachable_at.x(), reach_report.unreachable_at.y()) +
+          "); give --table-origin");
     }
   } else if (options.text("table-origin")) {
     throw UsageError("--table-origin needs --arm lwr4");
@@ -407,10 +404,8 @@ int run_plan(const std::vector<std::string>& arguments) {
         for (const auto& point : placement[key]) {
           const Point p(point[0].get<float>(), point[1].get<float>());
           if (arm->at(p) != Status::ok) {
-            char where[64];
-            std::snprintf(where, sizeof where, "(%.3f, %.3f)", static_cast<double>(p.x()),
-                          static_cast<double>(p.y()));
-            throw InputError("cannot plan '" + region_path + "': the plan's path at " + where +
+            throw InputError("cannot plan '" + region_path + "': the plan's path at " +
+                             ArmReach::where(p.x(), p.y()) +
                              " is beyond the LWR4's reach (give --table-origin)");
           }
         }
@@ -467,8 +462,9 @@ int run_plan(const std::vector<std::string>& arguments) {
   if (!m.reached_target) {
     std::cerr << "wipe plan: warning: coverage " << m.required_coverage << " is below the target "
               << m.raster_target
-              << (m.search_stopped ? " (the search ran out of --budget-ms or --iterations)\n"
-                                   : " (the copies ran out: the capacity, or keep-outs)\n");
+              << (m.search_stopped || m.iterations >= iterations
+                      ? " (the search ran out of --budget-ms or --iterations)\n"
+                      : " (the copies ran out: the capacity, or keep-outs)\n");
   }
   return 0;
 }

@@ -227,9 +227,7 @@ Setup make_setup(const V3& table_origin, const Eigen::Vector2d& over,
                      : ik.solve(dynamics->chain(), table->to_world(p.x(), p.y()),
                                 table->tool_rotation_near(seed_rotation), *start, q) == Status::ok;
     if (!reached) {
-      char where[96];
-      std::snprintf(where, sizeof where, "(%.3f, %.3f)", p.x(), p.y());
-      throw InputError(std::string("the table point ") + where +
+      throw InputError("the table point " + ArmReach::where(p.x(), p.y()) +
                        " is beyond the LWR4's reach with the tool down (a band about 0.35 m "
                        "deep in front of the arm; give --table-origin, a smaller region, or plan "
                        "with wipe plan --arm lwr4)");

@@ -252,24 +252,23 @@ class CoverageLayout {
     if (!(anchor_clearance_ > Scalar(0))) {
       return false;
     }
-    const auto& grid = region_->grid();
-    const Point anchor(
-        grid.origin_x + grid.cell_m * (static_cast<Scalar>(copy.column) + Scalar(0.5)),
-        grid.origin_y + grid.cell_m * (static_cast<Scalar>(copy.row) + Scalar(0.5)));
-    const Scalar limit = anchor_clearance_ * anchor_clearance_;
+    const Point anchor = anchor_of(copy);
+    const Box<Scalar> point{anchor.x(), anchor.y(), anchor.x(), anchor.y()};
     for (const auto& keep_out : region_->keep_outs()) {
-      const auto box = keep_out.bounds();
-      if (anchor.x() < box.min_x - anchor_clearance_ ||
-          anchor.x() > box.max_x + anchor_clearance_ ||
-          anchor.y() < box.min_y - anchor_clearance_ ||
-          anchor.y() > box.max_y + anchor_clearance_) {
-        continue;
-      }
-      if (keep_out.squared_distance_to_segment(anchor, anchor) < limit) {
+      if (keep_out.boxes_meet(keep_out.bounds(), point, anchor_clearance_) &&
+          keep_out.squared_distance_to_segment(anchor, anchor) <
+              anchor_clearance_ * anchor_clearance_) {
         return true;
       }
     }
     return false;
+  }
+
+  /// The world point of a copy's anchor: its cell's centre.
+  Point anchor_of(const CopyPlacement& copy) const {
+    const auto& grid = region_->grid();
+    return Point(grid.origin_x + grid.cell_m * (static_cast<Scalar>(copy.column) + Scalar(0.5)),
+                 grid.origin_y + grid.cell_m * (static_cast<Scalar>(copy.row) + Scalar(0.5)));
   }
 
   /// Whether the copy at `copy` (rasterised as `raster`) touches a keep-out.
@@ -280,11 +279,7 @@ class CoverageLayout {
     if (region_->keep_outs().empty() || (has_blocked_ && map_.blocked_cells(raster) > 0)) {
       return true;  // no polygon to say where in the cell the obstacle is
     }
-    const auto& grid = region_->grid();
-    const Point anchor(
-        grid.origin_x + grid.cell_m * (static_cast<decltype(grid.cell_m)>(copy.column) + 0.5f),
-        grid.origin_y + grid.cell_m * (static_cast<decltype(grid.cell_m)>(copy.row) + 0.5f));
-    if (sprites_->placed_hull(copy.sprite, anchor, hull_) != Status::ok) {
+    if (sprites_->placed_hull(copy.sprite, anchor_of(copy), hull_) != Status::ok) {
       return true;
     }
     const auto clearance = region_->keep_out_clearance();
@@ -309,9 +304,8 @@ class CoverageLayout {
   Scalar anchor_clearance_ = 0;
   CopyPlacement cleared_{};  // the last placement move_delta found clear of every keep-out
   bool has_cleared_ = false;
-  bool has_keep_outs_ = false;
-  bool has_blocked_ = false;  // when no cell is blocked, the contact test skips that count  // when
-                              // no cell is forbidden, moves skip the keep-out test
+  bool has_keep_outs_ = false;  // when no cell is forbidden, moves skip the keep-out test
+  bool has_blocked_ = false;    // when no cell is blocked, the contact test skips that count
   Raster scratch_;
   Raster previous_;
   StaticVector<typename Sprites::Point, Sprites::max_vertices> hull_;

@@ -108,8 +108,8 @@ class LatticeStart {
   static constexpr int kDirections = 4;  ///< the grid's x axis and the 3 longest edges
 
   /// ok with the best candidate in `layout` (empty if none fits MaxCopies or no lattice
-  /// exists: then the caller starts otherwise); `best_` is scratch. Errors are the layout's.
-  Status lay(Layout& layout, StaticVector<CopyPlacement, MaxCopies>& best_) {
+  /// exists: then the caller starts otherwise); `best` is scratch. Errors are the layout's.
+  Status lay(Layout& layout, StaticVector<CopyPlacement, MaxCopies>& best) {
     const auto& sprites = layout.sprites();
     const CellLattice lattice = densest_lattice(sprites, std::span<std::uint32_t>(classes_));
     lattice_ = lattice;
@@ -119,9 +119,9 @@ class LatticeStart {
     }
     std::array<int, kDirections> directions{};
     const int count = directions_of(layout, directions);
-    best_.clear();
+    best.clear();
     bool have_best = false;
-    std::int64_t best_error = 0;
+    std::int64_t besterror = 0;
     for (int d = 0; d < count; ++d) {
       for (int a = 0; a < kPhases; ++a) {
         for (int b = 0; b < kPhases; ++b) {
@@ -132,17 +132,17 @@ class LatticeStart {
             continue;  // more copies than the capacity: not a start
           }
           WIPER_TRY(laid);
-          const bool better = !have_best || layout.size() < best_.size() ||
-                              (layout.size() == best_.size() && layout.error() < best_error);
+          const bool better = !have_best || layout.size() < best.size() ||
+                              (layout.size() == best.size() && layout.error() < besterror);
           if (better) {
             have_best = true;
-            best_error = layout.error();
-            (void)best_.assign(layout.copies());  // same capacity: cannot fail
+            besterror = layout.error();
+            (void)best.assign(layout.copies());  // same capacity: cannot fail
           }
         }
       }
     }
-    return layout.replace(best_.span());
+    return layout.replace(best.span());
   }
 
   const CellLattice& lattice() const { return lattice_; }

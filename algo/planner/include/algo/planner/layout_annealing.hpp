@@ -27,16 +27,16 @@ using SearchProgressCallback = bool (*)(void* context, const SearchProgress& pro
 /// No bound on the moves: the search ends when its own work is done or the callback stops it.
 inline constexpr std::uint64_t kUnboundedIterations = ~std::uint64_t{0};
 
+/// Where the N search starts: the densest covering lattice laid over the region (issue 17),
+/// or copies at gaps up to the area bound (the first planner's start, kept for comparison).
+enum class LayoutStart : std::uint8_t { lattice, gaps };
+
 /// Budget and goal of a layout search. The search ends on its target: N found (the first count
 /// of copies reaching the coverage target), then a polish of `polish_moves_per_copy` per copy;
 /// its stages scale with the copies and with the footprint's size in cells (a finer raster
 /// needs more moves to settle). `iterations` bounds the moves from above, and the progress
 /// callback returning false (a time budget) stops the search wherever it is. Without a stop by
 /// time the search is reproducible: the same seed gives the same layout on every platform.
-/// Where the N search starts: the densest covering lattice laid over the region (issue 17),
-/// or copies at gaps up to the area bound (the first planner's start, kept for comparison).
-enum class LayoutStart : std::uint8_t { lattice, gaps };
-
 struct LayoutSearchOptions {
   std::uint64_t iterations = kUnboundedIterations;  ///< an upper bound on the moves
   double coverage_target = 0.995;  ///< N is the first count of copies reaching this

@@ -157,7 +157,7 @@ class WipingPlanner {
     // way; symmetric, so each pair is routed once and mirrored).
     anchors_.clear();
     for (const CopyPlacement& copy : layout_.copies()) {
-      WIPER_TRY(anchors_.push_back(anchor_of(region, copy)));
+      WIPER_TRY(anchors_.push_back(layout_.anchor_of(copy)));
     }
     Status routed = Status::ok;
     Scalar shortest = Scalar(0);
@@ -262,12 +262,6 @@ class WipingPlanner {
     }
     const double ratio = area > 0.0 ? (area < cells_area ? area / cells_area : 1.0) : 1.0;
     return 1.0 - (1.0 - target) * ratio;
-  }
-
-  static Point anchor_of(const RegionType& region, const CopyPlacement& copy) {
-    const auto& grid = region.grid();
-    return Point(grid.origin_x + grid.cell_m * (static_cast<Scalar>(copy.column) + Scalar(0.5)),
-                 grid.origin_y + grid.cell_m * (static_cast<Scalar>(copy.row) + Scalar(0.5)));
   }
 
  private:
