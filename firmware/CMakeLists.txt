@@ -19,7 +19,7 @@ target_compile_definitions(wiper-firmware PRIVATE WIPER_VERSION="${PROJECT_VERSI
 target_link_libraries(wiper-firmware PRIVATE wiper_firmware_app wiper_warnings)
 if(CMAKE_CROSSCOMPILING)
   # Measured high-water mark 10 KiB or less (the banner prints it); 16 KiB keeps RAM + stack
-  # within the 96 KiB budget.
+  # within the 100 KiB budget.
   target_link_options(wiper-firmware PRIVATE -Wl,--defsym=WIPER_STACK_SIZE=16384)
 endif()
 wiper_image(wiper-firmware)

@@ -198,3 +198,89 @@ TEST(PlanExecutor, ThePreparedHIsEquation7ForEachCopy) {
     CHECK((plan.transform(i).apply<2>(Point(a + off)) - expected).norm() < 1e-12);
   }
 }
+
+TEST(PlanExecutor, EachCopyRunsOneWholePeriodFromItsEntryPhaseEitherWayThenTheToolGoesToTheEnd) {
+  // Copy 0 forward from φ = 0.25, copy 1 reversed from φ = 0.6 (no waypoints: the filter
+  // carries over), then a transit through one waypoint to the end point.
+  std::array<Copy, 2> copies{
+      {{Point(0.3, 0.2), 0.0, 1.0, 0, 0}, {Point(0.6, 0.25), 0.4, 1.1, 0, 0}}};
+  copies[0].entry_phase = 0.25;
+  copies[1].entry_phase = 0.6;
+  copies[1].reversed = true;
+  const std::array<Point, 1> via{{Point(0.7, 0.6)}};
+  wiper::ExecutionEnd<double> end;
+  end.enabled = true;
+  end.point = Point(0.2, 0.6);
+  end.first_via = 0;
+  end.via_count = 1;
+  static Plan plan;
+  CHECK_EQUAL(Status::ok,
+              plan.prepare(models(), parameters(), copies, via, stroke_anchor(), {}, end));
+  // The entry point is the model at the entry phase under the copy's H (Eq. (7)).
+  const auto m = models();
+  auto model_at = [&](std::size_t i, double psi) {
+    return Point(plan.transform(i).apply<2>(Point(m[0].evaluate(psi), m[1].evaluate(psi))));
+  };
+  for (std::size_t i = 0; i < copies.size(); ++i) {
+    CHECK((plan.entry_point(i) - model_at(i, copies[i].entry_phase)).norm() < 1e-12);
+  }
+  static Executor executor;
+  const Point start = plan.entry_point(0);
+  CHECK_EQUAL(Status::ok, executor.start(plan, start));
+  Point measured = start;
+  Point measured_velocity = Point::Zero();
+  int wraps = 0;
+  double worst_goal_error = 0.0;
+  bool reached_end = false;
+  for (int k = 0; k < 30000 && executor.state() != ExecutionState::done; ++k) {
+    const auto s = executor.step(measured, measured_velocity);
+    CHECK_EQUAL(Status::ok, s.status());
+    wraps += s->wrapped ? 1 : 0;
+    if (s->state == ExecutionState::stroke && !s->wrapped && wraps < 2) {
+      // ψ = entry ± φ: the set-point trails the model there by the filter's lag only.
+      const Copy& c = copies[s->placement];
+      const double psi =
+          std::fmod((c.reversed ? c.entry_phase - s->phase : c.entry_phase + s->phase) + 1.0, 1.0);
+      if (s->phase > 0.05 && s->phase < 0.95) {
+        worst_goal_error =
+            std::fmax(worst_goal_error, (s->desired - model_at(s->placement, psi)).norm());
+      }
+    }
+    if (s->state == ExecutionState::transit && wraps == 2) {
+      CHECK_EQUAL(1, s->placement);  // the end's transit belongs to the last copy
+      reached_end = (s->desired - end.point).norm() < 1e-9 || reached_end;
+    }
+    measured = s->desired;
+    measured_velocity = s->velocity;
+  }
+  CHECK(executor.state() == ExecutionState::done);
+  CHECK_EQUAL(2, wraps);
+  CHECK(reached_end);
+  CHECK((executor.set_point() - end.point).norm() < 1e-12);
+  CHECK(worst_goal_error < 0.02);
+  // A reversed copy's stroke really runs backwards: the goal a quarter period after its entry
+  // is the model at entry − 0.25, not + 0.25 (distinct points on this stroke).
+  CHECK((model_at(1, 0.35) - model_at(1, 0.85)).norm() > 0.01);
+}
+
+TEST(PlanExecutor, AnEntryPhaseOutsideAPeriodOrABadEndIsRefused) {
+  static Plan plan;
+  std::array<Copy, 1> copy{{{Point(0.3, 0.2), 0.0, 1.0, 0, 0}}};
+  copy[0].entry_phase = 1.0;
+  CHECK_EQUAL(Status::out_of_range,
+              plan.prepare(models(), parameters(), copy, {}, stroke_anchor()));
+  copy[0].entry_phase = NAN;
+  CHECK_EQUAL(Status::non_finite_input,
+              plan.prepare(models(), parameters(), copy, {}, stroke_anchor()));
+  copy[0].entry_phase = 0.5;
+  wiper::ExecutionEnd<double> end;
+  end.enabled = true;
+  end.point = Point(INFINITY, 0.0);
+  CHECK_EQUAL(Status::non_finite_input,
+              plan.prepare(models(), parameters(), copy, {}, stroke_anchor(), {}, end));
+  end.point = Point(0.1, 0.1);
+  end.via_count = 1;
+  CHECK_EQUAL(Status::out_of_range,
+              plan.prepare(models(), parameters(), copy, {}, stroke_anchor(), {}, end));
+  CHECK(plan.empty());  // nothing prepared
+}

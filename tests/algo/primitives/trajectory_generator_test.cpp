@@ -226,3 +226,35 @@ TEST(TrajectoryGenerator, ARestartRunsAsAFreshlyCreatedGenerator) {
   CHECK_EQUAL(wiper::Status::non_finite_input, reused.restart(h, Vector(NAN, 0.0)));
   CHECK_EQUAL(wiper::Status::out_of_range, reused.restart(h, start, 1.0));
 }
+
+TEST(TrajectoryGenerator, AnEntryRunsTheModelsFromItsPhaseForwardOrBackwardAndSwitchesAtTheWrap) {
+  const Generator::Models models = circle_models();
+  const auto h = wiper::PlanarTransform<double>::create(0.4, -0.1, 0.5, 1.1).value();
+  const wiper::StrokeEntry<double> reversed{0.7, true};
+  const wiper::StrokeEntry<double> forward{0.3, false};
+  Generator generator = make_generator(2.0);
+  CHECK_EQUAL(wiper::Status::ok, generator.restart(h, h.apply(Vector(0.0, 0.0)), 0.0, reversed));
+  generator.set_next_transform(h, forward);
+  int wraps = 0;
+  for (int k = 1; k <= 6000; ++k) {
+    const auto step = generator.step(generator.goal());  // no braking: φ = k·0.0005 mod 1
+    CHECK(step.ok());
+    DOUBLES_EQUAL(0.0, std::fmod(step->phase - k * 0.0005 + 1000.5, 1.0) - 0.5, 1e-9);  // mod 1
+    wraps += step->wrapped ? 1 : 0;
+    // ψ = entry ∓ φ, evaluated afresh (a binary search for the window, where the generator's
+    // hints walk backwards on the reversed stroke).
+    const double psi =
+        wraps == 0 ? std::fmod(1.7 - step->phase, 1.0) : std::fmod(0.3 + step->phase, 1.0);
+    const Vector expected = h.apply(Vector(models[0].evaluate(psi), models[1].evaluate(psi)));
+    // To the cutoff's step: a kernel exactly at the window's edge (ψ on a centre, rounded
+    // either way) is in or out, w·exp(−½·cutoff²) ≈ 10⁻⁷ m here.
+    DOUBLES_EQUAL(expected(0), step->goal(0), 1e-6);
+    DOUBLES_EQUAL(expected(1), step->goal(1), 1e-6);
+  }
+  CHECK(wraps >= 2);
+  CHECK_EQUAL(wiper::Status::out_of_range,
+              generator.restart(h, Vector(0.0, 0.0), 0.0, wiper::StrokeEntry<double>{1.0, false}));
+  CHECK_EQUAL(wiper::Status::non_finite_input,
+              generator.restart(h, Vector(0.0, 0.0), 0.0, wiper::StrokeEntry<double>{NAN, false}));
+  CHECK(generator.entry().phase == 0.3);  // nothing changed by a refusal
+}

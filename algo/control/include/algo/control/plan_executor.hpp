@@ -13,9 +13,10 @@
 namespace wiper {
 
 enum class ExecutionState : std::uint8_t {
-  transit,  ///< following a transition's waypoints to the next copy's start
+  transit,  ///< following a transition's waypoints to the next copy's start (or the plan's end)
   stroke,   ///< the generator runs the stroke under this copy's H
-  done,     ///< every copy wiped: the set-point rests where the last stroke ended
+  done,     ///< every copy wiped: the set-point rests at the plan's end or where the last
+            ///< stroke ended
 };
 
 template <typename Scalar>
@@ -30,11 +31,13 @@ struct ExecutionStep {
   bool wrapped;  ///< a period ended this step
 };
 
-/// Runs a plan (§III-C): the generator wipes one period per copy; at each phase wrap H switches
-/// to the next copy and the filter (Eqs. (8)-(9)) carries the set-point over while the braking
-/// (Eq. (4)) holds the phase until the arm has arrived. A transition with waypoints (routed
-/// around a keep-out) is followed instead by the executor's own set-point at the transit
-/// speed, braked by the same law, and the next copy's stroke starts at rest at its end.
+/// Runs a plan (§III-C): the generator wipes one period per copy from the copy's entry phase,
+/// forward or reversed; at each phase wrap H (and the entry) switches to the next copy and the
+/// filter (Eqs. (8)-(9)) carries the set-point over while the braking (Eq. (4)) holds the phase
+/// until the arm has arrived. A transition with waypoints (routed around a keep-out) is
+/// followed instead by the executor's own set-point at the transit speed, braked by the same
+/// law, and the next copy's stroke starts at rest at its end; so is the transit to the plan's
+/// end point, if it has one.
 /// The plan is prepared ahead (ExecutionPlan) and read in place, so a step, a start and a copy
 /// switch each cost a bounded amount however long the plan. Allocation-free.
 template <typename Scalar, std::size_t MaxKernels, std::size_t MaxCopies, std::size_t MaxVia>
@@ -61,7 +64,7 @@ class PlanExecutor {
     generator_ = plan.generator();  // prepared: the one copy of its models, here and not later
     current_ = 0;
     set_point_ = measured;
-    begin_transit(0, measured);
+    begin_transit(0, measured, transit_into(0), false);
     return Status::ok;
   }
 
@@ -86,7 +89,7 @@ class PlanExecutor {
       out.desired = set_point_;
       out.velocity = (set_point_ - previous) / dt();
       if (!(travelled_ < path_length_)) {
-        begin_stroke(current_);
+        arrive();
       }
       return out;
     }
@@ -145,47 +148,76 @@ class PlanExecutor {
 
  private:
   // The period of copy `current_` ended at `end`: the next copy follows by the filter (H was
-  // queued and has switched now) or by a transit along its waypoints.
+  // queued and has switched now) or by a transit along its waypoints; after the last, the
+  // transit to the plan's end point, if any.
   void finish_period(const Point& end) {
     if (current_ + 1 >= plan_->size()) {
-      state_ = ExecutionState::done;
       set_point_ = end;
+      if (plan_->end().enabled) {
+        const ExecutionEnd<Scalar>& e = plan_->end();
+        begin_transit(current_, end, {e.first_via, e.via_count, e.point, plan_->end_via_length()},
+                      true);
+      } else {
+        state_ = ExecutionState::done;
+      }
       return;
     }
     ++current_;
     if (plan_->copy(current_).via_count > 0) {
-      begin_transit(current_, end);
+      begin_transit(current_, end, transit_into(current_), false);
     } else {
       queue_next();
     }
   }
 
-  // The transit's path: from where it starts through the copy's waypoints to its anchor.
-  std::size_t path_points() const { return plan_->copy(current_).via_count + std::size_t{2}; }
+  // A transit's path after where it starts: waypoints via[first … first + count), then `to`.
+  struct TransitPath {
+    std::uint16_t first_via;
+    std::uint16_t via_count;
+    Point to;
+    Scalar via_length;  // from the first waypoint to `to`
+  };
+  TransitPath transit_into(std::size_t copy) const {
+    const ExecutionCopy<Scalar>& c = plan_->copy(copy);
+    return {c.first_via, c.via_count, plan_->entry_point(copy), plan_->via_length(copy)};
+  }
+
+  std::size_t path_points() const { return transit_.via_count + std::size_t{2}; }
   Point path_point(std::size_t k) const {
-    const ExecutionCopy<Scalar>& c = plan_->copy(current_);
     if (k == 0) {
       return transit_from_;
     }
-    return k <= c.via_count ? plan_->via(c.first_via + k - 1) : c.anchor;
+    return k <= transit_.via_count ? plan_->via(transit_.first_via + k - 1) : transit_.to;
   }
 
-  void begin_transit(std::size_t copy, const Point& from) {
+  void begin_transit(std::size_t copy, const Point& from, const TransitPath& path, bool to_end) {
     state_ = ExecutionState::transit;
     current_ = copy;
+    transit_ = path;
+    transit_to_end_ = to_end;
     transit_from_ = from;
-    path_length_ = (path_point(1) - from).norm() + plan_->via_length(copy);
+    path_length_ = (path_point(1) - from).norm() + path.via_length;
     travelled_ = Scalar(0);
     segment_ = 1;
     segment_begin_ = Scalar(0);
     if (!(path_length_ > Scalar(0))) {
-      begin_stroke(copy);
+      arrive();
     }
+  }
+
+  void arrive() {
+    if (transit_to_end_) {
+      state_ = ExecutionState::done;
+      set_point_ = transit_.to;
+      return;
+    }
+    begin_stroke(current_);
   }
 
   void begin_stroke(std::size_t copy) {
     // Restarted in place: a stroke start neither copies the models nor discretises them.
-    (void)generator_->restart(plan_->transform(copy), set_point_);  // a finite set-point
+    (void)generator_->restart(plan_->transform(copy), set_point_, Scalar(0),
+                              plan_->copy(copy).entry());  // validated by prepare()
     state_ = ExecutionState::stroke;
     stroke_steps_ = 0;
     stroke_velocity_ = Point::Zero();
@@ -196,7 +228,7 @@ class PlanExecutor {
   void queue_next() {
     const std::size_t next = current_ + 1;
     if (next < plan_->size() && plan_->copy(next).via_count == 0) {
-      generator_->set_next_transform(plan_->transform(next));
+      generator_->set_next_transform(plan_->transform(next), plan_->copy(next).entry());
     }
   }
 
@@ -226,6 +258,8 @@ class PlanExecutor {
   ExecutionState state_ = ExecutionState::done;
   Point set_point_ = Point::Zero();
   Point transit_from_ = Point::Zero();
+  TransitPath transit_{0, 0, Point::Zero(), Scalar(0)};
+  bool transit_to_end_ = false;       // the transit after the last copy
   std::size_t segment_ = 1;           // the transit's path segment [segment_ - 1, segment_]
   Scalar segment_begin_ = Scalar(0);  // the distance along the path where it begins
   Scalar path_length_ = Scalar(0);

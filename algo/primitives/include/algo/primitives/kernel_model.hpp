@@ -181,12 +181,20 @@ class KernelModel {
 
   /// The index of the first centre >= low (count_ if none), trying `hint` and hint + 1 first.
   std::size_t window_start(Scalar low, std::size_t hint) const {
-    for (std::size_t candidate = hint; candidate <= hint + 1 && candidate <= count_; ++candidate) {
-      const bool after_previous = candidate == 0 || center_phases_[candidate - 1] < low;
-      const bool at_or_past = candidate == count_ || !(center_phases_[candidate] < low);
-      if (after_previous && at_or_past) {
-        return candidate;
-      }
+    // The window's start moves by less than a kernel spacing a step: forward (hint, hint + 1)
+    // or, on a reversed stroke, backward (hint − 1), before a binary search.
+    auto starts_at = [&](std::size_t candidate) {
+      return candidate <= count_ && (candidate == 0 || center_phases_[candidate - 1] < low) &&
+             (candidate == count_ || !(center_phases_[candidate] < low));
+    };
+    if (starts_at(hint)) {
+      return hint;
+    }
+    if (starts_at(hint + 1)) {
+      return hint + 1;
+    }
+    if (hint > 0 && starts_at(hint - 1)) {
+      return hint - 1;
     }
     const Scalar* centers = center_phases_.data();
     return static_cast<std::size_t>(std::lower_bound(centers, centers + count_, low) - centers);

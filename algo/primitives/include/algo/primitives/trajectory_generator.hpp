@@ -20,13 +20,43 @@ struct TrajectoryGeneratorParameters {
   SecondOrderFilterParameters filter;
 };
 
+/// Where in its period a copy's stroke begins and which way it runs: the models are evaluated
+/// at ψ = entry + φ (forward) or entry − φ (reversed), mod 1, where φ is the oscillator's
+/// phase. One oscillator period is then one whole period of the stroke from its entry point, and
+/// a reversed stroke traces the same closed path backwards (the ordering's choice, §III-B's
+/// "start/end points and directions" left open by the paper).
+template <typename Scalar>
+struct StrokeEntry {
+  Scalar phase = Scalar(0);  ///< in [0, 1)
+  bool reversed = false;
+
+  /// non_finite_input / out_of_range for an entry phase outside [0, 1).
+  Status validate() const {
+    if (!is_finite(phase)) {
+      return Status::non_finite_input;
+    }
+    return phase >= Scalar(0) && phase < Scalar(1) ? Status::ok : Status::out_of_range;
+  }
+
+  /// ψ for the oscillator's φ in [0, 1).
+  Scalar model_phase(Scalar oscillator_phase) const {
+    Scalar psi = reversed ? phase - oscillator_phase : phase + oscillator_phase;
+    if (psi < Scalar(0)) {
+      psi = psi + Scalar(1);
+    } else if (!(psi < Scalar(1))) {
+      psi = psi - Scalar(1);
+    }
+    return psi < Scalar(1) && psi >= Scalar(0) ? psi : Scalar(0);  // rounding at exactly 1
+  }
+};
+
 /// One control period of the generator.
 template <typename Scalar, int Dofs>
 struct GeneratorStep {
   Eigen::Matrix<Scalar, Dofs, 1> desired;   ///< y: the filtered set-point to command
   Eigen::Matrix<Scalar, Dofs, 1> velocity;  ///< ẏ
   Eigen::Matrix<Scalar, Dofs, 1> goal;      ///< f̃ = H·f(φ), Eq. (7), before the filter
-  Scalar phase;                             ///< φ in [0, 1)
+  Scalar phase;                             ///< φ in [0, 1): the oscillator's, from the entry
   Scalar braking;                           ///< Eq. (4)'s factor this step
   bool wrapped;                             ///< the phase restarted (H may change here)
   bool transform_switched;                  ///< a queued H took effect this step
@@ -92,13 +122,14 @@ class TrajectoryGenerator {
     bool switched = false;
     if (phase->wrapped && next_transform_pending_) {
       transform_ = next_transform_;
+      entry_ = next_entry_;
       next_transform_pending_ = false;
       switched = true;
     }
     Vector f;
     for (int i = 0; i < Dofs; ++i) {
       const auto dof = static_cast<std::size_t>(i);
-      f(i) = models_[dof].evaluate(phase->phase, window_hints_[dof]);
+      f(i) = models_[dof].evaluate(entry_.model_phase(phase->phase), window_hints_[dof]);
     }
     goal_ = transform_.apply(f);
     const Status filtered = filter_.step(goal_);
@@ -111,42 +142,55 @@ class TrajectoryGenerator {
   }
 
   /// Starts over at `start` (the filter at rest there) on phase `initial_phase` under
-  /// `transform`, with the models and parameters kept: no filter discretisation (double
-  /// precision matrix exponentials, tens of thousands of instructions without a double FPU),
-  /// so a plan switches strokes within the 1 ms tick. non_finite_input / out_of_range
-  /// (nothing changes) for a NaN/Inf start or a phase outside [0, 1).
+  /// `transform`, entering the stroke at `entry`, with the models and parameters kept: no
+  /// filter discretisation (double precision matrix exponentials, tens of thousands of
+  /// instructions without a double FPU), so a plan switches strokes within the 1 ms tick.
+  /// non_finite_input / out_of_range (nothing changes) for a NaN/Inf start or a phase outside
+  /// [0, 1).
   Status restart(const PlanarTransform<Scalar>& transform, const Vector& start,
-                 Scalar initial_phase = Scalar(0)) {
+                 Scalar initial_phase = Scalar(0), const StrokeEntry<Scalar>& entry = {}) {
+    WIPER_TRY(entry.validate());
+    for (int i = 0; i < Dofs; ++i) {
+      if (!is_finite(start(i))) {
+        return Status::non_finite_input;
+      }
+    }
     Result<PhaseOscillator<Scalar>> oscillator =
         PhaseOscillator<Scalar>::create(oscillator_.parameters(), initial_phase);
     WIPER_TRY(oscillator.status());
     WIPER_TRY(filter_.reset(start, Vector::Zero()));
     oscillator_ = oscillator.value();
     transform_ = transform;
+    entry_ = entry;
     next_transform_pending_ = false;
     window_hints_ = {};
     goal_ = goal_at(oscillator_.phase());
     return Status::ok;
   }
 
-  /// Queues H for the next wrap (§III-C: the plan moves to its next copy when the oscillator
-  /// takes its backward step). A second call before the wrap replaces the first.
-  void set_next_transform(const PlanarTransform<Scalar>& transform) {
+  /// Queues H (and the stroke's entry, validated by the caller) for the next wrap (§III-C: the
+  /// plan moves to its next copy when the oscillator takes its backward step). A second call
+  /// before the wrap replaces the first.
+  void set_next_transform(const PlanarTransform<Scalar>& transform,
+                          const StrokeEntry<Scalar>& entry = {}) {
     next_transform_ = transform;
+    next_entry_ = entry;
     next_transform_pending_ = true;
   }
 
   bool transform_pending() const { return next_transform_pending_; }
   const PlanarTransform<Scalar>& transform() const { return transform_; }
+  const StrokeEntry<Scalar>& entry() const { return entry_; }
   Scalar phase() const { return oscillator_.phase(); }
   const Vector& goal() const { return goal_; }
   const SecondOrderFilter<Scalar, Dofs>& filter() const { return filter_; }
 
-  /// f̃ at phase φ under the current H, without stepping.
+  /// f̃ at the oscillator's phase φ under the current H and entry, without stepping.
   Vector goal_at(Scalar phase) const {
     Vector f;
+    const Scalar psi = entry_.model_phase(phase);
     for (int i = 0; i < Dofs; ++i) {
-      f(i) = models_[static_cast<std::size_t>(i)].evaluate(phase);
+      f(i) = models_[static_cast<std::size_t>(i)].evaluate(psi);
     }
     return transform_.apply(f);
   }
@@ -165,6 +209,8 @@ class TrajectoryGenerator {
   SecondOrderFilter<Scalar, Dofs> filter_;
   PlanarTransform<Scalar> transform_;
   PlanarTransform<Scalar> next_transform_;
+  StrokeEntry<Scalar> entry_{};
+  StrokeEntry<Scalar> next_entry_{};
   bool next_transform_pending_ = false;
   Vector goal_ = Vector::Zero();
   Scalar lag_ = Scalar(0);  // d/k of the filter: how far behind a moving f̃ the set-point runs
