@@ -101,7 +101,7 @@ wiper_add_unit_tests(wiping_planner_tests
   SOURCES algo/planner/wiping_planner_test.cpp
   LIBRARIES wiper_algo_planner)
 wiper_add_unit_tests(ordering_tests
-  SOURCES algo/planner/ordering_test.cpp
+  SOURCES algo/planner/ordering_test.cpp algo/planner/stroke_entries_test.cpp
   LIBRARIES wiper_algo_planner)
 wiper_add_unit_tests(arm_tests
   SOURCES algo/control/kinematic_chain_test.cpp algo/control/table_frame_test.cpp

@@ -26,16 +26,20 @@ wiper::AStarOrdering<double, kNodes, kOpenCapacity> g_astar;
 std::array<double, kNodes> g_x;
 std::array<double, kNodes> g_y;
 
-void random_instance(wiper::test::Xorshift32& noise, std::size_t n, bool fixed_start) {
+void random_instance(wiper::test::Xorshift32& noise, std::size_t n, bool fixed_start,
+                     bool fixed_end = false) {
   for (std::size_t i = 0; i < n; ++i) {
     g_x[i] = 1.2 * noise.unit();
     g_y[i] = 0.8 * noise.unit();
   }
   const double sx = 1.2 * noise.unit();
   const double sy = 0.8 * noise.unit();
+  const double ex = fixed_end ? 1.2 * noise.unit() : 0.0;
+  const double ey = fixed_end ? 0.8 * noise.unit() : 0.0;
   const wiper::Status status = g_costs.assign(
       n, [](std::size_t i, std::size_t j) { return std::hypot(g_x[i] - g_x[j], g_y[i] - g_y[j]); },
-      [&](std::size_t i) { return fixed_start ? std::hypot(g_x[i] - sx, g_y[i] - sy) : 0.0; });
+      [&](std::size_t i) { return fixed_start ? std::hypot(g_x[i] - sx, g_y[i] - sy) : 0.0; },
+      [&](std::size_t i) { return fixed_end ? std::hypot(g_x[i] - ex, g_y[i] - ey) : 0.0; });
   WIPER_ASSERT(status == wiper::Status::ok);
 }
 
@@ -47,7 +51,7 @@ TEST(Ordering, HeldKarpMatchesBruteForceOnSmallInstances) {
   wiper::test::Xorshift32 noise{4242u};
   for (int trial = 0; trial < 20; ++trial) {
     const std::size_t n = 3 + static_cast<std::size_t>(trial % 5);  // 3..7: 5040 orders at most
-    random_instance(noise, n, trial % 2 == 0);
+    random_instance(noise, n, trial % 2 == 0, trial % 3 == 0);      // a fixed end on every third
     Order exact;
     CHECK_EQUAL(wiper::Status::ok, g_exact.solve(g_costs, exact));
     UNSIGNED_LONGS_EQUAL(n, exact.order.size());
@@ -72,7 +76,7 @@ TEST(Ordering, ThePlannersOrderingIsNeverBelowAndOnAverageWithinOnePercentOfExac
   const int instances = 100;
   for (int trial = 0; trial < instances; ++trial) {
     const std::size_t n = 4 + static_cast<std::size_t>(trial) % (kExactMax - 3);
-    random_instance(noise, n, trial % 3 != 0);
+    random_instance(noise, n, trial % 3 != 0, trial % 4 == 1);
     Order exact;
     CHECK_EQUAL(wiper::Status::ok, g_exact.solve(g_costs, exact));
     Order heuristic;

@@ -12,7 +12,8 @@ namespace {
 
 using Point = wiper::Point2<float>;
 // Small enough for a test image on the board: 2 048 cells, 48 copies, 12 × 5 sprites.
-using Capacity = wiper::PlannerCapacity<2048, 48, 16, 4, 32, 24, 60, 256, 1024>;
+// Entries at 12 phases.
+using Capacity = wiper::PlannerCapacity<2048, 48, 16, 4, 32, 24, 60, 256, 1024, 12>;
 using Planner = wiper::WipingPlanner<float, Capacity>;
 
 Planner g_planner;
@@ -21,6 +22,8 @@ Planner::Plan g_plan;
 
 const auto g_vase = wiper::test::ellipse<float, 10>(0.42, 0.3, 0.07, 0.07);
 const auto g_stroke = wiper::test::ellipse<float, 24>(0.0, 0.0, 0.1, 0.06);
+// The tool's path along it at 12 phases, from the anchor (0.1, 0).
+const auto g_stroke_path = wiper::test::ellipse<float, 12>(0.0, 0.0, 0.1, 0.06);
 
 // 0.8 m × 0.6 m with a vase, 40 cells along (2 cm).
 void make_table() {
@@ -66,6 +69,20 @@ std::uint32_t digest(const Planner::Plan& plan) {
   return hash;
 }
 
+// Walks a transition from `from` through `via` to `to`: every segment clear of the vase, its
+// length added to `path`, `from` left at `to`.
+void walk_transition(Point& from, std::span<const Point> via, const Point& to, double& path) {
+  for (std::size_t v = 0; v <= via.size(); ++v) {
+    const Point next = v < via.size() ? via[v] : to;
+    CHECK(wiper::test::Geometry::segment_clearance(
+              std::span<const Point>(g_vase), static_cast<double>(from.x()),
+              static_cast<double>(from.y()), static_cast<double>(next.x()),
+              static_cast<double>(next.y()), 0.001) > 0.0);
+    path += static_cast<double>((next - from).norm());
+    from = next;
+  }
+}
+
 }  // namespace
 
 TEST_GROUP(WipingPlanner){};
@@ -103,15 +120,8 @@ TEST(WipingPlanner, APlanCoversTheTableAndNeitherCopiesNorTransitionsTouchTheVas
                 g_planner.sprites().placed_hull(copy.cell.sprite, copy.anchor, hull));
     CHECK(!wiper::test::Geometry::touch(std::span<const Point>(hull.span()),
                                         std::span<const Point>(g_vase), 0.002));
-    for (std::size_t k = 0; k <= copy.via_count; ++k) {
-      const Point to = k < copy.via_count ? g_plan.via[copy.first_via + k] : copy.anchor;
-      CHECK(wiper::test::Geometry::segment_clearance(
-                std::span<const Point>(g_vase), static_cast<double>(from.x()),
-                static_cast<double>(from.y()), static_cast<double>(to.x()),
-                static_cast<double>(to.y()), 0.001) > 0.0);
-      path += static_cast<double>((to - from).norm());
-      from = to;
-    }
+    walk_transition(from, std::span(g_plan.via.data() + copy.first_via, copy.via_count),
+                    copy.anchor, path);
   }
   DOUBLES_EQUAL(path, m.path_length_m, 1e-4);
 }
@@ -205,4 +215,50 @@ TEST(WipingPlanner, EveryAnchorIsClearOfTheKeepOutsSoEverySeedPlansTheTray) {
       CHECK(nearest >= static_cast<double>(route_clearance));
     }
   }
+}
+
+TEST(WipingPlanner, CopiesAreEnteredWhereTheirStrokesPassAndTheEntriesShortenThePathToTheEnd) {
+  make_table();
+  wiper::PlannerOptions<float> options = options_with_seed(5);
+  options.stroke_path = g_stroke_path;
+  options.has_end = true;
+  options.end = Point(0.75f, 0.05f);
+  CHECK_EQUAL(wiper::Status::ok,
+              g_planner.plan(g_region, g_stroke, Point(0.1f, 0.0f), options, g_plan));
+  const wiper::PlanMetrics& m = g_plan.metrics;
+  CHECK(m.reached_target);
+  std::size_t off_anchor = 0;
+  std::size_t reversed = 0;
+  double path = 0.0;
+  Point from = options.start;
+  for (const auto& copy : g_plan.copies) {
+    // The entry is the stroke's point at the entry phase under the copy's H (Eq. (7)): the
+    // anchor plus the sample's offset from the stroke's anchor, rotated and scaled.
+    const double k = static_cast<double>(copy.entry_phase) * 12.0;
+    const auto sample = static_cast<std::size_t>(std::lround(k));
+    DOUBLES_EQUAL(static_cast<double>(sample), k, 1e-4);
+    const Eigen::Vector2d offset = (g_stroke_path[sample % 12] - Point(0.1f, 0.0f)).cast<double>();
+    double sine = 0.0;
+    double cosine = 0.0;
+    wiper::sin_cos(static_cast<double>(copy.rotation_rad), sine, cosine);
+    const double s = static_cast<double>(copy.scale);
+    const double ex =
+        static_cast<double>(copy.anchor.x()) + s * (cosine * offset.x() - sine * offset.y());
+    const double ey =
+        static_cast<double>(copy.anchor.y()) + s * (sine * offset.x() + cosine * offset.y());
+    DOUBLES_EQUAL(ex, static_cast<double>(copy.entry.x()), 1e-5);
+    DOUBLES_EQUAL(ey, static_cast<double>(copy.entry.y()), 1e-5);
+    off_anchor += sample != 0 ? 1 : 0;
+    reversed += copy.reversed ? 1 : 0;
+    // Transitions run from the last entry (where the last stroke ended) to this one.
+    walk_transition(from, std::span(g_plan.via.data() + copy.first_via, copy.via_count), copy.entry,
+                    path);
+  }
+  walk_transition(from, std::span(g_plan.via.data() + g_plan.end_first_via, g_plan.end_via_count),
+                  options.end, path);
+  DOUBLES_EQUAL(path, m.path_length_m, 1e-4);
+  CHECK(off_anchor > g_plan.copies.size() / 2);  // most copies are entered elsewhere
+  CHECK(reversed > 0);
+  // Shorter than every copy from its anchor (the same layout and end): by a tenth at least.
+  CHECK(m.path_length_m < 0.9 * m.anchor_path_length_m);
 }

@@ -248,16 +248,18 @@ class CoverageLayout {
   void set_anchor_clearance(Scalar clearance) { anchor_clearance_ = clearance; }
 
   /// Whether the copy's anchor comes within the anchor clearance of a keep-out.
-  bool anchor_blocked(const CopyPlacement& copy) const {
+  bool anchor_blocked(const CopyPlacement& copy) const { return point_blocked(anchor_of(copy)); }
+
+  /// Whether a point comes within the anchor clearance of a keep-out (where no transition may
+  /// begin or end: the planner's test for a stroke's entry point too).
+  bool point_blocked(const Point& p) const {
     if (!(anchor_clearance_ > Scalar(0))) {
       return false;
     }
-    const Point anchor = anchor_of(copy);
-    const Box<Scalar> point{anchor.x(), anchor.y(), anchor.x(), anchor.y()};
+    const Box<Scalar> point{p.x(), p.y(), p.x(), p.y()};
     for (const auto& keep_out : region_->keep_outs()) {
       if (keep_out.boxes_meet(keep_out.bounds(), point, anchor_clearance_) &&
-          keep_out.squared_distance_to_segment(anchor, anchor) <
-              anchor_clearance_ * anchor_clearance_) {
+          keep_out.squared_distance_to_segment(p, p) < anchor_clearance_ * anchor_clearance_) {
         return true;
       }
     }

@@ -13,10 +13,11 @@
 
 namespace wiper {
 
-/// The costs an ordering minimises: an open path over N copies, optionally from a fixed start.
-/// distance(i, j) is the length of the transition from copy i to copy j (Euclidean between
-/// centres, or the length of a route around keep-outs), start(i) from the tool's position to
-/// copy i (all zero when the start is free). Lengths must be finite and non-negative.
+/// The costs an ordering minimises: an open path over N copies, optionally from a fixed start
+/// and to a fixed end. distance(i, j) is the length of the transition from copy i to copy j
+/// (Euclidean between centres, or the length of a route around keep-outs), start(i) from the
+/// tool's position to copy i, end(i) from copy i to where the tool goes last (all zero when
+/// free). Distances must be symmetric; lengths finite and non-negative.
 template <typename Scalar, std::size_t MaxNodes>
 class TransitionCosts {
  public:
@@ -24,6 +25,12 @@ class TransitionCosts {
   /// for a NaN, infinite or negative length.
   template <typename DistanceFunction, typename StartFunction>
   Status assign(std::size_t nodes, DistanceFunction distance, StartFunction start) {
+    return assign(nodes, distance, start, [](std::size_t) { return Scalar(0); });
+  }
+
+  template <typename DistanceFunction, typename StartFunction, typename EndFunction>
+  Status assign(std::size_t nodes, DistanceFunction distance, StartFunction start,
+                EndFunction end) {
     if (nodes == 0) {
       return Status::empty_input;
     }
@@ -32,13 +39,15 @@ class TransitionCosts {
     }
     for (std::size_t i = 0; i < nodes; ++i) {
       const Scalar s = start(i);
-      if (!is_finite(s)) {
+      const Scalar e = end(i);
+      if (!is_finite(s) || !is_finite(e)) {
         return Status::non_finite_input;
       }
-      if (s < Scalar(0)) {
+      if (s < Scalar(0) || e < Scalar(0)) {
         return Status::out_of_range;
       }
       start_[i] = s;
+      end_[i] = e;
       for (std::size_t j = 0; j < nodes; ++j) {
         const Scalar d = i == j ? Scalar(0) : distance(i, j);
         if (!is_finite(d)) {
@@ -54,11 +63,60 @@ class TransitionCosts {
     return Status::ok;
   }
 
+  /// Every distance replaced by f(i, j, its old value) (for i != j; f gets the old value and
+  /// must not read the matrix; f(i, j, ·) must equal f(j, i, ·) on symmetric old values to keep
+  /// them symmetric), and start(i) / end(i) by start_f(i) / end_f(i).
+  /// non_finite_input / out_of_range as assign(), and then nothing changes.
+  template <typename UpdateFunction, typename StartFunction, typename EndFunction>
+  Status update(UpdateFunction f, StartFunction start_f, EndFunction end_f) {
+    for (std::size_t i = 0; i < nodes_; ++i) {
+      next_[i] = start_f(i);
+      const Scalar e = end_f(i);
+      if (!is_finite(next_[i]) || !is_finite(e)) {
+        return Status::non_finite_input;
+      }
+      if (next_[i] < Scalar(0) || e < Scalar(0)) {
+        return Status::out_of_range;
+      }
+    }
+    for (std::size_t pass = 0; pass < 2; ++pass) {  // check everything, then write
+      for (std::size_t i = 0; i < nodes_; ++i) {
+        for (std::size_t j = 0; j < nodes_; ++j) {
+          if (i == j) {
+            continue;
+          }
+          const Scalar d = f(i, j, distances_[i * MaxNodes + j]);
+          if (!is_finite(d)) {
+            return Status::non_finite_input;
+          }
+          if (d < Scalar(0)) {
+            return Status::out_of_range;
+          }
+          if (pass == 1) {
+            next_[j] = d;
+          }
+        }
+        if (pass == 1) {
+          // Row i is written only after its values are computed (f may read them).
+          for (std::size_t j = 0; j < nodes_; ++j) {
+            distances_[i * MaxNodes + j] = i == j ? Scalar(0) : next_[j];
+          }
+        }
+      }
+    }
+    for (std::size_t i = 0; i < nodes_; ++i) {
+      start_[i] = start_f(i);
+      end_[i] = end_f(i);
+    }
+    return Status::ok;
+  }
+
   std::size_t nodes() const { return nodes_; }
   Scalar distance(std::size_t i, std::size_t j) const { return distances_[i * MaxNodes + j]; }
   Scalar start(std::size_t i) const { return start_[i]; }
+  Scalar end(std::size_t i) const { return end_[i]; }
 
-  /// Length of the open path visiting `order` from the start.
+  /// Length of the open path visiting `order` from the start to the end.
   Scalar path_length(std::span<const std::uint16_t> order) const {
     if (order.empty()) {
       return Scalar(0);
@@ -67,13 +125,15 @@ class TransitionCosts {
     for (std::size_t k = 1; k < order.size(); ++k) {
       length = length + distance(order[k - 1], order[k]);
     }
-    return length;
+    return length + end(order.back());
   }
 
  private:
   std::size_t nodes_ = 0;
   std::array<Scalar, MaxNodes * MaxNodes> distances_{};
   std::array<Scalar, MaxNodes> start_{};
+  std::array<Scalar, MaxNodes> end_{};
+  std::array<Scalar, MaxNodes> next_{};  // update()'s row
 };
 
 /// An order of the copies and what finding it took.
@@ -127,10 +187,10 @@ class HeldKarp {
         }
       }
     }
-    // Walk back from the best end.
+    // Walk back from the best last copy, its edge to the end included.
     std::size_t end = 0;
     for (std::size_t j = 1; j < n; ++j) {
-      end = cost(full, j) < cost(full, end) ? j : end;
+      end = cost(full, j) + costs.end(j) < cost(full, end) + costs.end(end) ? j : end;
     }
     std::array<std::uint16_t, MaxNodes> reversed{};
     std::size_t mask = full;
@@ -217,6 +277,7 @@ class AStarOrdering {
         set_visited(child, k);
         child.g = state.g + (state.depth == 0 ? costs.start(k) : costs.distance(state.last, k));
         child.depth = static_cast<std::uint16_t>(state.depth + 1);
+        child.g = child.depth == n ? child.g + costs.end(k) : child.g;
         child.f = child.g + gamma * static_cast<Scalar>(n - child.depth);
         child.last = static_cast<std::uint16_t>(k);
         child.parent = best;
@@ -357,14 +418,16 @@ void improve_order(const TransitionCosts<Scalar, MaxNodes>& costs, Ordering<MaxN
     improved = false;
     const Scalar before = costs.path_length(order.span());
     // 2-opt: reverse order[i..j]. Only the edges into i and out of j change (distances are
-    // symmetric), plus the start edge when i = 0.
+    // symmetric), with the start edge when i = 0 and the end edge when j is the last.
     for (std::size_t i = 0; i + 1 < n; ++i) {
       for (std::size_t j = i + 1; j < n; ++j) {
         const Scalar old_in = into(i);
-        const Scalar old_out = j + 1 < n ? costs.distance(order[j], order[j + 1]) : Scalar(0);
+        const Scalar old_out =
+            j + 1 < n ? costs.distance(order[j], order[j + 1]) : costs.end(order[j]);
         const Scalar new_in =
             i == 0 ? costs.start(order[j]) : costs.distance(order[i - 1], order[j]);
-        const Scalar new_out = j + 1 < n ? costs.distance(order[i], order[j + 1]) : Scalar(0);
+        const Scalar new_out =
+            j + 1 < n ? costs.distance(order[i], order[j + 1]) : costs.end(order[i]);
         if (new_in + new_out < (old_in + old_out) * (Scalar(1) - Scalar(1e-9))) {
           std::reverse(order.begin() + static_cast<std::ptrdiff_t>(i),
                        order.begin() + static_cast<std::ptrdiff_t>(j + 1));
@@ -375,10 +438,10 @@ void improve_order(const TransitionCosts<Scalar, MaxNodes>& costs, Ordering<MaxN
     // Or-opt: move a run of 1..3 copies to another gap, forward or reversed, if that shortens
     // the path. Scored by the change of the few edges involved: O(n²) per run length.
     constexpr long kStart = -1;  // the tool's position, before the first copy
-    constexpr long kEnd = -2;    // after the last copy: no edge
+    constexpr long kEnd = -2;    // after the last copy: the edge to the end
     auto edge = [&](long from, long to) {
       if (to == kEnd) {
-        return Scalar(0);
+        return from == kStart ? Scalar(0) : costs.end(static_cast<std::size_t>(from));
       }
       return from == kStart
                  ? costs.start(static_cast<std::size_t>(to))

@@ -49,6 +49,8 @@ class TransitionRouter {
         free_[grid.index(c, r)] = free ? 1 : 0;
       }
     }
+    cost_.fill(kInfinity);  // what search() keeps between searches
+    heap_index_.fill(-1);
     return Status::ok;
   }
 
@@ -162,16 +164,26 @@ class TransitionRouter {
   }
 
   // A* over free cells, 8-connected.
+  // Every cell's cost is infinite and no cell is in the heap between searches (build() sets
+  // them all; a search resets only the cells it reached, listed in path_, which is free until
+  // the route is read back): a short route costs its own cells, not the grid's.
   Status search(int start, int goal) {
-    const auto& grid = region_->grid();
-    const std::size_t cells = grid.cells();
-    for (std::size_t i = 0; i < cells; ++i) {
-      cost_[i] = kInfinity;
-      heap_index_[i] = -1;
+    const Status found = expand(start, goal);
+    for (const std::int32_t cell : path_) {
+      cost_[static_cast<std::size_t>(cell)] = kInfinity;
+      heap_index_[static_cast<std::size_t>(cell)] = -1;
     }
+    path_.clear();
+    return found;
+  }
+
+  Status expand(int start, int goal) {
+    const auto& grid = region_->grid();
+    path_.clear();
     heap_size_ = 0;
     goal_ = goal;
     cost_[static_cast<std::size_t>(start)] = Scalar(0);
+    (void)path_.push_back(start);  // capacity: each cell once
     parent_[static_cast<std::size_t>(start)] = kStart;
     push(start);
     while (heap_size_ > 0) {
@@ -194,6 +206,9 @@ class TransitionRouter {
         const Scalar step = k < 4 ? grid.cell_m : grid.cell_m * Scalar(1.41421356);
         const Scalar g = cost_[static_cast<std::size_t>(cell)] + step;
         if (g < cost_[static_cast<std::size_t>(next)]) {
+          if (cost_[static_cast<std::size_t>(next)] == kInfinity) {
+            (void)path_.push_back(next);  // first reached
+          }
           cost_[static_cast<std::size_t>(next)] = g;
           parent_[static_cast<std::size_t>(next)] = static_cast<std::uint8_t>(k);
           push(next);

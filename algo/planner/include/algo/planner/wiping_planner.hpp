@@ -11,6 +11,7 @@
 #include "algo/planner/layout_genetic.hpp"
 #include "algo/planner/ordering.hpp"
 #include "algo/planner/region.hpp"
+#include "algo/planner/stroke_entries.hpp"
 #include "algo/planner/transition_routes.hpp"
 
 namespace wiper {
@@ -18,7 +19,8 @@ namespace wiper {
 /// Static capacities of one planner instantiation (every array is sized from these).
 template <std::size_t Cells, std::size_t Copies, std::size_t OutlineVertices = 64,
           std::size_t KeepOuts = 8, std::size_t HullVertices = 64, std::size_t SpriteRows = 64,
-          std::size_t Sprites = 256, std::size_t Via = 512, std::size_t OpenSet = 4096>
+          std::size_t Sprites = 256, std::size_t Via = 512, std::size_t OpenSet = 4096,
+          std::size_t EntryPhases = 1>
 struct PlannerCapacity {
   static constexpr std::size_t cells = Cells;
   static constexpr std::size_t copies = Copies;
@@ -30,6 +32,9 @@ struct PlannerCapacity {
   static constexpr std::size_t pool_rows = Sprites * SpriteRows;
   static constexpr std::size_t via = Via;           ///< transition waypoints, all together
   static constexpr std::size_t open_set = OpenSet;  ///< the ordering A*'s open set
+  /// Phases a copy may be entered at (PlannerOptions::stroke_path's samples at most; 1: every
+  /// copy at phase 0, the paper's way).
+  static constexpr std::size_t entry_phases = EntryPhases;
 };
 
 /// Which optimiser lays the copies out. Annealing is the default: on the same error and time
@@ -46,6 +51,13 @@ struct PlannerOptions {
   Scalar gamma_m = Scalar(0);        ///< Eq. (12)'s γ; 0: the shortest transition (admissible)
   bool has_start = false;            ///< the tool's position, where the path begins
   Point2<Scalar> start{Scalar(0), Scalar(0)};
+  bool has_end = false;  ///< where the tool goes after the last copy
+  Point2<Scalar> end{Scalar(0), Scalar(0)};
+  /// The stroke's path at K phases k/K (stroke coordinates, as the hull; sample 0 is the
+  /// anchor). Given, each copy may be entered at any of them and run either way (order × entry
+  /// × direction, stroke_entries.hpp); empty: every copy from its anchor, forward.
+  std::span<const Point2<Scalar>> stroke_path{};
+  Scalar turn_cost_m = EntryOptions<Scalar>{}.turn_cost_m;  ///< κ of the entries' turn cost
 };
 
 /// The plan's figures (§1 of the notes). coverage, overlap and spill are on the raster:
@@ -59,7 +71,10 @@ struct PlanMetrics {
   double overlap = 0.0;
   double spill = 0.0;
   std::int64_t err = 0;
-  double path_length_m = 0.0;  ///< start (if given) and every transition, routes included
+  double path_length_m = 0.0;  ///< start and end (if given) and every transition, routes included
+  /// The same for every copy entered at its anchor, forward (the paper's way; the ordering of
+  /// the anchors): what the entries saved.
+  double anchor_path_length_m = 0.0;
   double raster_target = 0.0;  ///< the raster coverage that guarantees the requested one
   std::uint64_t iterations = 0;
   bool reached_target = false;
@@ -67,8 +82,9 @@ struct PlanMetrics {
   bool search_stopped = false;  ///< the progress callback ended the search (time budget)
 };
 
-/// One copy in execution order: H of Eq. (7) as anchor, rotation and scale, and the waypoints
-/// of the transition into it (via[first_via … first_via + via_count)).
+/// One copy in execution order: H of Eq. (7) as anchor, rotation and scale, the waypoints of
+/// the transition into it (via[first_via … first_via + via_count)), and where its stroke is
+/// entered: one period from `entry_phase`, reversed or not (at `entry`, world metres).
 template <typename Scalar>
 struct PlannedCopy {
   CopyPlacement cell;
@@ -77,12 +93,18 @@ struct PlannedCopy {
   Scalar scale;
   std::uint16_t first_via;
   std::uint16_t via_count;
+  Scalar entry_phase;
+  bool reversed;
+  Point2<Scalar> entry;
 };
 
 template <typename Scalar, typename Capacity>
 struct WipingPlan {
   StaticVector<PlannedCopy<Scalar>, Capacity::copies> copies;
   StaticVector<Point2<Scalar>, Capacity::via> via;
+  /// The transition to the end point after the last copy (PlannerOptions::has_end).
+  std::uint16_t end_first_via = 0;
+  std::uint16_t end_via_count = 0;
   PlanMetrics metrics;
 };
 
@@ -111,11 +133,25 @@ class WipingPlanner {
   Status plan(const RegionType& region, std::span<const Point> hull, const Point& anchor,
               const PlannerOptions<Scalar>& options, Plan& out) {
     if (!is_finite(anchor.x()) || !is_finite(anchor.y()) || !is_finite(options.gamma_m) ||
-        !is_finite(options.start.x()) || !is_finite(options.start.y())) {
+        !is_finite(options.start.x()) || !is_finite(options.start.y()) ||
+        !is_finite(options.end.x()) || !is_finite(options.end.y()) ||
+        !is_finite(options.turn_cost_m)) {
       return Status::non_finite_input;
     }
-    if (options.gamma_m < Scalar(0)) {
+    if (options.gamma_m < Scalar(0) || options.turn_cost_m < Scalar(0)) {
       return Status::out_of_range;
+    }
+    if (options.stroke_path.size() > Capacity::entry_phases) {
+      return Status::over_capacity;
+    }
+    stroke_path_.clear();
+    if constexpr (kEntries) {
+      for (const Point& p : options.stroke_path) {
+        WIPER_TRY(stroke_path_.push_back(p - anchor));
+      }
+      if (!stroke_path_.empty()) {
+        WIPER_TRY(entries_.set_stroke(stroke_path_.span()));  // checks NaN and sample 0
+      }
     }
     if (hull.size() > Capacity::hull_vertices) {
       return Status::over_capacity;
@@ -182,36 +218,59 @@ class WipingPlanner {
           const Status s = router_.route(options.start, anchors_[i], scratch_via_, length);
           routed = s != Status::ok ? s : routed;
           return s == Status::ok ? length : Scalar(0);
+        },
+        [&](std::size_t i) {
+          if (!options.has_end) {
+            return Scalar(0);
+          }
+          Scalar length = Scalar(0);
+          const Status s = router_.route(anchors_[i], options.end, scratch_via_, length);
+          routed = s != Status::ok ? s : routed;
+          return s == Status::ok ? length : Scalar(0);
         }));
     WIPER_TRY(routed);
     const Scalar gamma = options.gamma_m > Scalar(0) ? options.gamma_m : shortest;
     WIPER_TRY(order_copies(costs_, gamma, astar_, ordering_));
+    const double anchor_path = ordering_.length;
+    WIPER_TRY(choose_entries(options));
 
     // The plan, in execution order, with the waypoints of each transition.
     out.copies.clear();
     out.via.clear();
     double path = 0.0;
+    const std::size_t phases = stroke_path_.empty() ? 1 : stroke_path_.size();
+    auto entry_of = [&](std::size_t i) {
+      if constexpr (kEntries) {
+        return stroke_path_.empty() ? anchors_[i] : entries_.point(i, choices_[i]);
+      }
+      return anchors_[i];
+    };
     for (std::size_t k = 0; k < ordering_.order.size(); ++k) {
       const std::size_t i = ordering_.order[k];
       const CopyPlacement& copy = layout_.copies()[i];
       const auto& sprite = sprites_.sprite(copy.sprite);
-      PlannedCopy<Scalar> planned{copy,
-                                  anchors_[i],
-                                  sprite.rotation_rad,
-                                  sprite.scale,
-                                  static_cast<std::uint16_t>(out.via.size()),
-                                  0};
+      PlannedCopy<Scalar> planned{
+          copy,
+          anchors_[i],
+          sprite.rotation_rad,
+          sprite.scale,
+          static_cast<std::uint16_t>(out.via.size()),
+          0,
+          static_cast<Scalar>(choices_[i].phase) / static_cast<Scalar>(phases),
+          choices_[i].reversed,
+          entry_of(i)};
       if (k > 0 || options.has_start) {
-        const Point from = k > 0 ? anchors_[ordering_.order[k - 1]] : options.start;
-        Scalar length = Scalar(0);
-        WIPER_TRY(router_.route(from, anchors_[i], scratch_via_, length));
-        path += static_cast<double>(length);
-        for (const Point& p : scratch_via_) {
-          WIPER_TRY(out.via.push_back(p));
-        }
-        planned.via_count = static_cast<std::uint16_t>(scratch_via_.size());
+        const Point from = k > 0 ? entry_of(ordering_.order[k - 1]) : options.start;
+        WIPER_TRY(append_route(from, planned.entry, out, path));
+        planned.via_count = static_cast<std::uint16_t>(out.via.size() - planned.first_via);
       }
       WIPER_TRY(out.copies.push_back(planned));
+    }
+    out.end_first_via = static_cast<std::uint16_t>(out.via.size());
+    out.end_via_count = 0;
+    if (options.has_end) {
+      WIPER_TRY(append_route(entry_of(ordering_.order.back()), options.end, out, path));
+      out.end_via_count = static_cast<std::uint16_t>(out.via.size() - out.end_first_via);
     }
     const CoverageCounts sums = layout_.counts();
     const double inside = sums.inside > 0 ? static_cast<double>(sums.inside) : 1.0;
@@ -221,6 +280,7 @@ class WipingPlanner {
     out.metrics.spill = static_cast<double>(sums.outside_covers) / inside;
     out.metrics.err = layout_.error();
     out.metrics.path_length_m = path;
+    out.metrics.anchor_path_length_m = anchor_path;
     out.metrics.raster_target = search.coverage_target;
     out.metrics.iterations = report.iterations;
     out.metrics.reached_target = report.reached_target;
@@ -230,6 +290,10 @@ class WipingPlanner {
   }
 
   const Layout& layout() const { return layout_; }
+  /// Entries at more than one phase: the capacity for them (1: the paper's anchors only).
+  static constexpr bool kEntries = Capacity::entry_phases > 1;
+  using Entries = StrokeEntries<Scalar, (kEntries ? Capacity::copies : 1), Capacity::entry_phases>;
+  const Entries& entries() const { return entries_; }
   const Sprites& sprites() const { return sprites_; }
   /// The fewest copies the last plan() could have reached its target with (the required cells
   /// at the target over the largest footprint's whole cells, rounded up): when plan() refuses
@@ -265,6 +329,86 @@ class WipingPlanner {
   }
 
  private:
+  // The entry of every copy (choices_, by layout index) and the order with them, when the
+  // options give the stroke's path; else every copy at phase 0, forward, in the anchors'
+  // order. Kept only if it is cheaper than the anchors' order with phase-0 entries.
+  Status choose_entries(const PlannerOptions<Scalar>& options) {
+    const std::size_t n = layout_.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      choices_[i] = EntryChoice{};
+    }
+    if constexpr (!kEntries) {
+      return Status::ok;  // every copy from its anchor: no entry code on a board without them
+    } else {
+      return stroke_path_.empty() ? Status::ok : search_entries(options);
+    }
+  }
+
+  Status search_entries(const PlannerOptions<Scalar>& options) {
+    const std::size_t n = layout_.size();
+    WIPER_TRY(entries_.set_stroke(stroke_path_.span()));
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto& sprite = sprites_.sprite(layout_.copies()[i].sprite);
+      WIPER_TRY(entries_.add_copy(anchors_[i], sprite.rotation_rad, sprite.scale,
+                                  [&](const Point& p) { return !layout_.point_blocked(p); }));
+    }
+    // A transition's length while entries are searched: straight where it is clear; where
+    // not, between two copies whose anchors' route went round a keep-out, the straight length
+    // plus that detour (n·K² routes would cost more than the layout); else the router's (a
+    // pair it cannot route costs a kilometre, so the anchors, always routable, win). The
+    // result is then measured on the real routes.
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = 0; j < n; ++j) {
+        const Scalar detour = costs_.distance(i, j) - (anchors_[j] - anchors_[i]).norm();
+        detours_[i * Capacity::copies + j] = detour > Scalar(0) ? detour : Scalar(0);
+      }
+    }
+    auto routed_length = [&](const Point& a, const Point& b) {
+      Scalar routed = Scalar(0);
+      return router_.route(a, b, scratch_via_, routed) == Status::ok ? routed : Scalar(1000);
+    };
+    auto length = [&](const Point& a, const Point& b, std::size_t i, std::size_t j) {
+      if (router_.clear(a, b)) {
+        return (b - a).norm();
+      }
+      const Scalar detour =
+          i != kNotACopy && j != kNotACopy ? detours_[i * Capacity::copies + j] : Scalar(0);
+      return detour > Scalar(0) ? (b - a).norm() + detour : routed_length(a, b);
+    };
+    auto exact_length = [&](const Point& a, const Point& b, std::size_t, std::size_t) {
+      return router_.clear(a, b) ? (b - a).norm() : routed_length(a, b);
+    };
+    const EntryOptions<Scalar> entry_options{options.turn_cost_m, options.has_start, options.start,
+                                             options.has_end, options.end};
+    anchored_.order = ordering_.order;
+    const Scalar anchored_cost =
+        entries_.path_cost(anchored_.order.span(), std::span<const EntryChoice>(choices_.data(), n),
+                           exact_length, entry_options);
+    (void)order_and_enter(entries_, length, entry_options, costs_, astar_, ordering_,
+                          std::span(choices_.data(), n));
+    const Scalar cost =
+        entries_.path_cost(ordering_.order.span(), std::span<const EntryChoice>(choices_.data(), n),
+                           exact_length, entry_options);
+    if (!(cost < anchored_cost)) {
+      ordering_.order = anchored_.order;
+      for (std::size_t i = 0; i < n; ++i) {
+        choices_[i] = EntryChoice{};
+      }
+    }
+    return Status::ok;
+  }
+
+  // The route from `from` to `to`: its waypoints appended to the plan, its length to `path`.
+  Status append_route(const Point& from, const Point& to, Plan& out, double& path) {
+    Scalar length = Scalar(0);
+    WIPER_TRY(router_.route(from, to, scratch_via_, length));
+    path += static_cast<double>(length);
+    for (const Point& p : scratch_via_) {
+      WIPER_TRY(out.via.push_back(p));
+    }
+    return Status::ok;
+  }
+
   StaticVector<Point, Capacity::hull_vertices> relative_;
   Sprites sprites_;
   Layout layout_;
@@ -277,6 +421,13 @@ class WipingPlanner {
   TransitionCosts<Scalar, Capacity::copies> costs_;
   AStarOrdering<Scalar, Capacity::copies, Capacity::open_set> astar_;
   Ordering<Capacity::copies> ordering_;
+  Ordering<Capacity::copies> anchored_;  // the anchors' order, while entries are tried
+  StaticVector<Point, Capacity::entry_phases> stroke_path_;  // relative to the anchor
+  Entries entries_;
+  std::array<EntryChoice, Capacity::copies> choices_{};
+  // The anchors' routes' detours round keep-outs, copy by copy (only with entries).
+  std::array<Scalar, (Capacity::entry_phases > 1 ? Capacity::copies * Capacity::copies : 1)>
+      detours_{};
   std::size_t copies_needed_ = 0;
 };
 
