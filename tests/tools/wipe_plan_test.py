@@ -75,24 +75,31 @@ class PlanContract(unittest.TestCase):
         verdict = self.judge(path)
         self.assertGreaterEqual(verdict["true_coverage"], 0.995)
         self.assertLessEqual(plan["metrics"]["overlap"], 0.30)
-        # The path length is the sum of the straight transitions (no keep-outs here).
+        # The path length is the sum of the straight transitions (no keep-outs here), each from
+        # where the last stroke was entered (and so ended) to where the next is entered.
         length = 0.0
         previous = None
         for placement in plan["placements"]:
             self.assertEqual(placement["via"], [])
             if previous is not None:
-                length += ((placement["x"] - previous[0]) ** 2 +
-                           (placement["y"] - previous[1]) ** 2) ** 0.5
-            previous = (placement["x"], placement["y"])
+                length += ((placement["entry"][0] - previous[0]) ** 2 +
+                           (placement["entry"][1] - previous[1]) ** 2) ** 0.5
+            previous = placement["entry"]
         self.assertAlmostEqual(length, plan["metrics"]["path_length_m"], places=4)
+        self.assertLess(plan["metrics"]["path_length_m"], plan["metrics"]["anchor_path_length_m"])
+        self.assertEqual(verdict["entries_off_hull"], 0)
 
     def test_keep_outs_are_never_touched_and_the_start_is_honoured(self):
-        summary, plan, path = self.plan(VASE_LAPTOP, "--start", "0.05,0.75", name="vase.json")
+        summary, plan, path = self.plan(VASE_LAPTOP, "--start", "0.05,0.75", "--end", "1.1,0.05",
+                                        name="vase.json")
         self.assertAlmostEqual(plan["start"][0], 0.05, places=6)
         self.assertAlmostEqual(plan["start"][1], 0.75, places=6)
-        verdict = self.judge(path)
+        self.assertAlmostEqual(plan["end"][0], 1.1, places=6)
+        self.assertAlmostEqual(plan["end"][1], 0.05, places=6)
+        verdict = self.judge(path)  # transitions between entries and to the end included
         self.assertEqual(verdict["keep_out_copies"], 0)
         self.assertEqual(verdict["keep_out_transitions"], 0)
+        self.assertEqual(verdict["entries_off_hull"], 0)
         self.assertTrue(summary["reached_target"])
         self.assertGreaterEqual(summary["required_coverage"], 0.995)
 
@@ -226,10 +233,37 @@ class PlanContract(unittest.TestCase):
         self.assertIn("non_finite_input",
                       self.expect_failure(json.dumps({"outline": [[0, 0], [1e300, 0], [1, 1]]})))
 
+    def test_entries_at_the_anchor_are_the_papers_plan_and_any_entry_shortens_it(self):
+        _, anchored, _ = self.plan(PLAIN, "--end", "0.0,0.0", "--entries", "anchor",
+                                   name="anchored.json")
+        _, entered, _ = self.plan(PLAIN, "--end", "0.0,0.0", name="entered.json")
+        for placement in anchored["placements"]:
+            self.assertEqual(placement["entry_phase"], 0.0)
+            self.assertFalse(placement["reversed"])
+            self.assertAlmostEqual(placement["entry"][0], placement["x"], places=6)
+            self.assertAlmostEqual(placement["entry"][1], placement["y"], places=6)
+        # The same layout (the same seed), ordered with entries: shorter by a tenth at least.
+        self.assertEqual(sorted((p["x"], p["y"]) for p in anchored["placements"]),
+                         sorted((p["x"], p["y"]) for p in entered["placements"]))
+        self.assertAlmostEqual(anchored["metrics"]["path_length_m"],
+                               anchored["metrics"]["anchor_path_length_m"], places=4)
+        self.assertLess(entered["metrics"]["path_length_m"],
+                        0.9 * anchored["metrics"]["path_length_m"])
+        phases = {p["entry_phase"] for p in entered["placements"]}
+        self.assertGreater(len(phases), 1)
+        for phase in phases:
+            self.assertAlmostEqual(phase * 16, round(phase * 16), places=4)  # k/16
+        # The path ends with the transition to the end point.
+        last = entered["placements"][-1]["entry"]
+        self.assertEqual(entered["end_via"], [])
+        self.assertGreater(entered["metrics"]["path_length_m"], (last[0] ** 2 + last[1] ** 2) ** 0.5)
+
     def test_usage_errors(self):
         square = json.dumps({"outline": [[0, 0], [1, 0], [1, 1], [0, 1]]})
         self.expect_failure(square, "--raster", "2", exit_code=2)
         self.expect_failure(square, "--start", "0.5", exit_code=2)
+        self.expect_failure(square, "--end", "0.5,nan", exit_code=2)
+        self.expect_failure(square, "--entries", "all", exit_code=2)
         self.expect_failure(square, "--optimizer", "ga", exit_code=2)
         self.expect_failure(square, "--optimizer", "tabu", exit_code=2)
         self.expect_failure(square, "--frobnicate", "1", exit_code=2)

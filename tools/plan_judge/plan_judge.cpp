@@ -5,8 +5,12 @@
 //   true_overlap     Σ over wipeable points of max(covers − 1, 0) / wipeable points
 //   true_spill       Σ over points off the table of covers / wipeable points
 //   keep_out_copies  copies whose hull touches a keep-out (exact polygon test)
-//   keep_out_transitions  transitions (via polyline) that touch a keep-out, or come closer
-//                    than --clearance
+//   keep_out_transitions  transitions (via polyline, from where the last stroke ended to where
+//                    the next is entered, and to the plan's end) that touch a keep-out, or come
+//                    closer than --clearance
+//   entries_off_hull copies whose entry point (where the stroke begins and ends) lies outside
+//                    their own hull by more than 2 mm: the stroke's path is inside its
+//                    footprint
 // usage: plan_judge --plan plan.json [--resolution M] [--clearance M]
 // Exit status: 0 judged, 1 bad input, 2 usage.
 
@@ -35,6 +39,8 @@ Polygon polygon_of(const nlohmann::json& value) {
   }
   return polygon;
 }
+
+constexpr double kEntryToleranceM = 0.002;
 
 bool inside(const Polygon& polygon, Vec p) {
   bool in = false;
@@ -71,6 +77,19 @@ bool segments_cross(Vec a, Vec b, Vec c, Vec d) {
   }
   return point_segment_distance(a, c, d) == 0.0 || point_segment_distance(b, c, d) == 0.0 ||
          point_segment_distance(c, a, b) == 0.0 || point_segment_distance(d, a, b) == 0.0;
+}
+
+// Whether p is inside the polygon or within `tolerance` of its boundary.
+bool inside_or_near(const Polygon& polygon, Vec p, double tolerance) {
+  if (inside(polygon, p)) {
+    return true;
+  }
+  for (std::size_t i = 0; i < polygon.size(); ++i) {
+    if (point_segment_distance(p, polygon[i], polygon[(i + 1) % polygon.size()]) <= tolerance) {
+      return true;
+    }
+  }
+  return false;
 }
 
 // Distance from segment ab to the polygon (0 when they touch or ab is inside).
@@ -139,6 +158,24 @@ int main(int argc, char** argv) {
     }
     int copies_touching = 0;
     int transitions_touching = 0;
+    int entries_off_hull = 0;
+    // A transition from `from` through `via` to `to` that touches a keep-out or comes closer
+    // than the clearance.
+    auto transition_blocked = [&](const Vec& from, const nlohmann::json& via, const Vec& to) {
+      std::vector<Vec> line{from};
+      for (const auto& v : via) {
+        line.push_back({v.at(0).get<double>(), v.at(1).get<double>()});
+      }
+      line.push_back(to);
+      bool blocked = false;
+      for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+        for (const Polygon& k : keep_outs) {
+          const double d = segment_polygon_distance(line[i], line[i + 1], k);
+          blocked = blocked || d == 0.0 || d < clearance;
+        }
+      }
+      return blocked;
+    };
     Vec previous{0, 0};
     bool has_previous = !plan.at("start").is_null();
     if (has_previous) {
@@ -157,24 +194,24 @@ int main(int argc, char** argv) {
         touching = touching || polygons_touch(hulls.back(), k);
       }
       copies_touching += touching ? 1 : 0;
-      const Vec anchor{placement.at("x").get<double>(), placement.at("y").get<double>()};
+      // Where the stroke is entered: its anchor in plans before entries.
+      const Vec entry =
+          placement.contains("entry")
+              ? Vec{placement["entry"].at(0).get<double>(), placement["entry"].at(1).get<double>()}
+              : Vec{placement.at("x").get<double>(), placement.at("y").get<double>()};
+      // The hull is the learnt one simplified to an inscribed polygon: the path may pass a
+      // little outside it.
+      entries_off_hull += inside_or_near(hulls.back(), entry, kEntryToleranceM) ? 0 : 1;
       if (has_previous) {
-        std::vector<Vec> line{previous};
-        for (const auto& v : placement.at("via")) {
-          line.push_back({v.at(0).get<double>(), v.at(1).get<double>()});
-        }
-        line.push_back(anchor);
-        bool blocked = false;
-        for (std::size_t i = 0; i + 1 < line.size(); ++i) {
-          for (const Polygon& k : keep_outs) {
-            const double d = segment_polygon_distance(line[i], line[i + 1], k);
-            blocked = blocked || d == 0.0 || d < clearance;
-          }
-        }
-        transitions_touching += blocked ? 1 : 0;
+        transitions_touching += transition_blocked(previous, placement.at("via"), entry) ? 1 : 0;
       }
-      previous = anchor;
+      previous = entry;
       has_previous = true;
+    }
+    if (plan.contains("end") && !plan["end"].is_null()) {
+      const Vec end{plan["end"].at(0).get<double>(), plan["end"].at(1).get<double>()};
+      transitions_touching +=
+          transition_blocked(previous, plan.value("end_via", nlohmann::json::array()), end) ? 1 : 0;
     }
     long wipeable = 0;
     long covered = 0;
@@ -210,6 +247,7 @@ int main(int argc, char** argv) {
                                     {"true_spill", static_cast<double>(spill) / n},
                                     {"keep_out_copies", copies_touching},
                                     {"keep_out_transitions", transitions_touching},
+                                    {"entries_off_hull", entries_off_hull},
                                     {"copies", hulls.size()},
                                     {"resolution_m", step}};
     std::cout << verdict.dump() << '\n';

@@ -6,7 +6,8 @@ add_executable(wipe
   sim_command.cpp
   demo_command.cpp
   oscillator_command.cpp
-  arm_reach.cpp)
+  arm_reach.cpp
+  stroke_models.cpp)
 target_link_libraries(wipe PRIVATE wiper_algo_planner wiper_sim wiper_tool_support
   nlohmann_json::nlohmann_json wiper_warnings)
 set_target_properties(wipe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

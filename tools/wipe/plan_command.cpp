@@ -22,14 +22,17 @@
 #include "host_capacities.hpp"
 #include "json_input.hpp"
 #include "output_file.hpp"
+#include "stroke_models.hpp"
 
 namespace wiper::tools {
 namespace {
 
+// Where a copy may be entered: 16 phases of its period (a 0.2 m circle's entries 4 cm apart).
+constexpr std::size_t kEntryPhases = 16;
 // The host planner: float like the board's, so a plan is the same bits on both.
 using Capacity =
     PlannerCapacity<kMaxCells, kMaxCopies, kMaxOutlineVertices, kMaxKeepOuts, kMaxFootprintVertices,
-                    kMaxSpriteRows, kMaxSprites, kMaxVia, kMaxOpenSet>;
+                    kMaxSpriteRows, kMaxSprites, kMaxVia, kMaxOpenSet, kEntryPhases>;
 using Planner = WipingPlanner<float, Capacity>;
 using Plan = Planner::Plan;
 using RegionType = Planner::RegionType;
@@ -216,7 +219,7 @@ int run_plan(const std::vector<std::string>& arguments) {
   const CommandLine options(
       arguments, {"region", "primitive", "raster", "seed", "budget-ms", "start", "out",
                   "tool-radius", "coverage", "iterations", "copies", "optimizer", "scale-range",
-                  "weights", "start-layout", "arm", "table-origin"});
+                  "weights", "start-layout", "arm", "table-origin", "end", "entries"});
   const std::string region_path = options.required_text("region");
   const std::string primitive_path = options.required_text("primitive");
   // 0: auto, from the footprint (raster_resolution.hpp).
@@ -245,6 +248,10 @@ int run_plan(const std::vector<std::string>& arguments) {
   if (start_layout != "lattice" && start_layout != "gaps") {
     throw UsageError("--start-layout must be lattice or gaps, got '" + start_layout + "'");
   }
+  const std::string entries = options.text("entries").value_or("any");
+  if (entries != "any" && entries != "anchor") {
+    throw UsageError("--entries must be any or anchor, got '" + entries + "'");
+  }
   if (optimizer == "ga" && copies == 0) {
     throw UsageError("--optimizer ga needs --copies N (the genetic optimiser has no N search)");
   }
@@ -261,6 +268,10 @@ int run_plan(const std::vector<std::string>& arguments) {
   if (const auto start = options.text("start")) {
     planner_options.has_start = true;
     planner_options.start = parse_point(*start, "start");
+  }
+  if (const auto end = options.text("end")) {
+    planner_options.has_end = true;
+    planner_options.end = parse_point(*end, "end");
   }
   if (const auto range = options.text("scale-range")) {
     const Point low_high = parse_pair(*range, "scale-range", "LO,HI");
@@ -290,6 +301,19 @@ int run_plan(const std::vector<std::string>& arguments) {
   check(grow->compute(simplified.span(), tool_radius, footprint), "'" + primitive_path + "' hull");
   const Result<FootprintExtent<float>> extent = extent_of<float>(footprint.span());
   check(extent.status(), "'" + primitive_path + "' hull");
+  // The tool's path at kEntryPhases phases, where copies may be entered (--entries any): the
+  // kernel models as `wipe sim` and the board run them, sample 0 the anchor itself.
+  std::array<Point, kEntryPhases> stroke_path{};
+  if (entries == "any") {
+    const StrokeModels models = stroke_models_from(primitive, primitive_path);
+    stroke_path[0] = anchor;
+    for (std::size_t k = 1; k < kEntryPhases; ++k) {
+      const double phase = static_cast<double>(k) / static_cast<double>(kEntryPhases);
+      stroke_path[k] = Point(static_cast<float>(models[0].evaluate(phase)),
+                             static_cast<float>(models[1].evaluate(phase)));
+    }
+    planner_options.stroke_path = stroke_path;
+  }
 
   if (const auto weights = options.text("weights")) {
     // Eq. (10)'s d₁, d₂, d₃: an uncovered inside cell, a cover beyond the first, a spilled one.
@@ -394,22 +418,33 @@ int run_plan(const std::vector<std::string>& arguments) {
                           {"h", {{a, -b, tx}, {b, a, ty}}},
                           {"hull", points_json(hull)},
                           {"via", points_json(std::span<const Point>(
-                                      plan->via.data() + copy.first_via, copy.via_count))}});
+                                      plan->via.data() + copy.first_via, copy.via_count))},
+                          {"entry_phase", copy.entry_phase},
+                          {"reversed", copy.reversed},
+                          {"entry", {copy.entry.x(), copy.entry.y()}}});
   }
+  const nlohmann::json end_via = points_json(
+      std::span<const Point>(plan->via.data() + plan->end_first_via, plan->end_via_count));
   // The path the arm will follow, point by point, as the board checks it: each transit's
   // waypoints and each copy's footprint vertices.
   if (arm) {
-    for (const auto& placement : placements) {
-      for (const char* key : {"via", "hull"}) {
-        for (const auto& point : placement[key]) {
-          const Point p(point[0].get<float>(), point[1].get<float>());
-          if (arm->at(p) != Status::ok) {
-            throw InputError("cannot plan '" + region_path + "': the plan's path at " +
-                             ArmReach::where(p.x(), p.y()) +
-                             " is beyond the LWR4's reach (give --table-origin)");
-          }
+    auto reach = [&](const nlohmann::json& points) {
+      for (const auto& point : points) {
+        const Point p(point[0].get<float>(), point[1].get<float>());
+        if (arm->at(p) != Status::ok) {
+          throw InputError("cannot plan '" + region_path + "': the plan's path at " +
+                           ArmReach::where(p.x(), p.y()) +
+                           " is beyond the LWR4's reach (give --table-origin)");
         }
       }
+    };
+    for (const auto& placement : placements) {
+      reach(placement["via"]);
+      reach(placement["hull"]);
+    }
+    reach(end_via);
+    if (planner_options.has_end) {
+      reach(nlohmann::json::array({{planner_options.end.x(), planner_options.end.y()}}));
     }
   }
   const PlanMetrics& m = plan->metrics;
@@ -419,6 +454,7 @@ int run_plan(const std::vector<std::string>& arguments) {
                                   {"spill", m.spill},
                                   {"err", m.err},
                                   {"path_length_m", m.path_length_m},
+                                  {"anchor_path_length_m", m.anchor_path_length_m},
                                   {"iterations", m.iterations},
                                   {"time_ms", time_ms},
                                   {"copies", plan->copies.size()},
@@ -451,6 +487,11 @@ int run_plan(const std::vector<std::string>& arguments) {
   document["start"] = planner_options.has_start
                           ? nlohmann::json({planner_options.start.x(), planner_options.start.y()})
                           : nlohmann::json(nullptr);
+  document["end"] = planner_options.has_end
+                        ? nlohmann::json({planner_options.end.x(), planner_options.end.y()})
+                        : nlohmann::json(nullptr);
+  document["end_via"] = end_via;
+  document["entries"] = entries;
   document["placements"] = placements;
   document["metrics"] = metrics;
   write_atomically(out, document.dump(1));

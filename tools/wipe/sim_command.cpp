@@ -24,6 +24,7 @@
 #include "sim/bench_person.hpp"
 #include "sim/lwr4_arm.hpp"
 #include "sim/simulated_cell.hpp"
+#include "stroke_models.hpp"
 #include "swept_coverage.hpp"
 
 namespace wiper::tools {
@@ -72,23 +73,6 @@ Push parse_push(const std::string& text) {
   return push;
 }
 
-Model model_of(const nlohmann::json& kernels, const std::string& what) {
-  if (!kernels.is_array() || kernels.empty() || kernels.size() > kMaxKernels) {
-    throw InputError(what + ": 1 to " + std::to_string(kMaxKernels) + " kernels expected");
-  }
-  std::vector<GaussKernel<double>> list;
-  for (const nlohmann::json& k : kernels) {
-    if (!k.contains("w") || !k.contains("c") || !k.contains("h") || !k["w"].is_number() ||
-        !k["c"].is_number() || !k["h"].is_number()) {
-      throw InputError(what + ": a kernel needs numbers w, c and h");
-    }
-    list.push_back({k["w"].get<double>(), k["c"].get<double>(), k["h"].get<double>()});
-  }
-  Result<Model> model = Model::create(list);
-  check(model.status(), what + ": not a valid kernel model");
-  return model.value();
-}
-
 struct Primitive {
   Models models;
   double period_s = 0.0;
@@ -104,8 +88,7 @@ Primitive load_primitive(const std::string& path) {
     throw InputError("'" + path + "' is not a primitive (write it with wipe learn)");
   }
   Primitive p;
-  p.models = {model_of(json["parameters"]["x"], "'" + path + "' x"),
-              model_of(json["parameters"]["y"], "'" + path + "' y")};
+  p.models = stroke_models_from(json, path);
   p.period_s = json["period_s"].get<double>();
   if (!(p.period_s > 0.01) || !(p.period_s < 60.0)) {
     throw InputError("'" + path + "': period_s must be within (0.01, 60) s");
@@ -126,7 +109,26 @@ struct LoadedPlan {
   /// footprint vertex.
   std::vector<Eigen::Vector2d> path;
   std::optional<Eigen::Vector3d> arm_origin;  ///< the table origin `wipe plan --arm` planned at
+  ExecutionEnd<double> end;                   ///< `wipe plan --end`: where the tool goes last
 };
+
+// A placement's entry (plan.json "entry_phase", "reversed"; absent in plans before them: the
+// anchor, forward).
+void read_entry(const nlohmann::json& p, const std::string& path, ExecutionCopy<double>& copy) {
+  if (p.contains("entry_phase")) {
+    if (!p["entry_phase"].is_number() || !(p["entry_phase"].get<double>() >= 0.0) ||
+        !(p["entry_phase"].get<double>() < 1.0)) {
+      throw InputError("'" + path + "': entry_phase must be a number in [0, 1)");
+    }
+    copy.entry_phase = p["entry_phase"].get<double>();
+  }
+  if (p.contains("reversed")) {
+    if (!p["reversed"].is_boolean()) {
+      throw InputError("'" + path + "': reversed must be true or false");
+    }
+    copy.reversed = p["reversed"].get<bool>();
+  }
+}
 
 LoadedPlan load_plan(const std::string& path) {
   const nlohmann::json json = read_json(path);
@@ -162,6 +164,7 @@ LoadedPlan load_plan(const std::string& path) {
       throw InputError("'" + path + "': more than " + std::to_string(kMaxVia) + " waypoints");
     }
     copy.via_count = static_cast<std::uint16_t>(plan.via.size() - copy.first_via);
+    read_entry(p, path, copy);
     plan.copies.push_back(copy);
     for (std::size_t i = copy.first_via; i < plan.via.size(); ++i) {
       plan.path.push_back(plan.via[i]);
@@ -171,6 +174,24 @@ LoadedPlan load_plan(const std::string& path) {
         plan.path.push_back(v.cast<double>());
       }
     }
+  }
+  if (json.contains("end") && !json["end"].is_null()) {
+    const std::vector<Point2<float>> end =
+        points_from_json(nlohmann::json::array({json["end"]}), "end");
+    plan.end.enabled = true;
+    plan.end.point = end[0].cast<double>();
+    plan.end.first_via = static_cast<std::uint16_t>(plan.via.size());
+    if (json.contains("end_via")) {
+      for (const Point2<float>& v : points_from_json(json["end_via"], "end_via")) {
+        plan.via.push_back(v.cast<double>());
+        plan.path.push_back(plan.via.back());
+      }
+    }
+    if (plan.via.size() > kMaxVia) {
+      throw InputError("'" + path + "': more than " + std::to_string(kMaxVia) + " waypoints");
+    }
+    plan.end.via_count = static_cast<std::uint16_t>(plan.via.size() - plan.end.first_via);
+    plan.path.push_back(plan.end.point);
   }
   // The region's middle: it goes to the arm's working centre.
   const nlohmann::json outline =
@@ -382,7 +403,8 @@ int run_plan(const CommandLine& options, bool terminal) {
       options.number("braking-gain", generator.oscillator.braking_gain, 0.0, 1000.0);
   // Prepared before the execute request, as the board prepares it in the background.
   const auto execution = std::make_unique<Loop::Plan>();
-  check(execution->prepare(primitive.models, generator, plan.copies, plan.via, primitive.anchor),
+  check(execution->prepare(primitive.models, generator, plan.copies, plan.via, primitive.anchor,
+                           ExecutionLimits<double>{}, plan.end),
         "'" + plan_path + "' cannot be executed");
 
   // Generous: three periods per copy (braking, the filter's crossings) and a metre of transit
