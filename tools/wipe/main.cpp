@@ -31,7 +31,8 @@ constexpr Subcommand kSubcommands[] = {
      "a demonstration's period and stroke, fitted with Gauss kernels"},
     {"plan",
      "wipe plan --region REGION.json --primitive primitive.json [--raster N|auto] [--seed S]\n"
-     "          [--budget-ms T] [--start X,Y] [--out plan.json] [--tool-radius R]\n"
+     "          [--budget-ms T] [--start X,Y] [--end X,Y] [--entries any|anchor]\n"
+     "          [--out plan.json] [--tool-radius R]\n"
      "          [--coverage C] [--iterations I] [--copies N] [--optimizer sa|ga]\n"
      "          [--scale-range LO,HI] [--weights D1,D2,D3] [--start-layout lattice|gaps]\n"
      "          [--arm lwr4 [--table-origin X,Y,Z]]\n",
