@@ -169,6 +169,29 @@ TEST(CoverageMap, IncrementalErrorEqualsAFullRecomputeAfterManyRandomMoves) {
   }
 }
 
+TEST(CoverageMap, AForbiddenCellIsFoundInAnySpanOfItsRowAndOnlyThere) {
+  // Against the cells' classes one by one, on every span of every row (words and their edges).
+  make_table_with_a_vase();
+  CHECK_EQUAL(wiper::Status::ok, g_map.reset(g_region));
+  const auto& grid = g_region.grid();
+  int forbidden_rows = 0;
+  for (int row = 0; row < grid.rows; ++row) {
+    bool any = false;
+    for (int first = 0; first <= grid.columns; first += 3) {
+      for (int end = first; end <= grid.columns; end += 5) {
+        bool expected = false;
+        for (int c = first; c < end; ++c) {
+          expected = expected || wiper::is_forbidden(g_region.cell(c, row));
+        }
+        any = any || expected;
+        CHECK_EQUAL(expected, g_map.forbidden_in(row, first, end));
+      }
+    }
+    forbidden_rows += any ? 1 : 0;
+  }
+  CHECK(forbidden_rows > 5);  // the vase crosses rows
+}
+
 TEST(CoverageMap, RefusesToRemoveWhatWasNeverAdded) {
   make_table_with_a_vase();
   CHECK_EQUAL(wiper::Status::ok, g_map.reset(g_region));

@@ -71,6 +71,7 @@ class CoverageMap {
     rows_ = region.grid().rows;
     cells_ = region.grid().cells();
     std::int64_t beside = 0;
+    forbidden_bits_.fill(0u);
     for (int r = 0; r < rows_; ++r) {
       for (int c = 0; c < columns_; ++c) {
         const std::size_t i = region.grid().index(c, r);
@@ -83,6 +84,7 @@ class CoverageMap {
                         : (is_forbidden(classes_[i])
                                ? kForbidden
                                : (beside_keep_out_[i] != 0 ? kBestEffort : kRequired));
+        forbidden_bits_[i / 32] |= is_forbidden(classes_[i]) ? std::uint32_t{1} << (i % 32) : 0u;
       }
     }
     // Marginal gains by [kind][at the edge]: Eq. (10) for one cover more or less.
@@ -191,11 +193,27 @@ class CoverageMap {
     delta.uncovered += uncovered;
   }
 
-  /// Whether any of columns [first, end) of `row` is forbidden.
+  /// Whether any of columns [first, end) of `row` is forbidden. A word of the forbidden
+  /// cells' bits at a time: the annealer asks it for every row of every proposed copy on a
+  /// table with keep-outs.
   bool forbidden_in(int row, int first, int end) const {
-    const CellClass* kind = classes_.data() + index(0, row);
-    for (int c = first; c < end; ++c) {
-      if (is_forbidden(kind[c])) {
+    if (end <= first) {
+      return false;
+    }
+    const std::size_t begin = index(first, row);
+    const std::size_t last = index(end - 1, row);
+    const std::size_t first_word = begin / 32;
+    const std::size_t last_word = last / 32;
+    const std::uint32_t head = ~std::uint32_t{0} << (begin % 32);
+    const std::uint32_t tail = ~std::uint32_t{0} >> (31 - last % 32);
+    if (first_word == last_word) {
+      return (forbidden_bits_[first_word] & head & tail) != 0;
+    }
+    if ((forbidden_bits_[first_word] & head) != 0 || (forbidden_bits_[last_word] & tail) != 0) {
+      return true;
+    }
+    for (std::size_t w = first_word + 1; w < last_word; ++w) {
+      if (forbidden_bits_[w] != 0) {
         return true;
       }
     }
@@ -358,6 +376,7 @@ class CoverageMap {
   static constexpr std::uint8_t kBestEffort = 4;  // inside, next to a keep-out
   static constexpr std::uint8_t kForbidden = 6;
   std::array<std::uint8_t, MaxCells> kinds_{};
+  std::array<std::uint32_t, (MaxCells + 31) / 32> forbidden_bits_{};  // forbidden_in()'s
   std::int32_t add_error_[8] = {};
   std::int32_t remove_error_[8] = {};
   std::int32_t add_uncovered_[8] = {};
