@@ -121,6 +121,11 @@ Result<std::size_t> encode(const Plan& plan, std::span<std::byte> out) {
   if (bytes > out.size()) {
     return Status::over_capacity;
   }
+  for (const ExecutionCopy<float>& copy : plan.copies) {
+    if (copy.entry_phase != 0.0f || copy.reversed) {
+      return Status::out_of_range;  // no field for it: never stored as another plan
+    }
+  }
   hal::LittleEndianWriter w(out);
   w.u16(static_cast<std::uint16_t>(plan.copies.size()));
   w.u16(static_cast<std::uint16_t>(plan.via.size()));

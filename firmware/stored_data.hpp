@@ -46,6 +46,8 @@ inline constexpr std::size_t kPlanPayloadMax = 4 + kMaxCopies * 20 + kMaxVia * 8
 
 /// The payload's length; over_capacity if `out` is too small (the max constants above fit).
 Result<std::size_t> encode(const Primitive& primitive, std::span<std::byte> out);
+/// The board plans every copy from its anchor, forward, and version 1 of the record has no
+/// field for another entry: out_of_range for a copy entered elsewhere (nothing is written).
 Result<std::size_t> encode(const Plan& plan, std::span<std::byte> out);
 
 /// corrupt_record for a length that disagrees with the counts, over_capacity for counts

@@ -120,6 +120,13 @@ TEST(StoredData, APlanRoundTripsCopyByCopy) {
     UNSIGNED_LONGS_EQUAL(plan.copies[i].via_count, back.copies[i].via_count);
   }
   DOUBLES_EQUAL(0.03, back.via[1].y(), 1e-7);
+  // A copy entered elsewhere than its anchor has no field in the record: refused, not dropped.
+  for (const bool reversed : {false, true}) {
+    Plan entered = sample_plan();
+    entered.copies[2].entry_phase = reversed ? 0.0f : 0.25f;
+    entered.copies[2].reversed = reversed;
+    CHECK_EQUAL(Status::out_of_range, wiper::firmware::encode(entered, g_bytes).status());
+  }
 }
 
 TEST(StoredData, APlanWithInconsistentWaypointsOrScalesIsRefused) {

@@ -253,10 +253,12 @@ class PlanContract(unittest.TestCase):
         self.assertGreater(len(phases), 1)
         for phase in phases:
             self.assertAlmostEqual(phase * 16, round(phase * 16), places=4)  # k/16
-        # The path ends with the transition to the end point.
-        last = entered["placements"][-1]["entry"]
+        # The path is entry to entry (no keep-outs here: straight), then to the end point.
         self.assertEqual(entered["end_via"], [])
-        self.assertGreater(entered["metrics"]["path_length_m"], (last[0] ** 2 + last[1] ** 2) ** 0.5)
+        points = [p["entry"] for p in entered["placements"]] + [entered["end"]]
+        length = sum(((b[0] - a[0]) ** 2 + (b[1] - a[1]) ** 2) ** 0.5
+                     for a, b in zip(points, points[1:]))
+        self.assertAlmostEqual(length, entered["metrics"]["path_length_m"], places=4)
 
     def test_usage_errors(self):
         square = json.dumps({"outline": [[0, 0], [1, 0], [1, 1], [0, 1]]})

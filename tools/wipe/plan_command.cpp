@@ -29,7 +29,8 @@ namespace {
 
 // Where a copy may be entered: 16 phases of its period (a 0.2 m circle's entries 4 cm apart).
 constexpr std::size_t kEntryPhases = 16;
-// The host planner: float like the board's, so a plan is the same bits on both.
+// The host planner: float like the board's, so a plan is the same bits on both (the board's
+// plans are --entries anchor without --end: it enters every copy at its anchor).
 using Capacity =
     PlannerCapacity<kMaxCells, kMaxCopies, kMaxOutlineVertices, kMaxKeepOuts, kMaxFootprintVertices,
                     kMaxSpriteRows, kMaxSprites, kMaxVia, kMaxOpenSet, kEntryPhases>;

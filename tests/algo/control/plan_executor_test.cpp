@@ -265,6 +265,12 @@ TEST(PlanExecutor, EachCopyRunsOneWholePeriodFromItsEntryPhaseEitherWayThenTheTo
 
 TEST(PlanExecutor, AnEntryPhaseOutsideAPeriodOrABadEndIsRefused) {
   static Plan plan;
+  // A plan prepared first (entered at 0.25, reversed): every refusal below leaves it as it is.
+  std::array<Copy, 2> kept{{{Point(0.6, 0.2), 0.4, 1.0, 0, 0}, {Point(0.9, 0.2), 0.0, 1.0, 0, 0}}};
+  kept[0].entry_phase = 0.25;
+  kept[0].reversed = true;
+  CHECK_EQUAL(Status::ok, plan.prepare(models(), parameters(), kept, {}, stroke_anchor()));
+  const Point kept_entry = plan.entry_point(0);
   std::array<Copy, 1> copy{{{Point(0.3, 0.2), 0.0, 1.0, 0, 0}}};
   copy[0].entry_phase = 1.0;
   CHECK_EQUAL(Status::out_of_range,
@@ -282,5 +288,9 @@ TEST(PlanExecutor, AnEntryPhaseOutsideAPeriodOrABadEndIsRefused) {
   end.via_count = 1;
   CHECK_EQUAL(Status::out_of_range,
               plan.prepare(models(), parameters(), copy, {}, stroke_anchor(), {}, end));
-  CHECK(plan.empty());  // nothing prepared
+  CHECK_EQUAL(2u, plan.size());
+  CHECK(plan.copy(0).reversed);
+  DOUBLES_EQUAL(0.25, plan.copy(0).entry_phase, 0.0);
+  CHECK((plan.entry_point(0) - kept_entry).norm() == 0.0);
+  CHECK(!plan.end().enabled);
 }

@@ -111,3 +111,38 @@ TEST(TransitionRoutes, AWallAcrossTheTableLeavesNoRoute) {
               g_router.route(Point(NAN, 0.5f), Point(0.9f, 0.5f), via, length));
   CHECK_EQUAL(wiper::Status::out_of_range, g_router.build(g_region, -0.1f));
 }
+
+TEST(TransitionRoutes, ASearchLeavesNothingBehindForTheNext) {
+  // The splitter cuts the table in two and a block stands on its left half. An unreachable
+  // search floods the whole left half; the routes after it (round the block, either way) must
+  // be those of a router built afresh for each.
+  const auto table = wiper::test::rectangle<float>(0.0, 0.0, 1.0, 1.0);
+  const auto block = wiper::test::rectangle<float>(0.15, 0.0, 0.25, 0.7);
+  const std::array<std::span<const Point>, 2> keep_outs{g_splitter, block};
+  wiper::RegionOptions<float> options;
+  options.cells_along_longer_side = 40;
+  CHECK_EQUAL(wiper::Status::ok, Region::from_polygons(table, keep_outs, options, g_region));
+  CHECK_EQUAL(wiper::Status::ok, g_router.build(g_region, 0.0f));
+  static Router fresh;
+  const std::array<std::array<Point, 2>, 4> pairs{{{Point(0.05f, 0.3f), Point(0.35f, 0.3f)},
+                                                   {Point(0.35f, 0.1f), Point(0.05f, 0.5f)},
+                                                   {Point(0.05f, 0.2f), Point(0.4f, 0.05f)},
+                                                   {Point(0.3f, 0.2f), Point(0.1f, 0.1f)}}};
+  Via via;
+  float length = 0.0f;
+  for (const auto& pair : pairs) {
+    CHECK_EQUAL(wiper::Status::unreachable,
+                g_router.route(Point(0.05f, 0.9f), Point(0.9f, 0.9f), via, length));
+    CHECK_EQUAL(wiper::Status::ok, g_router.route(pair[0], pair[1], via, length));
+    CHECK(via.size() >= 1);  // round the block
+    CHECK_EQUAL(wiper::Status::ok, fresh.build(g_region, 0.0f));
+    Via fresh_via;
+    float fresh_length = 0.0f;
+    CHECK_EQUAL(wiper::Status::ok, fresh.route(pair[0], pair[1], fresh_via, fresh_length));
+    DOUBLES_EQUAL(static_cast<double>(fresh_length), static_cast<double>(length), 0.0);
+    UNSIGNED_LONGS_EQUAL(fresh_via.size(), via.size());
+    for (std::size_t k = 0; k < via.size(); ++k) {
+      CHECK((via[k] - fresh_via[k]).norm() == 0.0f);
+    }
+  }
+}

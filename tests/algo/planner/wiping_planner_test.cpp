@@ -45,6 +45,15 @@ wiper::PlannerOptions<float> options_with_seed(std::uint32_t seed) {
   return options;
 }
 
+// The same with entries at the stroke path's 12 phases and an end point.
+wiper::PlannerOptions<float> entering(std::uint32_t seed, const Point& end) {
+  wiper::PlannerOptions<float> options = options_with_seed(seed);
+  options.stroke_path = g_stroke_path;
+  options.has_end = true;
+  options.end = end;
+  return options;
+}
+
 // FNV-1a over everything the plan says, bit for bit.
 std::uint32_t digest(const Planner::Plan& plan) {
   std::uint32_t hash = 2166136261u;
@@ -81,6 +90,22 @@ void walk_transition(Point& from, std::span<const Point> via, const Point& to, d
     path += static_cast<double>((next - from).norm());
     from = next;
   }
+}
+
+// digest() and every copy's entry and the end's waypoints.
+std::uint32_t entries_digest(const Planner::Plan& plan) {
+  std::uint32_t hash = digest(plan);
+  auto mix = [&hash](std::uint32_t word) {
+    for (int byte = 0; byte < 4; ++byte) {
+      hash = (hash ^ ((word >> (8 * byte)) & 0xFFu)) * 16777619u;
+    }
+  };
+  for (const auto& copy : plan.copies) {
+    mix(std::bit_cast<std::uint32_t>(copy.entry_phase));
+    mix(copy.reversed ? 1u : 0u);
+  }
+  mix(static_cast<std::uint32_t>(plan.end_first_via) << 16 | plan.end_via_count);
+  return hash;
 }
 
 }  // namespace
@@ -136,6 +161,10 @@ TEST(WipingPlanner, TheSameSeedGivesTheSamePlanBitForBitOnHostAndTarget) {
   UNSIGNED_LONGS_EQUAL(first, digest(g_plan));
   // The value the host computed: the board must compute the same plan.
   UNSIGNED_LONGS_EQUAL(0x54c527f2u, first);
+  // With entries and an end point: the same again (the entries' search on both).
+  CHECK_EQUAL(wiper::Status::ok, g_planner.plan(g_region, g_stroke, Point(0.1f, 0.0f),
+                                                entering(11, Point(0.75f, 0.55f)), g_plan));
+  UNSIGNED_LONGS_EQUAL(0x21930aecu, entries_digest(g_plan));
 }
 
 TEST(WipingPlanner, BadInputIsRefused) {
@@ -219,10 +248,7 @@ TEST(WipingPlanner, EveryAnchorIsClearOfTheKeepOutsSoEverySeedPlansTheTray) {
 
 TEST(WipingPlanner, CopiesAreEnteredWhereTheirStrokesPassAndTheEntriesShortenThePathToTheEnd) {
   make_table();
-  wiper::PlannerOptions<float> options = options_with_seed(5);
-  options.stroke_path = g_stroke_path;
-  options.has_end = true;
-  options.end = Point(0.75f, 0.05f);
+  const wiper::PlannerOptions<float> options = entering(5, Point(0.75f, 0.05f));
   CHECK_EQUAL(wiper::Status::ok,
               g_planner.plan(g_region, g_stroke, Point(0.1f, 0.0f), options, g_plan));
   const wiper::PlanMetrics& m = g_plan.metrics;

@@ -301,6 +301,9 @@ Scalar order_with_entries(StrokeEntries<Scalar, MaxCopies, MaxPhases>& entries,
     const Status assigned = costs.assign(
         n,
         [&](std::size_t i, std::size_t j) {
+          if (j < i) {
+            return costs.distance(j, i);  // row j is filled: one route per pair, symmetric
+          }
           return length(entries.point(i, choices[i]), entries.point(j, choices[j]), i, j);
         },
         [&](std::size_t j) {

@@ -234,10 +234,8 @@ class WipingPlanner {
     const double anchor_path = ordering_.length;
     WIPER_TRY(choose_entries(options));
 
-    // The plan, in execution order, with the waypoints of each transition.
-    out.copies.clear();
-    out.via.clear();
-    double path = 0.0;
+    // The plan, in execution order, with the waypoints of each transition: first every route
+    // once to count its waypoints (nothing of `out` changes on an error), then written.
     const std::size_t phases = stroke_path_.empty() ? 1 : stroke_path_.size();
     auto entry_of = [&](std::size_t i) {
       if constexpr (kEntries) {
@@ -245,6 +243,23 @@ class WipingPlanner {
       }
       return anchors_[i];
     };
+    std::size_t waypoints = 0;
+    for (std::size_t k = 0; k <= ordering_.order.size(); ++k) {
+      const bool last = k == ordering_.order.size();
+      if ((k > 0 || options.has_start) && (!last || options.has_end)) {
+        const Point from = k > 0 ? entry_of(ordering_.order[k - 1]) : options.start;
+        const Point to = last ? options.end : entry_of(ordering_.order[k]);
+        Scalar length = Scalar(0);
+        WIPER_TRY(router_.route(from, to, scratch_via_, length));
+        waypoints += scratch_via_.size();
+      }
+    }
+    if (waypoints > Capacity::via) {
+      return Status::over_capacity;
+    }
+    out.copies.clear();
+    out.via.clear();
+    double path = 0.0;
     for (std::size_t k = 0; k < ordering_.order.size(); ++k) {
       const std::size_t i = ordering_.order[k];
       const CopyPlacement& copy = layout_.copies()[i];
