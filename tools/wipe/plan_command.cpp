@@ -429,23 +429,27 @@ int run_plan(const std::vector<std::string>& arguments) {
   // The path the arm will follow, point by point, as the board checks it: each transit's
   // waypoints and each copy's footprint vertices.
   if (arm) {
-    auto reach = [&](const nlohmann::json& points) {
-      for (const auto& point : points) {
-        const Point p(point[0].get<float>(), point[1].get<float>());
-        if (arm->at(p) != Status::ok) {
-          throw InputError("cannot plan '" + region_path + "': the plan's path at " +
-                           ArmReach::where(p.x(), p.y()) +
-                           " is beyond the LWR4's reach (give --table-origin)");
-        }
+    auto reach = [&](const Point& p) {
+      if (arm->at(p) != Status::ok) {
+        throw InputError("cannot plan '" + region_path + "': the plan's path at " +
+                         ArmReach::where(p.x(), p.y()) +
+                         " is beyond the LWR4's reach (give --table-origin)");
       }
     };
-    for (const auto& placement : placements) {
-      reach(placement["via"]);
-      reach(placement["hull"]);
+    for (std::size_t i = 0; i < plan->copies.size(); ++i) {  // copy by copy, as the path runs
+      const auto& copy = plan->copies[i];
+      for (std::size_t v = copy.first_via; v < copy.first_via + copy.via_count; ++v) {
+        reach(plan->via[v]);
+      }
+      for (const auto& vertex : placements[i]["hull"]) {
+        reach(Point(vertex[0].get<float>(), vertex[1].get<float>()));
+      }
     }
-    reach(end_via);
+    for (std::size_t v = plan->end_first_via; v < plan->end_first_via + plan->end_via_count; ++v) {
+      reach(plan->via[v]);
+    }
     if (planner_options.has_end) {
-      reach(nlohmann::json::array({{planner_options.end.x(), planner_options.end.y()}}));
+      reach(planner_options.end);
     }
   }
   const PlanMetrics& m = plan->metrics;

@@ -39,7 +39,6 @@ using Arm = sim::SimulatedArm;
 using Vector = Arm::Vector;
 using V3 = Eigen::Vector3d;
 using Models = Controller::Executor::Generator::Models;
-using Model = KernelModel<double, kMaxKernels>;
 
 constexpr double kDt = 0.001;
 

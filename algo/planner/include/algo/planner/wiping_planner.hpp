@@ -361,8 +361,7 @@ class WipingPlanner {
 
   Status search_entries(const PlannerOptions<Scalar>& options) {
     const std::size_t n = layout_.size();
-    WIPER_TRY(entries_.set_stroke(stroke_path_.span()));
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = 0; i < n; ++i) {  // the stroke was set (and checked) by plan()
       const auto& sprite = sprites_.sprite(layout_.copies()[i].sprite);
       WIPER_TRY(entries_.add_copy(anchors_[i], sprite.rotation_rad, sprite.scale,
                                   [&](const Point& p) { return !layout_.point_blocked(p); }));
@@ -391,7 +390,7 @@ class WipingPlanner {
       return detour > Scalar(0) ? (b - a).norm() + detour : routed_length(a, b);
     };
     auto exact_length = [&](const Point& a, const Point& b, std::size_t, std::size_t) {
-      return router_.clear(a, b) ? (b - a).norm() : routed_length(a, b);
+      return routed_length(a, b);  // straight where clear: the router's own first test
     };
     const EntryOptions<Scalar> entry_options{options.turn_cost_m, options.has_start, options.start,
                                              options.has_end, options.end};

@@ -150,11 +150,6 @@ class TrajectoryGenerator {
   Status restart(const PlanarTransform<Scalar>& transform, const Vector& start,
                  Scalar initial_phase = Scalar(0), const StrokeEntry<Scalar>& entry = {}) {
     WIPER_TRY(entry.validate());
-    for (int i = 0; i < Dofs; ++i) {
-      if (!is_finite(start(i))) {
-        return Status::non_finite_input;
-      }
-    }
     Result<PhaseOscillator<Scalar>> oscillator =
         PhaseOscillator<Scalar>::create(oscillator_.parameters(), initial_phase);
     WIPER_TRY(oscillator.status());
