@@ -6,6 +6,7 @@ one line on stderr, a non-zero exit and no output file for every kind of bad inp
   wipe_plan_test.py WIPE_BINARY PLAN_JUDGE_BINARY
 """
 import json
+import math
 import os
 import pathlib
 import subprocess
@@ -142,12 +143,17 @@ class PlanContract(unittest.TestCase):
 
     def test_a_table_too_large_for_the_footprint_says_how_many_copies_it_needs(self):
         # 4 m x 4 m on 1.1 cm cells: no copy wipes more than the stroke's hull at scale 1.3, so
-        # at least the table's area over that many copies are needed, more than the 256 it holds.
+        # about the table's area over that many copies are needed, more than the 256 it holds.
+        # A copy counts the cells whose centre it holds: they lie within its hull grown by half
+        # a cell's diagonal h, of area A + P·h + πh² (Steiner), which bounds the count from below.
         with open(self.primitive) as file:
             hull = json.load(file)["hull"]
         hull_area = abs(sum(a[0] * b[1] - b[0] * a[1]
                             for a, b in zip(hull, hull[1:] + hull[:1]))) / 2
-        by_area = 16.0 * 0.995 / (1.3 * 1.3 * hull_area)
+        perimeter = sum(math.dist(a, b) for a, b in zip(hull, hull[1:] + hull[:1]))
+        h = 4.0 / 350 / math.sqrt(2)
+        grown = 1.3 * 1.3 * hull_area + 1.3 * perimeter * h + math.pi * h * h
+        by_area = 16.0 * 0.995 / grown
         self.assertGreater(by_area, 256)
         line = self.expect_failure(
             json.dumps({"outline": [[0, 0], [4, 0], [4, 4], [0, 4]]}), "--raster", "350")

@@ -33,8 +33,9 @@ constexpr Subcommand kSubcommands[] = {
      "wipe plan --region REGION.json --primitive primitive.json [--raster N|auto] [--seed S]\n"
      "          [--budget-ms T] [--start X,Y] [--end X,Y] [--entries any|anchor]\n"
      "          [--out plan.json] [--tool-radius R]\n"
-     "          [--coverage C] [--iterations I] [--copies N] [--optimizer sa|ga]\n"
-     "          [--scale-range LO,HI] [--weights D1,D2,D3] [--start-layout lattice|gaps]\n"
+     "          [--coverage C] [--spill-limit S] [--iterations I] [--copies N]\n"
+     "          [--optimizer sa|ga] [--scale-range LO,HI] [--weights D1,D2,D3]\n"
+     "          [--start-layout lattice|gaps]\n"
      "          [--arm lwr4 [--table-origin X,Y,Z]]\n",
      "copies of the stroke covering a table, ordered into a path"},
     {"sim",

@@ -218,9 +218,10 @@ nlohmann::json points_json(std::span<const Point> points) {
 
 int run_plan(const std::vector<std::string>& arguments) {
   const CommandLine options(
-      arguments, {"region", "primitive", "raster", "seed", "budget-ms", "start", "out",
-                  "tool-radius", "coverage", "iterations", "copies", "optimizer", "scale-range",
-                  "weights", "start-layout", "arm", "table-origin", "end", "entries"});
+      arguments,
+      {"region",       "primitive", "raster",       "seed",   "budget-ms", "start",       "out",
+       "tool-radius",  "coverage",  "iterations",   "copies", "optimizer", "scale-range", "weights",
+       "start-layout", "arm",       "table-origin", "end",    "entries",   "spill-limit"});
   const std::string region_path = options.required_text("region");
   const std::string primitive_path = options.required_text("primitive");
   // 0: auto, from the footprint (raster_resolution.hpp).
@@ -237,6 +238,7 @@ int run_plan(const std::vector<std::string>& arguments) {
           ? static_cast<std::uint64_t>(options.integer("iterations", 1, 1, 100000000000L))
           : kUnboundedIterations;
   const double coverage = options.number("coverage", 0.995, 1e-6, 1.0);
+  const double spill_limit = options.number("spill-limit", 0.05, 0.0, 1e6);
   const auto tool_radius = static_cast<float>(options.number("tool-radius", 0.0, 0.0, 10.0));
   const std::string out = options.text("out").value_or("plan.json");
   const auto copies = static_cast<std::size_t>(
@@ -261,6 +263,7 @@ int run_plan(const std::vector<std::string>& arguments) {
   planner_options.search.seed = seed;
   planner_options.search.iterations = iterations;
   planner_options.search.coverage_target = coverage;
+  planner_options.search.spill_limit = spill_limit;
   planner_options.tool_radius_m = tool_radius;
   planner_options.search.fixed_copies = copies;
   planner_options.search.start = start_layout == "gaps" ? LayoutStart::gaps : LayoutStart::lattice;
@@ -466,6 +469,9 @@ int run_plan(const std::vector<std::string>& arguments) {
                                   {"coverage_target", coverage},
                                   {"raster_coverage_target", m.raster_target},
                                   {"reached_target", m.reached_target},
+                                  {"spill_limit", spill_limit},
+                                  {"within_spill_limit", m.within_spill_limit},
+                                  {"spill_copies", m.spill_copies},
                                   {"search_stopped", m.search_stopped},
                                   {"ordering_open_set_full", m.open_set_full},
                                   {"unreachable", reach_report.unreachable()}};

@@ -137,7 +137,7 @@ TEST(CoverageMap, IncrementalErrorEqualsAFullRecomputeAfterManyRandomMoves) {
       place(hull, -0.05f + 1.1f * noise.unit_float(), -0.05f + 0.7f * noise.unit_float(),
             6.2831853f * noise.unit_float(), 0.9f + 0.4f * noise.unit_float(),
             g_placed[static_cast<std::size_t>(i)]);
-    } while (g_map.forbidden_cells(g_placed[static_cast<std::size_t>(i)]) != 0);
+    } while (g_map.touches_near_keep_out(g_placed[static_cast<std::size_t>(i)]));
     CHECK_EQUAL(wiper::Status::ok, g_map.add(g_placed[static_cast<std::size_t>(i)]));
     count_into(g_placed[static_cast<std::size_t>(i)], +1);
   }
@@ -146,7 +146,7 @@ TEST(CoverageMap, IncrementalErrorEqualsAFullRecomputeAfterManyRandomMoves) {
     const auto i = static_cast<std::size_t>(noise.unit_float() * kCopies) % kCopies;
     place(hull, -0.05f + 1.1f * noise.unit_float(), -0.05f + 0.7f * noise.unit_float(),
           6.2831853f * noise.unit_float(), 0.9f + 0.4f * noise.unit_float(), g_candidate);
-    if (g_map.forbidden_cells(g_candidate) != 0) {
+    if (g_map.touches_near_keep_out(g_candidate)) {
       continue;  // a keep-out is hard: the move is not made
     }
     CHECK_EQUAL(wiper::Status::ok, g_map.remove(g_placed[i]));
@@ -169,8 +169,8 @@ TEST(CoverageMap, IncrementalErrorEqualsAFullRecomputeAfterManyRandomMoves) {
   }
 }
 
-TEST(CoverageMap, AForbiddenCellIsFoundInAnySpanOfItsRowAndOnlyThere) {
-  // Against the cells' classes one by one, on every span of every row (words and their edges).
+TEST(CoverageMap, ACellNearAKeepOutIsFoundInAnySpanOfItsRowAndOnlyThere) {
+  // Against the region's cells one by one, on every span of every row (words and their edges).
   make_table_with_a_vase();
   CHECK_EQUAL(wiper::Status::ok, g_map.reset(g_region));
   const auto& grid = g_region.grid();
@@ -181,10 +181,10 @@ TEST(CoverageMap, AForbiddenCellIsFoundInAnySpanOfItsRowAndOnlyThere) {
       for (int end = first; end <= grid.columns; end += 5) {
         bool expected = false;
         for (int c = first; c < end; ++c) {
-          expected = expected || wiper::is_forbidden(g_region.cell(c, row));
+          expected = expected || g_region.near_keep_out(c, row);
         }
         any = any || expected;
-        CHECK_EQUAL(expected, g_map.forbidden_in(row, first, end));
+        CHECK_EQUAL(expected, g_map.near_keep_out_in(row, first, end));
       }
     }
     forbidden_rows += any ? 1 : 0;

@@ -34,15 +34,35 @@ bool inside_convex(std::span<const Point> hull, double x, double y) {
   return true;
 }
 
+// Inside with every edge at least `margin` away (a negative margin: within that of the hull).
+bool inside_by(std::span<const Point> hull, double x, double y, double margin) {
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const Eigen::Vector2d a = hull[i].cast<double>();
+    const Eigen::Vector2d b = hull[(i + 1) % hull.size()].cast<double>();
+    const double cross = (b.x() - a.x()) * (y - a.y()) - (b.y() - a.y()) * (x - a.x());
+    if (cross < margin * (b - a).norm()) {
+      return false;
+    }
+  }
+  return true;
+}
+
+bool near_or_inside(std::span<const Point> hull, double x, double y) {
+  return inside_by(hull, x, y, -1e-6);
+}
+
 }  // namespace
 
 TEST_GROUP(FootprintSprites){};
 
-TEST(FootprintSprites, PlacedSpritesAreConservativeRastersOfThePlacedHull) {
+// Whole cells: every inner cell covered whole. By centre: the inner cells are those whose
+// centre the placed hull holds (to a micrometre either way).
+void check_placed_sprites(wiper::CellCover cover) {
   const auto hull = stroke();
   wiper::SpriteOptions<float> options;
   options.rotations = 12;
   options.scales = 5;
+  options.cover = cover;
   CHECK_EQUAL(wiper::Status::ok, g_sprites.build(hull, 0.02f, options));
   UNSIGNED_LONGS_EQUAL(60, g_sprites.size());
   const wiper::GridGeometry<float> grid{0.0f, 0.0f, 0.02f, 40, 30};
@@ -63,14 +83,18 @@ TEST(FootprintSprites, PlacedSpritesAreConservativeRastersOfThePlacedHull) {
     for (std::size_t k = 0; k < g_raster.inner.size(); ++k) {
       const int r = g_raster.first_row + static_cast<int>(k);
       for (int c = g_raster.inner[k].first; c < g_raster.inner[k].end; ++c) {
-        const double x0 = 0.02 * c + 1e-6;
-        const double y0 = 0.02 * r + 1e-6;
-        const double x1 = 0.02 * (c + 1) - 1e-6;
-        const double y1 = 0.02 * (r + 1) - 1e-6;
-        CHECK(inside_convex(placed.span(), x0, y0));
-        CHECK(inside_convex(placed.span(), x1, y0));
-        CHECK(inside_convex(placed.span(), x1, y1));
-        CHECK(inside_convex(placed.span(), x0, y1));
+        if (cover == wiper::CellCover::whole) {
+          const double x0 = 0.02 * c + 1e-6;
+          const double y0 = 0.02 * r + 1e-6;
+          const double x1 = 0.02 * (c + 1) - 1e-6;
+          const double y1 = 0.02 * (r + 1) - 1e-6;
+          CHECK(inside_convex(placed.span(), x0, y0));
+          CHECK(inside_convex(placed.span(), x1, y0));
+          CHECK(inside_convex(placed.span(), x1, y1));
+          CHECK(inside_convex(placed.span(), x0, y1));
+        } else {
+          CHECK(near_or_inside(placed.span(), 0.02 * (c + 0.5), 0.02 * (r + 0.5)));
+        }
         ++on_grid;
       }
     }
@@ -85,11 +109,22 @@ TEST(FootprintSprites, PlacedSpritesAreConservativeRastersOfThePlacedHull) {
         }
         const int k = r - g_raster.first_row;
         CHECK(k >= 0 && k < static_cast<int>(g_raster.outer.size()));
-        CHECK(c >= g_raster.outer[static_cast<std::size_t>(k)].first &&
-              c < g_raster.outer[static_cast<std::size_t>(k)].end);
+        const auto at = static_cast<std::size_t>(k);
+        CHECK(c >= g_raster.outer[at].first && c < g_raster.outer[at].end);
+        if (cover == wiper::CellCover::centre && inside_by(placed.span(), x, y, 1e-6)) {
+          CHECK(c >= g_raster.inner[at].first && c < g_raster.inner[at].end);
+        }
       }
     }
   }
+}
+
+TEST(FootprintSprites, PlacedSpritesAreConservativeRastersOfThePlacedHull) {
+  check_placed_sprites(wiper::CellCover::whole);
+}
+
+TEST(FootprintSprites, PlacedSpritesByCentreHoldTheCellsWhoseCentreTheHullHolds) {
+  check_placed_sprites(wiper::CellCover::centre);
 }
 
 TEST(FootprintSprites, RotationAndScaleFollowTheirIndices) {

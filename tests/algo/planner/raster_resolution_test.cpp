@@ -46,7 +46,8 @@ TEST(RasterResolution, BadFootprintsAreRefused) {
 }
 
 // The footprint 0.1 m across at scale 0.9 and 16 cells across it: cells of 0.09 / 16 m, so
-// ⌈1.0 / 0.005625⌉ = 178 along a 1.0 m side; 24 across with keep-outs: ⌈1.0 / 0.00375⌉ = 267.
+// ⌈1.0 / 0.005625⌉ = 178 along a 1.0 m side (the 0.5 m side then 89 whole cells); 24 across
+// with keep-outs: ⌈1.0 / 0.00375⌉ = 267, where the 0.5 m side would be 133.5 cells, so 268.
 TEST(RasterResolution, TheCellIsAFixedShareOfTheFootprint) {
   const Extent footprint{0.1f, 0.15f};
   const auto cells = wiper::cells_along_longer_side_for(1.0f, 0.5f, footprint, 0.9f, 1.3f, false,
@@ -54,7 +55,27 @@ TEST(RasterResolution, TheCellIsAFixedShareOfTheFootprint) {
   LONGS_EQUAL(178, *cells);
   const auto finer = wiper::cells_along_longer_side_for(0.5f, 1.0f, footprint, 0.9f, 1.3f, true,
                                                         request(1u << 17, 128));
-  LONGS_EQUAL(267, *finer);
+  LONGS_EQUAL(268, *finer);
+}
+
+// The shorter side in whole cells where a raster up to an eighth finer allows: 0.7 m against
+// 1.0 m wants n·0.7 whole, n a multiple of 10 from 178 on: 180 (126 rows). A side no n up to
+// 178 + 22 fits whole (1/√2 m) takes the n of the least slack.
+TEST(RasterResolution, TheShorterSideIsFittedInWholeCellsWhereAFinerRasterAllows) {
+  const Extent footprint{0.1f, 0.15f};
+  LONGS_EQUAL(180, *wiper::cells_along_longer_side_for(1.0f, 0.7f, footprint, 0.9f, 1.3f, false,
+                                                       request(1u << 17, 128)));
+  const float side = 0.70710678f;
+  const int n = *wiper::cells_along_longer_side_for(1.0f, side, footprint, 0.9f, 1.3f, false,
+                                                    request(1u << 17, 128));
+  auto slack = [side](int k) {
+    const double rows = static_cast<double>(side) * k;
+    return std::ceil(rows - 1e-9) - rows;
+  };
+  CHECK(n >= 178 && n <= 178 + 22);
+  for (int k = 178; k <= 178 + 22; ++k) {
+    CHECK(slack(n) <= slack(k) + 1e-6);
+  }
 }
 
 // Capacities make it coarser: n · ⌈n / 2⌉ ≤ 1000 cells gives 44 (45 · 23 = 1035), and a copy

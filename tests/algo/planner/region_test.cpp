@@ -63,13 +63,14 @@ TEST(Region, ACellForbiddenAfterTheFactLeavesWhatIsToBeWipedAndItsNeighboursBest
   UNSIGNED_LONGS_EQUAL(100 * 67 - 1, g_region.inside_cells());
 }
 
-TEST(Region, AKeepOutForbidsEveryCellItTouches) {
+TEST(Region, WholeCellsAKeepOutForbidsEveryCellItTouches) {
   // A laptop, 0.30 × 0.20 m at (0.5, 0.3): it touches cells whose closed box meets it.
   const std::array<Point, 4> laptop{Point(0.5, 0.3), Point(0.8, 0.3), Point(0.8, 0.5),
                                     Point(0.5, 0.5)};
   const std::array<std::span<const Point>, 1> keep_outs{laptop};
   wiper::RegionOptions<double> options;
   options.cells_along_longer_side = 120;  // 10 mm cells
+  options.cover = wiper::CellCover::whole;
   CHECK_EQUAL(wiper::Status::ok, Region::from_polygons(kTable, keep_outs, options, g_region));
   // Independently: columns touching [0.5, 0.8] are floor(0.5/0.01 − ε) … floor(0.8/0.01 + ε).
   std::size_t expected = 0;
@@ -84,6 +85,40 @@ TEST(Region, AKeepOutForbidsEveryCellItTouches) {
   UNSIGNED_LONGS_EQUAL(expected, count(CellClass::forbidden));
   UNSIGNED_LONGS_EQUAL(120 * 80 - expected, g_region.inside_cells());
   UNSIGNED_LONGS_EQUAL(1, g_region.keep_outs().size());
+}
+
+TEST(Region, ByCentreACellIsForbiddenOnlyWithItsCentreNearAKeepOutButTestedOnAnyContact) {
+  // A laptop whose edges run through the cells (0.507 … 0.793 × 0.307 … 0.493 on 10 mm cells),
+  // 1 mm clearance: a cell is forbidden when its centre is within 1 mm (per axis) of it, near
+  // the keep-out when its closed box is within 1 mm, inside otherwise.
+  const std::array<Point, 4> laptop{Point(0.507, 0.307), Point(0.793, 0.307), Point(0.793, 0.493),
+                                    Point(0.507, 0.493)};
+  const std::array<std::span<const Point>, 1> keep_outs{laptop};
+  wiper::RegionOptions<double> options;
+  options.cells_along_longer_side = 120;
+  options.cover_with_keep_outs = wiper::CellCover::centre;
+  CHECK_EQUAL(wiper::Status::ok, Region::from_polygons(kTable, keep_outs, options, g_region));
+  CHECK(g_region.cover() == wiper::CellCover::centre);
+  const double c = 0.001;
+  std::size_t forbidden = 0;
+  std::size_t near_only = 0;
+  for (int r = 0; r < g_region.grid().rows; ++r) {
+    for (int col = 0; col < g_region.grid().columns; ++col) {
+      const wiper::Box<double> b = g_region.grid().cell_box(col, r);
+      const double x = (b.min_x + b.max_x) / 2;
+      const double y = (b.min_y + b.max_y) / 2;
+      const bool centre_near = x + c >= 0.507 && x - c <= 0.793 && y + c >= 0.307 && y - c <= 0.493;
+      const bool box_near = b.max_x + c >= 0.507 && b.min_x - c <= 0.793 && b.max_y + c >= 0.307 &&
+                            b.min_y - c <= 0.493;
+      CHECK_EQUAL(centre_near, g_region.cell(col, r) == CellClass::forbidden);
+      CHECK_EQUAL(box_near, g_region.near_keep_out(col, r));
+      forbidden += centre_near ? 1u : 0u;
+      near_only += box_near && !centre_near ? 1u : 0u;
+    }
+  }
+  UNSIGNED_LONGS_EQUAL(28 * 18, forbidden);            // centres 0.515 … 0.785 × 0.315 … 0.485
+  UNSIGNED_LONGS_EQUAL(30 * 20 - 28 * 18, near_only);  // the ring of grazed cells, wiped by centre
+  UNSIGNED_LONGS_EQUAL(120 * 80 - forbidden, g_region.inside_cells());
 }
 
 TEST(Region, TheNotchOfAnLShapedWorktopIsOutsideAndMarginCellsToo) {

@@ -160,11 +160,11 @@ TEST(WipingPlanner, TheSameSeedGivesTheSamePlanBitForBitOnHostAndTarget) {
               g_planner.plan(g_region, g_stroke, Point(0.1f, 0.0f), options_with_seed(11), g_plan));
   UNSIGNED_LONGS_EQUAL(first, digest(g_plan));
   // The value the host computed: the board must compute the same plan.
-  UNSIGNED_LONGS_EQUAL(0x54c527f2u, first);
+  UNSIGNED_LONGS_EQUAL(0xf9277803u, first);
   // With entries and an end point: the same again (the entries' search on both).
   CHECK_EQUAL(wiper::Status::ok, g_planner.plan(g_region, g_stroke, Point(0.1f, 0.0f),
                                                 entering(11, Point(0.75f, 0.55f)), g_plan));
-  UNSIGNED_LONGS_EQUAL(0x21930aecu, entries_digest(g_plan));
+  UNSIGNED_LONGS_EQUAL(0x48097bdau, entries_digest(g_plan));
 }
 
 TEST(WipingPlanner, BadInputIsRefused) {
@@ -195,7 +195,9 @@ TEST(WipingPlanner, ATableTooLargeForTheFootprintIsRefusedWithTheCopiesItNeeds) 
   CHECK(g_plan.copies.size() >= g_planner.copies_needed());
   const std::uint32_t before = digest(g_plan);
   // 2.0 m × 1.5 m: no copy wipes more than the largest ellipse, π·0.13·0.078 m² at scale 1.3,
-  // so at least 3 m² × 0.995 / that ≈ 94 copies are needed, more than the 48 this planner holds.
+  // so about 3 m² × 0.995 / that ≈ 94 copies are needed, more than the 48 this planner holds.
+  // By centre a copy counts the cells whose centre it holds, which lie within the ellipse grown
+  // by half a cell's diagonal h: the bound is at least 3 m² × 0.995 / π(0.13 + h)(0.078 + h).
   const auto large = wiper::test::rectangle<float>(0.0, 0.0, 2.0, 1.5);
   wiper::RegionOptions<float> region_options;
   region_options.cells_along_longer_side = 40;
@@ -204,7 +206,10 @@ TEST(WipingPlanner, ATableTooLargeForTheFootprintIsRefusedWithTheCopiesItNeeds) 
   CHECK_EQUAL(wiper::Status::over_capacity,
               g_planner.plan(g_region, g_stroke, Point(0.1f, 0.0f), options_with_seed(3), g_plan));
   const double by_area = 3.0 * 0.995 / (3.14159265 * 0.13 * 0.078);
-  CHECK(static_cast<double>(g_planner.copies_needed()) >= by_area);
+  const double h = static_cast<double>(g_region.grid().cell_m) / std::sqrt(2.0);
+  const double by_grown_area = 3.0 * 0.995 / (3.14159265 * (0.13 + h) * (0.078 + h));
+  CHECK(by_grown_area > 48.0);
+  CHECK(static_cast<double>(g_planner.copies_needed()) >= by_grown_area);
   CHECK(static_cast<double>(g_planner.copies_needed()) <= 3.0 * by_area);
   UNSIGNED_LONGS_EQUAL(before, digest(g_plan));  // the refused plan left the last one as it was
 }

@@ -18,10 +18,21 @@ struct CellSpan {
   std::int16_t end;
 };
 
-/// A convex footprint on a grid, as two conservative sets of row spans from `first_row` up:
-/// `inner` — cells the footprint covers whole (only these count as wiped), and `outer` — cells
-/// it touches at all (these must avoid keep-outs). Both are clipped to the grid; `clipped`
-/// says the footprint reaches past it.
+/// Which cells a footprint counts as wiped.
+enum class CellCover : std::uint8_t {
+  /// Cells it covers whole: conservative, but a copy then loses a rim of about half a cell
+  /// all round, which lands as overlap where copies meet and as spill along the table's edge.
+  whole,
+  /// Cells whose centre it contains: a sample of its area at the cell centres, so the cells it
+  /// counts match its area with no rim lost (and, over a region classified the same way, the
+  /// table's area).
+  centre,
+};
+
+/// A convex footprint on a grid, as two sets of row spans from `first_row` up: `inner` — the
+/// cells it wipes (CellCover: covered whole, or by their centre), and `outer` — cells it
+/// touches at all (these must avoid keep-outs). Both are clipped to the grid; `clipped` says
+/// the footprint reaches past it.
 template <std::size_t MaxRows>
 struct ConvexFootprintRaster {
   int first_row = 0;
@@ -34,13 +45,15 @@ struct ConvexFootprintRaster {
 /// band [y₀, y₁] the polygon's boundary is intersected at y₀ and y₁. Because the left boundary
 /// x_L(y) of a convex polygon is convex and the right x_R(y) concave, a cell of the band is
 /// covered whole iff x₀ >= max(x_L(y₀), x_L(y₁)) and x₁ <= min(x_R(y₀), x_R(y₁)); the band's
-/// touched extent adds the vertices inside the band. No erosion margin is needed.
+/// touched extent adds the vertices inside the band. No erosion margin is needed. By centre,
+/// a cell is inner iff its centre lies in [x_L, x_R] on the band's middle line.
 ///
 /// `hull` is counter-clockwise and convex (ConvexHull's output). over_capacity if the
 /// footprint spans more than MaxRows rows of the grid; empty_input for fewer than 3 vertices.
 template <typename Scalar, std::size_t MaxRows>
 Status rasterize_convex(std::type_identity_t<std::span<const Point2<Scalar>>> hull,
-                        const GridGeometry<Scalar>& grid, ConvexFootprintRaster<MaxRows>& out) {
+                        const GridGeometry<Scalar>& grid, ConvexFootprintRaster<MaxRows>& out,
+                        CellCover cover = CellCover::whole) {
   if (hull.size() < 3) {
     return Status::empty_input;
   }
@@ -97,16 +110,24 @@ Status rasterize_convex(std::type_identity_t<std::span<const Point2<Scalar>>> hu
     const Scalar y1 = y0 + s;
     // Covered whole: the band lies within the polygon's y-range and both boundary lines hold.
     CellSpan inner{0, 0};
-    if (y0 >= min_y && y1 <= max_y) {
+    const Scalar middle = y0 + s / Scalar(2);
+    if (cover == CellCover::centre) {
+      if (middle >= min_y && middle <= max_y) {
+        Scalar l, r;
+        extent_at(middle, l, r);
+        inner = {clamp_column(std::ceil(to_column(l) - Scalar(0.5))),
+                 clamp_column(std::floor(to_column(r) - Scalar(0.5)) + Scalar(1))};
+      }
+    } else if (y0 >= min_y && y1 <= max_y) {
       Scalar l0, r0, l1, r1;
       extent_at(y0, l0, r0);
       extent_at(y1, l1, r1);
       const Scalar lo = to_column(std::max(l0, l1));
       const Scalar hi = to_column(std::min(r0, r1));
       inner = {clamp_column(std::ceil(lo)), clamp_column(std::floor(hi))};
-      if (inner.end < inner.first) {
-        inner.end = inner.first;
-      }
+    }
+    if (inner.end < inner.first) {
+      inner.end = inner.first;
     }
     // Touched: the extent at the band's ends (clamped into the polygon) and its vertices in it.
     Scalar left, right, l, r;

@@ -20,11 +20,12 @@ struct CopyPlacement {
 
 /// A set of copies on the coverage map, kept valid: a copy that would touch a keep-out is
 /// refused (keep_out_contact) and nothing changes. The test is exact: a copy whose raster
-/// touches no forbidden cell is clear (forbidden cells hold everything within the region's
-/// keep-out clearance); otherwise its polygon is tested against the keep-out polygons, so a
-/// copy may run up to the clearance from a keep-out and cover the cells next to it. For a
-/// mask region the forbidden cells are the keep-outs. ERR includes the covered-whole cells that
-/// fall off the grid, counted as spill like any cell outside the region (d₃ each).
+/// touches no cell near a keep-out is clear (those cells, Region::near_keep_out, hold
+/// everything within the region's keep-out clearance); otherwise its polygon is tested against
+/// the keep-out polygons, so a copy may run up to the clearance from a keep-out and wipe the
+/// cells next to it. For a mask region the forbidden cells are the keep-outs. ERR includes the
+/// wiped cells that fall off the grid, counted as spill like any cell outside the region (d₃
+/// each).
 /// The layout the annealer and the genetic optimiser both work on.
 template <typename Sprites, typename Region, std::size_t MaxCells, std::size_t MaxCopies,
           std::size_t MaxRows>
@@ -47,7 +48,7 @@ class CoverageLayout {
     anchor_clearance_ = 0;
     for (int r = 0; r < region.grid().rows; ++r) {
       for (int c = 0; c < region.grid().columns; ++c) {
-        has_keep_outs_ = has_keep_outs_ || is_forbidden(region.cell(c, r));
+        has_keep_outs_ = has_keep_outs_ || region.near_keep_out(c, r);
         has_blocked_ = has_blocked_ || region.cell(c, r) == CellClass::blocked;
       }
     }
@@ -107,7 +108,7 @@ class CoverageLayout {
         const int row = to.row + b.first_row + k;
         if (row >= 0 && row < grid.rows) {
           const CellSpan outer = clip(sprites_->row(to.sprite, k).outer, to.column, grid.columns);
-          near = map_.forbidden_in(row, outer.first, outer.end);
+          near = map_.near_keep_out_in(row, outer.first, outer.end);
         }
       }
       if (near) {
@@ -275,7 +276,7 @@ class CoverageLayout {
 
   /// Whether the copy at `copy` (rasterised as `raster`) touches a keep-out.
   bool touches_keep_out(const CopyPlacement& copy, const Raster& raster) {
-    if (!has_keep_outs_ || map_.forbidden_cells(raster) == 0) {
+    if (!has_keep_outs_ || !map_.touches_near_keep_out(raster)) {
       return false;
     }
     if (region_->keep_outs().empty() || (has_blocked_ && map_.blocked_cells(raster) > 0)) {
@@ -306,7 +307,7 @@ class CoverageLayout {
   Scalar anchor_clearance_ = 0;
   CopyPlacement cleared_{};  // the last placement move_delta found clear of every keep-out
   bool has_cleared_ = false;
-  bool has_keep_outs_ = false;  // when no cell is forbidden, moves skip the keep-out test
+  bool has_keep_outs_ = false;  // when no cell is near a keep-out, moves skip its test
   bool has_blocked_ = false;    // when no cell is blocked, the contact test skips that count
   Raster scratch_;
   Raster previous_;

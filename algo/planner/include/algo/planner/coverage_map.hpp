@@ -71,7 +71,7 @@ class CoverageMap {
     rows_ = region.grid().rows;
     cells_ = region.grid().cells();
     std::int64_t beside = 0;
-    forbidden_bits_.fill(0u);
+    near_bits_.fill(0u);
     for (int r = 0; r < rows_; ++r) {
       for (int c = 0; c < columns_; ++c) {
         const std::size_t i = region.grid().index(c, r);
@@ -84,7 +84,7 @@ class CoverageMap {
                         : (is_forbidden(classes_[i])
                                ? kForbidden
                                : (beside_keep_out_[i] != 0 ? kBestEffort : kRequired));
-        forbidden_bits_[i / 32] |= is_forbidden(classes_[i]) ? std::uint32_t{1} << (i % 32) : 0u;
+        near_bits_[i / 32] |= region.near_keep_out(c, r) ? std::uint32_t{1} << (i % 32) : 0u;
       }
     }
     // Marginal gains by [kind][at the edge]: Eq. (10) for one cover more or less.
@@ -193,10 +193,10 @@ class CoverageMap {
     delta.uncovered += uncovered;
   }
 
-  /// Whether any of columns [first, end) of `row` is forbidden. A word of the forbidden
-  /// cells' bits at a time: the annealer asks it for every row of every proposed copy on a
-  /// table with keep-outs.
-  bool forbidden_in(int row, int first, int end) const {
+  /// Whether any of columns [first, end) of `row` is near a keep-out (Region::near_keep_out:
+  /// forbidden, or grazed by a keep-out and its clearance). A word of the cells' bits at a
+  /// time: the annealer asks it for every row of every proposed copy on a table with keep-outs.
+  bool near_keep_out_in(int row, int first, int end) const {
     if (end <= first) {
       return false;
     }
@@ -207,13 +207,13 @@ class CoverageMap {
     const std::uint32_t head = ~std::uint32_t{0} << (begin % 32);
     const std::uint32_t tail = ~std::uint32_t{0} >> (31 - last % 32);
     if (first_word == last_word) {
-      return (forbidden_bits_[first_word] & head & tail) != 0;
+      return (near_bits_[first_word] & head & tail) != 0;
     }
-    if ((forbidden_bits_[first_word] & head) != 0 || (forbidden_bits_[last_word] & tail) != 0) {
+    if ((near_bits_[first_word] & head) != 0 || (near_bits_[last_word] & tail) != 0) {
       return true;
     }
     for (std::size_t w = first_word + 1; w < last_word; ++w) {
-      if (forbidden_bits_[w] != 0) {
+      if (near_bits_[w] != 0) {
         return true;
       }
     }
@@ -252,10 +252,17 @@ class CoverageMap {
 
   const ErrorWeights& weights() const { return weights_; }
 
-  /// Count of forbidden cells among a footprint's touched cells (to test a move before it).
+  /// Whether a footprint touches a cell near a keep-out (Region::near_keep_out): only then
+  /// need a move be tested against the polygons.
   template <std::size_t Rows>
-  std::int64_t forbidden_cells(const ConvexFootprintRaster<Rows>& footprint) const {
-    return touched_where(footprint, [](CellClass kind) { return is_forbidden(kind); });
+  bool touches_near_keep_out(const ConvexFootprintRaster<Rows>& footprint) const {
+    for (std::size_t k = 0; k < footprint.outer.size(); ++k) {
+      if (near_keep_out_in(footprint.first_row + static_cast<int>(k), footprint.outer[k].first,
+                           footprint.outer[k].end)) {
+        return true;
+      }
+    }
+    return false;
   }
 
   /// Count of blocked cells among a footprint's touched cells.
@@ -376,7 +383,7 @@ class CoverageMap {
   static constexpr std::uint8_t kBestEffort = 4;  // inside, next to a keep-out
   static constexpr std::uint8_t kForbidden = 6;
   std::array<std::uint8_t, MaxCells> kinds_{};
-  std::array<std::uint32_t, (MaxCells + 31) / 32> forbidden_bits_{};  // forbidden_in()'s
+  std::array<std::uint32_t, (MaxCells + 31) / 32> near_bits_{};  // near_keep_out_in()'s
   std::int32_t add_error_[8] = {};
   std::int32_t remove_error_[8] = {};
   std::int32_t add_uncovered_[8] = {};

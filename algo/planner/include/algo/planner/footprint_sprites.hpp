@@ -18,11 +18,14 @@ struct SpriteOptions {
   int scales = 5;                  ///< s evenly from min_scale to max_scale
   Scalar min_scale = Scalar(0.9);  ///< the paper's range, s ∈ [0.9, 1.3]
   Scalar max_scale = Scalar(1.3);
+  /// What a copy wipes on the raster (the planner takes it from the region, which is
+  /// classified by the same rule).
+  CellCover cover = CellCover::centre;
 };
 
 /// One row of a sprite: columns relative to the anchor's column.
 struct SpriteRow {
-  CellSpan inner;  ///< cells covered whole
+  CellSpan inner;  ///< cells wiped (SpriteOptions::cover)
   CellSpan outer;  ///< cells touched
 };
 
@@ -38,7 +41,7 @@ struct Sprite {
   std::int16_t first_row;  ///< relative to the anchor's row
   std::uint16_t rows;
   std::uint32_t first_entry;   ///< into the row pool
-  std::int32_t inner_cells;    ///< cells covered whole, none clipped
+  std::int32_t inner_cells;    ///< cells wiped, none clipped
   std::int16_t centre_column;  ///< the hull's vertex mean, in cells from the anchor
   std::int16_t centre_row;
 };
@@ -90,6 +93,7 @@ class FootprintSprites {
     rotations_ = options.rotations;
     scales_ = options.scales;
     cell_m_ = cell_m;
+    cover_ = options.cover;
     for (int k = 0; k < options.rotations; ++k) {
       double sine = 0.0;
       double cosine = 0.0;
@@ -235,7 +239,8 @@ class FootprintSprites {
                                      -half + cell_m_ * static_cast<Scalar>(r_lo), cell_m_,
                                      c_hi - c_lo + 1, r_hi - r_lo + 1};
     constexpr std::size_t kLocalRows = MaxSpriteRows + 2;
-    const Status rasterized = rasterize_convex<Scalar, kLocalRows>(turned.span(), local, raster_);
+    const Status rasterized =
+        rasterize_convex<Scalar, kLocalRows>(turned.span(), local, raster_, cover_);
     if (rasterized != Status::ok) {
       return rasterized;
     }
@@ -285,6 +290,7 @@ class FootprintSprites {
   int scales_ = 0;
   int reach_ = 0;
   Scalar cell_m_ = Scalar(0);
+  CellCover cover_ = CellCover::centre;
 };
 
 }  // namespace wiper

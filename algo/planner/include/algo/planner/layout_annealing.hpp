@@ -2,6 +2,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 
 #include "algo/core/scalar_math.hpp"
 #include "algo/core/static_vector.hpp"
@@ -40,7 +41,12 @@ enum class LayoutStart : std::uint8_t { lattice, gaps };
 struct LayoutSearchOptions {
   std::uint64_t iterations = kUnboundedIterations;  ///< an upper bound on the moves
   double coverage_target = 0.995;  ///< N is the first count of copies reaching this
-  std::size_t fixed_copies = 0;    ///< > 0: anneal exactly this many copies, no N search
+  /// The most spill, Σ_outside p / inside cells: the tool off the table's edge (wiping air,
+  /// or losing contact). N found, a layout spilling more gets up to a tenth more copies, one a
+  /// stage, until one keeps both this and the coverage target; if none does, the N found
+  /// stands and the spill is reported. 1 or more: no limit.
+  double spill_limit = 0.05;
+  std::size_t fixed_copies = 0;  ///< > 0: anneal exactly this many copies, no N search
   /// Start of the linear cooling, in ERR units; 0 picks d₁·√(cells of the largest footprint):
   /// a translation by a few cells changes ERR by about that much.
   float initial_temperature = 0.0f;
@@ -70,16 +76,18 @@ struct LayoutSearchReport {
   std::uint64_t keep_out_rejections = 0;  ///< moves refused because they touched a keep-out
   std::uint32_t stages = 0;
   bool reached_target = false;
-  bool stopped = false;  ///< the progress callback ended the search early
+  std::uint32_t spill_copies = 0;  ///< copies added beyond N for the spill limit
+  bool stopped = false;            ///< the progress callback ended the search early
 };
 
 /// out_of_range / non_finite_input for options no search can use.
 inline Status validate(const LayoutSearchOptions& options) {
-  if (!is_finite(options.coverage_target) || !is_finite(options.initial_temperature)) {
+  if (!is_finite(options.coverage_target) || !is_finite(options.initial_temperature) ||
+      !is_finite(options.spill_limit)) {
     return Status::non_finite_input;
   }
   if (!(options.coverage_target > 0.0) || options.coverage_target > 1.0 ||
-      options.iterations == 0 || options.initial_temperature < 0.0f ||
+      options.iterations == 0 || options.initial_temperature < 0.0f || options.spill_limit < 0.0 ||
       options.moves_per_copy == 0 || options.polish_moves_per_copy == 0 ||
       options.stalled_stages == 0 || options.progress_interval == 0) {
     return Status::out_of_range;
@@ -112,6 +120,15 @@ LayoutScore score_of(const Layout& layout, double target) {
   const CoverageCounts sums = layout.counts();
   return {layout.required_coverage() >= target, layout.size(),
           sums.uncovered - sums.uncovered_next_to_keep_out, layout.error()};
+}
+
+/// The most spill counts (Σ_outside p, off-grid included) a layout may have under `limit`.
+template <typename Layout>
+std::int64_t allowed_spill(const Layout& layout, double limit) {
+  if (limit >= 1.0) {
+    return std::numeric_limits<std::int64_t>::max();
+  }
+  return static_cast<std::int64_t>(limit * static_cast<double>(layout.counts().inside));
 }
 
 /// Places copies at gaps: each at an uncovered required cell (any uncovered inside cell when
@@ -282,8 +299,24 @@ class LayoutAnnealer {
     enum class Phase {
       growing,
       shrinking,
+      spilling,  // N found, spilling more than the limit: a copy more a stage
       polishing
     } phase = options.fixed_copies > 0 ? Phase::polishing : Phase::growing;
+    const std::int64_t spill_allowed = allowed_spill(layout, options.spill_limit);
+    std::size_t first_n = 0;
+    spill_cap_ = std::numeric_limits<std::int64_t>::max();
+    // N found: polish it, or first look for a layout within the spill limit with a few more.
+    auto after_n_found = [&]() -> Status {
+      first_n = layout.size();
+      if (layout.counts().outside_covers <= spill_allowed || layout.size() >= MaxCopies) {
+        phase = Phase::polishing;
+        spill_cap_ = spill_allowed;
+        return Status::ok;
+      }
+      phase = Phase::spilling;  // a stage with these copies first, then one more a stage
+      return Status::ok;
+    };
+
     // Stages scale with the footprint's cells: a finer raster has more positions to settle.
     const float cells_scale =
         sqrt(static_cast<float>(sprites.largest_inner_cells() > kReferenceFootprintCells
@@ -307,13 +340,32 @@ class LayoutAnnealer {
       const std::uint64_t to_come =
           phase == Phase::polishing ? 0 : moves_for(options.polish_moves_per_copy);
       planned_end_ = report.iterations + stage + to_come;
+      spill_reached_ = false;
       anneal(layout, stage, start_temperature,
-             phase == Phase::polishing && options.fixed_copies == 0, report);
+             (phase == Phase::polishing && options.fixed_copies == 0) || phase == Phase::spilling,
+             phase == Phase::spilling ? spill_allowed : -1, report);
       ++report.stages;
       // Reached at any point of the stage: the best layout then has this many copies.
       const bool reached = best_score_.reached && best_score_.copies == layout.size();
       if (phase == Phase::polishing) {
         polished = true;
+      } else if (phase == Phase::spilling) {
+        if (spill_reached_) {  // both kept, with this many copies: polish from here
+          report.spill_copies = static_cast<std::uint32_t>(layout.size() - first_n);
+          best_.clear();
+          have_best_ = false;
+          consider(layout);
+          spill_cap_ = spill_allowed;
+          phase = Phase::polishing;
+        } else if (layout.size() - first_n < first_n / 10 + 1 && layout.size() < MaxCopies) {
+          if (layout.size() == first_n) {
+            WIPER_TRY(layout.replace(best_.span()));  // the stage's best: N's, kept for a fallback
+          }
+          WIPER_TRY(add_copies_at_gaps(layout, 1, random_));
+        } else {  // not within reach: the N found stands
+          WIPER_TRY(layout.replace(best_.span()));
+          phase = Phase::polishing;
+        }
       } else if (phase == Phase::growing) {
         // Progress: a sixteenth of a footprint's cells newly covered since the last progress
         // (copies that close less than that are not worth their overlap).
@@ -323,7 +375,11 @@ class LayoutAnnealer {
         if (reached) {
           phase = Phase::shrinking;
           WIPER_TRY(layout.replace(best_.span()));
-          WIPER_TRY(remove_weakest(layout));
+          if (layout.size() <= 1) {
+            WIPER_TRY(after_n_found());
+          } else {
+            WIPER_TRY(remove_weakest(layout));
+          }
         } else if (layout.size() < MaxCopies && stalled < options.stalled_stages) {
           WIPER_TRY(add_copies_at_gaps(layout, copies_needed(layout), random_));
         } else {  // out of copies, or no stage covers more: polish the best there is
@@ -333,10 +389,10 @@ class LayoutAnnealer {
         start_temperature = initial / 8.0f;
       } else {
         WIPER_TRY(layout.replace(best_.span()));  // the fewest copies that reached the target
-        if (reached) {
+        if (reached && layout.size() > 1) {
           WIPER_TRY(remove_weakest(layout));
         } else {
-          phase = Phase::polishing;
+          WIPER_TRY(after_n_found());
           start_temperature = initial / 8.0f;
         }
       }
@@ -382,8 +438,10 @@ class LayoutAnnealer {
     }
   }
 
+  // keep_target: no move may leave the coverage target (nor take the spill past spill_cap_).
+  // stop_at_spill >= 0: the stage ends on the first layout spilling no more than that.
   void anneal(Layout& layout, std::uint64_t moves, float start_temperature, bool keep_target,
-              LayoutSearchReport& report) {
+              std::int64_t stop_at_spill, LayoutSearchReport& report) {
     const auto& sprites = layout.sprites();
     const CoverageCounts sums = layout.counts();
     const std::int64_t inside = sums.inside - sums.next_to_keep_out;
@@ -421,9 +479,19 @@ class LayoutAnnealer {
                          random_.unit_float() < exp_nonpositive(-static_cast<float>(delta.error) /
                                                                 temperature)));  // Metropolis
         if (accept) {
+          const CopyPlacement from = layout.copies()[i];
           (void)layout.move(i, to);  // tested above: cannot fail
-          ++report.accepted;
-          consider(layout);
+          if (keep_target && layout.counts().outside_covers > spill_cap_) {
+            (void)layout.move(i, from);  // where it was: clear of every keep-out
+          } else {
+            ++report.accepted;
+            consider(layout);
+            if (stop_at_spill >= 0 && layout.counts().outside_covers <= stop_at_spill) {
+              spill_reached_ = true;
+              report.iterations += 1;
+              return;
+            }
+          }
         }
       } else if (tested == Status::keep_out_contact) {
         ++report.keep_out_rejections;
@@ -446,6 +514,8 @@ class LayoutAnnealer {
   Xorshift32 random_{1u};
   int reach_ = 1;
   std::uint64_t planned_end_ = 0;  ///< where the search expects to end (for progress)
+  std::int64_t spill_cap_ = 0;     ///< the polish keeps the spill at or under this
+  bool spill_reached_ = false;     ///< the last stage ended within the spill limit
   LatticeStart<Layout, MaxCopies, MaxLatticeClasses> lattice_;
   StaticVector<CopyPlacement, MaxCopies> best_;
   LayoutScore best_score_{};

@@ -110,7 +110,20 @@ Result<int> cells_along_longer_side_for(Scalar width_m, Scalar height_m,
   if (!fits(n)) {
     return Status::out_of_range;
   }
-  return n;
+  // The shorter side in whole cells as nearly as a raster up to an eighth finer allows: a table
+  // edge along the box then runs on a cell border, not through a row that its centre assigns
+  // to the table or not wholesale (a systematic error in coverage and spill along that edge).
+  auto slack = [&](int k) {
+    const double rows = shorter / (longer / static_cast<double>(k));
+    return std::ceil(rows - 1e-9) - rows;
+  };
+  int best = n;
+  for (int k = n + 1; k <= n + n / 8 && k <= 4096 && fits(k); ++k) {
+    if (slack(k) < slack(best) - 1e-6) {
+      best = k;
+    }
+  }
+  return best;
 }
 
 }  // namespace wiper

@@ -6,6 +6,7 @@
 #include <span>
 
 #include "algo/core/result.hpp"
+#include "algo/geometry/convex_raster.hpp"
 #include "algo/geometry/grid.hpp"
 #include "algo/geometry/polygon.hpp"
 
@@ -36,13 +37,21 @@ struct RegionOptions {
   /// planner's exact test keeps each copy's polygon this far away (a sponge grazing a laptop
   /// touches it).
   Scalar keep_out_clearance_m = Scalar(0.001);
+  /// What a copy wipes, and so which cells are the table: by centre, a cell is inside when the
+  /// table holds its centre; whole, when the table reaches into it at all (then covering every
+  /// inside cell whole covers the real surface, its edge included). By centre on a table
+  /// without keep-outs: no rim lost to the model (docs/planner.md). Whole cells with keep-outs:
+  /// beside one, the slivers no convex copy closes (scallops) pass a centre sample unseen, so
+  /// the search would stop short of them; the whole rule sees them.
+  CellCover cover = CellCover::centre;
+  CellCover cover_with_keep_outs = CellCover::whole;
 };
 
-/// The table region on a raster, conservatively: a cell the table reaches into is to be wiped
-/// (so covering every inside cell whole covers the real surface, its edge included), and a
-/// cell a keep-out touches at all, even along its border, is forbidden (so avoiding forbidden
-/// cells avoids the real keep-out). MaxCells bounds the raster; the cell classes live in the object
-/// (no heap).
+/// The table region on a raster: a cell is to be wiped by RegionOptions::cover (the table holds
+/// its centre, or reaches into it at all), and a cell a keep-out touches at all, even along its
+/// border, is near it (so a copy touching no such cell keeps clear of the real keep-out); by
+/// centre it is forbidden only with its centre within the clearance, else wiped like any. MaxCells
+/// bounds the raster; the cell classes live in the object (no heap).
 template <typename Scalar, std::size_t MaxVertices, std::size_t MaxKeepOuts, std::size_t MaxCells>
 class Region {
  public:
@@ -95,6 +104,8 @@ class Region {
     }
     region.grid_ = *grid;
     region.clearance_ = options.keep_out_clearance_m;
+    const CellCover cover = keep_outs.empty() ? options.cover : options.cover_with_keep_outs;
+    region.cover_ = cover;
     region.outline_ = *table;
     region.keep_outs_.clear();
     for (const std::span<const Point> keep_out : keep_outs) {
@@ -109,9 +120,19 @@ class Region {
         const Scalar shrink = grid->cell_m * Scalar(1e-9);
         const Box<Scalar> interior{cell.min_x + shrink, cell.min_y + shrink, cell.max_x - shrink,
                                    cell.max_y - shrink};
-        CellClass kind = table->touches(interior) ? CellClass::inside : CellClass::outside;
+        const Point centre{(cell.min_x + cell.max_x) / Scalar(2),
+                           (cell.min_y + cell.max_y) / Scalar(2)};
+        const bool on_table =
+            cover == CellCover::centre ? table->contains(centre) : table->touches(interior);
+        CellClass kind = on_table ? CellClass::inside : CellClass::outside;
         const Scalar c = options.keep_out_clearance_m;
         const Box<Scalar> near{cell.min_x - c, cell.min_y - c, cell.max_x + c, cell.max_y + c};
+        // By centre a cell the keep-out (and its clearance) only grazes is still wiped where a
+        // copy covers its centre: forbidden only with the centre that close; it stays near the
+        // keep-out, so a copy touching it is tested against the polygon exactly.
+        const Box<Scalar> centre_near{centre.x() - c, centre.y() - c, centre.x() + c,
+                                      centre.y() + c};
+        bool near_keep_out = false;
         // Best effort: within a cell more, where a convex copy that covers the cell whole and
         // keeps the clearance may not exist (along a straight keep-out edge, copies of a
         // rounded stroke leave scallops that only much overlap would close).
@@ -120,13 +141,17 @@ class Region {
         bool best_effort = false;
         for (const Outline& obstacle : region.keep_outs_) {
           if (obstacle.touches(near)) {
-            kind = CellClass::forbidden;
+            near_keep_out = true;
+            if (cover == CellCover::whole || obstacle.touches(centre_near)) {
+              kind = CellClass::forbidden;
+            }
           }
           best_effort = best_effort || obstacle.touches(close);
         }
         region.classes_[grid->index(column, row)] = kind;
-        region.best_effort_[grid->index(column, row)] =
-            kind == CellClass::inside && best_effort ? 1 : 0;
+        region.flags_[grid->index(column, row)] =
+            static_cast<std::uint8_t>((kind == CellClass::inside && best_effort ? kBestEffort : 0) |
+                                      (near_keep_out ? kNearKeepOut : 0));
         region.inside_cells_ += kind == CellClass::inside ? 1 : 0;
       }
     }
@@ -167,6 +192,7 @@ class Region {
     region.outline_ = Outline();
     region.keep_outs_.clear();
     region.clearance_ = Scalar(0);
+    region.cover_ = CellCover::centre;  // a mask's cells are the table: a copy wipes by centre
     region.inside_cells_ = inside;
     for (std::size_t i = 0; i < mask.size(); ++i) {
       region.classes_[i] = static_cast<CellClass>(mask[i]);
@@ -183,7 +209,7 @@ class Region {
                                 mask[grid.index(nc, nr)] == 2);
           }
         }
-        region.best_effort_[grid.index(c, r)] = mask[grid.index(c, r)] == 1 && beside ? 1 : 0;
+        region.flags_[grid.index(c, r)] = mask[grid.index(c, r)] == 1 && beside ? kBestEffort : 0;
       }
     }
     return Status::ok;
@@ -210,12 +236,12 @@ class Region {
       return Status::ok;  // the stronger class stays
     }
     classes_[at] = kind;
-    best_effort_[at] = 0;
+    flags_[at] = static_cast<std::uint8_t>(flags_[at] & ~kBestEffort);
     for (int r = row - 1; r <= row + 1; ++r) {
       for (int c = column - 1; c <= column + 1; ++c) {
         if (c >= 0 && r >= 0 && c < grid_.columns && r < grid_.rows &&
             classes_[grid_.index(c, r)] == CellClass::inside) {
-          best_effort_[grid_.index(c, r)] = 1;
+          flags_[grid_.index(c, r)] |= kBestEffort;
         }
       }
     }
@@ -228,7 +254,13 @@ class Region {
   /// An inside cell so close to a keep-out (its clearance and a cell) that covering it whole
   /// may be impossible: wiped where the copies can, outside the coverage target.
   bool best_effort(int column, int row) const {
-    return best_effort_[grid_.index(column, row)] != 0;
+    return (flags_[grid_.index(column, row)] & kBestEffort) != 0;
+  }
+  /// Forbidden, or touched by a keep-out grown by the clearance (by centre an inside cell may
+  /// be): a copy touching such a cell is tested against the keep-outs' polygons.
+  bool near_keep_out(int column, int row) const {
+    const std::size_t at = grid_.index(column, row);
+    return is_forbidden(classes_[at]) || (flags_[at] & kNearKeepOut) != 0;
   }
   std::size_t inside_cells() const { return inside_cells_; }
   /// The geometry the raster came from (empty for a region made from a mask).
@@ -236,6 +268,8 @@ class Region {
   std::span<const Outline> keep_outs() const { return keep_outs_.span(); }
   /// The clearance copies keep from keep-outs (0 for a mask region).
   Scalar keep_out_clearance() const { return clearance_; }
+  /// The rule the cells were classified by: the sprites must count by the same.
+  CellCover cover() const { return cover_; }
 
  private:
   // Two simple polygons share a point iff a vertex of one lies in the other or edges touch.
@@ -257,9 +291,12 @@ class Region {
   Outline outline_;
   StaticVector<Outline, MaxKeepOuts> keep_outs_;
   Scalar clearance_ = Scalar(0);
+  CellCover cover_ = CellCover::centre;
   std::size_t inside_cells_ = 0;
   std::array<CellClass, MaxCells> classes_{};
-  std::array<std::uint8_t, MaxCells> best_effort_{};
+  static constexpr std::uint8_t kBestEffort = 1;
+  static constexpr std::uint8_t kNearKeepOut = 2;
+  std::array<std::uint8_t, MaxCells> flags_{};  ///< kBestEffort | kNearKeepOut per cell
 };
 
 }  // namespace wiper

@@ -78,6 +78,9 @@ struct PlanMetrics {
   double raster_target = 0.0;  ///< the raster coverage that guarantees the requested one
   std::uint64_t iterations = 0;
   bool reached_target = false;
+  /// spill <= LayoutSearchOptions::spill_limit, and the copies added beyond N to keep it.
+  bool within_spill_limit = false;
+  std::uint32_t spill_copies = 0;
   bool open_set_full = false;   ///< the ordering's A* finished greedily (then polished)
   bool search_stopped = false;  ///< the progress callback ended the search (time budget)
 };
@@ -161,7 +164,9 @@ class WipingPlanner {
     for (const Point& p : hull) {
       WIPER_TRY(relative_.push_back(p - anchor));
     }
-    WIPER_TRY(sprites_.build(relative_.span(), region.grid().cell_m, options.sprites));
+    SpriteOptions<Scalar> sprite_options = options.sprites;
+    sprite_options.cover = region.cover();  // a copy wipes the cells the region counts
+    WIPER_TRY(sprites_.build(relative_.span(), region.grid().cell_m, sprite_options));
     // The anchor is on the tool's path, a tool radius inside the footprint, which keeps the
     // region's clearance from keep-outs: routes keep the radius and half the clearance.
     const Scalar route_clearance = options.tool_radius_m + region.keep_out_clearance() / Scalar(2);
@@ -299,6 +304,9 @@ class WipingPlanner {
     out.metrics.raster_target = search.coverage_target;
     out.metrics.iterations = report.iterations;
     out.metrics.reached_target = report.reached_target;
+    out.metrics.within_spill_limit =
+        sums.outside_covers <= allowed_spill(layout_, options.search.spill_limit);
+    out.metrics.spill_copies = report.spill_copies;
     out.metrics.open_set_full = ordering_.open_set_full;
     out.metrics.search_stopped = report.stopped;
     return Status::ok;
@@ -324,12 +332,22 @@ class WipingPlanner {
     return least > 0.0 ? static_cast<std::size_t>(least) : 0;
   }
 
-  /// The raster coverage that guarantees `target` of the real surface: uncovered real area is
-  /// at most the uncovered cells' area, and the inside cells' area A_cells is at least the
-  /// real area A (a cell the table reaches is inside), so raster ≥ 1 − (1 − target)·A/A_cells
-  /// suffices. A is the outline's area less the keep-outs' (a lower bound); for a mask region
-  /// (no outline) A = A_cells.
+  /// By centre, the share of the allowed real shortfall the raster may leave uncovered:
+  /// plan_judge at 1 mm finds the real shortfall of a layout up to about twice its raster's
+  /// on the quality tables (the slivers at the copies' edges), so 0.4 keeps the target.
+  static constexpr double kCentreShortfallShare = 0.4;
+
+  /// The raster coverage for `target` of the real surface. Cells wiped whole: a guarantee,
+  /// since uncovered real area is at most the uncovered cells' area and the inside cells' area
+  /// A_cells is at least the real area A (a cell the table reaches is inside), so raster ≥
+  /// 1 − (1 − target)·A/A_cells suffices (A: the outline's area less the keep-outs', a lower
+  /// bound; for a mask region A = A_cells). By centre the raster samples the surface instead:
+  /// it misses the slivers between copies' edges and the cells' centres, so it is asked for
+  /// kCentreShortfallShare of the shortfall allowed (measured, docs/planner.md).
   static double raster_target(const RegionType& region, double target) {
+    if (region.cover() == CellCover::centre) {
+      return 1.0 - (1.0 - target) * kCentreShortfallShare;
+    }
     const double cell = static_cast<double>(region.grid().cell_m);
     const double cells_area = static_cast<double>(region.inside_cells()) * cell * cell;
     if (region.outline().size() < 3 || !(cells_area > 0.0)) {
