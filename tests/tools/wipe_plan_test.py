@@ -266,6 +266,27 @@ class PlanContract(unittest.TestCase):
                      for a, b in zip(points, points[1:]))
         self.assertAlmostEqual(length, entered["metrics"]["path_length_m"], places=4)
 
+    def test_the_spill_limit_takes_copies_until_the_tool_stays_on_the_table(self):
+        # The plain table's polished N spills more than 5 %: the default limit adds copies, one
+        # a stage, until a layout keeps it; with no limit the same search stops at that N.
+        free, _, _ = self.plan(PLAIN, "--seed", "1", "--spill-limit", "1", name="free.json")
+        self.assertEqual(free["spill_copies"], 0)
+        self.assertTrue(free["within_spill_limit"])
+        self.assertGreater(free["spill"], 0.05)
+        limited, plan, path = self.plan(PLAIN, "--seed", "1", name="limited.json")
+        self.assertEqual(plan["metrics"]["spill_limit"], 0.05)
+        self.assertTrue(limited["within_spill_limit"])
+        self.assertLessEqual(limited["spill"], 0.05)
+        self.assertGreater(limited["spill_copies"], 0)
+        self.assertEqual(limited["copies"], free["copies"] + limited["spill_copies"])
+        self.assertTrue(limited["reached_target"])
+        self.assertLess(self.judge(path)["true_spill"], free["spill"])
+        # A limit no layout keeps: the N found stands, and the plan says so.
+        none, _, _ = self.plan(PLAIN, "--seed", "1", "--spill-limit", "0", name="none.json")
+        self.assertFalse(none["within_spill_limit"])
+        self.assertEqual(none["spill_copies"], 0)
+        self.assertEqual(none["copies"], free["copies"])
+
     def test_usage_errors(self):
         square = json.dumps({"outline": [[0, 0], [1, 0], [1, 1], [0, 1]]})
         self.expect_failure(square, "--raster", "2", exit_code=2)
@@ -276,6 +297,8 @@ class PlanContract(unittest.TestCase):
         self.expect_failure(square, "--optimizer", "tabu", exit_code=2)
         self.expect_failure(square, "--frobnicate", "1", exit_code=2)
         self.expect_failure(square, "--coverage", "1.5", exit_code=2)
+        self.expect_failure(square, "--spill-limit", "-0.1", exit_code=2)
+        self.expect_failure(square, "--spill-limit", "nan", exit_code=2)
         result = run("plan", "--primitive", self.primitive)
         self.assertEqual(result.returncode, 2)
         self.assertIn("--region", result.stderr)

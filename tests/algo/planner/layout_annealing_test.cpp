@@ -163,6 +163,52 @@ TEST(LayoutAnnealing, ASearchThatCannotReachTheTargetEndsOnItsOwn) {
   CHECK(layout_is_consistent());
 }
 
+double spill_of_layout() {
+  return static_cast<double>(g_layout.counts().outside_covers) /
+         static_cast<double>(g_layout.counts().inside);
+}
+
+// The spill limit, each search from an empty layout: without one, the N found and its spill; a
+// limit below that spill is kept by the N found or by copies added, one a stage, to at most a
+// quarter more, with the coverage target; a limit no layout keeps (none at all) leaves the N
+// found, as without one. (tools.wipe_plan shows copies added on a desk.)
+TEST(LayoutAnnealing, ASpillLimitAddsCopiesUntilItHoldsOrTheNFoundStands) {
+  make_table(false);
+  wiper::LayoutSearchOptions options;
+  options.spill_limit = 1.0;
+  wiper::LayoutSearchReport report;
+  CHECK_EQUAL(wiper::Status::ok, g_annealer.run(g_layout, options, report));
+  CHECK(report.reached_target);
+  UNSIGNED_LONGS_EQUAL(0, report.spill_copies);
+  const std::size_t found = g_layout.size();
+  const double free_spill = spill_of_layout();
+  CHECK(free_spill > 0.02);  // the stroke is large for the table: its edge copies spill
+
+  for (const double share : {0.9, 0.8, 0.7}) {
+    CHECK_EQUAL(wiper::Status::ok, g_layout.replace({}));
+    options.spill_limit = share * free_spill;
+    CHECK_EQUAL(wiper::Status::ok, g_annealer.run(g_layout, options, report));
+    CHECK(report.reached_target);
+    CHECK(g_layout.required_coverage() >= options.coverage_target);
+    CHECK(layout_is_consistent());
+    if (spill_of_layout() <= options.spill_limit) {
+      UNSIGNED_LONGS_EQUAL(found + report.spill_copies, g_layout.size());
+      CHECK(g_layout.size() <= found + found / 4 + 1);
+    } else {  // not within reach: the N found stands
+      UNSIGNED_LONGS_EQUAL(0, report.spill_copies);
+      UNSIGNED_LONGS_EQUAL(found, g_layout.size());
+    }
+  }
+
+  CHECK_EQUAL(wiper::Status::ok, g_layout.replace({}));
+  options.spill_limit = 0.0;
+  CHECK_EQUAL(wiper::Status::ok, g_annealer.run(g_layout, options, report));
+  CHECK(report.reached_target);
+  UNSIGNED_LONGS_EQUAL(0, report.spill_copies);
+  UNSIGNED_LONGS_EQUAL(found, g_layout.size());
+  CHECK(layout_is_consistent());
+}
+
 TEST(LayoutAnnealing, TheSameSeedGivesTheSameLayoutAndAnotherSeedAnother) {
   make_table(false);
   wiper::LayoutSearchOptions options;
@@ -282,6 +328,11 @@ TEST(LayoutAnnealing, BadOptionsAreRefusedAndTheLayoutIsUntouched) {
   options = wiper::LayoutSearchOptions{};
   options.initial_temperature = -1.0f;
   CHECK_EQUAL(wiper::Status::out_of_range, g_annealer.run(g_layout, options, report));
+  options = wiper::LayoutSearchOptions{};
+  options.spill_limit = -0.1;
+  CHECK_EQUAL(wiper::Status::out_of_range, g_annealer.run(g_layout, options, report));
+  options.spill_limit = NAN;
+  CHECK_EQUAL(wiper::Status::non_finite_input, g_annealer.run(g_layout, options, report));
   options = wiper::LayoutSearchOptions{};
   options.fixed_copies = 65;
   CHECK_EQUAL(wiper::Status::over_capacity, g_annealer.run(g_layout, options, report));

@@ -196,6 +196,9 @@ class CoverageLayout {
     return after - before - static_cast<std::int64_t>(map_.weights().outside) * off_grid;
   }
 
+  /// Other weights for ERR, the copies kept (CoverageMap::set_weights).
+  Status set_weights(const ErrorWeights& weights) { return map_.set_weights(weights); }
+
   /// ERR (Eq. (11)) with the off-grid spill.
   std::int64_t error() const {
     return map_.error() + static_cast<std::int64_t>(map_.weights().outside) * off_grid_;

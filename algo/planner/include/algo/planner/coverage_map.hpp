@@ -61,9 +61,7 @@ class CoverageMap {
   /// above kMaxWeight.
   template <typename Scalar, std::size_t V, std::size_t K>
   Status reset(const Region<Scalar, V, K, MaxCells>& region, const ErrorWeights& weights = {}) {
-    if (weights.uncovered_inside < 0 || weights.extra_inside < 0 || weights.outside < 0 ||
-        weights.uncovered_inside > kMaxWeight || weights.extra_inside > kMaxWeight ||
-        weights.outside > kMaxWeight) {
+    if (!valid(weights)) {
       return Status::out_of_range;
     }
     weights_ = weights;
@@ -87,20 +85,7 @@ class CoverageMap {
         near_bits_[i / 32] |= region.near_keep_out(c, r) ? std::uint32_t{1} << (i % 32) : 0u;
       }
     }
-    // Marginal gains by [kind][at the edge]: Eq. (10) for one cover more or less.
-    const std::int32_t d1 = weights.uncovered_inside;
-    const std::int32_t d2 = weights.extra_inside;
-    const std::int32_t d3 = weights.outside;
-    const std::int32_t add_error[8] = {d3, d3, d2, -d1, d2, -d1, 0, 0};
-    const std::int32_t remove_error[8] = {-d3, -d3, -d2, d1, -d2, d1, 0, 0};
-    const std::int32_t add_uncovered[8] = {0, 0, 0, -1, 0, 0, 0, 0};
-    const std::int32_t remove_uncovered[8] = {0, 0, 0, 1, 0, 0, 0, 0};
-    for (int k = 0; k < 8; ++k) {
-      add_error_[k] = add_error[k];
-      remove_error_[k] = remove_error[k];
-      add_uncovered_[k] = add_uncovered[k];
-      remove_uncovered_[k] = remove_uncovered[k];
-    }
+    set_gains();
     error_ = static_cast<std::int64_t>(region.inside_cells()) * weights.uncovered_inside;
     counts_sum_ = CoverageCounts{static_cast<std::int64_t>(region.inside_cells()),
                                  static_cast<std::int64_t>(region.inside_cells()),
@@ -108,6 +93,18 @@ class CoverageMap {
                                  beside,
                                  0,
                                  0};
+    return Status::ok;
+  }
+
+  /// Other weights for ERR with the covers as they are (the gains and ERR recomputed, a pass
+  /// over the cells). out_of_range as reset(), and nothing changed.
+  Status set_weights(const ErrorWeights& weights) {
+    if (!valid(weights)) {
+      return Status::out_of_range;
+    }
+    weights_ = weights;
+    set_gains();
+    error_ = full_error();
     return Status::ok;
   }
 
@@ -306,6 +303,30 @@ class CoverageMap {
   }
 
  private:
+  static bool valid(const ErrorWeights& w) {
+    return w.uncovered_inside >= 0 && w.extra_inside >= 0 && w.outside >= 0 &&
+           w.uncovered_inside <= kMaxWeight && w.extra_inside <= kMaxWeight &&
+           w.outside <= kMaxWeight;
+  }
+
+  // Marginal gains by [kind][at the edge]: Eq. (10) for one cover more or less.
+  void set_gains() {
+    const ErrorWeights& weights = weights_;
+    const std::int32_t d1 = weights.uncovered_inside;
+    const std::int32_t d2 = weights.extra_inside;
+    const std::int32_t d3 = weights.outside;
+    const std::int32_t add_error[8] = {d3, d3, d2, -d1, d2, -d1, 0, 0};
+    const std::int32_t remove_error[8] = {-d3, -d3, -d2, d1, -d2, d1, 0, 0};
+    const std::int32_t add_uncovered[8] = {0, 0, 0, -1, 0, 0, 0, 0};
+    const std::int32_t remove_uncovered[8] = {0, 0, 0, 1, 0, 0, 0, 0};
+    for (int k = 0; k < 8; ++k) {
+      add_error_[k] = add_error[k];
+      remove_error_[k] = remove_error[k];
+      add_uncovered_[k] = add_uncovered[k];
+      remove_uncovered_[k] = remove_uncovered[k];
+    }
+  }
+
   template <std::size_t Rows>
   static CellSpan span_at(const ConvexFootprintRaster<Rows>& raster, int row) {
     const int k = row - raster.first_row;

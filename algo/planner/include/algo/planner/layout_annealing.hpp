@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -42,9 +43,10 @@ struct LayoutSearchOptions {
   std::uint64_t iterations = kUnboundedIterations;  ///< an upper bound on the moves
   double coverage_target = 0.995;  ///< N is the first count of copies reaching this
   /// The most spill, Σ_outside p / inside cells: the tool off the table's edge (wiping air,
-  /// or losing contact). N found, a layout spilling more gets up to a tenth more copies, one a
-  /// stage, until one keeps both this and the coverage target; if none does, the N found
-  /// stands and the spill is reported. 1 or more: no limit.
+  /// or losing contact). N found and polished, a layout spilling more gets up to a quarter more
+  /// copies, one a stage, until a stage ends within this and the coverage target (then that
+  /// count is polished); if none does, the polished N stands and the spill is reported. 1 or
+  /// more: no limit.
   double spill_limit = 0.05;
   std::size_t fixed_copies = 0;  ///< > 0: anneal exactly this many copies, no N search
   /// Start of the linear cooling, in ERR units; 0 picks d₁·√(cells of the largest footprint):
@@ -303,18 +305,26 @@ class LayoutAnnealer {
       polishing
     } phase = options.fixed_copies > 0 ? Phase::polishing : Phase::growing;
     const std::int64_t spill_allowed = allowed_spill(layout, options.spill_limit);
+    const ErrorWeights weights = layout.map().weights();
     std::size_t first_n = 0;
-    spill_cap_ = std::numeric_limits<std::int64_t>::max();
-    // N found: polish it, or first look for a layout within the spill limit with a few more.
-    auto after_n_found = [&]() -> Status {
+    bool spill_tried = false;
+    constexpr std::int64_t kNoCap = std::numeric_limits<std::int64_t>::max();
+    spill_cap_ = kNoCap;
+    // N found: polish it, its spill kept under the limit if it is already.
+    auto after_n_found = [&] {
+      phase = Phase::polishing;
+      spill_cap_ = layout.counts().outside_covers <= spill_allowed ? spill_allowed : kNoCap;
+    };
+    // Polished and still over the limit: a copy more a stage, spill weighing as much as a cell
+    // left unwiped (the coverage stays locked at the target), until a stage ends within it.
+    auto try_spill_copies = [&]() -> Status {
+      spill_tried = true;
       first_n = layout.size();
-      if (layout.counts().outside_covers <= spill_allowed || layout.size() >= MaxCopies) {
-        phase = Phase::polishing;
-        spill_cap_ = spill_allowed;
-        return Status::ok;
-      }
-      phase = Phase::spilling;  // a stage with these copies first, then one more a stage
-      return Status::ok;
+      phase = Phase::spilling;
+      ErrorWeights spilling = weights;
+      spilling.outside = std::max(weights.outside, weights.uncovered_inside);
+      WIPER_TRY(layout.set_weights(spilling));
+      return add_copies_at_gaps(layout, 1, random_);
     };
 
     // Stages scale with the footprint's cells: a finer raster has more positions to settle.
@@ -349,22 +359,30 @@ class LayoutAnnealer {
       const bool reached = best_score_.reached && best_score_.copies == layout.size();
       if (phase == Phase::polishing) {
         polished = true;
+        if (!spill_tried && options.fixed_copies == 0 && best_score_.reached &&
+            spill_allowed < kNoCap && layout.size() < MaxCopies) {
+          WIPER_TRY(layout.replace(best_.span()));  // the polished N (kept for a fallback)
+          if (layout.counts().outside_covers > spill_allowed) {
+            WIPER_TRY(try_spill_copies());
+            polished = false;
+          }
+        }
       } else if (phase == Phase::spilling) {
         if (spill_reached_) {  // both kept, with this many copies: polish from here
+          WIPER_TRY(layout.set_weights(weights));
           report.spill_copies = static_cast<std::uint32_t>(layout.size() - first_n);
           best_.clear();
           have_best_ = false;
           consider(layout);
           spill_cap_ = spill_allowed;
           phase = Phase::polishing;
-        } else if (layout.size() - first_n < first_n / 10 + 1 && layout.size() < MaxCopies) {
-          if (layout.size() == first_n) {
-            WIPER_TRY(layout.replace(best_.span()));  // the stage's best: N's, kept for a fallback
-          }
+        } else if (layout.size() - first_n < first_n / 4 + 1 &&
+                   layout.size() < MaxCopies) {  // a quarter more
           WIPER_TRY(add_copies_at_gaps(layout, 1, random_));
-        } else {  // not within reach: the N found stands
+        } else {  // not within reach: the polished N stands
+          WIPER_TRY(layout.set_weights(weights));
           WIPER_TRY(layout.replace(best_.span()));
-          phase = Phase::polishing;
+          polished = true;
         }
       } else if (phase == Phase::growing) {
         // Progress: a sixteenth of a footprint's cells newly covered since the last progress
@@ -376,7 +394,7 @@ class LayoutAnnealer {
           phase = Phase::shrinking;
           WIPER_TRY(layout.replace(best_.span()));
           if (layout.size() <= 1) {
-            WIPER_TRY(after_n_found());
+            after_n_found();
           } else {
             WIPER_TRY(remove_weakest(layout));
           }
@@ -392,7 +410,7 @@ class LayoutAnnealer {
         if (reached && layout.size() > 1) {
           WIPER_TRY(remove_weakest(layout));
         } else {
-          WIPER_TRY(after_n_found());
+          after_n_found();
           start_temperature = initial / 8.0f;
         }
       }
