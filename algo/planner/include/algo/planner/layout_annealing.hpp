@@ -351,7 +351,11 @@ class LayoutAnnealer {
           phase == Phase::polishing ? 0 : moves_for(options.polish_moves_per_copy);
       planned_end_ = report.iterations + stage + to_come;
       spill_reached_ = false;
-      anneal(layout, stage, start_temperature,
+      // A spill stage runs hotter than the polish: the copies along an edge must trade places
+      // to let one more in (initial / 8 left 6 of 9 plans of the elliptic stroke over the
+      // limit, initial / 4 none).
+      const float temperature = phase == Phase::spilling ? initial / 4.0f : start_temperature;
+      anneal(layout, stage, temperature,
              (phase == Phase::polishing && options.fixed_copies == 0) || phase == Phase::spilling,
              phase == Phase::spilling ? spill_allowed : -1, report);
       ++report.stages;
