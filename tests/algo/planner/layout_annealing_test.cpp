@@ -170,8 +170,8 @@ double spill_of_layout() {
 
 // The spill limit, each search from an empty layout: without one, the N found and its spill; a
 // limit below that spill is kept by the N found or by copies added, one a stage, to at most a
-// quarter more, with the coverage target; a limit no layout keeps (none at all) leaves the N
-// found, as without one. (tools.wipe_plan shows copies added on a desk.)
+// quarter more and one, with the coverage target; a limit no layout keeps (none at all) leaves the
+// N found, as without one. (tools.wipe_plan shows copies added on a desk.)
 TEST(LayoutAnnealing, ASpillLimitAddsCopiesUntilItHoldsOrTheNFoundStands) {
   make_table(false);
   wiper::LayoutSearchOptions options;
@@ -182,8 +182,10 @@ TEST(LayoutAnnealing, ASpillLimitAddsCopiesUntilItHoldsOrTheNFoundStands) {
   UNSIGNED_LONGS_EQUAL(0, report.spill_copies);
   const std::size_t found = g_layout.size();
   const double free_spill = spill_of_layout();
+  const std::uint64_t free_iterations = report.iterations;
   CHECK(free_spill > 0.02);  // the stroke is large for the table: its edge copies spill
 
+  std::size_t added = 0;
   for (const double share : {0.9, 0.8, 0.7}) {
     CHECK_EQUAL(wiper::Status::ok, g_layout.replace({}));
     options.spill_limit = share * free_spill;
@@ -194,11 +196,25 @@ TEST(LayoutAnnealing, ASpillLimitAddsCopiesUntilItHoldsOrTheNFoundStands) {
     if (spill_of_layout() <= options.spill_limit) {
       UNSIGNED_LONGS_EQUAL(found + report.spill_copies, g_layout.size());
       CHECK(g_layout.size() <= found + found / 4 + 1);
+      added += report.spill_copies;
     } else {  // not within reach: the N found stands
       UNSIGNED_LONGS_EQUAL(0, report.spill_copies);
       UNSIGNED_LONGS_EQUAL(found, g_layout.size());
     }
+    LONGS_EQUAL(5, g_layout.map().weights().outside);  // the spill stages' weight undone
   }
+  CHECK(added > 0);  // some limit took more copies
+
+  // Stopped by the move bound inside a spill stage: the polished N, with its own weights.
+  CHECK_EQUAL(wiper::Status::ok, g_layout.replace({}));
+  options.spill_limit = 0.0;
+  options.iterations = free_iterations + 100;
+  CHECK_EQUAL(wiper::Status::ok, g_annealer.run(g_layout, options, report));
+  UNSIGNED_LONGS_EQUAL(free_iterations + 100, report.iterations);
+  UNSIGNED_LONGS_EQUAL(found, g_layout.size());
+  LONGS_EQUAL(5, g_layout.map().weights().outside);
+  CHECK(layout_is_consistent());
+  options.iterations = wiper::kUnboundedIterations;
 
   CHECK_EQUAL(wiper::Status::ok, g_layout.replace({}));
   options.spill_limit = 0.0;

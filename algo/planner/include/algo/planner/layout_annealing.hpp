@@ -1,6 +1,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -44,9 +45,9 @@ struct LayoutSearchOptions {
   double coverage_target = 0.995;  ///< N is the first count of copies reaching this
   /// The most spill, Σ_outside p / inside cells: the tool off the table's edge (wiping air,
   /// or losing contact). N found and polished, a layout spilling more gets up to a quarter more
-  /// copies, one a stage, until a stage ends within this and the coverage target (then that
-  /// count is polished); if none does, the polished N stands and the spill is reported. 1 or
-  /// more: no limit.
+  /// copies and one, one a stage, until a stage ends within this and the coverage target
+  /// (then that count is polished); if none does, the polished N stands and the spill is
+  /// reported. Not with fixed_copies (no N search).
   double spill_limit = 0.05;
   std::size_t fixed_copies = 0;  ///< > 0: anneal exactly this many copies, no N search
   /// Start of the linear cooling, in ERR units; 0 picks d₁·√(cells of the largest footprint):
@@ -124,13 +125,13 @@ LayoutScore score_of(const Layout& layout, double target) {
           sums.uncovered - sums.uncovered_next_to_keep_out, layout.error()};
 }
 
-/// The most spill counts (Σ_outside p, off-grid included) a layout may have under `limit`.
+/// The most spill counts (Σ_outside p, off-grid included) a layout may have under `limit`
+/// (the limit times the inside cells, a product exactly on a whole count included).
 template <typename Layout>
 std::int64_t allowed_spill(const Layout& layout, double limit) {
-  if (limit >= 1.0) {
-    return std::numeric_limits<std::int64_t>::max();
-  }
-  return static_cast<std::int64_t>(limit * static_cast<double>(layout.counts().inside));
+  const double allowed = std::floor(limit * static_cast<double>(layout.counts().inside) + 1e-6);
+  return allowed < 9.0e18 ? static_cast<std::int64_t>(allowed)
+                          : std::numeric_limits<std::int64_t>::max();
 }
 
 /// Places copies at gaps: each at an uncovered required cell (any uncovered inside cell when
@@ -308,6 +309,7 @@ class LayoutAnnealer {
     const ErrorWeights weights = layout.map().weights();
     std::size_t first_n = 0;
     bool spill_tried = false;
+    bool polished = false;
     constexpr std::int64_t kNoCap = std::numeric_limits<std::int64_t>::max();
     spill_cap_ = kNoCap;
     // N found: polish it, its spill kept under the limit if it is already.
@@ -323,8 +325,19 @@ class LayoutAnnealer {
       phase = Phase::spilling;
       ErrorWeights spilling = weights;
       spilling.outside = std::max(weights.outside, weights.uncovered_inside);
-      WIPER_TRY(layout.set_weights(spilling));
-      return add_copies_at_gaps(layout, 1, random_);
+      return layout.set_weights(spilling);
+    };
+    // Nothing more within reach, or no room for a copy: the polished N stands.
+    auto give_up_spill = [&]() -> Status {
+      WIPER_TRY(layout.set_weights(weights));
+      WIPER_TRY(layout.replace(best_.span()));
+      polished = true;
+      return Status::ok;
+    };
+    // One copy more for the spill; a copy that fits nowhere ends the spill stages.
+    auto add_spill_copy = [&]() -> Status {
+      const Status added = add_copies_at_gaps(layout, 1, random_);
+      return added == Status::keep_out_contact ? give_up_spill() : added;
     };
 
     // Stages scale with the footprint's cells: a finer raster has more positions to settle.
@@ -341,7 +354,7 @@ class LayoutAnnealer {
     float start_temperature = initial;
     std::uint32_t stalled = 0;
     std::int64_t least_uncovered = best_score_.uncovered;
-    bool polished = false;
+    polished = false;
     while (!polished && report.iterations < options.iterations && !report.stopped) {
       const std::uint64_t left = options.iterations - report.iterations;
       const std::uint64_t wanted = moves_for(
@@ -363,12 +376,14 @@ class LayoutAnnealer {
       const bool reached = best_score_.reached && best_score_.copies == layout.size();
       if (phase == Phase::polishing) {
         polished = true;
-        if (!spill_tried && options.fixed_copies == 0 && best_score_.reached &&
-            spill_allowed < kNoCap && layout.size() < MaxCopies) {
+        if (!spill_tried && options.fixed_copies == 0 && best_score_.reached && !report.stopped &&
+            report.iterations < options.iterations && spill_allowed < kNoCap &&
+            layout.size() < MaxCopies) {
           WIPER_TRY(layout.replace(best_.span()));  // the polished N (kept for a fallback)
           if (layout.counts().outside_covers > spill_allowed) {
-            WIPER_TRY(try_spill_copies());
             polished = false;
+            WIPER_TRY(try_spill_copies());
+            WIPER_TRY(add_spill_copy());
           }
         }
       } else if (phase == Phase::spilling) {
@@ -381,12 +396,10 @@ class LayoutAnnealer {
           spill_cap_ = spill_allowed;
           phase = Phase::polishing;
         } else if (layout.size() - first_n < first_n / 4 + 1 &&
-                   layout.size() < MaxCopies) {  // a quarter more
-          WIPER_TRY(add_copies_at_gaps(layout, 1, random_));
-        } else {  // not within reach: the polished N stands
-          WIPER_TRY(layout.set_weights(weights));
-          WIPER_TRY(layout.replace(best_.span()));
-          polished = true;
+                   layout.size() < MaxCopies) {  // a quarter more and one
+          WIPER_TRY(add_spill_copy());
+        } else {  // not within reach
+          WIPER_TRY(give_up_spill());
         }
       } else if (phase == Phase::growing) {
         // Progress: a sixteenth of a footprint's cells newly covered since the last progress
@@ -420,6 +433,7 @@ class LayoutAnnealer {
       }
     }
     report.reached_target = best_score_.reached;
+    WIPER_TRY(layout.set_weights(weights));  // a stop (budget, time) in a spill stage
     return layout.replace(best_.span());
   }
 
@@ -508,11 +522,7 @@ class LayoutAnnealer {
           } else {
             ++report.accepted;
             consider(layout);
-            if (stop_at_spill >= 0 && layout.counts().outside_covers <= stop_at_spill) {
-              spill_reached_ = true;
-              report.iterations += 1;
-              return;
-            }
+            spill_reached_ = stop_at_spill >= 0 && layout.counts().outside_covers <= stop_at_spill;
           }
         }
       } else if (tested == Status::keep_out_contact) {
@@ -528,6 +538,9 @@ class LayoutAnnealer {
           report.stopped = true;
           return;
         }
+      }
+      if (spill_reached_) {
+        return;
       }
     }
   }

@@ -192,7 +192,12 @@ class Region {
     region.outline_ = Outline();
     region.keep_outs_.clear();
     region.clearance_ = Scalar(0);
-    region.cover_ = CellCover::centre;  // a mask's cells are the table: a copy wipes by centre
+    // A mask's cells are the table; beside forbidden cells whole cells, as beside keep-outs.
+    bool any_forbidden = false;
+    for (const std::uint8_t value : mask) {
+      any_forbidden = any_forbidden || value == 2;
+    }
+    region.cover_ = any_forbidden ? CellCover::whole : CellCover::centre;
     region.inside_cells_ = inside;
     for (std::size_t i = 0; i < mask.size(); ++i) {
       region.classes_[i] = static_cast<CellClass>(mask[i]);
