@@ -287,6 +287,18 @@ class PlanContract(unittest.TestCase):
         self.assertEqual(none["spill_copies"], 0)
         self.assertEqual(none["copies"], free["copies"])
 
+    def test_the_raster_fits_the_grid_a_keep_out_past_the_edge_widens(self):
+        # A 1.0 x 0.6 m table with a box reaching 0.1 m past its far edge: the grid spans
+        # 1.0 x 0.7 m, and its cells are chosen so that both sides are whole cells.
+        region = os.path.join(self.directory.name, "past_edge.json")
+        with open(region, "w") as file:
+            json.dump({"outline": [[0, 0], [1.0, 0], [1.0, 0.6], [0, 0.6]],
+                       "keep_out": [[[0.4, 0.5], [0.6, 0.5], [0.6, 0.7], [0.4, 0.7]]]}, file)
+        _, plan, _ = self.plan(region, "--iterations", "20000", name="past_edge_plan.json")
+        raster = plan["raster"]
+        self.assertAlmostEqual(raster["columns"] * raster["cell_m"], 1.0, places=4)
+        self.assertAlmostEqual(raster["rows"] * raster["cell_m"], 0.7, places=4)
+
     def test_usage_errors(self):
         square = json.dumps({"outline": [[0, 0], [1, 0], [1, 1], [0, 1]]})
         self.expect_failure(square, "--raster", "2", exit_code=2)

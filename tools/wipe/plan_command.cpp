@@ -78,8 +78,9 @@ void check(Status status, const std::string& what) {
 // REGION.json: {"outline": [[x, y], …], "keep_out": [[[x, y], …], …]}, or a raster mask
 // {"mask": {"cell_m": s, "origin": [x, y], "rows": ["0112…", …]}} (row 0 at the origin; 0
 // outside, 1 to wipe, 2 forbidden).
-// How finely to raster the outline's box: `raster` cells along its longer side, or (0) from the
-// footprint (raster_resolution.hpp). Returns the cells along the longer side used.
+// How finely to raster the box of the outline and the keep-outs (the grid's: a keep-out may
+// reach past the table's edge): `raster` cells along its longer side, or (0) from the footprint
+// (raster_resolution.hpp). Returns the cells along the longer side used.
 int raster_for(const std::vector<Point>& outline, const std::vector<std::vector<Point>>& keep_outs,
                int raster, const FootprintExtent<float>& footprint,
                const SpriteOptions<float>& scales) {
@@ -91,6 +92,12 @@ int raster_for(const std::vector<Point>& outline, const std::vector<std::vector<
   for (const Point& p : outline) {
     low = low.cwiseMin(p);
     high = high.cwiseMax(p);
+  }
+  for (const std::vector<Point>& keep_out : keep_outs) {
+    for (const Point& p : keep_out) {
+      low = low.cwiseMin(p);
+      high = high.cwiseMax(p);
+    }
   }
   RasterRequest request;
   request.max_cells = Capacity::cells;
