@@ -354,7 +354,6 @@ class LayoutAnnealer {
     float start_temperature = initial;
     std::uint32_t stalled = 0;
     std::int64_t least_uncovered = best_score_.uncovered;
-    polished = false;
     while (!polished && report.iterations < options.iterations && !report.stopped) {
       const std::uint64_t left = options.iterations - report.iterations;
       const std::uint64_t wanted = moves_for(

@@ -179,11 +179,13 @@ class Region {
       return Status::degenerate_input;
     }
     std::size_t inside = 0;
+    bool any_forbidden = false;
     for (const std::uint8_t value : mask) {
       if (value > 2) {
         return Status::out_of_range;
       }
       inside += value == 1 ? 1 : 0;
+      any_forbidden = any_forbidden || value == 2;
     }
     if (inside == 0) {
       return Status::zero_area;
@@ -193,10 +195,6 @@ class Region {
     region.keep_outs_.clear();
     region.clearance_ = Scalar(0);
     // A mask's cells are the table; beside forbidden cells whole cells, as beside keep-outs.
-    bool any_forbidden = false;
-    for (const std::uint8_t value : mask) {
-      any_forbidden = any_forbidden || value == 2;
-    }
     region.cover_ = any_forbidden ? CellCover::whole : CellCover::centre;
     region.inside_cells_ = inside;
     for (std::size_t i = 0; i < mask.size(); ++i) {
