@@ -23,9 +23,11 @@ worst tick allowed, in instructions (default 20,000: docs/firmware.md, "Tick bud
 --runs: the whole script this many times (default 1); each run must give the same figures
 (forces to 1e-3 N, everything else exactly, wall time aside).
 
-Checks (each printed, and the figures as one JSON line whose keys stay): swept coverage >= 98 % of
-the table (the hull swept along the measured path; 99 % until issue 17's cells by centre took the
-half-cell rim the tracking error hid in out of the layouts: issue 18 plans for the tool), the mean
+Checks (each printed, and the figures as one JSON line whose keys stay): the hull coverage (the
+paper's model: each stroke's hull along the measured path) >= 98 % of the table, the swept
+coverage (a 2 cm tool's contact disc along the measured path, where it pressed with a fifth of
+the force or more) >= 75 % (the board plans with the stroke's hull: its loop's middle stays
+unwiped; issue 18 plans with the swept footprint), the mean
 normal force within 2 % of the target and its RMS error below 3 N, the learnt period within 2 % of
 the demonstration's (autocorrelation of the recording, computed here), the phase advance during a 1
 s push that starts half a period after a wrap at most 1 % of a period, every copy wiped after the
@@ -55,6 +57,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "scripts"
 from qemu_session import QemuSession  # noqa: E402
 
 FORCE_N = 10.0  # the firmware's default normal force
+TOOL_RADIUS_M = 0.02  # the tool's contact disc the bench measures the swept area with
 # A 0.4 m × 0.2 m table, centred on the table frame's origin (table-plane metres): within the
 # LWR4's reach with the tool down (the board refuses a 0.5 m × 0.3 m one: its corners stretch
 # the arm).
@@ -258,7 +261,7 @@ def run(arm_sim, image, preset, demo, region, tick_budget):
         # own timing).
         with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as region_file:
             json.dump(region, region_file)
-        bench.ask(f"measure {region_file.name} {cell_m} {FORCE_N}", "measuring")
+        bench.ask(f"measure {region_file.name} {cell_m} {FORCE_N} {TOOL_RADIUS_M}", "measuring")
         bench.forget_board_lines()  # the events of teach, learn and plan, already seen
         send("wipe")
         wiping = bench.board("ok wipe", 10)
@@ -320,7 +323,9 @@ def run(arm_sim, image, preset, demo, region, tick_budget):
     figures = {
         "period_s": period, "nrms": field(learned, "nrms"), "copies": copies,
         "raster_coverage": field(planned, "coverage"),
-        "swept_coverage": report["swept_coverage"], "force_mean_n": report["force_mean_n"],
+        "swept_coverage": report["swept_coverage"], "hull_coverage": report["hull_coverage"],
+        "missed_area_m2": report["missed_area_m2"], "tool_radius_m": report["tool_radius_m"],
+        "force_mean_n": report["force_mean_n"],
         "force_rms_err_n": report["force_rms_err_n"], "periods": field(done, "periods"),
         "phase_advance_during_push": advance, "pushed_s": pushed_s,
         "unbraked_advance": pushed_s / period, "period_taught_s": field(learned, "period_s"),
@@ -341,7 +346,8 @@ def run(arm_sim, image, preset, demo, region, tick_budget):
     print(json.dumps(figures), flush=True)
     taught = figures["period_taught_s"]
     checks = [
-        (figures["swept_coverage"] >= 0.98, "swept coverage >= 98 %"),
+        (figures["hull_coverage"] >= 0.98, "hull coverage >= 98 %"),
+        (figures["swept_coverage"] >= 0.75, "swept coverage (2 cm tool) >= 75 %"),
         (abs(figures["force_mean_n"] - FORCE_N) <= 0.02 * FORCE_N, "mean force within 2 %"),
         (figures["force_rms_err_n"] <= 3.0, "RMS force error <= 3 N"),
         (abs(taught - demo_period) <= 0.02 * demo_period,

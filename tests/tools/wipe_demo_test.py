@@ -41,17 +41,22 @@ class Demo(unittest.TestCase):
         self.assertAlmostEqual(summary["period_s"], 1.3, delta=0.1)  # the stroke's ~1.3 s turn
         self.assertLess(summary["nrms"], 0.05)
         self.assertGreaterEqual(summary["copies"], 3)
-        self.assertGreaterEqual(summary["swept_coverage"], 0.97)
+        self.assertGreaterEqual(summary["hull_coverage"], 0.97)
+        # The 2 cm tool along the measured path: the roundish loop's middle stays unwiped on a
+        # plan made with the stroke's hull (a floor until the swept footprint, issue 18).
+        self.assertGreaterEqual(summary["swept_coverage"], 0.75)
+        self.assertEqual(summary["tool_radius_m"], 0.02)
         self.assertAlmostEqual(summary["force_mean_n"], 10.0, delta=1.0)
         self.assertLess(summary["phase_advance_during_push"], 0.1)
         self.assertEqual(summary["stop_phase_advance_sawtooth"], 0.0)
         self.assertGreater(summary["stop_phase_advance_ijspeert"], 0.05)
         zigzag = summary["zigzag"]
         self.assertAlmostEqual(zigzag["period_s"], 1.6, delta=0.1)  # the zigzag's ~1.6 s period
+        self.assertGreaterEqual(zigzag["hull_coverage"], 0.97)
         self.assertGreaterEqual(zigzag["swept_coverage"], 0.97)
         self.assertAlmostEqual(zigzag["force_mean_n"], 10.0, delta=1.0)
         for name in ("stroke.png", "coverage.png", "round.png", "zigzag.png", "push.png",
-                     "oscillator.png"):
+                     "oscillator.png", "wiped_round.png", "wiped_zigzag.png"):
             with open(os.path.join(self.out, name), "rb") as file:
                 self.assertEqual(file.read(8), PNG, name)
         self.assertFalse(os.path.exists(self.out + ".partial"))

@@ -37,6 +37,25 @@ def read_log(path):
     return [{k: float(v) for k, v in row.items()} for row in rows]
 
 
+def disc_union_coverage(log, width, depth, radius, pressing_n, step=0.004):
+    """A reference for the swept coverage of a plain width x depth table at the origin: the
+    samples of a square grid within `radius` of a logged tool point pressing with `pressing_n`
+    or more (discs at the 1 kHz samples, no segments between them)."""
+    columns, rows = round(width / step), round(depth / step)
+    covered = set()
+    reach = int(radius / step) + 1
+    for row in log:
+        if row["force_n"] < pressing_n or row["force_n"] <= 0.0:
+            continue
+        x, y = row["x_meas"], row["y_meas"]
+        c0, r0 = int(x / step), int(y / step)
+        for r in range(max(0, r0 - reach), min(rows, r0 + reach + 1)):
+            for c in range(max(0, c0 - reach), min(columns, c0 + reach + 1)):
+                if ((c + 0.5) * step - x) ** 2 + ((r + 0.5) * step - y) ** 2 <= radius ** 2:
+                    covered.add((r, c))
+    return len(covered) / (columns * rows)
+
+
 class SimClosedLoop(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
@@ -49,7 +68,11 @@ class SimClosedLoop(unittest.TestCase):
         # it the tool's own): 0.98, since layouts with a quarter less overlap and a third less
         # spill (issue 17's cells by centre) leave the 0.5 m table's edges less margin for the
         # tracking error (the plain plan covers 0.9965 of the real table, judged by plan_judge).
-        cls.swept = 0.98
+        cls.hull = 0.98
+        # What the tool really swept (its 2 cm disc along the measured path) on plans made
+        # with the stroke's hull: the elliptic stroke's loop leaves its middle unwiped. A floor
+        # against regressions until the planner plans with the swept footprint (issue 18).
+        cls.swept = {"plain": 0.55, "cup": 0.80}
         for name, table in (("plain", TABLE), ("cup", TABLE_CUP)):
             out = cls.path(f"plan_{name}.json")
             planned = run("plan", "--region", str(table), "--primitive", cls.primitive, "--seed",
@@ -73,11 +96,16 @@ class SimClosedLoop(unittest.TestCase):
 
     def test_a_plan_is_wiped_with_the_force_and_the_contracts_hold(self):
         summary, log = self.sim(self.plans["plain"])
-        for key in ("swept_coverage", "force_mean_n", "force_rms_err_n", "duration_s",
-                    "phase_advance_during_push"):
+        for key in ("swept_coverage", "hull_coverage", "missed_area_m2", "tool_radius_m",
+                    "force_mean_n", "force_rms_err_n", "duration_s", "phase_advance_during_push"):
             self.assertIn(key, summary)
         self.assertTrue(summary["completed"])
-        self.assertGreaterEqual(summary["swept_coverage"], self.swept)
+        self.assertGreaterEqual(summary["hull_coverage"], self.hull)
+        self.assertGreaterEqual(summary["swept_coverage"], self.swept["plain"])
+        self.assertEqual(summary["tool_radius_m"], 0.02)  # the plan gives none: the default
+        # The table is 0.5 m x 0.26 m, all of it wipeable.
+        self.assertAlmostEqual(summary["missed_area_m2"],
+                               (1.0 - summary["swept_coverage"]) * 0.5 * 0.26, delta=1e-6)
         self.assertAlmostEqual(summary["force_mean_n"], 10.0, delta=1.0)
         self.assertLess(summary["force_rms_err_n"], 2.5)
         self.assertIsNone(summary["phase_advance_during_push"])
@@ -94,10 +122,31 @@ class SimClosedLoop(unittest.TestCase):
         again = run("sim", "--primitive", self.primitive, "--plan", self.plans["plain"])
         self.assertEqual(last_json(again)["swept_coverage"], summary["swept_coverage"])
 
+    def test_the_swept_coverage_is_the_tools_disc_along_the_measured_path(self):
+        figures = {}
+        for radius in (0.01, 0.02, 0.03):
+            summary, log = self.sim(self.plans["plain"], "--tool-radius", str(radius),
+                                    "--out-map", self.path("map.json"), log=f"r{radius}.csv")
+            self.assertEqual(summary["tool_radius_m"], radius)
+            reference = disc_union_coverage(log, 0.5, 0.26, radius, 0.2 * 10.0)
+            self.assertAlmostEqual(summary["swept_coverage"], reference, delta=0.01)
+            with open(self.path("map.json")) as file:
+                wiped = json.load(file)
+            cells = "".join(wiped["rows"])
+            self.assertEqual(set(cells) - {"0", "1", "2"}, set())
+            self.assertAlmostEqual(cells.count("1") / (cells.count("1") + cells.count("2")),
+                                   summary["swept_coverage"], places=9)
+            figures[radius] = summary
+        # A wider tool sweeps more; the hull model does not depend on it.
+        self.assertLess(figures[0.01]["swept_coverage"], figures[0.02]["swept_coverage"])
+        self.assertLess(figures[0.02]["swept_coverage"], figures[0.03]["swept_coverage"])
+        self.assertEqual(figures[0.01]["hull_coverage"], figures[0.03]["hull_coverage"])
+
     def test_a_table_with_a_keep_out(self):
         summary, _ = self.sim(self.plans["cup"], log="cup.csv")
         self.assertTrue(summary["completed"])
-        self.assertGreaterEqual(summary["swept_coverage"], self.swept)
+        self.assertGreaterEqual(summary["hull_coverage"], self.hull)
+        self.assertGreaterEqual(summary["swept_coverage"], self.swept["cup"])
 
     def test_a_five_centimetre_push_halts_the_phase_and_the_stroke_resumes(self):
         quiet_summary, quiet = self.sim(self.plans["plain"], log="quiet.csv")
@@ -120,7 +169,7 @@ class SimClosedLoop(unittest.TestCase):
         after = at[round(t0 + 1.5, 3)]
         moved = (after["placement"] - before["placement"]) + (after["phase"] - before["phase"])
         self.assertGreater(moved, 0.1)
-        self.assertGreaterEqual(summary["swept_coverage"], self.swept)
+        self.assertGreaterEqual(summary["hull_coverage"], self.hull)
         self.assertGreater(summary["duration_s"], quiet_summary["duration_s"])
 
 

@@ -11,6 +11,11 @@
 #include "json_input.hpp"
 
 namespace wiper::tools {
+namespace {
+
+constexpr double kResolutionM = 0.002;
+
+}  // namespace
 
 std::string BenchScript::command(const std::string& line, const sim::SimulatedArm& arm) {
   std::istringstream in(line);
@@ -56,11 +61,19 @@ std::string BenchScript::command(const std::string& line, const sim::SimulatedAr
   if (verb == "measure") {
     std::string region_path;
     double band = 0.0;
+    double tool_radius = SweptCoverage::kDefaultToolRadiusM;
     in >> region_path >> band >> force_target_n_;
-    if (!(band > 0.0) || !(force_target_n_ >= 0.0)) {
-      throw InputError("measure needs REGION_JSON BAND_M FORCE_N");
+    if (!in.eof()) {
+      in >> tool_radius;
     }
-    swept_.emplace(read_json(region_path), band, 0.002);
+    if (!in || !(band > 0.0) || !(force_target_n_ >= 0.0) || !(tool_radius >= 0.0) ||
+        !(tool_radius <= 0.5)) {
+      throw InputError("measure needs REGION_JSON BAND_M FORCE_N [TOOL_RADIUS_M (0 to 0.5)]");
+    }
+    const nlohmann::json region = read_json(region_path);
+    swept_.emplace(region, band, kResolutionM);
+    hull_.emplace(region, band, kResolutionM);
+    tool_radius_m_ = tool_radius;
     force_sum_ = 0.0;
     force_error_sq_ = 0.0;
     force_samples_ = 0;
@@ -90,11 +103,17 @@ std::string BenchScript::command(const std::string& line, const sim::SimulatedAr
     }
     stroke_.clear();  // contact after the last stroke the board reported: not a stroke
     const double n = static_cast<double>(std::max<long>(force_samples_, 1));
-    const nlohmann::json report = {
-        {"swept_coverage", swept_->coverage()}, {"strokes", strokes_},
-        {"force_mean_n", force_sum_ / n},       {"force_rms_err_n", std::sqrt(force_error_sq_ / n)},
-        {"force_samples", force_samples_},      {"wipeable_samples", swept_->wipeable_samples()}};
+    const nlohmann::json report = {{"swept_coverage", swept_->coverage()},
+                                   {"hull_coverage", hull_->coverage()},
+                                   {"missed_area_m2", swept_->missed_area_m2()},
+                                   {"tool_radius_m", tool_radius_m_},
+                                   {"strokes", strokes_},
+                                   {"force_mean_n", force_sum_ / n},
+                                   {"force_rms_err_n", std::sqrt(force_error_sq_ / n)},
+                                   {"force_samples", force_samples_},
+                                   {"wipeable_samples", swept_->wipeable_samples()}};
     swept_.reset();
+    hull_.reset();
     return report.dump();
   }
   throw InputError("unknown bench line '" + line + "'");
@@ -116,10 +135,11 @@ void BenchScript::observe(const sim::SimulatedArm& arm, std::uint32_t command_ti
     return;
   }
   const double contact = arm.contact_normal_force();
+  const Eigen::Vector3d plane = table_.to_plane(arm.tool_position());
+  swept_->press(plane.head<2>(), contact, force_target_n_, tool_radius_m_);
   if (contact <= 0.0) {
     return;
   }
-  const Eigen::Vector3d plane = table_.to_plane(arm.tool_position());
   stroke_.push_back({plane.head<2>(), contact, !person_.disturbing(), command_time_us});
 }
 
@@ -144,7 +164,7 @@ void BenchScript::flush_stroke(std::uint32_t begin_us, std::uint32_t end_us) {
   }
   stroke_.resize(kept);
   if (!points.empty()) {
-    swept_->add_stroke(points, 0.0);
+    hull_->add_stroke(points, 0.0);
     ++strokes_;
   }
 }

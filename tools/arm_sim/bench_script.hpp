@@ -21,12 +21,15 @@ class BenchScript {
   BenchScript(const TableFrame<double>& table, double dt_s) : table_(table), person_(table, dt_s) {}
 
   /// One control line: `demo PATH`, `push DX,DY SECONDS [AT_US]`, `measure REGION_JSON BAND_M
-  /// FORCE_N`, `stroke-end TIME_US [BEGIN_US]`, `report`. A push with AT_US starts with the
+  /// FORCE_N [TOOL_RADIUS_M]` (the tool's contact disc, 0.02 m if not given), `stroke-end
+  /// TIME_US [BEGIN_US]`, `report`. A push with AT_US starts with the
   /// first step the board stamps AT_US or later (bus microseconds: a moment on the board's and
   /// the arm's time, not the bench's), and says "push started" then. Returns the reply line (a JSON
-  /// object for report). A stroke is the contact between BEGIN_US (default: the previous stroke's
-  /// end) and TIME_US on the board's bus clock; only strokes count toward coverage and force, so
-  /// the transits between copies and the rest after the last one are left out. Throws InputError
+  /// object for report). The swept coverage is the tool's contact disc along its path wherever
+  /// it pressed with a fifth of FORCE_N or more. A stroke is the contact between BEGIN_US
+  /// (default: the previous stroke's end) and TIME_US on the board's bus clock; only strokes
+  /// count toward the hull coverage and the force, so the transits between copies and the rest
+  /// after the last one are left out. Throws InputError
   /// for a line it cannot use.
   std::string command(const std::string& line, const sim::SimulatedArm& arm);
 
@@ -61,7 +64,9 @@ class BenchScript {
   std::optional<PendingPush> pending_push_;
   bool push_started_ = false;  // a scheduled push began: "push started" is due
   // Measuring.
-  std::optional<SweptCoverage> swept_;
+  std::optional<SweptCoverage> swept_;  // the tool's disc along its path, pressing
+  std::optional<SweptCoverage> hull_;   // the strokes' hulls (the paper's model)
+  double tool_radius_m_ = 0.0;
   double force_target_n_ = 0.0;
   double force_sum_ = 0.0;
   double force_error_sq_ = 0.0;

@@ -195,6 +195,62 @@ void SweptCoverage::mark(const Polygon& hull, double grow_m) {
   }
 }
 
+void SweptCoverage::sweep(const Eigen::Vector2d& from, const Eigen::Vector2d& to, double radius_m) {
+  const Eigen::Vector2d low = from.cwiseMin(to) - Eigen::Vector2d::Constant(radius_m);
+  const Eigen::Vector2d high = from.cwiseMax(to) + Eigen::Vector2d::Constant(radius_m);
+  // Sample centres lie at low_ + (index + 0.5) · resolution.
+  const long c0 =
+      std::max(0L, static_cast<long>(std::ceil((low.x() - low_.x()) / resolution_m_ - 0.5)));
+  const long c1 = std::min(
+      columns_ - 1, static_cast<long>(std::floor((high.x() - low_.x()) / resolution_m_ - 0.5)));
+  const long r0 =
+      std::max(0L, static_cast<long>(std::ceil((low.y() - low_.y()) / resolution_m_ - 0.5)));
+  const long r1 = std::min(
+      rows_ - 1, static_cast<long>(std::floor((high.y() - low_.y()) / resolution_m_ - 0.5)));
+  for (long r = r0; r <= r1; ++r) {
+    for (long c = c0; c <= c1; ++c) {
+      const long i = index_[static_cast<std::size_t>(r * columns_ + c)];
+      if (i >= 0 && covered_[static_cast<std::size_t>(i)] == 0 &&
+          segment_distance(wipeable_[static_cast<std::size_t>(i)], from, to) <= radius_m) {
+        covered_[static_cast<std::size_t>(i)] = 1;
+      }
+    }
+  }
+}
+
+void SweptCoverage::press(const Eigen::Vector2d& at, double normal_force_n, double set_point_n,
+                          double radius_m) {
+  if (normal_force_n > 0.0 && normal_force_n >= kPressingShare * set_point_n) {
+    sweep(pressed_.value_or(at), at, radius_m);
+    pressed_ = at;
+  } else {
+    pressed_.reset();
+  }
+}
+
+double SweptCoverage::missed_area_m2() const {
+  std::size_t covered = 0;
+  for (const unsigned char c : covered_) {
+    covered += c;
+  }
+  return static_cast<double>(covered_.size() - covered) * resolution_m_ * resolution_m_;
+}
+
+nlohmann::json SweptCoverage::map() const {
+  nlohmann::json rows = nlohmann::json::array();
+  for (long r = 0; r < rows_; ++r) {
+    std::string row(static_cast<std::size_t>(columns_), '0');
+    for (long c = 0; c < columns_; ++c) {
+      const long i = index_[static_cast<std::size_t>(r * columns_ + c)];
+      if (i >= 0) {
+        row[static_cast<std::size_t>(c)] = covered_[static_cast<std::size_t>(i)] != 0 ? '1' : '2';
+      }
+    }
+    rows.push_back(row);
+  }
+  return {{"cell_m", resolution_m_}, {"origin", {low_.x(), low_.y()}}, {"rows", rows}};
+}
+
 double SweptCoverage::coverage() const {
   std::size_t covered = 0;
   for (const unsigned char c : covered_) {

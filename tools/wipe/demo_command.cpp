@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -22,6 +23,9 @@ namespace wiper::tools {
 namespace {
 
 namespace fs = std::filesystem;
+
+// A figure a step did not print (a double: a float default would round every figure read).
+constexpr double kMissing = std::numeric_limits<double>::quiet_NaN();
 
 // Where the shipped demonstration, table and figure script are (the source tree: wipe is a
 // tool run from a clone).
@@ -177,9 +181,11 @@ int run_demo(const std::vector<std::string>& arguments) {
                    std::to_string(seed), "--out", plan});
     // Without a push first (the paper's Fig. 5): its duration puts the push in the middle.
     progress("wipe it (the paper's Fig. 5)");
-    const nlohmann::json unpushed = step_json("wiping", self,
-                                              {"sim", "--primitive", primitive, "--plan", plan,
-                                               "--out", (scratch / "wipe_round.csv").string()});
+    const nlohmann::json unpushed =
+        step_json("wiping", self,
+                  {"sim", "--primitive", primitive, "--plan", plan, "--out",
+                   (scratch / "wipe_round.csv").string(), "--out-map",
+                   (scratch / "wiped_round.json").string()});
     // The push: 5 cm aside for a second, in the middle of the wipe.
     const double middle = std::fmax(0.0, 0.5 * unpushed.value("duration_s", 2.0) - 0.5);
     const std::string push = fixed(middle, 3) + "," + fixed(middle + 1.0, 3) + ",0.05,0";
@@ -201,34 +207,40 @@ int run_demo(const std::vector<std::string>& arguments) {
     const nlohmann::json zigzag_wiped =
         step_json("wiping the zigzag", self,
                   {"sim", "--primitive", zigzag_primitive, "--plan", zigzag_plan, "--out",
-                   (scratch / "wipe_zigzag.csv").string()});
+                   (scratch / "wipe_zigzag.csv").string(), "--out-map",
+                   (scratch / "wiped_zigzag.json").string()});
 
     progress("the oscillators (the paper's Figs. 1 and 2)");
     const nlohmann::json oscillators =
         step_json("the oscillators", self, {"oscillator", "--out", scratch.string()});
 
     const nlohmann::json summary = {
-        {"period_s", learned.value("period_s", NAN)},
-        {"nrms", learned.value("nrms", NAN)},
+        {"period_s", learned.value("period_s", kMissing)},
+        {"nrms", learned.value("nrms", kMissing)},
         {"copies", planned.value("copies", 0)},
-        {"coverage", planned.value("coverage", NAN)},
-        {"overlap", planned.value("overlap", NAN)},
-        {"spill", planned.value("spill", NAN)},
-        {"path_length_m", planned.value("path_length_m", NAN)},
-        {"swept_coverage", wiped.value("swept_coverage", NAN)},
-        {"force_mean_n", wiped.value("force_mean_n", NAN)},
-        {"force_rms_err_n", wiped.value("force_rms_err_n", NAN)},
-        {"phase_advance_during_push", wiped.value("phase_advance_during_push", NAN)},
+        {"coverage", planned.value("coverage", kMissing)},
+        {"overlap", planned.value("overlap", kMissing)},
+        {"spill", planned.value("spill", kMissing)},
+        {"path_length_m", planned.value("path_length_m", kMissing)},
+        {"swept_coverage", wiped.value("swept_coverage", kMissing)},
+        {"hull_coverage", wiped.value("hull_coverage", kMissing)},
+        {"tool_radius_m", wiped.value("tool_radius_m", kMissing)},
+        {"force_mean_n", wiped.value("force_mean_n", kMissing)},
+        {"force_rms_err_n", wiped.value("force_rms_err_n", kMissing)},
+        {"phase_advance_during_push", wiped.value("phase_advance_during_push", kMissing)},
         {"push", push},
         {"zigzag",
-         {{"period_s", zigzag_learned.value("period_s", NAN)},
-          {"nrms", zigzag_learned.value("nrms", NAN)},
+         {{"period_s", zigzag_learned.value("period_s", kMissing)},
+          {"nrms", zigzag_learned.value("nrms", kMissing)},
           {"copies", zigzag_planned.value("copies", 0)},
-          {"coverage", zigzag_planned.value("coverage", NAN)},
-          {"swept_coverage", zigzag_wiped.value("swept_coverage", NAN)},
-          {"force_mean_n", zigzag_wiped.value("force_mean_n", NAN)}}},
-        {"stop_phase_advance_ijspeert", oscillators.value("phase_advance_in_stop_ijspeert", NAN)},
-        {"stop_phase_advance_sawtooth", oscillators.value("phase_advance_in_stop_sawtooth", NAN)},
+          {"coverage", zigzag_planned.value("coverage", kMissing)},
+          {"swept_coverage", zigzag_wiped.value("swept_coverage", kMissing)},
+          {"hull_coverage", zigzag_wiped.value("hull_coverage", kMissing)},
+          {"force_mean_n", zigzag_wiped.value("force_mean_n", kMissing)}}},
+        {"stop_phase_advance_ijspeert",
+         oscillators.value("phase_advance_in_stop_ijspeert", kMissing)},
+        {"stop_phase_advance_sawtooth",
+         oscillators.value("phase_advance_in_stop_sawtooth", kMissing)},
         {"demo", demo.string()},
         {"table", table.string()},
         {"seed", seed}};
@@ -254,20 +266,23 @@ int run_demo(const std::vector<std::string>& arguments) {
               << fixed(summary["coverage"], 3) << ", overlap " << fixed(summary["overlap"], 3)
               << ", spill " << fixed(summary["spill"], 3) << ", path "
               << fixed(summary["path_length_m"], 2) << " m\n"
-              << "wipe: swept coverage " << fixed(summary["swept_coverage"], 3) << ", force "
-              << fixed(summary["force_mean_n"], 2) << " N (RMS error "
+              << "wipe: swept coverage " << fixed(summary["swept_coverage"], 3) << " (a "
+              << fixed(100.0 * summary["tool_radius_m"].get<double>(), 0)
+              << " cm tool; the strokes' hulls " << fixed(summary["hull_coverage"], 3)
+              << "), force " << fixed(summary["force_mean_n"], 2) << " N (RMS error "
               << fixed(summary["force_rms_err_n"], 2) << " N), phase advance during the 1 s push "
               << fixed(summary["phase_advance_during_push"], 3) << " periods\n"
               << "zigzag: period " << fixed(summary["zigzag"]["period_s"], 3) << " s, "
               << summary["zigzag"]["copies"] << " copies, swept coverage "
-              << fixed(summary["zigzag"]["swept_coverage"], 3) << ", force "
+              << fixed(summary["zigzag"]["swept_coverage"], 3) << " (hulls "
+              << fixed(summary["zigzag"]["hull_coverage"], 3) << "), force "
               << fixed(summary["zigzag"]["force_mean_n"], 2) << " N\n"
               << "oscillators: a full stop signal halts the phase oscillator (advance "
               << fixed(summary["stop_phase_advance_sawtooth"], 3) << "), Ijspeert's moves on "
               << fixed(summary["stop_phase_advance_ijspeert"], 3) << " of a turn\n"
               << "written: " << out.string() << "/ (summary.json, primitive.json, plan.json, "
-              << "wipe_push.csv, wipe_round.csv, the zigzag's, limit_cycle.csv, braking.csv"
-              << (figures == "on" ? ", *.png" : "") << ")\n";
+              << "wipe_push.csv, wipe_round.csv, wiped_round.json, the zigzag's, limit_cycle.csv, "
+              << "braking.csv" << (figures == "on" ? ", *.png" : "") << ")\n";
     return 0;
   } catch (...) {
     std::error_code ignored;

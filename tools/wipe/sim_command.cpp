@@ -377,7 +377,14 @@ int run_plan(const CommandLine& options, bool terminal) {
   const Primitive primitive = load_primitive(primitive_path);
   const LoadedPlan plan = load_plan(plan_path);
   const double band = plan.cell_m > 0.0 ? plan.cell_m : 0.01;
-  SweptCoverage swept(plan.region, band, options.number("resolution", 0.002, 0.0005, 0.05));
+  const double resolution = options.number("resolution", 0.002, 0.0005, 0.05);
+  // What the tool really wiped (its contact disc along the measured path, wherever it pressed
+  // with at least a fifth of the set-point) and the paper's model of it (each stroke's hull).
+  SweptCoverage swept(plan.region, band, resolution);
+  SweptCoverage hull(plan.region, band, resolution);
+  const double tool_radius = options.number(
+      "tool-radius",
+      plan.tool_radius_m > 0.0 ? plan.tool_radius_m : SweptCoverage::kDefaultToolRadiusM, 0.0, 0.5);
 
   // The table where it was planned for the arm (wipe plan --arm), else centred in its band.
   const V3 origin = options.has("table-origin")
@@ -451,9 +458,11 @@ int run_plan(const CommandLine& options, bool terminal) {
       stroke_points.emplace_back(s.tool_plane.x(), s.tool_plane.y());
     }
     if (s.wrapped || (s.execution == ExecutionState::done && !stroke_points.empty())) {
-      swept.add_stroke(stroke_points, plan.tool_radius_m);
+      hull.add_stroke(stroke_points, plan.tool_radius_m);
       stroke_points.clear();
     }
+    swept.press(setup.table.to_plane(cell->arm().tool_position()).head<2>(), contact, force_n,
+                tool_radius);
     if (stroke && contact > 0.0 && !person.disturbing()) {
       force_sum += contact;
       force_error_sq += (contact - force_n) * (contact - force_n);
@@ -496,6 +505,9 @@ int run_plan(const CommandLine& options, bool terminal) {
   const auto& counters = cell->bench().link().bus().counters();
   nlohmann::json summary = {
       {"swept_coverage", swept.coverage()},
+      {"hull_coverage", hull.coverage()},
+      {"missed_area_m2", swept.missed_area_m2()},
+      {"tool_radius_m", tool_radius},
       {"force_mean_n", force_samples > 0 ? force_sum / static_cast<double>(force_samples) : 0.0},
       {"force_rms_err_n",
        force_samples > 0 ? std::sqrt(force_error_sq / static_cast<double>(force_samples)) : 0.0},
@@ -516,6 +528,14 @@ int run_plan(const CommandLine& options, bool terminal) {
   if (logging) {
     summary["out"] = *options.text("out");
   }
+  if (options.has("out-map")) {
+    nlohmann::json map = swept.map();
+    map["tool_radius_m"] = tool_radius;
+    map["swept_coverage"] = swept.coverage();
+    map["force_target_n"] = force_n;
+    write_atomically(*options.text("out-map"), map.dump());
+    summary["out_map"] = *options.text("out-map");
+  }
   std::cout << summary.dump() << '\n';
   return done_at >= 0.0 ? 0 : 1;
 }
@@ -525,7 +545,7 @@ int run_plan(const CommandLine& options, bool terminal) {
 int run_sim(const std::vector<std::string>& arguments) {
   const CommandLine options(
       arguments, {"primitive", "plan", "push", "out", "teach", "out-primitive", "kernels",
-                  "table-origin", "force", "resolution", "braking-gain"});
+                  "table-origin", "force", "resolution", "braking-gain", "tool-radius", "out-map"});
   const bool terminal = isatty(STDERR_FILENO) != 0;
   if (options.has("teach")) {
     return run_teach(options, terminal);
