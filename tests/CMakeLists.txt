@@ -86,7 +86,8 @@ wiper_add_unit_tests(algo_tests
   LIBRARIES wiper_algo_primitives)
 wiper_add_unit_tests(planner_tests
   SOURCES algo/geometry/convex_hull_test.cpp algo/geometry/polygon_test.cpp
-          algo/geometry/convex_raster_test.cpp algo/planner/region_test.cpp
+          algo/geometry/convex_raster_test.cpp algo/geometry/swept_raster_test.cpp
+          algo/planner/region_test.cpp
           algo/planner/coverage_map_test.cpp algo/planner/raster_resolution_test.cpp
   LIBRARIES wiper_algo_planner)
 wiper_add_unit_tests(layout_tests
@@ -96,6 +97,7 @@ wiper_add_unit_tests(layout_tests
 # (The lattice start's tests live here for the target's RAM: layout_tests is near its budget.)
 wiper_add_unit_tests(route_tests
   SOURCES algo/planner/transition_routes_test.cpp algo/planner/lattice_start_test.cpp
+          algo/planner/swept_sprites_test.cpp
   LIBRARIES wiper_algo_planner)
 wiper_add_unit_tests(wiping_planner_tests
   SOURCES algo/planner/wiping_planner_test.cpp

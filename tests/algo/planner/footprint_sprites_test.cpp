@@ -11,7 +11,7 @@ namespace {
 
 using Point = wiper::Point2<float>;
 using Sprites = wiper::FootprintSprites<float, 32, 64, 64 * 24, 24>;
-using Raster = wiper::ConvexFootprintRaster<26>;
+using Raster = Sprites::Placed<26>;
 
 Sprites g_sprites;
 Raster g_raster;
@@ -80,9 +80,11 @@ void check_placed_sprites(wiper::CellCover cover) {
     // Every inner cell is covered whole (corners inside, to a micrometre), and counting the
     // inner cells on the grid plus off_grid gives the sprite's total.
     std::int32_t on_grid = 0;
-    for (std::size_t k = 0; k < g_raster.inner.size(); ++k) {
+    for (std::size_t k = 0; k < g_raster.rows(); ++k) {
       const int r = g_raster.first_row + static_cast<int>(k);
-      for (int c = g_raster.inner[k].first; c < g_raster.inner[k].end; ++c) {
+      UNSIGNED_LONGS_EQUAL(1, g_raster.spans(k).size());  // a convex row: one span
+      const wiper::CellSpan inner = g_raster.spans(k)[0];
+      for (int c = inner.first; c < inner.end; ++c) {
         if (cover == wiper::CellCover::whole) {
           const double x0 = 0.02 * c + 1e-6;
           const double y0 = 0.02 * r + 1e-6;
@@ -112,7 +114,7 @@ void check_placed_sprites(wiper::CellCover cover) {
         const auto at = static_cast<std::size_t>(k);
         CHECK(c >= g_raster.outer[at].first && c < g_raster.outer[at].end);
         if (cover == wiper::CellCover::centre && inside_by(placed.span(), x, y, 1e-6)) {
-          CHECK(c >= g_raster.inner[at].first && c < g_raster.inner[at].end);
+          CHECK(c >= g_raster.spans(at)[0].first && c < g_raster.spans(at)[0].end);
         }
       }
     }

@@ -42,8 +42,12 @@ bool sprite_has(std::uint16_t id, int column, int row) {
   if (k < 0 || k >= sprite.rows) {
     return false;
   }
-  const wiper::CellSpan inner = g_sprites.row(id, static_cast<std::uint16_t>(k)).inner;
-  return column >= inner.first && column < inner.end;
+  for (const wiper::CellSpan& inner : g_sprites.spans(id, static_cast<std::uint16_t>(k))) {
+    if (column >= inner.first && column < inner.end) {
+      return true;
+    }
+  }
+  return false;
 }
 
 // Brute force: every cell of one period of the lattice is a cell of some translate of the

@@ -39,6 +39,10 @@ struct ConvexFootprintRaster {
   StaticVector<CellSpan, MaxRows> inner;
   StaticVector<CellSpan, MaxRows> outer;
   bool clipped = false;
+
+  /// As FootprintRaster: row k's wiped spans (one, perhaps empty).
+  std::size_t rows() const { return inner.size(); }
+  std::span<const CellSpan> spans(std::size_t k) const { return {inner.data() + k, 1}; }
 };
 
 /// Scanline rasterisation of a convex polygon, exact rather than Bresenham-stepped: per row

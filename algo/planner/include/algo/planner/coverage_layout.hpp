@@ -31,7 +31,7 @@ template <typename Sprites, typename Region, std::size_t MaxCells, std::size_t M
           std::size_t MaxRows>
 class CoverageLayout {
  public:
-  using Raster = ConvexFootprintRaster<MaxRows>;
+  using Raster = typename Sprites::template Placed<MaxRows>;
   using Point = typename Sprites::Point;
   using Scalar = typename Point::Scalar;
 
@@ -132,18 +132,23 @@ class CoverageLayout {
     for (int row = first; row < end; ++row) {
       const int ka = row - a_first;
       const int kb = row - b_first;
-      const CellSpan sa =
-          ka >= 0 && ka < a.rows
-              ? clip(sprites_->row(from.sprite, static_cast<std::uint16_t>(ka)).inner, from.column,
-                     grid.columns)
-              : CellSpan{0, 0};
-      const CellSpan sb = kb >= 0 && kb < b.rows
-                              ? clip(sprites_->row(to.sprite, static_cast<std::uint16_t>(kb)).inner,
-                                     to.column, grid.columns)
-                              : CellSpan{0, 0};
-      a_on_grid += sa.end - sa.first;
-      b_on_grid += sb.end - sb.first;
-      map_.row_delta(row, sa, sb, delta);
+      const std::span<const CellSpan> ra =
+          ka >= 0 && ka < a.rows ? sprites_->spans(from.sprite, static_cast<std::uint16_t>(ka))
+                                 : std::span<const CellSpan>{};
+      const std::span<const CellSpan> rb =
+          kb >= 0 && kb < b.rows ? sprites_->spans(to.sprite, static_cast<std::uint16_t>(kb))
+                                 : std::span<const CellSpan>{};
+      if (ra.size() <= 1 && rb.size() <= 1) {  // a convex footprint's rows
+        const CellSpan sa = ra.empty() ? CellSpan{0, 0} : clip(ra[0], from.column, grid.columns);
+        const CellSpan sb = rb.empty() ? CellSpan{0, 0} : clip(rb[0], to.column, grid.columns);
+        a_on_grid += sa.end - sa.first;
+        b_on_grid += sb.end - sb.first;
+        map_.row_delta(row, sa, sb, delta);
+        continue;
+      }
+      a_on_grid += clip_row(ra, from.column, grid.columns, row_from_);
+      b_on_grid += clip_row(rb, to.column, grid.columns, row_to_);
+      map_.row_delta(row, row_from_.span(), row_to_.span(), delta);
     }
     const std::int32_t off_old = a.inner_cells - a_on_grid;
     const std::int32_t off_new = b.inner_cells - b_on_grid;
@@ -290,7 +295,7 @@ class CoverageLayout {
     }
     const auto clearance = region_->keep_out_clearance();
     for (const auto& keep_out : region_->keep_outs()) {
-      if (keep_out.within(hull_.span(), clearance)) {
+      if (keep_out.within(hull_.span(), clearance + sprites_->outline_margin())) {
         return true;
       }
     }
@@ -300,6 +305,23 @@ class CoverageLayout {
  private:
   static CellSpan clip(CellSpan span, int column, int columns) {
     return Sprites::shift_clip(span, column, columns);
+  }
+
+  // A sprite row's spans moved to `column` and clipped, the empty ones dropped; returns the
+  // cells kept.
+  template <typename Spans>
+  static std::int32_t clip_row(std::span<const CellSpan> spans, int column, int columns,
+                               Spans& out) {
+    out.clear();
+    std::int32_t cells = 0;
+    for (const CellSpan& span : spans) {
+      const CellSpan placed = clip(span, column, columns);
+      if (placed.end > placed.first) {
+        (void)out.push_back(placed);  // no more than the row holds
+        cells += placed.end - placed.first;
+      }
+    }
+    return cells;
   }
 
   CoverageMap<MaxCells> map_;
@@ -314,6 +336,8 @@ class CoverageLayout {
   bool has_blocked_ = false;    // when no cell is blocked, the contact test skips that count
   Raster scratch_;
   Raster previous_;
+  StaticVector<CellSpan, Sprites::max_sprite_spans> row_from_;  // move_delta's rows
+  StaticVector<CellSpan, Sprites::max_sprite_spans> row_to_;
   StaticVector<typename Sprites::Point, Sprites::max_vertices> hull_;
 };
 

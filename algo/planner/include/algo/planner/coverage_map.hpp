@@ -6,6 +6,7 @@
 #include <span>
 
 #include "algo/geometry/convex_raster.hpp"
+#include "algo/geometry/footprint_raster.hpp"
 #include "algo/planner/region.hpp"
 
 namespace wiper {
@@ -108,15 +109,16 @@ class CoverageMap {
     return Status::ok;
   }
 
-  /// Adds one copy. over_capacity (and nothing changed) if a cell would pass 65 535 covers.
-  template <std::size_t Rows>
-  Status add(const ConvexFootprintRaster<Rows>& footprint) {
+  /// Adds one copy (a FootprintRaster or a ConvexFootprintRaster). over_capacity (and nothing
+  /// changed) if a cell would pass 65 535 covers.
+  template <typename Raster>
+  Status add(const Raster& footprint) {
     return apply(footprint, +1);
   }
   /// Removes a copy added before. invalid_state (and nothing changed) if a cell has no cover
   /// to remove: the footprint was not added.
-  template <std::size_t Rows>
-  Status remove(const ConvexFootprintRaster<Rows>& footprint) {
+  template <typename Raster>
+  Status remove(const Raster& footprint) {
     return apply(footprint, -1);
   }
 
@@ -126,36 +128,81 @@ class CoverageMap {
   /// Moves a copy from `from` to `to` (both as added before): only the cells in one footprint
   /// and not the other change. invalid_state / over_capacity and nothing changed, as remove()
   /// and add().
-  template <std::size_t Rows>
-  Status move(const ConvexFootprintRaster<Rows>& from, const ConvexFootprintRaster<Rows>& to) {
+  template <typename Raster>
+  Status move(const Raster& from, const Raster& to) {
     const int first = std::min(from.first_row, to.first_row);
-    const int end = std::max(from.first_row + static_cast<int>(from.inner.size()),
-                             to.first_row + static_cast<int>(to.inner.size()));
+    const int end = std::max(from.first_row + static_cast<int>(from.rows()),
+                             to.first_row + static_cast<int>(to.rows()));
     for (int pass = 0; pass < 2; ++pass) {  // check, then change
       for (int row = first; row < end; ++row) {
-        CellSpan a = span_at(from, row);
-        CellSpan b = span_at(to, row);
-        if (a.end <= a.first) {
-          a = {b.first, b.first};
-        }
-        if (b.end <= b.first) {
-          b = {a.first, a.first};
-        }
-        const int spans[4][3] = {{a.first, std::min<int>(a.end, b.first), -1},
-                                 {std::max<int>(a.first, b.end), a.end, -1},
-                                 {b.first, std::min<int>(b.end, a.first), +1},
-                                 {std::max<int>(b.first, a.end), b.end, +1}};
-        for (const auto& span : spans) {
-          if (pass == 0 && !can_change(row, span[0], span[1], span[2])) {
-            return span[2] < 0 ? Status::invalid_state : Status::over_capacity;
+        bool refused = false;
+        int refused_sign = 0;
+        auto each = [&](int begin, int stop, int sign) {
+          if (pass == 0 && !refused && !can_change(row, begin, stop, sign)) {
+            refused = true;
+            refused_sign = sign;
           }
           if (pass == 1) {
-            change(row, span[0], span[1], span[2]);
+            change(row, begin, stop, sign);
           }
+        };
+        for_each_row_difference(spans_at(from, row), spans_at(to, row), each);
+        if (refused) {
+          return refused_sign < 0 ? Status::invalid_state : Status::over_capacity;
         }
       }
     }
     return Status::ok;
+  }
+
+  /// Calls each(first, end, −1) for the columns in `a` and not in `b`, each(first, end, +1)
+  /// for those in `b` and not in `a` (one row's wiped spans before and after a move).
+  template <typename Each>
+  static void for_each_row_difference(std::span<const CellSpan> a, std::span<const CellSpan> b,
+                                      Each&& each) {
+    if (a.size() <= 1 && b.size() <= 1) {  // a convex footprint's rows: four spans at most
+      CellSpan sa = a.empty() ? CellSpan{0, 0} : a[0];
+      CellSpan sb = b.empty() ? CellSpan{0, 0} : b[0];
+      if (sa.end <= sa.first) {
+        sa = {sb.first, sb.first};
+      }
+      if (sb.end <= sb.first) {
+        sb = {sa.first, sa.first};
+      }
+      each(sa.first, std::min<int>(sa.end, sb.first), -1);
+      each(std::max<int>(sa.first, sb.end), sa.end, -1);
+      each(sb.first, std::min<int>(sb.end, sa.first), +1);
+      each(std::max<int>(sb.first, sa.end), sb.end, +1);
+      return;
+    }
+    for_each_span_difference(a, b, [&](int first, int end) { each(first, end, -1); });
+    for_each_span_difference(b, a, [&](int first, int end) { each(first, end, +1); });
+  }
+
+  /// row_delta() for rows of several spans each (a footprint that is not convex).
+  void row_delta(int row, std::span<const CellSpan> a, std::span<const CellSpan> b,
+                 MoveDelta& delta) const {
+    if (a.size() <= 1 && b.size() <= 1) {
+      row_delta(row, a.empty() ? CellSpan{0, 0} : a[0], b.empty() ? CellSpan{0, 0} : b[0], delta);
+      return;
+    }
+    const std::size_t base = index(0, row);
+    const std::uint16_t* p = counts_.data() + base;
+    const std::uint8_t* kind = kinds_.data() + base;
+    std::int32_t error = 0;
+    std::int32_t uncovered = 0;
+    for_each_row_difference(a, b, [&](int first, int end, int sign) {
+      const std::int32_t* error_gain = sign < 0 ? remove_error_ : add_error_;
+      const std::int32_t* uncovered_gain = sign < 0 ? remove_uncovered_ : add_uncovered_;
+      const std::uint16_t edge = sign < 0 ? std::uint16_t{1} : std::uint16_t{0};
+      for (int c = first; c < end; ++c) {
+        const unsigned slot = kind[c] + (p[c] == edge ? 1u : 0u);
+        error += error_gain[slot];
+        uncovered += uncovered_gain[slot];
+      }
+    });
+    delta.error += error;
+    delta.uncovered += uncovered;
   }
 
   /// Adds to `delta` the change on `row` when the covered-whole cells `from` (clipped to the
@@ -251,8 +298,8 @@ class CoverageMap {
 
   /// Whether a footprint touches a cell near a keep-out (Region::near_keep_out): only then
   /// need a move be tested against the polygons.
-  template <std::size_t Rows>
-  bool touches_near_keep_out(const ConvexFootprintRaster<Rows>& footprint) const {
+  template <typename Raster>
+  bool touches_near_keep_out(const Raster& footprint) const {
     for (std::size_t k = 0; k < footprint.outer.size(); ++k) {
       if (near_keep_out_in(footprint.first_row + static_cast<int>(k), footprint.outer[k].first,
                            footprint.outer[k].end)) {
@@ -263,14 +310,14 @@ class CoverageMap {
   }
 
   /// Count of blocked cells among a footprint's touched cells.
-  template <std::size_t Rows>
-  std::int64_t blocked_cells(const ConvexFootprintRaster<Rows>& footprint) const {
+  template <typename Raster>
+  std::int64_t blocked_cells(const Raster& footprint) const {
     return touched_where(footprint, [](CellClass kind) { return kind == CellClass::blocked; });
   }
 
   /// Count of a footprint's touched cells whose class passes `test`.
-  template <std::size_t Rows, typename Test>
-  std::int64_t touched_where(const ConvexFootprintRaster<Rows>& footprint, Test test) const {
+  template <typename Raster, typename Test>
+  std::int64_t touched_where(const Raster& footprint, Test test) const {
     std::int64_t hits = 0;
     for (std::size_t k = 0; k < footprint.outer.size(); ++k) {
       const int row = footprint.first_row + static_cast<int>(k);
@@ -327,15 +374,13 @@ class CoverageMap {
     }
   }
 
-  template <std::size_t Rows>
-  static CellSpan span_at(const ConvexFootprintRaster<Rows>& raster, int row) {
+  template <typename Raster>
+  static std::span<const CellSpan> spans_at(const Raster& raster, int row) {
     const int k = row - raster.first_row;
-    if (k < 0 || k >= static_cast<int>(raster.inner.size()) ||
-        raster.inner[static_cast<std::size_t>(k)].end <=
-            raster.inner[static_cast<std::size_t>(k)].first) {
-      return {0, 0};
+    if (k < 0 || k >= static_cast<int>(raster.rows())) {
+      return {};
     }
-    return raster.inner[static_cast<std::size_t>(k)];
+    return raster.spans(static_cast<std::size_t>(k));
   }
 
   std::size_t index(int column, int row) const {
@@ -343,18 +388,22 @@ class CoverageMap {
            static_cast<std::size_t>(column);
   }
 
-  template <std::size_t Rows>
-  Status apply(const ConvexFootprintRaster<Rows>& footprint, int sign) {
+  template <typename Raster>
+  Status apply(const Raster& footprint, int sign) {
     // Check first, so a refused update changes nothing.
-    for (std::size_t k = 0; k < footprint.inner.size(); ++k) {
+    for (std::size_t k = 0; k < footprint.rows(); ++k) {
       const int row = footprint.first_row + static_cast<int>(k);
-      if (!can_change(row, footprint.inner[k].first, footprint.inner[k].end, sign)) {
-        return sign < 0 ? Status::invalid_state : Status::over_capacity;
+      for (const CellSpan& span : footprint.spans(k)) {
+        if (!can_change(row, span.first, span.end, sign)) {
+          return sign < 0 ? Status::invalid_state : Status::over_capacity;
+        }
       }
     }
-    for (std::size_t k = 0; k < footprint.inner.size(); ++k) {
+    for (std::size_t k = 0; k < footprint.rows(); ++k) {
       const int row = footprint.first_row + static_cast<int>(k);
-      change(row, footprint.inner[k].first, footprint.inner[k].end, sign);
+      for (const CellSpan& span : footprint.spans(k)) {
+        change(row, span.first, span.end, sign);
+      }
     }
     return Status::ok;
   }

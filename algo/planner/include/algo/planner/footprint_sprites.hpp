@@ -8,6 +8,8 @@
 #include "algo/core/scalar_math.hpp"
 #include "algo/core/static_vector.hpp"
 #include "algo/geometry/convex_raster.hpp"
+#include "algo/geometry/footprint_raster.hpp"
+#include "algo/geometry/swept_raster.hpp"
 
 namespace wiper {
 
@@ -25,8 +27,9 @@ struct SpriteOptions {
 
 /// One row of a sprite: columns relative to the anchor's column.
 struct SpriteRow {
-  CellSpan inner;  ///< cells wiped (SpriteOptions::cover)
-  CellSpan outer;  ///< cells touched
+  CellSpan outer;       ///< the extent of the cells touched
+  std::uint16_t first;  ///< its wiped cells (SpriteOptions::cover): `count` spans of the
+  std::uint16_t count;  ///< span pool from the sprite's first_span + first
 };
 
 /// A pre-rasterised copy of the footprint at one rotation and scale, anchored at the centre of
@@ -41,19 +44,28 @@ struct Sprite {
   std::int16_t first_row;  ///< relative to the anchor's row
   std::uint16_t rows;
   std::uint32_t first_entry;   ///< into the row pool
+  std::uint32_t first_span;    ///< into the span pool
   std::int32_t inner_cells;    ///< cells wiped, none clipped
-  std::int16_t centre_column;  ///< the hull's vertex mean, in cells from the anchor
+  std::int16_t centre_column;  ///< the footprint's mean point, in cells from the anchor
   std::int16_t centre_row;
 };
 
-/// Every rotation × scale of one convex footprint, rasterised once for a grid's cell size.
-/// Capacities: MaxSprites sprites, MaxPoolRows rows over all of them, MaxSpriteRows rows in one.
+/// Every rotation × scale of one footprint, rasterised once for a grid's cell size: a convex
+/// polygon (the stroke's hull, the paper's model; build()) or the area a tool's disc sweeps
+/// along the stroke's path (build_swept(): not convex in general, a row may hold several
+/// spans). Capacities: MaxSprites sprites, MaxPoolRows rows and MaxPoolSpans wiped spans over
+/// all of them, MaxSpriteRows rows and MaxSpriteSpans spans in one.
 template <typename Scalar, std::size_t MaxVertices, std::size_t MaxSprites, std::size_t MaxPoolRows,
-          std::size_t MaxSpriteRows>
+          std::size_t MaxSpriteRows, std::size_t MaxPoolSpans = MaxPoolRows,
+          std::size_t MaxSpriteSpans = MaxSpriteRows>
 class FootprintSprites {
  public:
   using Point = Point2<Scalar>;
   static constexpr std::size_t max_vertices = MaxVertices;
+  static constexpr std::size_t max_sprite_spans = MaxSpriteSpans;
+  /// A sprite placed on the grid (place()).
+  template <std::size_t Rows>
+  using Placed = FootprintRaster<Rows, MaxSpriteSpans>;
 
   /// `hull`: counter-clockwise convex footprint in metres relative to the copy's anchor.
   /// Errors in the arguments change nothing: empty_input (< 3 vertices), over_capacity
@@ -61,64 +73,43 @@ class FootprintSprites {
   /// or min > max, cell <= 0). over_capacity found while rasterising (a sprite of more than
   /// MaxSpriteRows rows, a full row pool) leaves no sprites.
   Status build(std::span<const Point> hull, Scalar cell_m, const SpriteOptions<Scalar>& options) {
-    if (hull.size() < 3) {
+    WIPER_TRY(validate(hull, cell_m, options));
+    return build_each(hull, cell_m, options, {}, Scalar(0));
+  }
+
+  /// The area a disc of `radius_m` sweeps along the closed stroke path `path` (metres relative
+  /// to the copy's anchor; path.back() joins path.front()), scaled and turned with the copy
+  /// while the tool's radius stays (rasterize_swept). `outline`: a convex polygon holding the
+  /// path (its convex hull), for the exact keep-out test: placed_hull() gives it, scaled and
+  /// turned, and the area lies within outline_margin() (the radius) of it.
+  /// Errors as build(), and empty_input for no path point, non_finite_input for NaN/Inf in it,
+  /// out_of_range for radius <= 0, over_capacity beyond MaxSpriteSpans spans in one sprite or
+  /// MaxPoolSpans in all.
+  Status build_swept(std::span<const Point> path, Scalar radius_m, std::span<const Point> outline,
+                     Scalar cell_m, const SpriteOptions<Scalar>& options) {
+    WIPER_TRY(validate(outline, cell_m, options));
+    if (path.empty()) {
       return Status::empty_input;
     }
-    if (hull.size() > MaxVertices) {
-      return Status::over_capacity;
+    if (!is_finite(radius_m)) {
+      return Status::non_finite_input;
     }
-    for (const Point& p : hull) {
+    for (const Point& p : path) {
       if (!is_finite(p.x()) || !is_finite(p.y())) {
         return Status::non_finite_input;
       }
     }
-    if (!is_finite(cell_m) || !is_finite(options.min_scale) || !is_finite(options.max_scale)) {
-      return Status::non_finite_input;
-    }
-    if (options.rotations < 1 || options.scales < 1 || !(cell_m > Scalar(0)) ||
-        !(options.min_scale > Scalar(0)) || options.max_scale < options.min_scale) {
+    if (!(radius_m > Scalar(0))) {
       return Status::out_of_range;
     }
-    if (static_cast<std::size_t>(options.rotations) * static_cast<std::size_t>(options.scales) >
-        MaxSprites) {
-      return Status::over_capacity;
-    }
-    sprites_.clear();
-    pool_.clear();
-    hull_.clear();
-    reach_ = 0;
-    for (const Point& p : hull) {
-      WIPER_TRY(hull_.push_back(p));
-    }
-    rotations_ = options.rotations;
-    scales_ = options.scales;
-    cell_m_ = cell_m;
-    cover_ = options.cover;
-    for (int k = 0; k < options.rotations; ++k) {
-      double sine = 0.0;
-      double cosine = 0.0;
-      const double angle = 6.283185307179586 * static_cast<double>(k) / options.rotations;
-      sin_cos(angle, sine, cosine);
-      for (int l = 0; l < options.scales; ++l) {
-        const Scalar scale = options.scales == 1
-                                 ? options.min_scale
-                                 : options.min_scale + (options.max_scale - options.min_scale) *
-                                                           static_cast<Scalar>(l) /
-                                                           static_cast<Scalar>(options.scales - 1);
-        const Status status =
-            add_sprite(hull, static_cast<Scalar>(angle), static_cast<Scalar>(cosine),
-                       static_cast<Scalar>(sine), scale);
-        if (status != Status::ok) {
-          sprites_.clear();
-          pool_.clear();
-          return status;
-        }
-      }
-    }
-    return Status::ok;
+    return build_each(outline, cell_m, options, path, radius_m);
   }
 
   std::size_t size() const { return sprites_.size(); }
+  /// Whether the sprites are build_swept()'s.
+  bool swept() const { return swept_; }
+  /// How far the footprint reaches beyond placed_hull(): build_swept()'s radius, else 0.
+  Scalar outline_margin() const { return margin_; }
   int rotations() const { return rotations_; }
   int scales() const { return scales_; }
   Scalar cell_m() const { return cell_m_; }
@@ -141,6 +132,12 @@ class FootprintSprites {
   const SpriteRow& row(std::uint16_t id, std::uint16_t k) const {
     return pool_[sprites_[id].first_entry + k];
   }
+  /// The wiped spans of row k of sprite `id` (columns relative to the anchor, increasing,
+  /// disjoint; a convex footprint has one per row, perhaps empty).
+  std::span<const CellSpan> spans(std::uint16_t id, std::uint16_t k) const {
+    const SpriteRow& r = row(id, k);
+    return {spans_.data() + sprites_[id].first_span + r.first, r.count};
+  }
 
   /// The farthest any sprite reaches from its anchor, in cells (rows or columns): a copy
   /// anchored this far off the grid can still touch it.
@@ -153,8 +150,9 @@ class FootprintSprites {
     return largest;
   }
 
-  /// The footprint of sprite `id` with its anchor at `anchor` (world metres): the exact
-  /// polygon behind the raster, for the keep-out test. over_capacity beyond N vertices.
+  /// The footprint's convex outline for sprite `id` with its anchor at `anchor` (world metres):
+  /// the hull behind the raster (for build_swept(), the outline given), for the exact keep-out
+  /// test. over_capacity beyond N vertices.
   template <std::size_t N>
   Status placed_hull(std::uint16_t id, const Point& anchor, StaticVector<Point, N>& out) const {
     const Sprite<Scalar>& s = sprites_[id];
@@ -167,17 +165,16 @@ class FootprintSprites {
   }
 
   /// Sprite `id` with its anchor at cell (column, row) of `grid`, clipped to the grid, as the
-  /// coverage map takes it; `off_grid_inner` gets the covered-whole cells the clipping cut off
-  /// (they lie outside the region: spill). over_capacity beyond Rows rows.
+  /// coverage map takes it; `off_grid_inner` gets the wiped cells the clipping cut off (they
+  /// lie outside the region: spill). over_capacity beyond Rows rows.
   template <std::size_t Rows>
   Status place(std::uint16_t id, int column, int row, const GridGeometry<Scalar>& grid,
-               ConvexFootprintRaster<Rows>& out, std::int32_t& off_grid_inner) const {
+               Placed<Rows>& out, std::int32_t& off_grid_inner) const {
     const Sprite<Scalar>& s = sprites_[id];
-    out.inner.clear();
-    out.outer.clear();
-    out.clipped = false;
+    out.clear(0);
     std::int32_t on_grid = 0;
     bool started = false;
+    StaticVector<CellSpan, MaxSpriteSpans> row_spans;
     for (std::uint16_t k = 0; k < s.rows; ++k) {
       const int r = row + s.first_row + k;
       if (r < 0 || r >= grid.rows) {
@@ -189,16 +186,18 @@ class FootprintSprites {
         started = true;
       }
       const SpriteRow& entry = pool_[s.first_entry + k];
-      out.clipped = out.clipped || reaches_off(entry.inner, column, grid.columns) ||
-                    reaches_off(entry.outer, column, grid.columns);
-      const CellSpan inner = shift_clip(entry.inner, column, grid.columns);
-      const CellSpan outer = shift_clip(entry.outer, column, grid.columns);
-      on_grid += inner.end - inner.first;
-      WIPER_TRY(out.inner.push_back(inner));
-      WIPER_TRY(out.outer.push_back(outer));
-    }
-    if (!started) {
-      out.first_row = 0;
+      out.clipped = out.clipped || reaches_off(entry.outer, column, grid.columns);
+      row_spans.clear();
+      for (const CellSpan& span : spans(id, k)) {
+        out.clipped = out.clipped || reaches_off(span, column, grid.columns);
+        const CellSpan placed = shift_clip(span, column, grid.columns);
+        on_grid += placed.end - placed.first;
+        // A convex row keeps its one span, empty or not (as the move delta reads it).
+        if (placed.end > placed.first || entry.count == 1) {
+          (void)row_spans.push_back(placed);
+        }
+      }
+      WIPER_TRY(out.add_row(shift_clip(entry.outer, column, grid.columns), row_spans.span()));
     }
     off_grid_inner = s.inner_cells - on_grid;
     return Status::ok;
@@ -207,6 +206,102 @@ class FootprintSprites {
  private:
   static bool reaches_off(CellSpan span, int column, int columns) {
     return span.end > span.first && (span.first + column < 0 || span.end + column > columns);
+  }
+
+  static Status validate(std::span<const Point> hull, Scalar cell_m,
+                         const SpriteOptions<Scalar>& options) {
+    if (hull.size() < 3) {
+      return Status::empty_input;
+    }
+    if (hull.size() > MaxVertices) {
+      return Status::over_capacity;
+    }
+    for (const Point& p : hull) {
+      if (!is_finite(p.x()) || !is_finite(p.y())) {
+        return Status::non_finite_input;
+      }
+    }
+    if (!is_finite(cell_m) || !is_finite(options.min_scale) || !is_finite(options.max_scale)) {
+      return Status::non_finite_input;
+    }
+    if (options.rotations < 1 || options.scales < 1 || !(cell_m > Scalar(0)) ||
+        !(options.min_scale > Scalar(0)) || options.max_scale < options.min_scale) {
+      return Status::out_of_range;
+    }
+    if (static_cast<std::size_t>(options.rotations) * static_cast<std::size_t>(options.scales) >
+        MaxSprites) {
+      return Status::over_capacity;
+    }
+    return Status::ok;
+  }
+
+  // Every rotation × scale: of the convex `hull`, or (a non-empty `path`) of the disc of
+  // `radius` swept along it.
+  Status build_each(std::span<const Point> hull, Scalar cell_m,
+                    const SpriteOptions<Scalar>& options, std::span<const Point> path,
+                    Scalar radius) {
+    sprites_.clear();
+    pool_.clear();
+    spans_.clear();
+    hull_.clear();
+    reach_ = 0;
+    for (const Point& p : hull) {
+      WIPER_TRY(hull_.push_back(p));
+    }
+    swept_ = !path.empty();
+    margin_ = swept_ ? radius : Scalar(0);
+    rotations_ = options.rotations;
+    scales_ = options.scales;
+    cell_m_ = cell_m;
+    cover_ = options.cover;
+    for (int k = 0; k < options.rotations; ++k) {
+      double sine = 0.0;
+      double cosine = 0.0;
+      const double angle = 6.283185307179586 * static_cast<double>(k) / options.rotations;
+      sin_cos(angle, sine, cosine);
+      for (int l = 0; l < options.scales; ++l) {
+        const Scalar scale = options.scales == 1
+                                 ? options.min_scale
+                                 : options.min_scale + (options.max_scale - options.min_scale) *
+                                                           static_cast<Scalar>(l) /
+                                                           static_cast<Scalar>(options.scales - 1);
+        const Status status =
+            swept_ ? add_swept_sprite(path, radius, static_cast<Scalar>(angle),
+                                      static_cast<Scalar>(cosine), static_cast<Scalar>(sine), scale)
+                   : add_sprite(hull, static_cast<Scalar>(angle), static_cast<Scalar>(cosine),
+                                static_cast<Scalar>(sine), scale);
+        if (status != Status::ok) {
+          sprites_.clear();
+          pool_.clear();
+          spans_.clear();
+          return status;
+        }
+      }
+    }
+    return Status::ok;
+  }
+
+  // A local grid whose cell (c_lo, r_lo) … holds [min, max] with a free cell on every side;
+  // the anchor is the centre of cell (0, 0).
+  struct LocalGrid {
+    GridGeometry<Scalar> grid;
+    int c_lo;
+    int r_lo;
+  };
+  Status local_grid(Scalar min_x, Scalar max_x, Scalar min_y, Scalar max_y, LocalGrid& out) const {
+    const Scalar half = cell_m_ / Scalar(2);
+    const int c_lo = static_cast<int>(std::floor((min_x + half) / cell_m_)) - 1;
+    const int c_hi = static_cast<int>(std::floor((max_x + half) / cell_m_)) + 1;
+    const int r_lo = static_cast<int>(std::floor((min_y + half) / cell_m_)) - 1;
+    const int r_hi = static_cast<int>(std::floor((max_y + half) / cell_m_)) + 1;
+    if (c_hi - c_lo + 1 > 32000 || r_hi - r_lo + 1 > static_cast<int>(MaxSpriteRows) + 2) {
+      return Status::over_capacity;
+    }
+    out = {GridGeometry<Scalar>{-half + cell_m_ * static_cast<Scalar>(c_lo),
+                                -half + cell_m_ * static_cast<Scalar>(r_lo), cell_m_,
+                                c_hi - c_lo + 1, r_hi - r_lo + 1},
+           c_lo, r_lo};
+    return Status::ok;
   }
 
   Status add_sprite(std::span<const Point> hull, Scalar angle, Scalar cosine, Scalar sine,
@@ -225,35 +320,60 @@ class FootprintSprites {
       sum_x += x;
       sum_y += y;
     }
-    // A local grid whose cell (c_lo, r_lo) … holds the sprite with a free cell on every side;
-    // the anchor is the centre of cell (0, 0).
-    const Scalar half = cell_m_ / Scalar(2);
-    const int c_lo = static_cast<int>(std::floor((min_x + half) / cell_m_)) - 1;
-    const int c_hi = static_cast<int>(std::floor((max_x + half) / cell_m_)) + 1;
-    const int r_lo = static_cast<int>(std::floor((min_y + half) / cell_m_)) - 1;
-    const int r_hi = static_cast<int>(std::floor((max_y + half) / cell_m_)) + 1;
-    if (c_hi - c_lo + 1 > 32000 || r_hi - r_lo + 1 > static_cast<int>(MaxSpriteRows) + 2) {
-      return Status::over_capacity;
-    }
-    const GridGeometry<Scalar> local{-half + cell_m_ * static_cast<Scalar>(c_lo),
-                                     -half + cell_m_ * static_cast<Scalar>(r_lo), cell_m_,
-                                     c_hi - c_lo + 1, r_hi - r_lo + 1};
+    LocalGrid local;
+    WIPER_TRY(local_grid(min_x, max_x, min_y, max_y, local));
     constexpr std::size_t kLocalRows = MaxSpriteRows + 2;
     const Status rasterized =
-        rasterize_convex<Scalar, kLocalRows>(turned.span(), local, raster_, cover_);
+        rasterize_convex<Scalar, kLocalRows>(turned.span(), local.grid, raster_, cover_);
     if (rasterized != Status::ok) {
       return rasterized;
     }
-    // Drop the free rows at either end (no cell touched), keep the rest.
+    const auto n = static_cast<Scalar>(hull.size());
+    return keep(raster_, local, angle, cosine, sine, scale, sum_x / n, sum_y / n);
+  }
+
+  Status add_swept_sprite(std::span<const Point> path, Scalar radius, Scalar angle, Scalar cosine,
+                          Scalar sine, Scalar scale) {
+    StaticVector<Point, MaxVertices> turned;
+    Scalar min_x = Scalar(0), max_x = Scalar(0), min_y = Scalar(0), max_y = Scalar(0);
+    Scalar sum_x = Scalar(0), sum_y = Scalar(0);
+    for (std::size_t i = 0; i < path.size(); ++i) {
+      const Scalar x = scale * (cosine * path[i].x() - sine * path[i].y());
+      const Scalar y = scale * (sine * path[i].x() + cosine * path[i].y());
+      WIPER_TRY(turned.push_back(Point(x, y)));
+      min_x = i == 0 ? x : std::min(min_x, x);
+      max_x = i == 0 ? x : std::max(max_x, x);
+      min_y = i == 0 ? y : std::min(min_y, y);
+      max_y = i == 0 ? y : std::max(max_y, y);
+      sum_x += x;
+      sum_y += y;
+    }
+    LocalGrid local;
+    WIPER_TRY(local_grid(min_x - radius, max_x + radius, min_y - radius, max_y + radius, local));
+    WIPER_TRY((rasterize_swept<Scalar, MaxSpriteRows + 2, MaxSpriteSpans>(
+        turned.span(), radius, local.grid, swept_raster_, cover_)));
+    const auto n = static_cast<Scalar>(path.size());
+    return keep(swept_raster_, local, angle, cosine, sine, scale, sum_x / n, sum_y / n);
+  }
+
+  // Keeps a rasterised sprite: its rows but the free ones at either end (no cell touched).
+  template <typename Raster>
+  Status keep(const Raster& raster, const LocalGrid& local, Scalar angle, Scalar cosine,
+              Scalar sine, Scalar scale, Scalar centre_x, Scalar centre_y) {
     std::size_t begin = 0;
-    std::size_t end = raster_.outer.size();
-    while (begin < end && raster_.outer[begin].end <= raster_.outer[begin].first) {
+    std::size_t end = raster.outer.size();
+    while (begin < end && raster.outer[begin].end <= raster.outer[begin].first) {
       ++begin;
     }
-    while (end > begin && raster_.outer[end - 1].end <= raster_.outer[end - 1].first) {
+    while (end > begin && raster.outer[end - 1].end <= raster.outer[end - 1].first) {
       --end;
     }
-    if (end - begin > MaxSpriteRows || pool_.size() + (end - begin) > MaxPoolRows) {
+    std::size_t span_count = 0;
+    for (std::size_t k = begin; k < end; ++k) {
+      span_count += raster.spans(k).size();
+    }
+    if (end - begin > MaxSpriteRows || pool_.size() + (end - begin) > MaxPoolRows ||
+        span_count > MaxSpriteSpans || spans_.size() + span_count > MaxPoolSpans) {
       return Status::over_capacity;
     }
     Sprite<Scalar> sprite{};
@@ -262,22 +382,30 @@ class FootprintSprites {
     sprite.cosine = cosine;
     sprite.sine = sine;
     sprite.first_row =
-        static_cast<std::int16_t>(raster_.first_row + static_cast<int>(begin) + r_lo);
+        static_cast<std::int16_t>(raster.first_row + static_cast<int>(begin) + local.r_lo);
     sprite.rows = static_cast<std::uint16_t>(end - begin);
     sprite.first_entry = static_cast<std::uint32_t>(pool_.size());
-    const auto n = static_cast<Scalar>(hull.size());
-    sprite.centre_column = static_cast<std::int16_t>(std::floor(sum_x / n / cell_m_ + Scalar(0.5)));
-    sprite.centre_row = static_cast<std::int16_t>(std::floor(sum_y / n / cell_m_ + Scalar(0.5)));
+    sprite.first_span = static_cast<std::uint32_t>(spans_.size());
+    sprite.centre_column = static_cast<std::int16_t>(std::floor(centre_x / cell_m_ + Scalar(0.5)));
+    sprite.centre_row = static_cast<std::int16_t>(std::floor(centre_y / cell_m_ + Scalar(0.5)));
+    const int c_lo = local.c_lo;
+    auto shift = [c_lo](CellSpan span) {
+      return CellSpan{static_cast<std::int16_t>(span.first + c_lo),
+                      static_cast<std::int16_t>(span.end + c_lo)};
+    };
     for (std::size_t k = begin; k < end; ++k) {
-      auto shift = [c_lo](CellSpan span) {
-        return CellSpan{static_cast<std::int16_t>(span.first + c_lo),
-                        static_cast<std::int16_t>(span.end + c_lo)};
-      };
-      sprite.inner_cells += raster_.inner[k].end - raster_.inner[k].first;
+      const std::span<const CellSpan> wiped = raster.spans(k);
+      SpriteRow entry{shift(raster.outer[k]),
+                      static_cast<std::uint16_t>(spans_.size() - sprite.first_span),
+                      static_cast<std::uint16_t>(wiped.size())};
+      for (const CellSpan& span : wiped) {
+        sprite.inner_cells += span.end - span.first;
+        WIPER_TRY(spans_.push_back(shift(span)));
+      }
       const int row = sprite.first_row + static_cast<int>(k - begin);
-      reach_ = std::max({reach_, row < 0 ? -row : row, std::abs(raster_.outer[k].first + c_lo),
-                         std::abs(raster_.outer[k].end + c_lo)});
-      WIPER_TRY(pool_.push_back(SpriteRow{shift(raster_.inner[k]), shift(raster_.outer[k])}));
+      reach_ = std::max({reach_, row < 0 ? -row : row, std::abs(raster.outer[k].first + c_lo),
+                         std::abs(raster.outer[k].end + c_lo)});
+      WIPER_TRY(pool_.push_back(entry));
     }
     return sprites_.push_back(sprite);
   }
@@ -285,12 +413,16 @@ class FootprintSprites {
   StaticVector<Point, MaxVertices> hull_;
   StaticVector<Sprite<Scalar>, MaxSprites> sprites_;
   StaticVector<SpriteRow, MaxPoolRows> pool_;
+  StaticVector<CellSpan, MaxPoolSpans> spans_;
   ConvexFootprintRaster<MaxSpriteRows + 2> raster_;
+  FootprintRaster<MaxSpriteRows + 2, MaxSpriteSpans> swept_raster_;
   int rotations_ = 0;
   int scales_ = 0;
   int reach_ = 0;
   Scalar cell_m_ = Scalar(0);
   CellCover cover_ = CellCover::centre;
+  bool swept_ = false;
+  Scalar margin_ = Scalar(0);
 };
 
 }  // namespace wiper

@@ -42,15 +42,16 @@ bool lattice_covers(const Sprites& sprites, std::uint16_t id, int dx, int ox, in
     // The lattice row band this row lies in, and its position within the band.
     const int band = row >= 0 ? row / dy : -((-row + dy - 1) / dy);
     const int in_band = row - band * dy;
-    const CellSpan inner = sprites.row(id, k).inner;
-    for (int column = inner.first; column < inner.end; ++column) {
-      int c = (column - band * ox) % dx;
-      c = c < 0 ? c + dx : c;
-      const std::size_t at = static_cast<std::size_t>(in_band) * static_cast<std::size_t>(dx) +
-                             static_cast<std::size_t>(c);
-      const std::uint32_t bit = 1u << (at % 32);
-      hit += (classes[at / 32] & bit) == 0 ? 1u : 0u;
-      classes[at / 32] |= bit;
+    for (const CellSpan& inner : sprites.spans(id, k)) {
+      for (int column = inner.first; column < inner.end; ++column) {
+        int c = (column - band * ox) % dx;
+        c = c < 0 ? c + dx : c;
+        const std::size_t at = static_cast<std::size_t>(in_band) * static_cast<std::size_t>(dx) +
+                               static_cast<std::size_t>(c);
+        const std::uint32_t bit = 1u << (at % 32);
+        hit += (classes[at / 32] & bit) == 0 ? 1u : 0u;
+        classes[at / 32] |= bit;
+      }
     }
   }
   return hit == count;
@@ -68,8 +69,11 @@ CellLattice densest_lattice(const Sprites& sprites, std::span<std::uint32_t> cla
     const auto& sprite = sprites.sprite(id);
     int widest = 0;
     for (std::uint16_t k = 0; k < sprite.rows; ++k) {
-      const CellSpan inner = sprites.row(id, k).inner;
-      widest = inner.end - inner.first > widest ? inner.end - inner.first : widest;
+      const std::span<const CellSpan> spans = sprites.spans(id, k);
+      if (!spans.empty()) {  // the extent of the row's wiped cells
+        const int width = spans.back().end - spans.front().first;
+        widest = width > widest ? width : widest;
+      }
     }
     for (int dy = sprite.rows; dy >= 1 && 2 * dy >= sprite.rows; --dy) {
       for (int dx = widest; dx >= 1 && 2 * dx >= widest; --dx) {

@@ -183,11 +183,20 @@ Status add_copies_at_gaps(Layout& layout, std::size_t count, Xorshift32& random)
         r = gap_row - sprite.centre_row;
         if (attempt % 2 == 1) {  // a random covered cell of the sprite on the gap
           const auto k = static_cast<std::uint16_t>(random.below(sprite.rows));
-          const CellSpan inner = sprites.row(id, k).inner;
-          if (inner.end > inner.first) {
-            c = gap_column -
-                (inner.first + static_cast<int>(random.below(
-                                   static_cast<std::uint32_t>(inner.end - inner.first))));
+          const std::span<const CellSpan> spans = sprites.spans(id, k);
+          int wiped = 0;
+          for (const CellSpan& span : spans) {
+            wiped += span.end - span.first;
+          }
+          if (wiped > 0) {
+            int at = static_cast<int>(random.below(static_cast<std::uint32_t>(wiped)));
+            for (const CellSpan& span : spans) {  // the at-th wiped cell of the row
+              if (at < span.end - span.first) {
+                c = gap_column - (span.first + at);
+                break;
+              }
+              at -= span.end - span.first;
+            }
             r = gap_row - (sprite.first_row + k);
           }
         }
