@@ -92,12 +92,11 @@ wiper_add_unit_tests(planner_tests
   LIBRARIES wiper_algo_planner)
 wiper_add_unit_tests(layout_tests
   SOURCES algo/geometry/hull_simplification_test.cpp algo/planner/footprint_sprites_test.cpp
-          algo/planner/layout_annealing_test.cpp
+          algo/planner/layout_annealing_test.cpp algo/planner/swept_sprites_test.cpp
   LIBRARIES wiper_algo_planner)
 # (The lattice start's tests live here for the target's RAM: layout_tests is near its budget.)
 wiper_add_unit_tests(route_tests
   SOURCES algo/planner/transition_routes_test.cpp algo/planner/lattice_start_test.cpp
-          algo/planner/swept_sprites_test.cpp
   LIBRARIES wiper_algo_planner)
 wiper_add_unit_tests(wiping_planner_tests
   SOURCES algo/planner/wiping_planner_test.cpp

@@ -299,6 +299,37 @@ class PlanContract(unittest.TestCase):
         self.assertAlmostEqual(raster["columns"] * raster["cell_m"], 1.0, places=4)
         self.assertAlmostEqual(raster["rows"] * raster["cell_m"], 0.7, places=4)
 
+    def test_the_swept_footprint_is_the_tools_disc_along_the_stroke(self):
+        _, plan, path = self.plan(PLAIN, "--footprint", "swept", name="swept.json")
+        self.assertEqual(plan["footprint_model"], "swept")
+        self.assertEqual(plan["tool"], {"shape": "disc", "radius_m": 0.02})
+        self.assertEqual(plan["tool_radius_m"], 0.02)
+        self.assertEqual(plan["tracking_margin_m"], 0.005)
+        self.assertEqual(len(plan["swept_path"]), 128)
+        # plan_judge, on its own geometry: the 2 cm disc along each copy's placed path (the
+        # planner planned 1.5 cm for the tracking error) covers the table; the paths keep on it
+        # but for the overhang, half the tool's radius (and the raster's half cell).
+        verdict = self.judge(path)
+        self.assertGreaterEqual(verdict["true_coverage"], 0.995)
+        self.assertEqual(verdict["keep_out_copies"], 0)
+        outline = json.loads(PLAIN.read_text())["outline"]
+        x0 = min(p[0] for p in outline)
+        x1 = max(p[0] for p in outline)
+        y0 = min(p[1] for p in outline)
+        y1 = max(p[1] for p in outline)
+        slack = 0.01 + plan["raster"]["cell_m"]
+        for placement in plan["placements"]:
+            (a, b_neg, tx), (b, a2, ty) = placement["h"]
+            for qx, qy in plan["swept_path"]:
+                x = a * qx + b_neg * qy + tx
+                y = b * qx + a2 * qy + ty
+                self.assertTrue(x0 - slack <= x <= x1 + slack and y0 - slack <= y <= y1 + slack)
+        # The paper's model, the default: no tool unless given, no path.
+        _, hull_plan, _ = self.plan(PLAIN, "--footprint", "hull", name="hull.json")
+        self.assertEqual(hull_plan["footprint_model"], "hull")
+        self.assertEqual(hull_plan["tool_radius_m"], 0.0)
+        self.assertNotIn("swept_path", hull_plan)
+
     def test_usage_errors(self):
         square = json.dumps({"outline": [[0, 0], [1, 0], [1, 1], [0, 1]]})
         self.expect_failure(square, "--raster", "2", exit_code=2)
@@ -311,6 +342,10 @@ class PlanContract(unittest.TestCase):
         self.expect_failure(square, "--coverage", "1.5", exit_code=2)
         self.expect_failure(square, "--spill-limit", "-0.1", exit_code=2)
         self.expect_failure(square, "--spill-limit", "nan", exit_code=2)
+        self.expect_failure(square, "--footprint", "disc", exit_code=2)
+        self.expect_failure(square, "--footprint", "swept", "--tool-radius", "0", exit_code=2)
+        self.expect_failure(square, "--footprint", "swept", "--tracking-margin", "0.02",
+                            exit_code=2)
         result = run("plan", "--primitive", self.primitive)
         self.assertEqual(result.returncode, 2)
         self.assertIn("--region", result.stderr)

@@ -72,13 +72,14 @@ class SimClosedLoop(unittest.TestCase):
         # What the tool really swept (its 2 cm disc along the measured path) on plans made
         # with the stroke's hull: the elliptic stroke's loop leaves its middle unwiped. A floor
         # against regressions until the planner plans with the swept footprint (issue 18).
-        cls.swept = {"plain": 0.55, "cup": 0.80}
+        cls.swept = {"plain": 0.55, "cup": 0.80}  # plans made with the hull
         for name, table in (("plain", TABLE), ("cup", TABLE_CUP)):
-            out = cls.path(f"plan_{name}.json")
-            planned = run("plan", "--region", str(table), "--primitive", cls.primitive, "--seed",
-                          "1", "--out", out)
-            assert planned.returncode == 0, planned.stderr
-            cls.plans[name] = out
+            for model in ("hull", "swept"):
+                out = cls.path(f"plan_{name}_{model}.json")
+                planned = run("plan", "--region", str(table), "--primitive", cls.primitive,
+                              "--seed", "1", "--out", out, "--footprint", model)
+                assert planned.returncode == 0, planned.stderr
+                cls.plans[name if model == "hull" else f"{name}_swept"] = out
 
     @classmethod
     def tearDownClass(cls):
@@ -141,6 +142,22 @@ class SimClosedLoop(unittest.TestCase):
         self.assertLess(figures[0.01]["swept_coverage"], figures[0.02]["swept_coverage"])
         self.assertLess(figures[0.02]["swept_coverage"], figures[0.03]["swept_coverage"])
         self.assertEqual(figures[0.01]["hull_coverage"], figures[0.03]["hull_coverage"])
+
+    def test_planned_with_the_swept_footprint_a_2cm_tool_wipes_the_table(self):
+        # The tool's disc along the stroke, its path kept on the table and 2.5 cm clear of the
+        # cup: 99 % of each table really swept in one pass (0.997 and 0.994 measured).
+        for name in ("plain_swept", "cup_swept"):
+            summary, log = self.sim(self.plans[name], log=f"{name}.csv")
+            self.assertTrue(summary["completed"], name)
+            self.assertEqual(summary["tool_radius_m"], 0.02)  # the plan's tool
+            self.assertGreaterEqual(summary["swept_coverage"], 0.99, name)
+            self.assertAlmostEqual(summary["force_mean_n"], 10.0, delta=1.0)
+        with open(self.plans["cup_swept"]) as file:
+            plan = json.load(file)
+        self.assertEqual(plan["footprint_model"], "swept")
+        self.assertEqual(plan["tool"], {"shape": "disc", "radius_m": 0.02})
+        self.assertEqual(plan["tracking_margin_m"], 0.005)
+        self.assertEqual(len(plan["swept_path"]), 128)
 
     def test_a_table_with_a_keep_out(self):
         summary, _ = self.sim(self.plans["cup"], log="cup.csv")

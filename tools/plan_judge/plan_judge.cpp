@@ -1,6 +1,7 @@
 // plan_judge: judges a plan.json on the real geometry, independently of the planner (own
 // geometry in double, no raster): the region is sampled on a fine grid of points and every
-// point is tested against the placed hulls. Prints one JSON line:
+// point is tested against the placed hulls (for a plan with a swept footprint: against the
+// tool's disc along each copy's placed path). Prints one JSON line:
 //   true_coverage    share of the wipeable area (outline minus keep-outs) under >= 1 hull
 //   true_overlap     Σ over wipeable points of max(covers − 1, 0) / wipeable points
 //   true_spill       Σ over points off the table of covers / wipeable points
@@ -150,6 +151,17 @@ int main(int argc, char** argv) {
         keep_outs.push_back(polygon_of(k));
       }
     }
+    // A swept footprint (wipe plan --footprint swept): each copy wipes the points within the
+    // tool's radius of its stroke's path (the plan's swept_path placed by the copy's H), not its
+    // hull; the hull stays the outline the entry is judged against.
+    const bool swept = plan.contains("footprint_model") && plan["footprint_model"].is_string() &&
+                       plan["footprint_model"].get<std::string>() == "swept";
+    const double tool_radius = plan.value("tool_radius_m", 0.0);
+    const Polygon stroke_path = swept ? polygon_of(plan.at("swept_path")) : Polygon{};
+    if (swept && (stroke_path.empty() || !(tool_radius > 0.0))) {
+      throw wiper::tools::InputError("a swept plan needs swept_path and tool_radius_m > 0");
+    }
+    std::vector<Polygon> paths;  // placed, closed
     std::vector<Polygon> hulls;
     std::vector<Bounds> boxes;
     Bounds all;
@@ -188,11 +200,37 @@ int main(int argc, char** argv) {
         box.add(p);
         all.add(p);
       }
-      boxes.push_back(box);
       bool touching = false;
-      for (const Polygon& k : keep_outs) {
-        touching = touching || polygons_touch(hulls.back(), k);
+      if (swept) {
+        const auto& h = placement.at("h");
+        Polygon placed;
+        for (const Vec q : stroke_path) {
+          placed.push_back(
+              {h[0][0].get<double>() * q.x + h[0][1].get<double>() * q.y + h[0][2].get<double>(),
+               h[1][0].get<double>() * q.x + h[1][1].get<double>() * q.y + h[1][2].get<double>()});
+        }
+        box = Bounds{};
+        for (const Vec p : placed) {
+          box.add({p.x - tool_radius, p.y - tool_radius});
+          box.add({p.x + tool_radius, p.y + tool_radius});
+          all.add({p.x - tool_radius, p.y - tool_radius});
+          all.add({p.x + tool_radius, p.y + tool_radius});
+        }
+        for (const Polygon& k : keep_outs) {  // the tool's disc along the path meets it
+          for (std::size_t i = 0; i < placed.size(); ++i) {
+            const double d =
+                segment_polygon_distance(placed[i], placed[(i + 1) % placed.size()], k);
+            touching = touching || d < tool_radius;
+          }
+          touching = touching || inside(k, placed[0]);
+        }
+        paths.push_back(placed);
+      } else {
+        for (const Polygon& k : keep_outs) {
+          touching = touching || polygons_touch(hulls.back(), k);
+        }
       }
+      boxes.push_back(box);
       copies_touching += touching ? 1 : 0;
       // Where the stroke is entered: its anchor in plans before entries.
       const Vec entry =
@@ -217,8 +255,47 @@ int main(int argc, char** argv) {
     long covered = 0;
     long extra = 0;
     long spill = 0;
-    for (double y = all.y0 + step / 2; y < all.y1; y += step) {
-      for (double x = all.x0 + step / 2; x < all.x1; x += step) {
+    const auto columns = static_cast<long>(std::ceil((all.x1 - all.x0) / step));
+    const auto rows = static_cast<long>(std::ceil((all.y1 - all.y0) / step));
+    // The swept copies' covers, point by point: each segment's capsule marks the points within
+    // the radius, a point counted once per copy.
+    std::vector<int> swept_covers;
+    if (swept) {
+      swept_covers.assign(static_cast<std::size_t>(columns * rows), 0);
+      std::vector<int> stamp(swept_covers.size(), -1);
+      for (std::size_t c = 0; c < paths.size(); ++c) {
+        const Polygon& path = paths[c];
+        for (std::size_t i = 0; i < path.size(); ++i) {
+          const Vec a = path[i];
+          const Vec b = path[(i + 1) % path.size()];
+          const long x0 = std::max(
+              0L, static_cast<long>((std::min(a.x, b.x) - tool_radius - all.x0) / step) - 1);
+          const long x1 =
+              std::min(columns - 1,
+                       static_cast<long>((std::max(a.x, b.x) + tool_radius - all.x0) / step) + 1);
+          const long y0 = std::max(
+              0L, static_cast<long>((std::min(a.y, b.y) - tool_radius - all.y0) / step) - 1);
+          const long y1 = std::min(
+              rows - 1, static_cast<long>((std::max(a.y, b.y) + tool_radius - all.y0) / step) + 1);
+          for (long r = y0; r <= y1; ++r) {
+            for (long q = x0; q <= x1; ++q) {
+              const auto at = static_cast<std::size_t>(r * columns + q);
+              const Vec p{all.x0 + (static_cast<double>(q) + 0.5) * step,
+                          all.y0 + (static_cast<double>(r) + 0.5) * step};
+              if (stamp[at] != static_cast<int>(c) &&
+                  point_segment_distance(p, a, b) <= tool_radius) {
+                stamp[at] = static_cast<int>(c);
+                ++swept_covers[at];
+              }
+            }
+          }
+        }
+      }
+    }
+    for (long r = 0; r < rows; ++r) {
+      for (long q = 0; q < columns; ++q) {
+        const double x = all.x0 + (static_cast<double>(q) + 0.5) * step;
+        const double y = all.y0 + (static_cast<double>(r) + 0.5) * step;
         const Vec p{x, y};
         const bool on_table = inside(outline, p);
         bool on_keep_out = false;
@@ -226,7 +303,10 @@ int main(int argc, char** argv) {
           on_keep_out = on_keep_out || inside(k, p);
         }
         long covers = 0;
-        for (std::size_t h = 0; h < hulls.size(); ++h) {
+        if (swept) {
+          covers = swept_covers[static_cast<std::size_t>(r * columns + q)];
+        }
+        for (std::size_t h = 0; h < hulls.size() && !swept; ++h) {
           const Bounds& b = boxes[h];
           if (x >= b.x0 && x <= b.x1 && y >= b.y0 && y <= b.y1 && inside(hulls[h], p)) {
             ++covers;

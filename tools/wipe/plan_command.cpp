@@ -23,17 +23,26 @@
 #include "json_input.hpp"
 #include "output_file.hpp"
 #include "stroke_models.hpp"
+#include "swept_coverage.hpp"
 
 namespace wiper::tools {
 namespace {
 
 // Where a copy may be entered: 16 phases of its period (a 0.2 m circle's entries 4 cm apart).
 constexpr std::size_t kEntryPhases = 16;
+// The swept footprint's path: 128 phases of a period (a 0.2 m circle's chords 5 mm long, 0.03 mm
+// inside it).
+constexpr std::size_t kSweptPathPoints = 128;
+// The arm's tracking error the swept footprint allows for (measured: 6 mm at the 95th
+// percentile off the planned path on the shipped tables).
+constexpr double kTrackingMarginM = 0.005;
+// A swept footprint's rows: a ring's two spans, a zigzag's legs.
+constexpr std::size_t kSpansPerRow = 4;
 // The host planner: float like the board's, so a plan is the same bits on both (the board's
 // plans are --entries anchor without --end: it enters every copy at its anchor).
 using Capacity =
     PlannerCapacity<kMaxCells, kMaxCopies, kMaxOutlineVertices, kMaxKeepOuts, kMaxFootprintVertices,
-                    kMaxSpriteRows, kMaxSprites, kMaxVia, kMaxOpenSet, kEntryPhases>;
+                    kMaxSpriteRows, kMaxSprites, kMaxVia, kMaxOpenSet, kEntryPhases, kSpansPerRow>;
 using Planner = WipingPlanner<float, Capacity>;
 using Plan = Planner::Plan;
 using RegionType = Planner::RegionType;
@@ -115,7 +124,7 @@ int raster_for(const std::vector<Point>& outline, const std::vector<std::vector<
 // outside, 1 to wipe, 2 forbidden). Returns the cells along the longer side (a mask's own).
 int load_region(const nlohmann::json& json, const std::string& path, int raster,
                 const FootprintExtent<float>& footprint, const SpriteOptions<float>& scales,
-                RegionType& region) {
+                float best_effort_band_m, RegionType& region) {
   if (json.contains("mask")) {
     const nlohmann::json& mask = json["mask"];
     if (!mask.is_object() || !mask.contains("cell_m") || !mask["cell_m"].is_number() ||
@@ -162,6 +171,10 @@ int load_region(const nlohmann::json& json, const std::string& path, int raster,
   }
   std::vector<std::span<const Point>> spans(keep_outs.begin(), keep_outs.end());
   RegionOptions<float> options;
+  options.best_effort_band_m = best_effort_band_m;
+  if (best_effort_band_m > 0.0f) {  // a swept footprint: its cells by centre, keep-outs or not
+    options.cover_with_keep_outs = CellCover::centre;
+  }
   // (Fewer than three vertices: from_polygons says so.)
   options.cells_along_longer_side =
       outline.size() < 3 ? 100 : raster_for(outline, keep_outs, raster, footprint, scales);
@@ -224,11 +237,17 @@ nlohmann::json points_json(std::span<const Point> points) {
 }  // namespace
 
 int run_plan(const std::vector<std::string>& arguments) {
-  const CommandLine options(
-      arguments,
-      {"region",       "primitive", "raster",       "seed",   "budget-ms", "start",       "out",
-       "tool-radius",  "coverage",  "iterations",   "copies", "optimizer", "scale-range", "weights",
-       "start-layout", "arm",       "table-origin", "end",    "entries",   "spill-limit"});
+  const CommandLine options(arguments, {"region",       "primitive",
+                                        "raster",       "seed",
+                                        "budget-ms",    "start",
+                                        "out",          "tool-radius",
+                                        "coverage",     "iterations",
+                                        "copies",       "optimizer",
+                                        "scale-range",  "weights",
+                                        "start-layout", "arm",
+                                        "table-origin", "end",
+                                        "entries",      "spill-limit",
+                                        "footprint",    "tracking-margin"});
   const std::string region_path = options.required_text("region");
   const std::string primitive_path = options.required_text("primitive");
   // 0: auto, from the footprint (raster_resolution.hpp).
@@ -246,7 +265,26 @@ int run_plan(const std::vector<std::string>& arguments) {
           : kUnboundedIterations;
   const double coverage = options.number("coverage", 0.995, 1e-6, 1.0);
   const double spill_limit = options.number("spill-limit", 0.05, 0.0, 1e6);
-  const auto tool_radius = static_cast<float>(options.number("tool-radius", 0.0, 0.0, 10.0));
+  // What a copy wipes: the stroke's hull grown by the tool (the paper's model, the default),
+  // or the tool's disc swept along the stroke (a 2 cm tool unless --tool-radius says).
+  const std::string footprint_model = options.text("footprint").value_or("hull");
+  if (footprint_model != "swept" && footprint_model != "hull") {
+    throw UsageError("--footprint must be swept or hull, got '" + footprint_model + "'");
+  }
+  const double tool_radius_option = options.number(
+      "tool-radius", footprint_model == "swept" ? SweptCoverage::kDefaultToolRadiusM : 0.0, 0.0,
+      10.0);
+  const auto tool_radius = static_cast<float>(tool_radius_option);
+  if (footprint_model == "swept" && !(tool_radius > 0.0f)) {
+    throw UsageError("--footprint swept needs a tool: --tool-radius R > 0");
+  }
+  // The swept footprint holds what the tool wipes while it runs up to this far off its path.
+  const double tracking_margin_option = options.number(
+      "tracking-margin", std::fmin(kTrackingMarginM, 0.5 * tool_radius_option), 0.0, 10.0);
+  const auto tracking_margin = static_cast<float>(tracking_margin_option);
+  if (footprint_model == "swept" && !(tracking_margin < tool_radius)) {
+    throw UsageError("--tracking-margin must be below the tool's radius");
+  }
   const std::string out = options.text("out").value_or("plan.json");
   const auto copies = static_cast<std::size_t>(
       options.integer("copies", 0, 0, static_cast<long>(Capacity::copies)));
@@ -272,6 +310,7 @@ int run_plan(const std::vector<std::string>& arguments) {
   planner_options.search.coverage_target = coverage;
   planner_options.search.spill_limit = spill_limit;
   planner_options.tool_radius_m = tool_radius;
+  planner_options.tracking_margin_m = tracking_margin;
   planner_options.search.fixed_copies = copies;
   planner_options.search.start = start_layout == "gaps" ? LayoutStart::gaps : LayoutStart::lattice;
   planner_options.optimizer =
@@ -312,6 +351,18 @@ int run_plan(const std::vector<std::string>& arguments) {
   check(grow->compute(simplified.span(), tool_radius, footprint), "'" + primitive_path + "' hull");
   const Result<FootprintExtent<float>> extent = extent_of<float>(footprint.span());
   check(extent.status(), "'" + primitive_path + "' hull");
+  // The swept footprint's path: the kernel models at kSweptPathPoints phases of one period.
+  std::vector<Point> swept_path;
+  if (footprint_model == "swept") {
+    const StrokeModels models = stroke_models_from(primitive, primitive_path);
+    for (std::size_t k = 0; k < kSweptPathPoints; ++k) {
+      const double phase = static_cast<double>(k) / static_cast<double>(kSweptPathPoints);
+      swept_path.emplace_back(static_cast<float>(models[0].evaluate(phase)),
+                              static_cast<float>(models[1].evaluate(phase)));
+    }
+    planner_options.footprint = FootprintModel::swept;
+    planner_options.swept_path = swept_path;
+  }
   // The tool's path at kEntryPhases phases, where copies may be entered (--entries any): the
   // kernel models as `wipe sim` and the board run them, sample 0 the anchor itself.
   std::array<Point, kEntryPhases> stroke_path{};
@@ -346,7 +397,11 @@ int run_plan(const std::vector<std::string>& arguments) {
   }
   const nlohmann::json region_json = read_json(region_path);
   const auto region = std::make_unique<RegionType>();
-  raster = load_region(region_json, region_path, raster, *extent, planner_options.sprites, *region);
+  // A swept copy's wiped band ends 2 tracking margins short of the keep-out clearance (its
+  // path keeps the tool's radius and the margin away, it wipes radius − margin): best effort.
+  const float best_effort_band = footprint_model == "swept" ? 2.0f * tracking_margin : 0.0f;
+  raster = load_region(region_json, region_path, raster, *extent, planner_options.sprites,
+                       best_effort_band, *region);
 
   // The arm's reach (--arm lwr4): cells beyond it are blocked as the board blocks them, at the
   // corners of blocks about the board's cells (a corner grid of about its 1000 cells).
@@ -488,8 +543,17 @@ int run_plan(const std::vector<std::string>& arguments) {
   document["region"] = region_json;
   document["primitive"] = primitive_path;
   document["anchor"] = {anchor.x(), anchor.y()};
+  // The stroke's hull grown by the tool: the footprint (--footprint hull), else its outline.
   document["footprint"] = points_json(footprint.span());
-  document["tool_radius_m"] = tool_radius;  // the footprint is the stroke's hull grown by it
+  document["footprint_model"] = footprint_model;
+  document["tool_radius_m"] = tool_radius_option;
+  document["tool"] = {{"shape", "disc"}, {"radius_m", tool_radius_option}};
+  if (footprint_model == "swept") {
+    document["tracking_margin_m"] = tracking_margin_option;
+  }
+  if (!swept_path.empty()) {  // stroke coordinates, as the footprint: H of each copy places it
+    document["swept_path"] = points_json(swept_path);
+  }
   document["scale_range"] = {planner_options.sprites.min_scale, planner_options.sprites.max_scale};
   document["raster"] = {{"cells_along_longer_side", raster},
                         {"cell_m", grid.cell_m},

@@ -61,3 +61,29 @@ TEST(Polygon, RefusesBadOutlines) {
   }
   CHECK_EQUAL(wiper::Status::over_capacity, Polygon::create(many).status());
 }
+
+// A closed path is a line, not an area: a keep-out inside its loop is as far from it as its
+// nearest point; the path's polygon (within()) holds it.
+TEST(Polygon, APathKeepsClearOfAPolygonInsideItsLoop) {
+  const std::array<Point, 4> square{Point(-0.01, -0.01), Point(0.01, -0.01), Point(0.01, 0.01),
+                                    Point(-0.01, 0.01)};
+  const Polygon cup = Polygon::create(square).value();
+  std::array<Point, 64> loop{};
+  for (std::size_t k = 0; k < loop.size(); ++k) {
+    const double angle = 6.283185307179586 * static_cast<double>(k) / 64.0;
+    loop[k] = Point(0.05 * std::cos(angle), 0.05 * std::sin(angle));
+  }
+  // The square's corners lie 1.41 cm from its centre: the loop is 3.59 cm from them.
+  CHECK_FALSE(cup.path_within(loop, 0.035));
+  CHECK(cup.path_within(loop, 0.037));
+  CHECK(cup.within(loop, 0.0));
+  // Beside it, through it, from inside it.
+  std::array<Point, 3> beside{Point(0.03, -0.05), Point(0.03, 0.05), Point(0.08, 0.0)};
+  CHECK_FALSE(cup.path_within(beside, 0.019));
+  CHECK(cup.path_within(beside, 0.021));
+  std::array<Point, 3> through{Point(-0.05, 0.0), Point(0.05, 0.0), Point(0.0, 0.05)};
+  CHECK(cup.path_within(through, 0.0));
+  std::array<Point, 3> from_inside{Point(0.0, 0.0), Point(0.005, 0.0), Point(0.0, 0.005)};
+  CHECK(cup.path_within(from_inside, 0.0));
+  CHECK_FALSE(cup.path_within(std::span<const Point>{}, 1.0));
+}

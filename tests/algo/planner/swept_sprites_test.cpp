@@ -11,9 +11,9 @@
 namespace {
 
 using Point = wiper::Point2<float>;
-using Region = wiper::Region<float, 16, 2, 2048>;
-using Sprites = wiper::FootprintSprites<float, 32, 24, 24 * 30, 30, 24 * 90, 90>;
-using Layout = wiper::CoverageLayout<Sprites, Region, 2048, 16, 32>;
+using Region = wiper::Region<float, 8, 1, 1024>;
+using Sprites = wiper::FootprintSprites<float, 32, 18, 18 * 20, 20, 18 * 40, 40>;
+using Layout = wiper::CoverageLayout<Sprites, Region, 1024, 12, 32>;
 
 Region g_region;
 Sprites g_sprites;
@@ -46,7 +46,7 @@ double distance_to_path(const Point& p, float scale, float cosine, float sine) {
 void build(wiper::CellCover cover) {
   const auto table = wiper::test::rectangle<float>(0.0, 0.0, 0.5, 0.3);
   wiper::RegionOptions<float> options;
-  options.cells_along_longer_side = 50;
+  options.cells_along_longer_side = 40;
   options.cover = cover;
   WIPER_ASSERT(Region::from_polygons(table, {}, options, g_region) == wiper::Status::ok);
   wiper::SpriteOptions<float> sprites;
@@ -145,6 +145,66 @@ TEST(SweptSprites, MovesOfNonConvexCopiesKeepTheMapExact) {
   LONGS_EQUAL(g_layout.map().counts().inside, g_layout.map().counts().uncovered);
 }
 
+Sprites g_path_sprites;
+
+// The path sprites of the ring (its centre line) on the layout, `overhang` cells allowed off
+// the table, the tool reaching `reach` from its path; `keep_out` a square of 1 cm at (x, y).
+void build_with_path(int overhang, float reach, bool keep_out, double x = 0.0, double y = 0.0) {
+  const auto table = wiper::test::rectangle<float>(0.0, 0.0, 0.5, 0.3);
+  const auto square = wiper::test::rectangle<float>(x - 0.005, y - 0.005, x + 0.005, y + 0.005);
+  const std::array<std::span<const Point>, 1> keep_outs{square};
+  wiper::RegionOptions<float> options;
+  options.cells_along_longer_side = 40;
+  options.cover_with_keep_outs = wiper::CellCover::centre;
+  WIPER_ASSERT(Region::from_polygons(table,
+                                     keep_out ? std::span<const std::span<const Point>>(keep_outs)
+                                              : std::span<const std::span<const Point>>(),
+                                     options, g_region) == wiper::Status::ok);
+  wiper::SpriteOptions<float> sprites;
+  sprites.rotations = 6;
+  sprites.scales = 3;
+  const auto outline = wiper::test::ellipse<float, 16>(-0.06, 0.0, 0.062, 0.042);
+  const float cell = g_region.grid().cell_m;
+  WIPER_ASSERT(g_sprites.build_swept(g_path, kRadius, outline, cell, sprites) == wiper::Status::ok);
+  WIPER_ASSERT(g_path_sprites.build_swept(g_path, cell * 0.7071f, outline, cell, sprites) ==
+               wiper::Status::ok);
+  WIPER_ASSERT(g_layout.reset(g_region, g_sprites) == wiper::Status::ok);
+  g_layout.set_path_sprites(&g_path_sprites, overhang, reach);
+}
+
+// The tool's path stays on the table (but for the overhang allowed): the table's edge bounds
+// what a swept copy spills.
+TEST(SweptSprites, APathLeavingTheTableIsRefused) {
+  build_with_path(0, kRadius, false);
+  const std::uint16_t id = g_sprites.id(0, 0);    // unturned, scale 0.9: the anchor its right end
+  const wiper::CopyPlacement inside{38, 12, id};  // x = 0.48: the path within the table
+  const wiper::CopyPlacement over{41, 12, id};    // x = 0.52: its right end off the table
+  CHECK(!g_layout.path_off_table(inside));
+  CHECK(g_layout.path_off_table(over));
+  CHECK_EQUAL(wiper::Status::ok, g_layout.add(inside));
+  CHECK_EQUAL(wiper::Status::keep_out_contact, g_layout.add(over));
+  wiper::MoveDelta delta{};
+  CHECK_EQUAL(wiper::Status::keep_out_contact, g_layout.move_delta(0, over, delta));
+  CHECK_EQUAL(wiper::Status::keep_out_contact, g_layout.move(0, over));
+  UNSIGNED_LONGS_EQUAL(1, g_layout.size());
+  build_with_path(3, kRadius, false);  // 3.75 cm allowed off
+  CHECK(!g_layout.path_off_table(over));
+  CHECK_EQUAL(wiper::Status::ok, g_layout.add(over));
+}
+
+// The exact keep-out test on the path: a loop may pass round a cup in its middle, as long as
+// the tool (its reach from the path) keeps clear; the path's hull would refuse it.
+TEST(SweptSprites, ALoopMayPassRoundAKeepOut) {
+  // The ring of sprite id(0, 0) anchored at cell (24, 12): its loop's middle at about
+  // (0.252, 0.156), 3.1 cm from the path at the narrowest.
+  build_with_path(0, 0.025f, true, 0.252, 0.156);
+  const std::uint16_t id = g_sprites.id(0, 0);
+  const wiper::CopyPlacement round_it{24, 12, id};
+  CHECK_EQUAL(wiper::Status::ok, g_layout.add(round_it));
+  build_with_path(0, 0.035f, true, 0.252, 0.156);  // a tool reaching 3.5 cm: it would touch
+  CHECK_EQUAL(wiper::Status::keep_out_contact, g_layout.add(round_it));
+}
+
 TEST(SweptSprites, BadInputIsRefused) {
   build(wiper::CellCover::centre);
   const auto outline = wiper::test::ellipse<float, 16>(-0.06, 0.0, 0.062, 0.042);
@@ -161,12 +221,12 @@ TEST(SweptSprites, BadInputIsRefused) {
               g_sprites.build_swept(bad, kRadius, outline, 0.01f, few));
   CHECK_EQUAL(wiper::Status::empty_input,
               g_sprites.build_swept(g_path, kRadius, std::span<const Point>{}, 0.01f, few));
-  // 36 × 5 sprites: more than the 24 it holds. Refusals change nothing.
+  // 36 × 5 sprites: more than the 18 it holds. Refusals change nothing.
   CHECK_EQUAL(wiper::Status::over_capacity, g_sprites.build_swept(g_path, kRadius, outline, 0.01f,
                                                                   wiper::SpriteOptions<float>{}));
   UNSIGNED_LONGS_EQUAL(18, g_sprites.size());
   // A span pool too small for the rings: no sprites.
-  static wiper::FootprintSprites<float, 32, 24, 24 * 30, 30, 96, 90> small;
+  static wiper::FootprintSprites<float, 32, 18, 18 * 20, 20, 96, 40> small;
   CHECK_EQUAL(wiper::Status::over_capacity,
               small.build_swept(g_path, kRadius, outline, 0.01f, few));
   UNSIGNED_LONGS_EQUAL(0, small.size());

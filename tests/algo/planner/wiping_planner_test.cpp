@@ -184,6 +184,14 @@ TEST(WipingPlanner, BadInputIsRefused) {
   options.start = Point(0.42f, 0.3f);
   CHECK_EQUAL(wiper::Status::unreachable,
               g_planner.plan(g_region, g_stroke, Point(0.1f, 0.0f), options, g_plan));
+  // A swept footprint needs rows of several spans: this planner holds one a row.
+  CHECK(!Planner::kSwept);
+  options = options_with_seed(1);
+  options.footprint = wiper::FootprintModel::swept;
+  options.swept_path = g_stroke;
+  options.tool_radius_m = 0.02f;
+  CHECK_EQUAL(wiper::Status::over_capacity,
+              g_planner.plan(g_region, g_stroke, Point(0.1f, 0.0f), options, g_plan));
 }
 
 TEST(WipingPlanner, ATableTooLargeForTheFootprintIsRefusedWithTheCopiesItNeeds) {

@@ -40,6 +40,7 @@ struct ConvexFootprintRaster {
   StaticVector<CellSpan, MaxRows> outer;
   bool clipped = false;
 
+  static constexpr bool one_span_per_row = true;
   /// As FootprintRaster: row k's wiped spans (one, perhaps empty).
   std::size_t rows() const { return inner.size(); }
   std::span<const CellSpan> spans(std::size_t k) const { return {inner.data() + k, 1}; }

@@ -18,6 +18,7 @@ struct FootprintRaster {
   int first_row = 0;
   StaticVector<CellSpan, MaxRows> outer;
   bool clipped = false;  ///< the footprint reaches past the grid
+  static constexpr bool one_span_per_row = false;
 
   std::size_t rows() const { return outer.size(); }
   /// The wiped spans of row k (0 … rows() − 1).

@@ -156,6 +156,26 @@ class Polygon {
     if (contains(other[0]) || contains_point(other, vertex(0))) {
       return true;
     }
+    return edges_within(other, distance, mine);
+  }
+
+  /// Whether the closed polyline `path` (a stroke's path, not an area: the polygon may lie
+  /// inside its loop) comes closer than `distance` to this polygon, or enters it.
+  bool path_within(std::span<const Point> path, Scalar distance) const {
+    if (path.empty()) {
+      return false;
+    }
+    const Box<Scalar> mine = bounds();
+    if (!boxes_meet(mine, bounds_of(path), distance)) {
+      return false;
+    }
+    return contains(path[0]) || edges_within(path, distance, mine);
+  }
+
+ private:
+  // Whether an edge of the closed `other` crosses an edge of this polygon or comes closer than
+  // `distance` to one.
+  bool edges_within(std::span<const Point> other, Scalar distance, const Box<Scalar>& mine) const {
     // Edge pairs whose boxes are farther apart than `distance` can neither cross nor come
     // closer (a planned copy beside a keep-out meets a few of its edges, not all).
     const Scalar limit = distance * distance;
@@ -181,6 +201,7 @@ class Polygon {
     return false;
   }
 
+ public:
   /// Squared distance from the closed segment ab to the polygon (its area included): 0 when they
   /// touch. A transition keeps clear of a keep-out by a tool radius r iff this is >= r².
   Scalar squared_distance_to_segment(const Point& a, const Point& b) const {

@@ -40,6 +40,7 @@ class CoverageLayout {
     WIPER_TRY(map_.reset(region, weights));
     region_ = &region;
     sprites_ = &sprites;
+    path_sprites_ = nullptr;
     copies_.clear();
     off_grid_ = 0;
     has_keep_outs_ = false;
@@ -63,7 +64,8 @@ class CoverageLayout {
     }
     std::int32_t off_grid = 0;
     WIPER_TRY(rasterize(copy, scratch_, off_grid));
-    if (anchor_blocked(copy) || touches_keep_out(copy, scratch_)) {
+    if (anchor_blocked(copy) || (path_sprites_ != nullptr && path_off_table(copy)) ||
+        touches_keep_out(copy, scratch_)) {
       return Status::keep_out_contact;
     }
     WIPER_TRY(map_.add(scratch_));
@@ -98,12 +100,15 @@ class CoverageLayout {
     const auto& grid = region_->grid();
     const auto& a = sprites_->sprite(from.sprite);
     const auto& b = sprites_->sprite(to.sprite);
+    if (path_sprites_ != nullptr && path_off_table(to)) {
+      return Status::keep_out_contact;
+    }
     // Keep-outs first: the raster test on the touched cells, the exact one only on contact.
     if (has_keep_outs_) {
       if (anchor_blocked(to)) {
         return Status::keep_out_contact;
       }
-      bool near = false;
+      bool near = path_sprites_ != nullptr;  // the path's test has no raster gate
       for (std::uint16_t k = 0; k < b.rows && !near; ++k) {
         const int row = to.row + b.first_row + k;
         if (row >= 0 && row < grid.rows) {
@@ -132,6 +137,22 @@ class CoverageLayout {
     for (int row = first; row < end; ++row) {
       const int ka = row - a_first;
       const int kb = row - b_first;
+      if constexpr (Sprites::one_span_per_row) {  // convex sprites: each row its one span
+        const CellSpan sa =
+            ka >= 0 && ka < a.rows
+                ? clip(sprites_->row(from.sprite, static_cast<std::uint16_t>(ka)).wiped,
+                       from.column, grid.columns)
+                : CellSpan{0, 0};
+        const CellSpan sb =
+            kb >= 0 && kb < b.rows
+                ? clip(sprites_->row(to.sprite, static_cast<std::uint16_t>(kb)).wiped, to.column,
+                       grid.columns)
+                : CellSpan{0, 0};
+        a_on_grid += sa.end - sa.first;
+        b_on_grid += sb.end - sb.first;
+        map_.row_delta(row, sa, sb, delta);
+        continue;
+      }
       const std::span<const CellSpan> ra =
           ka >= 0 && ka < a.rows ? sprites_->spans(from.sprite, static_cast<std::uint16_t>(ka))
                                  : std::span<const CellSpan>{};
@@ -164,8 +185,9 @@ class CoverageLayout {
     std::int32_t off_new = 0;
     WIPER_TRY(rasterize(to, scratch_, off_new));
     // move_delta's exact test of this very placement stands (the keep-outs do not change).
-    if (!(has_cleared_ && to == cleared_) &&
-        (anchor_blocked(to) || touches_keep_out(to, scratch_))) {
+    if ((path_sprites_ != nullptr && path_off_table(to)) ||
+        (!(has_cleared_ && to == cleared_) &&
+         (anchor_blocked(to) || touches_keep_out(to, scratch_)))) {
       return Status::keep_out_contact;
     }
     std::int32_t off_old = 0;
@@ -256,6 +278,80 @@ class CoverageLayout {
   /// phase-0 point on or just outside its edge.
   void set_anchor_clearance(Scalar clearance) { anchor_clearance_ = clearance; }
 
+  /// For a swept footprint: sprites of the stroke's path itself (the same rotations and
+  /// scales, the cells the path passes through), each of which must lie on the table and
+  /// within the arm's reach (not outside, not blocked) — the tool never leaves the surface, so
+  /// the table's edge bounds the spill. A copy whose path would is refused (keep_out_contact).
+  /// nullptr (reset()'s): no such test. `path` must outlive the layout.
+  /// `overhang_cells`: how far (Chebyshev cells) the path may run off the table, off the grid
+  /// too beside a cell where it may run.
+  /// `keep_out_reach_m`: how far from its path the tool reaches (its radius and the tracking
+  /// error): with path sprites, a copy touches a keep-out when its placed path comes that
+  /// close (plus the region's clearance) — the exact test on the path, so a loop may pass round
+  /// a keep-out.
+  void set_path_sprites(const Sprites* path, int overhang_cells = 0,
+                        Scalar keep_out_reach_m = Scalar(0)) {
+    path_sprites_ = path;
+    path_reach_ = keep_out_reach_m;
+    path_overhang_ = overhang_cells < 0 ? 0 : overhang_cells;
+    // Barred: beyond the arm's reach, or off the table with no table cell (inside or
+    // forbidden) within the overhang (Chebyshev).
+    const auto& grid = region_->grid();
+    auto off = [this](int c, int r) {
+      const CellClass kind = region_->cell(c, r);
+      return kind == CellClass::outside || kind == CellClass::blocked;
+    };
+    path_bits_.clear();
+    for (int r = 0; r < grid.rows; ++r) {
+      for (int c = 0; c < grid.columns; ++c) {
+        bool barred = region_->cell(c, r) == CellClass::blocked;
+        if (region_->cell(c, r) == CellClass::outside) {
+          barred = true;
+          for (int dr = -path_overhang_; dr <= path_overhang_ && barred; ++dr) {
+            for (int dc = -path_overhang_; dc <= path_overhang_ && barred; ++dc) {
+              const int rr = r + dr;
+              const int cc = c + dc;
+              barred = !(rr >= 0 && rr < grid.rows && cc >= 0 && cc < grid.columns) || off(cc, rr);
+            }
+          }
+        }
+        path_bits_.set(grid.index(c, r), barred);
+      }
+    }
+  }
+
+  /// Whether the copy's stroke path leaves the table or the arm's reach (set_path_sprites).
+  // (Out of line: swept footprints only; inlined, it cost hull plans 1 % on the M7.)
+  [[gnu::noinline]] bool path_off_table(const CopyPlacement& copy) const {
+    if (path_sprites_ == nullptr) {
+      return false;
+    }
+    const auto& grid = region_->grid();
+    const auto& sprite = path_sprites_->sprite(copy.sprite);
+    for (std::uint16_t k = 0; k < sprite.rows; ++k) {
+      const int row = copy.row + sprite.first_row + k;
+      for (const CellSpan& span : path_sprites_->spans(copy.sprite, k)) {
+        int first = span.first + copy.column;
+        int end = span.end + copy.column;
+        if (end <= first) {
+          continue;
+        }
+        // Off the grid: within the overhang of the grid, and then as the cells it is beside.
+        const int h = path_overhang_;
+        if (row < -h || row >= grid.rows + h || first < -h || end > grid.columns + h) {
+          return true;
+        }
+        const int r = row < 0 ? 0 : (row >= grid.rows ? grid.rows - 1 : row);
+        first = first < 0 ? 0 : (first >= grid.columns ? grid.columns - 1 : first);
+        end = end > grid.columns ? grid.columns : (end <= first ? first + 1 : end);
+        if (path_bits_.any_in(grid.index(first, r), grid.index(end - 1, r))) {
+          return true;
+        }
+      }
+    }
+    return false;
+  }
+
   /// Whether the copy's anchor comes within the anchor clearance of a keep-out.
   bool anchor_blocked(const CopyPlacement& copy) const { return point_blocked(anchor_of(copy)); }
 
@@ -284,6 +380,9 @@ class CoverageLayout {
 
   /// Whether the copy at `copy` (rasterised as `raster`) touches a keep-out.
   bool touches_keep_out(const CopyPlacement& copy, const Raster& raster) {
+    if (has_keep_outs_ && path_sprites_ != nullptr) {
+      return path_touches_keep_out(copy, raster);
+    }
     if (!has_keep_outs_ || !map_.touches_near_keep_out(raster)) {
       return false;
     }
@@ -307,6 +406,27 @@ class CoverageLayout {
     return Sprites::shift_clip(span, column, columns);
   }
 
+  // The path sprites' exact keep-out test: the placed path against every keep-out (no raster
+  // gate: the tool reaches farther from the path than the wiped raster does).
+  [[gnu::noinline]] bool path_touches_keep_out(const CopyPlacement& copy, const Raster& raster) {
+    if (region_->keep_outs().empty()) {  // a mask: its forbidden cells, as the raster has them
+      return map_.touches_near_keep_out(raster);
+    }
+    if (has_blocked_ && map_.blocked_cells(raster) > 0) {
+      return true;
+    }
+    if (path_sprites_->placed_path(copy.sprite, anchor_of(copy), path_) != Status::ok) {
+      return true;
+    }
+    const auto reach = region_->keep_out_clearance() + path_reach_;
+    for (const auto& keep_out : region_->keep_outs()) {
+      if (keep_out.path_within(path_.span(), reach)) {
+        return true;
+      }
+    }
+    return false;
+  }
+
   // A sprite row's spans moved to `column` and clipped, the empty ones dropped; returns the
   // cells kept.
   template <typename Spans>
@@ -327,6 +447,9 @@ class CoverageLayout {
   CoverageMap<MaxCells> map_;
   const Region* region_ = nullptr;
   const Sprites* sprites_ = nullptr;
+  const Sprites* path_sprites_ = nullptr;
+  int path_overhang_ = 0;
+  CellBits<MaxCells> path_bits_;  // where the path may not go (set_path_sprites)
   StaticVector<CopyPlacement, MaxCopies> copies_;
   std::int64_t off_grid_ = 0;
   Scalar anchor_clearance_ = 0;
@@ -339,6 +462,8 @@ class CoverageLayout {
   StaticVector<CellSpan, Sprites::max_sprite_spans> row_from_;  // move_delta's rows
   StaticVector<CellSpan, Sprites::max_sprite_spans> row_to_;
   StaticVector<typename Sprites::Point, Sprites::max_vertices> hull_;
+  StaticVector<typename Sprites::Point, Sprites::max_vertices> path_;
+  Scalar path_reach_ = Scalar(0);
 };
 
 }  // namespace wiper

@@ -7,6 +7,7 @@
 
 #include "algo/geometry/convex_raster.hpp"
 #include "algo/geometry/footprint_raster.hpp"
+#include "algo/planner/cell_bits.hpp"
 #include "algo/planner/region.hpp"
 
 namespace wiper {
@@ -70,7 +71,7 @@ class CoverageMap {
     rows_ = region.grid().rows;
     cells_ = region.grid().cells();
     std::int64_t beside = 0;
-    near_bits_.fill(0u);
+    near_bits_.clear();
     for (int r = 0; r < rows_; ++r) {
       for (int c = 0; c < columns_; ++c) {
         const std::size_t i = region.grid().index(c, r);
@@ -83,7 +84,7 @@ class CoverageMap {
                         : (is_forbidden(classes_[i])
                                ? kForbidden
                                : (beside_keep_out_[i] != 0 ? kBestEffort : kRequired));
-        near_bits_[i / 32] |= region.near_keep_out(c, r) ? std::uint32_t{1} << (i % 32) : 0u;
+        near_bits_.set(i, region.near_keep_out(c, r));
       }
     }
     set_gains();
@@ -135,9 +136,19 @@ class CoverageMap {
                              to.first_row + static_cast<int>(to.rows()));
     for (int pass = 0; pass < 2; ++pass) {  // check, then change
       for (int row = first; row < end; ++row) {
+        if constexpr (Raster::one_span_per_row) {
+          WIPER_TRY(change_quarters(pass, row, quarters(span_at(from, row), span_at(to, row))));
+          continue;
+        }
+        const std::span<const CellSpan> a = spans_at(from, row);
+        const std::span<const CellSpan> b = spans_at(to, row);
+        if (a.size() <= 1 && b.size() <= 1) {  // a convex footprint's rows: four spans
+          WIPER_TRY(change_quarters(pass, row, quarters(a, b)));
+          continue;
+        }
         bool refused = false;
         int refused_sign = 0;
-        auto each = [&](int begin, int stop, int sign) {
+        for_each_row_difference(a, b, [&](int begin, int stop, int sign) {
           if (pass == 0 && !refused && !can_change(row, begin, stop, sign)) {
             refused = true;
             refused_sign = sign;
@@ -145,8 +156,7 @@ class CoverageMap {
           if (pass == 1) {
             change(row, begin, stop, sign);
           }
-        };
-        for_each_row_difference(spans_at(from, row), spans_at(to, row), each);
+        });
         if (refused) {
           return refused_sign < 0 ? Status::invalid_state : Status::over_capacity;
         }
@@ -155,24 +165,49 @@ class CoverageMap {
     return Status::ok;
   }
 
+  struct Quarters {
+    int spans[4][3];
+  };
+
+  // move()'s passes over four spans of a row: 0 checks, 1 changes.
+  Status change_quarters(int pass, int row, const Quarters& q) {
+    for (const auto& span : q.spans) {
+      if (pass == 0 && !can_change(row, span[0], span[1], span[2])) {
+        return span[2] < 0 ? Status::invalid_state : Status::over_capacity;
+      }
+      if (pass == 1) {
+        change(row, span[0], span[1], span[2]);
+      }
+    }
+    return Status::ok;
+  }
+
+  /// a ∖ b (−1) and b ∖ a (+1) of two rows of at most one span each, as four spans.
+  static Quarters quarters(std::span<const CellSpan> a, std::span<const CellSpan> b) {
+    return quarters(a.empty() ? CellSpan{0, 0} : a[0], b.empty() ? CellSpan{0, 0} : b[0]);
+  }
+  static Quarters quarters(CellSpan sa, CellSpan sb) {
+    if (sa.end <= sa.first) {
+      sa = {sb.first, sb.first};
+    }
+    if (sb.end <= sb.first) {
+      sb = {sa.first, sa.first};
+    }
+    return {{{sa.first, std::min<int>(sa.end, sb.first), -1},
+             {std::max<int>(sa.first, sb.end), sa.end, -1},
+             {sb.first, std::min<int>(sb.end, sa.first), +1},
+             {std::max<int>(sb.first, sa.end), sb.end, +1}}};
+  }
+
   /// Calls each(first, end, −1) for the columns in `a` and not in `b`, each(first, end, +1)
   /// for those in `b` and not in `a` (one row's wiped spans before and after a move).
   template <typename Each>
   static void for_each_row_difference(std::span<const CellSpan> a, std::span<const CellSpan> b,
                                       Each&& each) {
     if (a.size() <= 1 && b.size() <= 1) {  // a convex footprint's rows: four spans at most
-      CellSpan sa = a.empty() ? CellSpan{0, 0} : a[0];
-      CellSpan sb = b.empty() ? CellSpan{0, 0} : b[0];
-      if (sa.end <= sa.first) {
-        sa = {sb.first, sb.first};
+      for (const auto& span : quarters(a, b).spans) {
+        each(span[0], span[1], span[2]);
       }
-      if (sb.end <= sb.first) {
-        sb = {sa.first, sa.first};
-      }
-      each(sa.first, std::min<int>(sa.end, sb.first), -1);
-      each(std::max<int>(sa.first, sb.end), sa.end, -1);
-      each(sb.first, std::min<int>(sb.end, sa.first), +1);
-      each(std::max<int>(sb.first, sa.end), sb.end, +1);
       return;
     }
     for_each_span_difference(a, b, [&](int first, int end) { each(first, end, -1); });
@@ -241,27 +276,7 @@ class CoverageMap {
   /// forbidden, or grazed by a keep-out and its clearance). A word of the cells' bits at a
   /// time: the annealer asks it for every row of every proposed copy on a table with keep-outs.
   bool near_keep_out_in(int row, int first, int end) const {
-    if (end <= first) {
-      return false;
-    }
-    const std::size_t begin = index(first, row);
-    const std::size_t last = index(end - 1, row);
-    const std::size_t first_word = begin / 32;
-    const std::size_t last_word = last / 32;
-    const std::uint32_t head = ~std::uint32_t{0} << (begin % 32);
-    const std::uint32_t tail = ~std::uint32_t{0} >> (31 - last % 32);
-    if (first_word == last_word) {
-      return (near_bits_[first_word] & head & tail) != 0;
-    }
-    if ((near_bits_[first_word] & head) != 0 || (near_bits_[last_word] & tail) != 0) {
-      return true;
-    }
-    for (std::size_t w = first_word + 1; w < last_word; ++w) {
-      if (near_bits_[w] != 0) {
-        return true;
-      }
-    }
-    return false;
+    return end > first && near_bits_.any_in(index(first, row), index(end - 1, row));
   }
 
   /// ERR summed over every cell from scratch: what error() must always equal.
@@ -375,6 +390,15 @@ class CoverageMap {
   }
 
   template <typename Raster>
+  static CellSpan span_at(const Raster& raster, int row) {  // one span a row
+    const int k = row - raster.first_row;
+    if (k < 0 || k >= static_cast<int>(raster.inner.size())) {
+      return {0, 0};
+    }
+    return raster.inner[static_cast<std::size_t>(k)];
+  }
+
+  template <typename Raster>
   static std::span<const CellSpan> spans_at(const Raster& raster, int row) {
     const int k = row - raster.first_row;
     if (k < 0 || k >= static_cast<int>(raster.rows())) {
@@ -390,6 +414,19 @@ class CoverageMap {
 
   template <typename Raster>
   Status apply(const Raster& footprint, int sign) {
+    if constexpr (Raster::one_span_per_row) {
+      for (std::size_t k = 0; k < footprint.inner.size(); ++k) {    // check first: a refusal
+        const int row = footprint.first_row + static_cast<int>(k);  // changes nothing
+        if (!can_change(row, footprint.inner[k].first, footprint.inner[k].end, sign)) {
+          return sign < 0 ? Status::invalid_state : Status::over_capacity;
+        }
+      }
+      for (std::size_t k = 0; k < footprint.inner.size(); ++k) {
+        change(footprint.first_row + static_cast<int>(k), footprint.inner[k].first,
+               footprint.inner[k].end, sign);
+      }
+      return Status::ok;
+    }
     // Check first, so a refused update changes nothing.
     for (std::size_t k = 0; k < footprint.rows(); ++k) {
       const int row = footprint.first_row + static_cast<int>(k);
@@ -453,7 +490,7 @@ class CoverageMap {
   static constexpr std::uint8_t kBestEffort = 4;  // inside, next to a keep-out
   static constexpr std::uint8_t kForbidden = 6;
   std::array<std::uint8_t, MaxCells> kinds_{};
-  std::array<std::uint32_t, (MaxCells + 31) / 32> near_bits_{};  // near_keep_out_in()'s
+  CellBits<MaxCells> near_bits_;  // near_keep_out_in()'s
   std::int32_t add_error_[8] = {};
   std::int32_t remove_error_[8] = {};
   std::int32_t add_uncovered_[8] = {};

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <type_traits>
 
 #include "algo/core/scalar_math.hpp"
 #include "algo/core/static_vector.hpp"
@@ -27,9 +28,11 @@ struct SpriteOptions {
 
 /// One row of a sprite: columns relative to the anchor's column.
 struct SpriteRow {
-  CellSpan outer;       ///< the extent of the cells touched
-  std::uint16_t first;  ///< its wiped cells (SpriteOptions::cover): `count` spans of the
-  std::uint16_t count;  ///< span pool from the sprite's first_span + first
+  CellSpan outer;  ///< the extent of the cells touched
+  /// Its wiped cells (SpriteOptions::cover): with one span a row (a convex footprint's sprites)
+  /// the span itself; else {first, count}: `count` spans of the span pool from the sprite's
+  /// first_span + first.
+  CellSpan wiped;
 };
 
 /// A pre-rasterised copy of the footprint at one rotation and scale, anchored at the centre of
@@ -63,9 +66,15 @@ class FootprintSprites {
   using Point = Point2<Scalar>;
   static constexpr std::size_t max_vertices = MaxVertices;
   static constexpr std::size_t max_sprite_spans = MaxSpriteSpans;
-  /// A sprite placed on the grid (place()).
+  /// One wiped span a row, kept in the row itself: convex footprints only (build_swept()
+  /// refuses with over_capacity), no span pool.
+  static constexpr bool one_span_per_row =
+      MaxPoolSpans <= MaxPoolRows && MaxSpriteSpans <= MaxSpriteRows;
+  static_assert(MaxSpriteSpans <= 0x7FFF, "span indices are 16-bit");
+  /// A sprite placed on the grid (place()): a convex raster with one span a row.
   template <std::size_t Rows>
-  using Placed = FootprintRaster<Rows, MaxSpriteSpans>;
+  using Placed = std::conditional_t<one_span_per_row, ConvexFootprintRaster<Rows>,
+                                    FootprintRaster<Rows, MaxSpriteSpans>>;
 
   /// `hull`: counter-clockwise convex footprint in metres relative to the copy's anchor.
   /// Errors in the arguments change nothing: empty_input (< 3 vertices), over_capacity
@@ -136,7 +145,12 @@ class FootprintSprites {
   /// disjoint; a convex footprint has one per row, perhaps empty).
   std::span<const CellSpan> spans(std::uint16_t id, std::uint16_t k) const {
     const SpriteRow& r = row(id, k);
-    return {spans_.data() + sprites_[id].first_span + r.first, r.count};
+    if constexpr (one_span_per_row) {
+      return {&r.wiped, 1};
+    } else {
+      return {spans_.data() + sprites_[id].first_span + static_cast<std::size_t>(r.wiped.first),
+              static_cast<std::size_t>(r.wiped.end)};
+    }
   }
 
   /// The farthest any sprite reaches from its anchor, in cells (rows or columns): a copy
@@ -164,17 +178,68 @@ class FootprintSprites {
     return Status::ok;
   }
 
+  /// build_swept()'s path for sprite `id` with its anchor at `anchor` (world metres), scaled
+  /// and turned: where the tool's centre runs. over_capacity beyond N points; empty for build().
+  template <std::size_t N>
+  Status placed_path(std::uint16_t id, const Point& anchor, StaticVector<Point, N>& out) const {
+    const Sprite<Scalar>& s = sprites_[id];
+    out.clear();
+    for (const Point& p : path_) {
+      WIPER_TRY(out.push_back(Point(anchor.x() + s.scale * (s.cosine * p.x() - s.sine * p.y()),
+                                    anchor.y() + s.scale * (s.sine * p.x() + s.cosine * p.y()))));
+    }
+    return Status::ok;
+  }
+
   /// Sprite `id` with its anchor at cell (column, row) of `grid`, clipped to the grid, as the
   /// coverage map takes it; `off_grid_inner` gets the wiped cells the clipping cut off (they
   /// lie outside the region: spill). over_capacity beyond Rows rows.
-  template <std::size_t Rows>
-  Status place(std::uint16_t id, int column, int row, const GridGeometry<Scalar>& grid,
-               Placed<Rows>& out, std::int32_t& off_grid_inner) const {
+  template <typename Raster>
+  Status place(std::uint16_t id, int column, int row, const GridGeometry<Scalar>& grid, Raster& out,
+               std::int32_t& off_grid_inner) const {
+    if constexpr (one_span_per_row) {
+      return place_convex(id, column, row, grid, out, off_grid_inner);
+    } else {
+      const Sprite<Scalar>& s = sprites_[id];
+      out.clear(0);
+      std::int32_t on_grid = 0;
+      StaticVector<CellSpan, MaxSpriteSpans> row_spans;
+      const Status walked =
+          each_row_on_grid(s, row, grid, out.clipped, out.first_row, [&](std::uint16_t k) {
+            const SpriteRow& entry = pool_[s.first_entry + k];
+            out.clipped = out.clipped || reaches_off(entry.outer, column, grid.columns);
+            row_spans.clear();
+            for (const CellSpan& span : spans(id, k)) {
+              out.clipped = out.clipped || reaches_off(span, column, grid.columns);
+              const CellSpan placed = shift_clip(span, column, grid.columns);
+              on_grid += placed.end - placed.first;
+              if (placed.end > placed.first) {
+                (void)row_spans.push_back(placed);
+              }
+            }
+            return out.add_row(shift_clip(entry.outer, column, grid.columns), row_spans.span());
+          });
+      if (walked != Status::ok) {
+        return walked;
+      }
+      off_grid_inner = s.inner_cells - on_grid;
+      return Status::ok;
+    }
+  }
+
+ private:
+  // place() for one span a row: straight into the convex raster's two span lists.
+  template <typename Raster>
+  Status place_convex(std::uint16_t id, int column, int row, const GridGeometry<Scalar>& grid,
+                      Raster& out, std::int32_t& off_grid_inner) const {
     const Sprite<Scalar>& s = sprites_[id];
-    out.clear(0);
+    out.inner.clear();
+    out.outer.clear();
+    out.clipped = false;
+    out.first_row = 0;
     std::int32_t on_grid = 0;
+    // (A plain loop, not each_row_on_grid(): the hull's hot path, 1 % of a plan on the M7.)
     bool started = false;
-    StaticVector<CellSpan, MaxSpriteSpans> row_spans;
     for (std::uint16_t k = 0; k < s.rows; ++k) {
       const int r = row + s.first_row + k;
       if (r < 0 || r >= grid.rows) {
@@ -186,24 +251,38 @@ class FootprintSprites {
         started = true;
       }
       const SpriteRow& entry = pool_[s.first_entry + k];
-      out.clipped = out.clipped || reaches_off(entry.outer, column, grid.columns);
-      row_spans.clear();
-      for (const CellSpan& span : spans(id, k)) {
-        out.clipped = out.clipped || reaches_off(span, column, grid.columns);
-        const CellSpan placed = shift_clip(span, column, grid.columns);
-        on_grid += placed.end - placed.first;
-        // A convex row keeps its one span, empty or not (as the move delta reads it).
-        if (placed.end > placed.first || entry.count == 1) {
-          (void)row_spans.push_back(placed);
-        }
-      }
-      WIPER_TRY(out.add_row(shift_clip(entry.outer, column, grid.columns), row_spans.span()));
+      out.clipped = out.clipped || reaches_off(entry.wiped, column, grid.columns) ||
+                    reaches_off(entry.outer, column, grid.columns);
+      const CellSpan inner = shift_clip(entry.wiped, column, grid.columns);
+      on_grid += inner.end - inner.first;
+      WIPER_TRY(out.inner.push_back(inner));
+      WIPER_TRY(out.outer.push_back(shift_clip(entry.outer, column, grid.columns)));
     }
     off_grid_inner = s.inner_cells - on_grid;
     return Status::ok;
   }
 
- private:
+  // Calls each(k) for the rows k of sprite `s` anchored at `row` that lie on the grid, in
+  // order; `first_row` gets the first of them, `clipped` is set if any lies off it.
+  template <typename Each>
+  static Status each_row_on_grid(const Sprite<Scalar>& s, int row, const GridGeometry<Scalar>& grid,
+                                 bool& clipped, int& first_row, Each&& each) {
+    bool started = false;
+    for (std::uint16_t k = 0; k < s.rows; ++k) {
+      const int r = row + s.first_row + k;
+      if (r < 0 || r >= grid.rows) {
+        clipped = true;
+        continue;
+      }
+      if (!started) {
+        first_row = r;
+        started = true;
+      }
+      WIPER_TRY(each(k));
+    }
+    return Status::ok;
+  }
+
   static bool reaches_off(CellSpan span, int column, int columns) {
     return span.end > span.first && (span.first + column < 0 || span.end + column > columns);
   }
@@ -244,9 +323,13 @@ class FootprintSprites {
     pool_.clear();
     spans_.clear();
     hull_.clear();
+    path_.clear();
     reach_ = 0;
     for (const Point& p : hull) {
       WIPER_TRY(hull_.push_back(p));
+    }
+    for (const Point& p : path) {
+      WIPER_TRY(path_.push_back(p));
     }
     swept_ = !path.empty();
     margin_ = swept_ ? radius : Scalar(0);
@@ -265,11 +348,14 @@ class FootprintSprites {
                                  : options.min_scale + (options.max_scale - options.min_scale) *
                                                            static_cast<Scalar>(l) /
                                                            static_cast<Scalar>(options.scales - 1);
-        const Status status =
-            swept_ ? add_swept_sprite(path, radius, static_cast<Scalar>(angle),
-                                      static_cast<Scalar>(cosine), static_cast<Scalar>(sine), scale)
-                   : add_sprite(hull, static_cast<Scalar>(angle), static_cast<Scalar>(cosine),
-                                static_cast<Scalar>(sine), scale);
+        Status status = Status::over_capacity;  // a swept footprint in one span a row
+        if (!swept_) {
+          status = add_sprite(hull, static_cast<Scalar>(angle), static_cast<Scalar>(cosine),
+                              static_cast<Scalar>(sine), scale);
+        } else if constexpr (!one_span_per_row) {
+          status = add_swept_sprite(path, radius, static_cast<Scalar>(angle),
+                                    static_cast<Scalar>(cosine), static_cast<Scalar>(sine), scale);
+        }
         if (status != Status::ok) {
           sprites_.clear();
           pool_.clear();
@@ -350,8 +436,10 @@ class FootprintSprites {
     }
     LocalGrid local;
     WIPER_TRY(local_grid(min_x - radius, max_x + radius, min_y - radius, max_y + radius, local));
-    WIPER_TRY((rasterize_swept<Scalar, MaxSpriteRows + 2, MaxSpriteSpans>(
-        turned.span(), radius, local.grid, swept_raster_, cover_)));
+    WIPER_TRY((rasterize_swept < Scalar, MaxSpriteRows + 2,
+               one_span_per_row
+                   ? 1
+                   : MaxSpriteSpans > (turned.span(), radius, local.grid, swept_raster_, cover_)));
     const auto n = static_cast<Scalar>(path.size());
     return keep(swept_raster_, local, angle, cosine, sine, scale, sum_x / n, sum_y / n);
   }
@@ -373,7 +461,8 @@ class FootprintSprites {
       span_count += raster.spans(k).size();
     }
     if (end - begin > MaxSpriteRows || pool_.size() + (end - begin) > MaxPoolRows ||
-        span_count > MaxSpriteSpans || spans_.size() + span_count > MaxPoolSpans) {
+        span_count > MaxSpriteSpans ||
+        (!one_span_per_row && spans_.size() + span_count > MaxPoolSpans)) {
       return Status::over_capacity;
     }
     Sprite<Scalar> sprite{};
@@ -395,12 +484,18 @@ class FootprintSprites {
     };
     for (std::size_t k = begin; k < end; ++k) {
       const std::span<const CellSpan> wiped = raster.spans(k);
-      SpriteRow entry{shift(raster.outer[k]),
-                      static_cast<std::uint16_t>(spans_.size() - sprite.first_span),
-                      static_cast<std::uint16_t>(wiped.size())};
+      SpriteRow entry{shift(raster.outer[k]), CellSpan{0, 0}};
       for (const CellSpan& span : wiped) {
         sprite.inner_cells += span.end - span.first;
-        WIPER_TRY(spans_.push_back(shift(span)));
+      }
+      if constexpr (one_span_per_row) {
+        entry.wiped = shift(wiped[0]);  // a convex raster's row: its one span
+      } else {
+        entry.wiped = {static_cast<std::int16_t>(spans_.size() - sprite.first_span),
+                       static_cast<std::int16_t>(wiped.size())};
+        for (const CellSpan& span : wiped) {
+          WIPER_TRY(spans_.push_back(shift(span)));
+        }
       }
       const int row = sprite.first_row + static_cast<int>(k - begin);
       reach_ = std::max({reach_, row < 0 ? -row : row, std::abs(raster.outer[k].first + c_lo),
@@ -411,11 +506,12 @@ class FootprintSprites {
   }
 
   StaticVector<Point, MaxVertices> hull_;
+  StaticVector<Point, MaxVertices> path_;  // build_swept()'s
   StaticVector<Sprite<Scalar>, MaxSprites> sprites_;
   StaticVector<SpriteRow, MaxPoolRows> pool_;
-  StaticVector<CellSpan, MaxPoolSpans> spans_;
+  StaticVector<CellSpan, one_span_per_row ? 1 : MaxPoolSpans> spans_;
   ConvexFootprintRaster<MaxSpriteRows + 2> raster_;
-  FootprintRaster<MaxSpriteRows + 2, MaxSpriteSpans> swept_raster_;
+  FootprintRaster<MaxSpriteRows + 2, one_span_per_row ? 1 : MaxSpriteSpans> swept_raster_;
   int rotations_ = 0;
   int scales_ = 0;
   int reach_ = 0;

@@ -139,6 +139,9 @@ std::int64_t allowed_spill(const Layout& layout, double limit) {
 /// random one of its covered cells on it, so that a copy may hang over the table's edge to
 /// reach a strip between a keep-out and the edge. Best = most required cells newly covered,
 /// then least ERR. Shared by the annealer and the genetic optimiser.
+inline constexpr int kGapTries = 8;
+inline constexpr int kCellsPerSprite = 4;
+
 template <typename Layout>
 Status add_copies_at_gaps(Layout& layout, std::size_t count, Xorshift32& random) {
   const auto& grid = layout.region().grid();
@@ -150,72 +153,84 @@ Status add_copies_at_gaps(Layout& layout, std::size_t count, Xorshift32& random)
     return sums.uncovered - sums.uncovered_next_to_keep_out;
   };
   for (std::size_t added = 0; added < count; ++added) {
-    // A gap: the first uncovered cell from a random start (scan order wraps around).
-    const std::size_t start = random.below(static_cast<std::uint32_t>(cells));
-    int gap_column = -1;
-    int gap_row = -1;
-    for (int pass = 0; pass < 2 && gap_column < 0; ++pass) {
-      for (std::size_t k = 0; k < cells; ++k) {
-        const std::size_t i = (start + k) % cells;
-        const int c = static_cast<int>(i % static_cast<std::size_t>(grid.columns));
-        const int r = static_cast<int>(i / static_cast<std::size_t>(grid.columns));
-        if (layout.region().cell(c, r) == CellClass::inside && map.count(c, r) == 0 &&
-            (pass == 1 || !map.beside_keep_out(c, r))) {
-          gap_column = c;
-          gap_row = r;
-          break;
-        }
-      }
-    }
     bool placed = false;
     CopyPlacement best{};
-    std::int64_t best_gain = 0;
-    std::int64_t best_error = 0;
-    const std::int64_t before = required_uncovered();
-    for (int attempt = 0; attempt < 96 && !(placed && attempt >= 24); ++attempt) {
-      const auto id =
-          static_cast<std::uint16_t>(random.below(static_cast<std::uint32_t>(sprites.size())));
-      const auto& sprite = sprites.sprite(id);
-      int c = 0;
-      int r = 0;
-      if (gap_column >= 0 && attempt < 64) {
-        c = gap_column - sprite.centre_column;
-        r = gap_row - sprite.centre_row;
-        if (attempt % 2 == 1) {  // a random covered cell of the sprite on the gap
-          const auto k = static_cast<std::uint16_t>(random.below(sprite.rows));
-          const std::span<const CellSpan> spans = sprites.spans(id, k);
-          int wiped = 0;
-          for (const CellSpan& span : spans) {
-            wiped += span.end - span.first;
-          }
-          if (wiped > 0) {
-            int at = static_cast<int>(random.below(static_cast<std::uint32_t>(wiped)));
-            for (const CellSpan& span : spans) {  // the at-th wiped cell of the row
-              if (at < span.end - span.first) {
-                c = gap_column - (span.first + at);
-                break;
-              }
-              at -= span.end - span.first;
-            }
-            r = gap_row - (sprite.first_row + k);
+    // A gap no copy can serve (a table's corner a rounded swept path cannot reach from the
+    // table) does not end the search: another gap is tried, up to kGapTries.
+    for (int gap_try = 0; gap_try < kGapTries && !placed; ++gap_try) {
+      // A gap: the first uncovered cell from a random start (scan order wraps around).
+      const std::size_t start = random.below(static_cast<std::uint32_t>(cells));
+      int gap_column = -1;
+      int gap_row = -1;
+      for (int pass = 0; pass < 2 && gap_column < 0; ++pass) {
+        for (std::size_t k = 0; k < cells; ++k) {
+          const std::size_t i = (start + k) % cells;
+          const int c = static_cast<int>(i % static_cast<std::size_t>(grid.columns));
+          const int r = static_cast<int>(i / static_cast<std::size_t>(grid.columns));
+          if (layout.region().cell(c, r) == CellClass::inside && map.count(c, r) == 0 &&
+              (pass == 1 || !map.beside_keep_out(c, r))) {
+            gap_column = c;
+            gap_row = r;
+            break;
           }
         }
-      } else {  // no gap, or only keep-out contacts around it: anywhere on the grid
-        c = static_cast<int>(random.below(static_cast<std::uint32_t>(grid.columns)));
-        r = static_cast<int>(random.below(static_cast<std::uint32_t>(grid.rows)));
       }
-      const CopyPlacement candidate{static_cast<std::int16_t>(c), static_cast<std::int16_t>(r), id};
-      if (layout.add(candidate) != Status::ok) {
-        continue;
-      }
-      const std::int64_t gain = before - required_uncovered();
-      const std::int64_t error = layout.error();
-      WIPER_TRY(layout.remove(layout.size() - 1));
-      if (!placed || gain > best_gain || (gain == best_gain && error < best_error)) {
-        placed = true;
-        best = candidate;
-        best_gain = gain;
-        best_error = error;
+      std::int64_t best_gain = 0;
+      std::int64_t best_error = 0;
+      const std::int64_t before = required_uncovered();
+      // The last gap tried, if no random sprite served it: every sprite, a few of its wiped
+      // cells on the gap (a narrow strip between a keep-out and the edge admits few).
+      const int every_sprite = gap_try == kGapTries - 1 && gap_column >= 0
+                                   ? kCellsPerSprite * static_cast<int>(sprites.size())
+                                   : 0;
+      for (int attempt = 0; attempt < 96 + every_sprite && !(placed && attempt >= 24); ++attempt) {
+        const bool systematic = attempt >= 96;
+        const auto id = systematic ? static_cast<std::uint16_t>((attempt - 96) / kCellsPerSprite)
+                                   : static_cast<std::uint16_t>(
+                                         random.below(static_cast<std::uint32_t>(sprites.size())));
+        const auto& sprite = sprites.sprite(id);
+        int c = 0;
+        int r = 0;
+        if (gap_column >= 0 && (attempt < 64 || systematic)) {
+          c = gap_column - sprite.centre_column;
+          r = gap_row - sprite.centre_row;
+          if (attempt % 2 == 1 || systematic) {  // a random covered cell of the sprite on the gap
+            const auto k = static_cast<std::uint16_t>(random.below(sprite.rows));
+            const std::span<const CellSpan> spans = sprites.spans(id, k);
+            int wiped = 0;
+            for (const CellSpan& span : spans) {
+              wiped += span.end - span.first;
+            }
+            if (wiped > 0) {
+              int at = static_cast<int>(random.below(static_cast<std::uint32_t>(wiped)));
+              for (const CellSpan& span : spans) {  // the at-th wiped cell of the row
+                if (at < span.end - span.first) {
+                  c = gap_column - (span.first + at);
+                  break;
+                }
+                at -= span.end - span.first;
+              }
+              r = gap_row - (sprite.first_row + k);
+            }
+          }
+        } else {  // no gap, or only keep-out contacts around it: anywhere on the grid
+          c = static_cast<int>(random.below(static_cast<std::uint32_t>(grid.columns)));
+          r = static_cast<int>(random.below(static_cast<std::uint32_t>(grid.rows)));
+        }
+        const CopyPlacement candidate{static_cast<std::int16_t>(c), static_cast<std::int16_t>(r),
+                                      id};
+        if (layout.add(candidate) != Status::ok) {
+          continue;
+        }
+        const std::int64_t gain = before - required_uncovered();
+        const std::int64_t error = layout.error();
+        WIPER_TRY(layout.remove(layout.size() - 1));
+        if (!placed || gain > best_gain || (gain == best_gain && error < best_error)) {
+          placed = true;
+          best = candidate;
+          best_gain = gain;
+          best_error = error;
+        }
       }
     }
     if (!placed) {

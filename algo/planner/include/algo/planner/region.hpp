@@ -45,6 +45,10 @@ struct RegionOptions {
   /// the search would stop short of them; the whole rule sees them.
   CellCover cover = CellCover::centre;
   CellCover cover_with_keep_outs = CellCover::whole;
+  /// Inside cells this much farther than a cell from a keep-out (its clearance beyond) are best
+  /// effort too: where the copies' footprint cannot reach (a swept footprint's path keeps the
+  /// tool and its tracking error clear, it wipes less). >= 0.
+  Scalar best_effort_band_m = Scalar(0);
 };
 
 /// The table region on a raster: a cell is to be wiped by RegionOptions::cover (the table holds
@@ -96,12 +100,13 @@ class Region {
     if (grid->cells() > MaxCells) {
       return Status::over_capacity;
     }
-    if (!is_finite(options.keep_out_clearance_m)) {
+    if (!is_finite(options.keep_out_clearance_m) || !is_finite(options.best_effort_band_m)) {
       return Status::non_finite_input;
     }
-    if (options.keep_out_clearance_m < Scalar(0)) {
+    if (options.keep_out_clearance_m < Scalar(0) || options.best_effort_band_m < Scalar(0)) {
       return Status::out_of_range;
     }
+    const Scalar band = options.best_effort_band_m;
     region.grid_ = *grid;
     region.clearance_ = options.keep_out_clearance_m;
     const CellCover cover = keep_outs.empty() ? options.cover : options.cover_with_keep_outs;
@@ -136,7 +141,7 @@ class Region {
         // Best effort: within a cell more, where a convex copy that covers the cell whole and
         // keeps the clearance may not exist (along a straight keep-out edge, copies of a
         // rounded stroke leave scallops that only much overlap would close).
-        const Scalar q = c + grid->cell_m;
+        const Scalar q = c + grid->cell_m + band;
         const Box<Scalar> close{cell.min_x - q, cell.min_y - q, cell.max_x + q, cell.max_y + q};
         bool best_effort = false;
         for (const Outline& obstacle : region.keep_outs_) {

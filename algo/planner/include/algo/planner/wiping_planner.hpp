@@ -4,7 +4,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <type_traits>
 
+#include "algo/geometry/convex_hull.hpp"
 #include "algo/planner/coverage_layout.hpp"
 #include "algo/planner/footprint_sprites.hpp"
 #include "algo/planner/layout_annealing.hpp"
@@ -20,7 +22,7 @@ namespace wiper {
 template <std::size_t Cells, std::size_t Copies, std::size_t OutlineVertices = 64,
           std::size_t KeepOuts = 8, std::size_t HullVertices = 64, std::size_t SpriteRows = 64,
           std::size_t Sprites = 256, std::size_t Via = 512, std::size_t OpenSet = 4096,
-          std::size_t EntryPhases = 1>
+          std::size_t EntryPhases = 1, std::size_t SpansPerRow = 1>
 struct PlannerCapacity {
   static constexpr std::size_t cells = Cells;
   static constexpr std::size_t copies = Copies;
@@ -30,12 +32,22 @@ struct PlannerCapacity {
   static constexpr std::size_t sprite_rows = SpriteRows;  ///< rows of one placed footprint
   static constexpr std::size_t sprites = Sprites;         ///< rotations × scales
   static constexpr std::size_t pool_rows = Sprites * SpriteRows;
+  /// Wiped spans: one per row for the stroke's hull; a swept footprint (FootprintModel::swept)
+  /// needs two on a ring's rows, more for a path that crosses a row often.
+  static constexpr std::size_t spans_per_row = SpansPerRow;
+  static constexpr std::size_t pool_spans = pool_rows * SpansPerRow;
+  static constexpr std::size_t sprite_spans = SpriteRows * SpansPerRow;
   static constexpr std::size_t via = Via;           ///< transition waypoints, all together
   static constexpr std::size_t open_set = OpenSet;  ///< the ordering A*'s open set
   /// Phases a copy may be entered at (PlannerOptions::stroke_path's samples at most; 1: every
   /// copy at phase 0, the paper's way).
   static constexpr std::size_t entry_phases = EntryPhases;
 };
+
+/// What a copy wipes: the convex hull of the stroke's path (the paper's model, grown by the
+/// tool's radius by the caller), or the area the tool's contact disc sweeps along the path (not
+/// convex: a looping stroke leaves its loop's middle unwiped).
+enum class FootprintModel : std::uint8_t { hull, swept };
 
 /// Which optimiser lays the copies out. Annealing is the default: on the same error and time
 /// it reaches lower ERR than the genetic optimiser (docs/planner.md, "SA against GA").
@@ -47,9 +59,21 @@ struct PlannerOptions {
   SpriteOptions<Scalar> sprites{};
   LayoutSearchOptions search{};  ///< coverage_target here is on the real surface, see below
   ErrorWeights weights{};
-  Scalar tool_radius_m = Scalar(0);  ///< the footprint is grown by it; routes keep it clear
-  Scalar gamma_m = Scalar(0);        ///< Eq. (12)'s γ; 0: the shortest transition (admissible)
-  bool has_start = false;            ///< the tool's position, where the path begins
+  Scalar tool_radius_m = Scalar(0);  ///< the tool's contact radius; routes keep it clear
+  /// FootprintModel::hull: plan()'s `hull` is the footprint (grown by the tool's radius by the
+  /// caller). swept: the disc of tool_radius_m (> 0) swept along `swept_path`, the stroke's
+  /// path over one period (stroke coordinates, as the hull; at most Capacity::hull_vertices
+  /// points, the last joining the first); `hull` is then not used.
+  FootprintModel footprint = FootprintModel::hull;
+  std::span<const Point2<Scalar>> swept_path{};
+  /// The swept footprint is the disc of tool_radius_m − tracking_margin_m: what the tool wipes
+  /// even when it runs that far off its path (the arm's tracking error), 0 <= margin < radius.
+  Scalar tracking_margin_m = Scalar(0);
+  /// How far the swept footprint's path (the tool's centre) may run off the table: half the
+  /// tool's disc still on it at the default, half the radius. Negative: that default.
+  Scalar path_overhang_m = Scalar(-1);
+  Scalar gamma_m = Scalar(0);  ///< Eq. (12)'s γ; 0: the shortest transition (admissible)
+  bool has_start = false;      ///< the tool's position, where the path begins
   Point2<Scalar> start{Scalar(0), Scalar(0)};
   bool has_end = false;  ///< where the tool goes after the last copy
   Point2<Scalar> end{Scalar(0), Scalar(0)};
@@ -120,12 +144,16 @@ class WipingPlanner {
  public:
   using RegionType =
       Region<Scalar, Capacity::outline_vertices, Capacity::keep_outs, Capacity::cells>;
-  using Sprites = FootprintSprites<Scalar, Capacity::hull_vertices, Capacity::sprites,
-                                   Capacity::pool_rows, Capacity::sprite_rows>;
+  using Sprites =
+      FootprintSprites<Scalar, Capacity::hull_vertices, Capacity::sprites, Capacity::pool_rows,
+                       Capacity::sprite_rows, Capacity::pool_spans, Capacity::sprite_spans>;
   using Layout = CoverageLayout<Sprites, RegionType, Capacity::cells, Capacity::copies,
                                 Capacity::sprite_rows + 2>;
   using Plan = WipingPlan<Scalar, Capacity>;
   using Point = Point2<Scalar>;
+  /// Whether the planner holds a swept footprint (FootprintModel::swept): rows of more than one
+  /// span (PlannerCapacity's SpansPerRow > 1).
+  static constexpr bool kSwept = Capacity::spans_per_row > 1;
 
   /// Plans `region` for the stroke whose one-period convex footprint is `hull` (stroke
   /// coordinates, counter-clockwise), placed by `anchor` (the stroke's point at phase 0: the
@@ -156,22 +184,50 @@ class WipingPlanner {
         WIPER_TRY(entries_.set_stroke(stroke_path_.span()));  // checks NaN and sample 0
       }
     }
-    if (hull.size() > Capacity::hull_vertices) {
-      return Status::over_capacity;
+    const bool swept = options.footprint == FootprintModel::swept;
+    if (hull.size() > Capacity::hull_vertices ||
+        options.swept_path.size() > Capacity::hull_vertices || (swept && !kSwept)) {
+      return Status::over_capacity;  // (a planner of one span a row plans hulls only)
+    }
+    if (swept && options.swept_path.empty()) {
+      return Status::empty_input;
+    }
+    if (!is_finite(options.tracking_margin_m) || !is_finite(options.tool_radius_m) ||
+        !is_finite(options.path_overhang_m)) {
+      return Status::non_finite_input;
+    }
+    if (swept && !(options.tracking_margin_m >= Scalar(0) &&
+                   options.tracking_margin_m < options.tool_radius_m)) {
+      return Status::out_of_range;
     }
     WIPER_TRY(validate(options.search));
-    relative_.clear();
-    for (const Point& p : hull) {
-      WIPER_TRY(relative_.push_back(p - anchor));
-    }
     SpriteOptions<Scalar> sprite_options = options.sprites;
     sprite_options.cover = region.cover();  // a copy wipes the cells the region counts
-    WIPER_TRY(sprites_.build(relative_.span(), region.grid().cell_m, sprite_options));
+    relative_.clear();
+    if (swept) {
+      WIPER_TRY(build_swept_sprites(region, anchor, options, sprite_options));
+    } else {
+      for (const Point& p : hull) {
+        WIPER_TRY(relative_.push_back(p - anchor));
+      }
+      WIPER_TRY(sprites_.build(relative_.span(), region.grid().cell_m, sprite_options));
+    }
     // The anchor is on the tool's path, a tool radius inside the footprint, which keeps the
     // region's clearance from keep-outs: routes keep the radius and half the clearance.
     const Scalar route_clearance = options.tool_radius_m + region.keep_out_clearance() / Scalar(2);
     WIPER_TRY(router_.build(region, route_clearance));
     WIPER_TRY(layout_.reset(region, sprites_, options.weights));
+    if constexpr (kSwept) {
+      if (swept) {
+        const Scalar overhang = options.path_overhang_m >= Scalar(0)
+                                    ? options.path_overhang_m
+                                    : options.tool_radius_m / Scalar(2);
+        // The tool reaches its radius from the path, and the tracking error beyond.
+        layout_.set_path_sprites(&path_sprites_,
+                                 static_cast<int>(std::floor(overhang / region.grid().cell_m)),
+                                 options.tool_radius_m + options.tracking_margin_m);
+      }
+    }
     // Every anchor clear for the router (a copy whose anchor is not is no copy: moved, never
     // planned), a little more than it asks so the cell next to the anchor is free too.
     layout_.set_anchor_clearance(route_clearance + region.grid().cell_m * Scalar(0.75));
@@ -441,8 +497,72 @@ class WipingPlanner {
     return Status::ok;
   }
 
+  // The swept footprint's sprites and its path's (every cell the path passes through: centres
+  // within half a diagonal), the path's hull the outline for the exact keep-out test.
+  Status build_swept_sprites(const RegionType& region, const Point& anchor,
+                             const PlannerOptions<Scalar>& options,
+                             const SpriteOptions<Scalar>& sprite_options) {
+    if constexpr (kSwept) {
+      swept_path_.clear();
+      for (const Point& p : options.swept_path) {
+        WIPER_TRY(swept_path_.push_back(p - anchor));
+      }
+      // (A straight stroke's hull: a sliver of a triangle on its two ends.)
+      const Status hull_status = hull_builder_.compute(swept_path_.span(), relative_);
+      if (hull_status == Status::degenerate_input) {
+        WIPER_TRY(sliver_around(swept_path_.span(), relative_));
+      } else if (hull_status != Status::ok) {
+        return hull_status;
+      }
+      const Scalar cell = region.grid().cell_m;
+      WIPER_TRY(sprites_.build_swept(swept_path_.span(),
+                                     options.tool_radius_m - options.tracking_margin_m,
+                                     relative_.span(), cell, sprite_options));
+      SpriteOptions<Scalar> path_options = sprite_options;
+      path_options.cover = CellCover::centre;
+      return path_sprites_.build_swept(swept_path_.span(), cell * Scalar(0.7071067811865476),
+                                       relative_.span(), cell, path_options);
+    } else {
+      (void)region;
+      (void)anchor;
+      (void)options;
+      (void)sprite_options;
+      return Status::over_capacity;
+    }
+  }
+
+  // A counter-clockwise triangle holding collinear `points` on its first edge: their two
+  // extremes and a point a micrometre beside their middle.
+  static Status sliver_around(std::span<const Point> points,
+                              StaticVector<Point, Capacity::hull_vertices>& out) {
+    Point low = points[0];
+    Point high = points[0];
+    for (const Point& p : points) {
+      low = p.x() < low.x() || (p.x() == low.x() && p.y() < low.y()) ? p : low;
+      high = p.x() > high.x() || (p.x() == high.x() && p.y() > high.y()) ? p : high;
+    }
+    const Point along = high - low;
+    const Scalar length = along.norm();
+    const Point side = length > Scalar(0) ? Point(-along.y(), along.x()) / length : Point(0, 1);
+    out.clear();
+    if (!(length > Scalar(0))) {  // one point: a micrometre triangle round it
+      WIPER_TRY(out.push_back(low + Point(Scalar(-1e-6), Scalar(-1e-6))));
+      WIPER_TRY(out.push_back(low + Point(Scalar(1e-6), Scalar(-1e-6))));
+      return out.push_back(low + Point(Scalar(0), Scalar(1e-6)));
+    }
+    WIPER_TRY(out.push_back(low));
+    WIPER_TRY(out.push_back(high));
+    return out.push_back((low + high) / Scalar(2) + side * Scalar(1e-6));
+  }
+
   StaticVector<Point, Capacity::hull_vertices> relative_;
+  // A swept footprint's path relative to the anchor, its hull's builder and its path's sprites
+  // (CoverageLayout::set_path_sprites): only in planners with spans to hold it (kSwept).
+  struct NotSwept {};
+  StaticVector<Point, kSwept ? Capacity::hull_vertices : 1> swept_path_;
+  std::conditional_t<kSwept, ConvexHull<Scalar, Capacity::hull_vertices>, NotSwept> hull_builder_;
   Sprites sprites_;
+  std::conditional_t<kSwept, Sprites, NotSwept> path_sprites_;
   Layout layout_;
   LayoutAnnealer<Layout, Capacity::copies, Capacity::sprite_rows * Capacity::sprite_rows> annealer_;
   LayoutGenetic<Layout, Capacity::copies> genetic_;
