@@ -291,31 +291,39 @@ class CoverageLayout {
   /// a keep-out.
   void set_path_sprites(const Sprites* path, int overhang_cells = 0,
                         Scalar keep_out_reach_m = Scalar(0)) {
-    path_sprites_ = path;
-    path_reach_ = keep_out_reach_m;
-    path_overhang_ = overhang_cells < 0 ? 0 : overhang_cells;
-    // Barred: beyond the arm's reach, or off the table with no table cell (inside or
-    // forbidden) within the overhang (Chebyshev).
-    const auto& grid = region_->grid();
-    auto off = [this](int c, int r) {
-      const CellClass kind = region_->cell(c, r);
-      return kind == CellClass::outside || kind == CellClass::blocked;
-    };
-    path_bits_.clear();
-    for (int r = 0; r < grid.rows; ++r) {
-      for (int c = 0; c < grid.columns; ++c) {
-        bool barred = region_->cell(c, r) == CellClass::blocked;
-        if (region_->cell(c, r) == CellClass::outside) {
-          barred = true;
-          for (int dr = -path_overhang_; dr <= path_overhang_ && barred; ++dr) {
-            for (int dc = -path_overhang_; dc <= path_overhang_ && barred; ++dc) {
-              const int rr = r + dr;
-              const int cc = c + dc;
-              barred = !(rr >= 0 && rr < grid.rows && cc >= 0 && cc < grid.columns) || off(cc, rr);
+    if constexpr (!kSwept) {  // one span a row: no swept footprint to hold to the table
+      (void)path;
+      (void)overhang_cells;
+      (void)keep_out_reach_m;
+      path_sprites_ = nullptr;
+    } else {
+      path_sprites_ = path;
+      path_reach_ = keep_out_reach_m;
+      path_overhang_ = overhang_cells < 0 ? 0 : overhang_cells;
+      // Barred: beyond the arm's reach, or off the table with no table cell (inside or
+      // forbidden) within the overhang (Chebyshev).
+      const auto& grid = region_->grid();
+      auto off = [this](int c, int r) {
+        const CellClass kind = region_->cell(c, r);
+        return kind == CellClass::outside || kind == CellClass::blocked;
+      };
+      path_bits_.clear();
+      for (int r = 0; r < grid.rows; ++r) {
+        for (int c = 0; c < grid.columns; ++c) {
+          bool barred = region_->cell(c, r) == CellClass::blocked;
+          if (region_->cell(c, r) == CellClass::outside) {
+            barred = true;
+            for (int dr = -path_overhang_; dr <= path_overhang_ && barred; ++dr) {
+              for (int dc = -path_overhang_; dc <= path_overhang_ && barred; ++dc) {
+                const int rr = r + dr;
+                const int cc = c + dc;
+                barred =
+                    !(rr >= 0 && rr < grid.rows && cc >= 0 && cc < grid.columns) || off(cc, rr);
+              }
             }
           }
+          path_bits_.set(grid.index(c, r), barred);
         }
-        path_bits_.set(grid.index(c, r), barred);
       }
     }
   }
@@ -444,26 +452,30 @@ class CoverageLayout {
     return cells;
   }
 
-  CoverageMap<MaxCells> map_;
+  // The scalars first: the members past the map's arrays are far from the object's address
+  // (the M7's loads reach 4 KiB from a base register).
   const Region* region_ = nullptr;
   const Sprites* sprites_ = nullptr;
   const Sprites* path_sprites_ = nullptr;
   int path_overhang_ = 0;
-  CellBits<MaxCells> path_bits_;  // where the path may not go (set_path_sprites)
-  StaticVector<CopyPlacement, MaxCopies> copies_;
+  Scalar path_reach_ = Scalar(0);
   std::int64_t off_grid_ = 0;
   Scalar anchor_clearance_ = 0;
   CopyPlacement cleared_{};  // the last placement move_delta found clear of every keep-out
   bool has_cleared_ = false;
   bool has_keep_outs_ = false;  // when no cell is near a keep-out, moves skip its test
   bool has_blocked_ = false;    // when no cell is blocked, the contact test skips that count
+  // The swept footprint's (sprites of one span a row hold none: a cell of each, unused).
+  static constexpr bool kSwept = !Sprites::one_span_per_row;
+  StaticVector<CopyPlacement, MaxCopies> copies_;
   Raster scratch_;
   Raster previous_;
-  StaticVector<CellSpan, Sprites::max_sprite_spans> row_from_;  // move_delta's rows
-  StaticVector<CellSpan, Sprites::max_sprite_spans> row_to_;
+  StaticVector<CellSpan, kSwept ? Sprites::max_sprite_spans : 1> row_from_;  // move_delta's
+  StaticVector<CellSpan, kSwept ? Sprites::max_sprite_spans : 1> row_to_;
   StaticVector<typename Sprites::Point, Sprites::max_vertices> hull_;
-  StaticVector<typename Sprites::Point, Sprites::max_vertices> path_;
-  Scalar path_reach_ = Scalar(0);
+  StaticVector<typename Sprites::Point, kSwept ? Sprites::max_vertices : 1> path_;
+  CellBits<kSwept ? MaxCells : 1> path_bits_;  // where the path may not go (set_path_sprites)
+  CoverageMap<MaxCells> map_;
 };
 
 }  // namespace wiper

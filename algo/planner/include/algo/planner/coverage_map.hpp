@@ -480,6 +480,11 @@ class CoverageMap {
   std::size_t cells_ = 0;
   std::int64_t error_ = 0;
   CoverageCounts counts_sum_{};
+  // The move delta's gains (set_gains()), before the cell arrays: near the object's address.
+  std::int32_t add_error_[8] = {};
+  std::int32_t remove_error_[8] = {};
+  std::int32_t add_uncovered_[8] = {};
+  std::int32_t remove_uncovered_[8] = {};
   std::array<CellClass, MaxCells> classes_{};
   std::array<std::uint16_t, MaxCells> counts_{};
   std::array<std::uint8_t, MaxCells> beside_keep_out_{};
@@ -491,10 +496,6 @@ class CoverageMap {
   static constexpr std::uint8_t kForbidden = 6;
   std::array<std::uint8_t, MaxCells> kinds_{};
   CellBits<MaxCells> near_bits_;  // near_keep_out_in()'s
-  std::int32_t add_error_[8] = {};
-  std::int32_t remove_error_[8] = {};
-  std::int32_t add_uncovered_[8] = {};
-  std::int32_t remove_uncovered_[8] = {};
 };
 
 }  // namespace wiper

@@ -506,7 +506,7 @@ class FootprintSprites {
   }
 
   StaticVector<Point, MaxVertices> hull_;
-  StaticVector<Point, MaxVertices> path_;  // build_swept()'s
+  StaticVector<Point, one_span_per_row ? 1 : MaxVertices> path_;  // build_swept()'s
   StaticVector<Sprite<Scalar>, MaxSprites> sprites_;
   StaticVector<SpriteRow, MaxPoolRows> pool_;
   StaticVector<CellSpan, one_span_per_row ? 1 : MaxPoolSpans> spans_;
