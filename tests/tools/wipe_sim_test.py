@@ -149,6 +149,14 @@ class SimClosedLoop(unittest.TestCase):
         for name in ("plain_swept", "cup_swept"):
             summary, log = self.sim(self.plans[name], log=f"{name}.csv")
             self.assertTrue(summary["completed"], name)
+            # The force over every sample in contact, transits included, from the log: the
+            # same samples (up to the log's rounding) as the JSON's.
+            contact = [row["force_n"] for row in log if row["force_n"] > 0.0 and row["state"] < 2]
+            self.assertEqual(len(contact), summary["contact_samples"])
+            rms = (sum((f - 10.0) ** 2 for f in contact) / len(contact)) ** 0.5
+            self.assertAlmostEqual(rms, summary["force_rms_err_contact_n"], delta=1e-3)
+            self.assertAlmostEqual(sum(contact) / len(contact), summary["force_mean_contact_n"],
+                                   delta=1e-3)
             self.assertEqual(summary["tool_radius_m"], 0.02)  # the plan's tool
             self.assertGreaterEqual(summary["swept_coverage"], 0.99, name)
             self.assertAlmostEqual(summary["force_mean_n"], 10.0, delta=1.0)

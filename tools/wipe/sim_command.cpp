@@ -48,6 +48,22 @@ void check(Status status, const std::string& what) {
   }
 }
 
+// The pressing force over a set of samples: its mean and RMS error from the set-point.
+struct ForceStats {
+  double sum = 0.0;
+  double error_sq = 0.0;
+  long samples = 0;
+  void add(double force_n, double target_n) {
+    sum += force_n;
+    error_sq += (force_n - target_n) * (force_n - target_n);
+    ++samples;
+  }
+  double mean() const { return samples > 0 ? sum / static_cast<double>(samples) : 0.0; }
+  double rms_error() const {
+    return samples > 0 ? std::sqrt(error_sq / static_cast<double>(samples)) : 0.0;
+  }
+};
+
 struct Push {
   bool given = false;
   double t0 = 0.0;
@@ -429,9 +445,8 @@ int run_plan(const CommandLine& options, bool terminal) {
   double phase_at_t0 = 0.0;
   double phase_at_t1 = 0.0;
   long wraps = 0;
-  double force_sum = 0.0;
-  double force_error_sq = 0.0;
-  long force_samples = 0;
+  ForceStats stroke_force;   // stroke cycles in contact (the paper's measure)
+  ForceStats contact_force;  // every sample in contact, transits included
   double worst_tracking = 0.0;
   std::vector<Eigen::Vector2d> stroke_points;
   double time = 0.0;
@@ -463,10 +478,11 @@ int run_plan(const CommandLine& options, bool terminal) {
     }
     swept.press(setup.table.to_plane(cell->arm().tool_position()).head<2>(), contact, force_n,
                 tool_radius);
+    if (contact > 0.0 && !person.disturbing() && s.execution != ExecutionState::done) {
+      contact_force.add(contact, force_n);
+    }
     if (stroke && contact > 0.0 && !person.disturbing()) {
-      force_sum += contact;
-      force_error_sq += (contact - force_n) * (contact - force_n);
-      ++force_samples;
+      stroke_force.add(contact, force_n);
       worst_tracking = std::fmax(worst_tracking, (s.desired - s.tool_plane.head<2>()).norm());
     }
     if (logging) {
@@ -508,9 +524,11 @@ int run_plan(const CommandLine& options, bool terminal) {
       {"hull_coverage", hull.coverage()},
       {"missed_area_m2", swept.missed_area_m2()},
       {"tool_radius_m", tool_radius},
-      {"force_mean_n", force_samples > 0 ? force_sum / static_cast<double>(force_samples) : 0.0},
-      {"force_rms_err_n",
-       force_samples > 0 ? std::sqrt(force_error_sq / static_cast<double>(force_samples)) : 0.0},
+      {"force_mean_n", stroke_force.mean()},
+      {"force_rms_err_n", stroke_force.rms_error()},
+      {"force_mean_contact_n", contact_force.mean()},
+      {"force_rms_err_contact_n", contact_force.rms_error()},
+      {"contact_samples", contact_force.samples},
       {"duration_s", done_at >= 0.0 ? done_at : time},
       {"phase_advance_during_push",
        push.given ? nlohmann::json(phase_at_t1 - phase_at_t0) : nlohmann::json(nullptr)},
