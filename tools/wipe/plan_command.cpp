@@ -124,7 +124,7 @@ int raster_for(const std::vector<Point>& outline, const std::vector<std::vector<
 // outside, 1 to wipe, 2 forbidden). Returns the cells along the longer side (a mask's own).
 int load_region(const nlohmann::json& json, const std::string& path, int raster,
                 const FootprintExtent<float>& footprint, const SpriteOptions<float>& scales,
-                float best_effort_band_m, RegionType& region) {
+                RegionOptions<float> options, RegionType& region) {
   if (json.contains("mask")) {
     const nlohmann::json& mask = json["mask"];
     if (!mask.is_object() || !mask.contains("cell_m") || !mask["cell_m"].is_number() ||
@@ -170,11 +170,6 @@ int load_region(const nlohmann::json& json, const std::string& path, int raster,
     }
   }
   std::vector<std::span<const Point>> spans(keep_outs.begin(), keep_outs.end());
-  RegionOptions<float> options;
-  options.best_effort_band_m = best_effort_band_m;
-  if (best_effort_band_m > 0.0f) {  // a swept footprint: its cells by centre, keep-outs or not
-    options.cover_with_keep_outs = CellCover::centre;
-  }
   // (Fewer than three vertices: from_polygons says so.)
   options.cells_along_longer_side =
       outline.size() < 3 ? 100 : raster_for(outline, keep_outs, raster, footprint, scales);
@@ -351,29 +346,29 @@ int run_plan(const std::vector<std::string>& arguments) {
   check(grow->compute(simplified.span(), tool_radius, footprint), "'" + primitive_path + "' hull");
   const Result<FootprintExtent<float>> extent = extent_of<float>(footprint.span());
   check(extent.status(), "'" + primitive_path + "' hull");
-  // The swept footprint's path: the kernel models at kSweptPathPoints phases of one period.
+  // The tool's path as `wipe sim` and the board run it (the kernel models): at kSweptPathPoints
+  // phases for a swept footprint, and at kEntryPhases where copies may be entered (--entries
+  // any; sample 0 the anchor itself).
+  auto sample_path = [&](std::size_t phases) {
+    const StrokeModels models = stroke_models_from(primitive, primitive_path);
+    std::vector<Point> path;
+    for (std::size_t k = 0; k < phases; ++k) {
+      const double phase = static_cast<double>(k) / static_cast<double>(phases);
+      path.emplace_back(static_cast<float>(models[0].evaluate(phase)),
+                        static_cast<float>(models[1].evaluate(phase)));
+    }
+    return path;
+  };
   std::vector<Point> swept_path;
   if (footprint_model == "swept") {
-    const StrokeModels models = stroke_models_from(primitive, primitive_path);
-    for (std::size_t k = 0; k < kSweptPathPoints; ++k) {
-      const double phase = static_cast<double>(k) / static_cast<double>(kSweptPathPoints);
-      swept_path.emplace_back(static_cast<float>(models[0].evaluate(phase)),
-                              static_cast<float>(models[1].evaluate(phase)));
-    }
+    swept_path = sample_path(kSweptPathPoints);
     planner_options.footprint = FootprintModel::swept;
     planner_options.swept_path = swept_path;
   }
-  // The tool's path at kEntryPhases phases, where copies may be entered (--entries any): the
-  // kernel models as `wipe sim` and the board run them, sample 0 the anchor itself.
-  std::array<Point, kEntryPhases> stroke_path{};
+  std::vector<Point> stroke_path;
   if (entries == "any") {
-    const StrokeModels models = stroke_models_from(primitive, primitive_path);
+    stroke_path = sample_path(kEntryPhases);
     stroke_path[0] = anchor;
-    for (std::size_t k = 1; k < kEntryPhases; ++k) {
-      const double phase = static_cast<double>(k) / static_cast<double>(kEntryPhases);
-      stroke_path[k] = Point(static_cast<float>(models[0].evaluate(phase)),
-                             static_cast<float>(models[1].evaluate(phase)));
-    }
     planner_options.stroke_path = stroke_path;
   }
 
@@ -399,9 +394,13 @@ int run_plan(const std::vector<std::string>& arguments) {
   const auto region = std::make_unique<RegionType>();
   // A swept copy's wiped band ends 2 tracking margins short of the keep-out clearance (its
   // path keeps the tool's radius and the margin away, it wipes radius − margin): best effort.
-  const float best_effort_band = footprint_model == "swept" ? 2.0f * tracking_margin : 0.0f;
+  RegionOptions<float> region_options;
+  if (footprint_model == "swept") {  // its cells by centre, keep-outs or not
+    region_options.best_effort_band_m = 2.0f * tracking_margin;
+    region_options.cover_with_keep_outs = CellCover::centre;
+  }
   raster = load_region(region_json, region_path, raster, *extent, planner_options.sprites,
-                       best_effort_band, *region);
+                       region_options, *region);
 
   // The arm's reach (--arm lwr4): cells beyond it are blocked as the board blocks them, at the
   // corners of blocks about the board's cells (a corner grid of about its 1000 cells).

@@ -159,14 +159,6 @@ class CoverageLayout {
       const std::span<const CellSpan> rb =
           kb >= 0 && kb < b.rows ? sprites_->spans(to.sprite, static_cast<std::uint16_t>(kb))
                                  : std::span<const CellSpan>{};
-      if (ra.size() <= 1 && rb.size() <= 1) {  // a convex footprint's rows
-        const CellSpan sa = ra.empty() ? CellSpan{0, 0} : clip(ra[0], from.column, grid.columns);
-        const CellSpan sb = rb.empty() ? CellSpan{0, 0} : clip(rb[0], to.column, grid.columns);
-        a_on_grid += sa.end - sa.first;
-        b_on_grid += sb.end - sb.first;
-        map_.row_delta(row, sa, sb, delta);
-        continue;
-      }
       a_on_grid += clip_row(ra, from.column, grid.columns, row_from_);
       b_on_grid += clip_row(rb, to.column, grid.columns, row_to_);
       map_.row_delta(row, row_from_.span(), row_to_.span(), delta);

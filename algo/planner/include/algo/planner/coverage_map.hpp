@@ -142,10 +142,6 @@ class CoverageMap {
         }
         const std::span<const CellSpan> a = spans_at(from, row);
         const std::span<const CellSpan> b = spans_at(to, row);
-        if (a.size() <= 1 && b.size() <= 1) {  // a convex footprint's rows: four spans
-          WIPER_TRY(change_quarters(pass, row, quarters(a, b)));
-          continue;
-        }
         bool refused = false;
         int refused_sign = 0;
         for_each_row_difference(a, b, [&](int begin, int stop, int sign) {
@@ -163,40 +159,6 @@ class CoverageMap {
       }
     }
     return Status::ok;
-  }
-
-  struct Quarters {
-    int spans[4][3];
-  };
-
-  // move()'s passes over four spans of a row: 0 checks, 1 changes.
-  Status change_quarters(int pass, int row, const Quarters& q) {
-    for (const auto& span : q.spans) {
-      if (pass == 0 && !can_change(row, span[0], span[1], span[2])) {
-        return span[2] < 0 ? Status::invalid_state : Status::over_capacity;
-      }
-      if (pass == 1) {
-        change(row, span[0], span[1], span[2]);
-      }
-    }
-    return Status::ok;
-  }
-
-  /// a ∖ b (−1) and b ∖ a (+1) of two rows of at most one span each, as four spans.
-  static Quarters quarters(std::span<const CellSpan> a, std::span<const CellSpan> b) {
-    return quarters(a.empty() ? CellSpan{0, 0} : a[0], b.empty() ? CellSpan{0, 0} : b[0]);
-  }
-  static Quarters quarters(CellSpan sa, CellSpan sb) {
-    if (sa.end <= sa.first) {
-      sa = {sb.first, sb.first};
-    }
-    if (sb.end <= sb.first) {
-      sb = {sa.first, sa.first};
-    }
-    return {{{sa.first, std::min<int>(sa.end, sb.first), -1},
-             {std::max<int>(sa.first, sb.end), sa.end, -1},
-             {sb.first, std::min<int>(sb.end, sa.first), +1},
-             {std::max<int>(sb.first, sa.end), sb.end, +1}}};
   }
 
   /// Calls each(first, end, −1) for the columns in `a` and not in `b`, each(first, end, +1)
@@ -365,6 +327,40 @@ class CoverageMap {
   }
 
  private:
+  struct Quarters {
+    int spans[4][3];
+  };
+
+  // move()'s passes over four spans of a row: 0 checks, 1 changes.
+  Status change_quarters(int pass, int row, const Quarters& q) {
+    for (const auto& span : q.spans) {
+      if (pass == 0 && !can_change(row, span[0], span[1], span[2])) {
+        return span[2] < 0 ? Status::invalid_state : Status::over_capacity;
+      }
+      if (pass == 1) {
+        change(row, span[0], span[1], span[2]);
+      }
+    }
+    return Status::ok;
+  }
+
+  // a ∖ b (−1) and b ∖ a (+1) of two rows of at most one span each, as four spans.
+  static Quarters quarters(std::span<const CellSpan> a, std::span<const CellSpan> b) {
+    return quarters(a.empty() ? CellSpan{0, 0} : a[0], b.empty() ? CellSpan{0, 0} : b[0]);
+  }
+  static Quarters quarters(CellSpan sa, CellSpan sb) {
+    if (sa.end <= sa.first) {
+      sa = {sb.first, sb.first};
+    }
+    if (sb.end <= sb.first) {
+      sb = {sa.first, sa.first};
+    }
+    return {{{sa.first, std::min<int>(sa.end, sb.first), -1},
+             {std::max<int>(sa.first, sb.end), sa.end, -1},
+             {sb.first, std::min<int>(sb.end, sa.first), +1},
+             {std::max<int>(sb.first, sa.end), sb.end, +1}}};
+  }
+
   static bool valid(const ErrorWeights& w) {
     return w.uncovered_inside >= 0 && w.extra_inside >= 0 && w.outside >= 0 &&
            w.uncovered_inside <= kMaxWeight && w.extra_inside <= kMaxWeight &&

@@ -116,7 +116,7 @@ class FootprintSprites {
 
   std::size_t size() const { return sprites_.size(); }
   /// Whether the sprites are build_swept()'s.
-  bool swept() const { return swept_; }
+  bool swept() const { return !path_.empty(); }
   /// How far the footprint reaches beyond placed_hull(): build_swept()'s radius, else 0.
   Scalar outline_margin() const { return margin_; }
   int rotations() const { return rotations_; }
@@ -169,26 +169,14 @@ class FootprintSprites {
   /// test. over_capacity beyond N vertices.
   template <std::size_t N>
   Status placed_hull(std::uint16_t id, const Point& anchor, StaticVector<Point, N>& out) const {
-    const Sprite<Scalar>& s = sprites_[id];
-    out.clear();
-    for (const Point& p : hull_) {
-      WIPER_TRY(out.push_back(Point(anchor.x() + s.scale * (s.cosine * p.x() - s.sine * p.y()),
-                                    anchor.y() + s.scale * (s.sine * p.x() + s.cosine * p.y()))));
-    }
-    return Status::ok;
+    return placed(id, anchor, hull_.span(), out);
   }
 
   /// build_swept()'s path for sprite `id` with its anchor at `anchor` (world metres), scaled
   /// and turned: where the tool's centre runs. over_capacity beyond N points; empty for build().
   template <std::size_t N>
   Status placed_path(std::uint16_t id, const Point& anchor, StaticVector<Point, N>& out) const {
-    const Sprite<Scalar>& s = sprites_[id];
-    out.clear();
-    for (const Point& p : path_) {
-      WIPER_TRY(out.push_back(Point(anchor.x() + s.scale * (s.cosine * p.x() - s.sine * p.y()),
-                                    anchor.y() + s.scale * (s.sine * p.x() + s.cosine * p.y()))));
-    }
-    return Status::ok;
+    return placed(id, anchor, path_.span(), out);
   }
 
   /// Sprite `id` with its anchor at cell (column, row) of `grid`, clipped to the grid, as the
@@ -228,6 +216,48 @@ class FootprintSprites {
   }
 
  private:
+  // `points` (relative to the anchor) as sprite `id` places them with its anchor at `anchor`.
+  template <std::size_t N>
+  Status placed(std::uint16_t id, const Point& anchor, std::span<const Point> points,
+                StaticVector<Point, N>& out) const {
+    const Sprite<Scalar>& s = sprites_[id];
+    out.clear();
+    for (const Point& p : points) {
+      WIPER_TRY(out.push_back(anchor + rotate_scale(p, s.cosine, s.sine, s.scale)));
+    }
+    return Status::ok;
+  }
+
+  static Point rotate_scale(const Point& p, Scalar cosine, Scalar sine, Scalar scale) {
+    return Point(scale * (cosine * p.x() - sine * p.y()), scale * (sine * p.x() + cosine * p.y()));
+  }
+
+  // `points` turned and scaled for one sprite, with their box and mean.
+  struct Turned {
+    StaticVector<Point, MaxVertices> points;
+    Scalar min_x = Scalar(0);
+    Scalar max_x = Scalar(0);
+    Scalar min_y = Scalar(0);
+    Scalar max_y = Scalar(0);
+    Point mean = Point::Zero();
+  };
+  static Status turn(std::span<const Point> points, Scalar cosine, Scalar sine, Scalar scale,
+                     Turned& out) {
+    out.points.clear();
+    Point sum(Scalar(0), Scalar(0));
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const Point q = rotate_scale(points[i], cosine, sine, scale);
+      WIPER_TRY(out.points.push_back(q));
+      out.min_x = i == 0 ? q.x() : std::min(out.min_x, q.x());
+      out.max_x = i == 0 ? q.x() : std::max(out.max_x, q.x());
+      out.min_y = i == 0 ? q.y() : std::min(out.min_y, q.y());
+      out.max_y = i == 0 ? q.y() : std::max(out.max_y, q.y());
+      sum += q;
+    }
+    out.mean = sum / static_cast<Scalar>(points.size());
+    return Status::ok;
+  }
+
   // place() for one span a row: straight into the convex raster's two span lists.
   template <typename Raster>
   Status place_convex(std::uint16_t id, int column, int row, const GridGeometry<Scalar>& grid,
@@ -331,8 +361,8 @@ class FootprintSprites {
     for (const Point& p : path) {
       WIPER_TRY(path_.push_back(p));
     }
-    swept_ = !path.empty();
-    margin_ = swept_ ? radius : Scalar(0);
+    const bool swept = !path.empty();
+    margin_ = swept ? radius : Scalar(0);
     rotations_ = options.rotations;
     scales_ = options.scales;
     cell_m_ = cell_m;
@@ -349,7 +379,7 @@ class FootprintSprites {
                                                            static_cast<Scalar>(l) /
                                                            static_cast<Scalar>(options.scales - 1);
         Status status = Status::over_capacity;  // a swept footprint in one span a row
-        if (!swept_) {
+        if (!swept) {
           status = add_sprite(hull, static_cast<Scalar>(angle), static_cast<Scalar>(cosine),
                               static_cast<Scalar>(sine), scale);
         } else if constexpr (!one_span_per_row) {
@@ -392,62 +422,31 @@ class FootprintSprites {
 
   Status add_sprite(std::span<const Point> hull, Scalar angle, Scalar cosine, Scalar sine,
                     Scalar scale) {
-    StaticVector<Point, MaxVertices> turned;
-    Scalar min_x = Scalar(0), max_x = Scalar(0), min_y = Scalar(0), max_y = Scalar(0);
-    Scalar sum_x = Scalar(0), sum_y = Scalar(0);
-    for (std::size_t i = 0; i < hull.size(); ++i) {
-      const Scalar x = scale * (cosine * hull[i].x() - sine * hull[i].y());
-      const Scalar y = scale * (sine * hull[i].x() + cosine * hull[i].y());
-      WIPER_TRY(turned.push_back(Point(x, y)));
-      min_x = i == 0 ? x : std::min(min_x, x);
-      max_x = i == 0 ? x : std::max(max_x, x);
-      min_y = i == 0 ? y : std::min(min_y, y);
-      max_y = i == 0 ? y : std::max(max_y, y);
-      sum_x += x;
-      sum_y += y;
-    }
+    Turned turned;
+    WIPER_TRY(turn(hull, cosine, sine, scale, turned));
     LocalGrid local;
-    WIPER_TRY(local_grid(min_x, max_x, min_y, max_y, local));
-    constexpr std::size_t kLocalRows = MaxSpriteRows + 2;
-    const Status rasterized =
-        rasterize_convex<Scalar, kLocalRows>(turned.span(), local.grid, raster_, cover_);
-    if (rasterized != Status::ok) {
-      return rasterized;
-    }
-    const auto n = static_cast<Scalar>(hull.size());
-    return keep(raster_, local, angle, cosine, sine, scale, sum_x / n, sum_y / n);
+    WIPER_TRY(local_grid(turned.min_x, turned.max_x, turned.min_y, turned.max_y, local));
+    WIPER_TRY(
+        (rasterize_convex<Scalar, kLocalRows>(turned.points.span(), local.grid, raster_, cover_)));
+    return keep(raster_, local, angle, cosine, sine, scale, turned.mean);
   }
 
   Status add_swept_sprite(std::span<const Point> path, Scalar radius, Scalar angle, Scalar cosine,
                           Scalar sine, Scalar scale) {
-    StaticVector<Point, MaxVertices> turned;
-    Scalar min_x = Scalar(0), max_x = Scalar(0), min_y = Scalar(0), max_y = Scalar(0);
-    Scalar sum_x = Scalar(0), sum_y = Scalar(0);
-    for (std::size_t i = 0; i < path.size(); ++i) {
-      const Scalar x = scale * (cosine * path[i].x() - sine * path[i].y());
-      const Scalar y = scale * (sine * path[i].x() + cosine * path[i].y());
-      WIPER_TRY(turned.push_back(Point(x, y)));
-      min_x = i == 0 ? x : std::min(min_x, x);
-      max_x = i == 0 ? x : std::max(max_x, x);
-      min_y = i == 0 ? y : std::min(min_y, y);
-      max_y = i == 0 ? y : std::max(max_y, y);
-      sum_x += x;
-      sum_y += y;
-    }
+    Turned turned;
+    WIPER_TRY(turn(path, cosine, sine, scale, turned));
     LocalGrid local;
-    WIPER_TRY(local_grid(min_x - radius, max_x + radius, min_y - radius, max_y + radius, local));
-    WIPER_TRY((rasterize_swept < Scalar, MaxSpriteRows + 2,
-               one_span_per_row
-                   ? 1
-                   : MaxSpriteSpans > (turned.span(), radius, local.grid, swept_raster_, cover_)));
-    const auto n = static_cast<Scalar>(path.size());
-    return keep(swept_raster_, local, angle, cosine, sine, scale, sum_x / n, sum_y / n);
+    WIPER_TRY(local_grid(turned.min_x - radius, turned.max_x + radius, turned.min_y - radius,
+                         turned.max_y + radius, local));
+    WIPER_TRY((rasterize_swept<Scalar, kLocalRows, kLocalSpans>(
+        turned.points.span(), radius, local.grid, swept_raster_, cover_)));
+    return keep(swept_raster_, local, angle, cosine, sine, scale, turned.mean);
   }
 
   // Keeps a rasterised sprite: its rows but the free ones at either end (no cell touched).
   template <typename Raster>
   Status keep(const Raster& raster, const LocalGrid& local, Scalar angle, Scalar cosine,
-              Scalar sine, Scalar scale, Scalar centre_x, Scalar centre_y) {
+              Scalar sine, Scalar scale, const Point& centre) {
     std::size_t begin = 0;
     std::size_t end = raster.outer.size();
     while (begin < end && raster.outer[begin].end <= raster.outer[begin].first) {
@@ -475,8 +474,9 @@ class FootprintSprites {
     sprite.rows = static_cast<std::uint16_t>(end - begin);
     sprite.first_entry = static_cast<std::uint32_t>(pool_.size());
     sprite.first_span = static_cast<std::uint32_t>(spans_.size());
-    sprite.centre_column = static_cast<std::int16_t>(std::floor(centre_x / cell_m_ + Scalar(0.5)));
-    sprite.centre_row = static_cast<std::int16_t>(std::floor(centre_y / cell_m_ + Scalar(0.5)));
+    sprite.centre_column =
+        static_cast<std::int16_t>(std::floor(centre.x() / cell_m_ + Scalar(0.5)));
+    sprite.centre_row = static_cast<std::int16_t>(std::floor(centre.y() / cell_m_ + Scalar(0.5)));
     const int c_lo = local.c_lo;
     auto shift = [c_lo](CellSpan span) {
       return CellSpan{static_cast<std::int16_t>(span.first + c_lo),
@@ -510,14 +510,16 @@ class FootprintSprites {
   StaticVector<Sprite<Scalar>, MaxSprites> sprites_;
   StaticVector<SpriteRow, MaxPoolRows> pool_;
   StaticVector<CellSpan, one_span_per_row ? 1 : MaxPoolSpans> spans_;
-  ConvexFootprintRaster<MaxSpriteRows + 2> raster_;
-  FootprintRaster<MaxSpriteRows + 2, one_span_per_row ? 1 : MaxSpriteSpans> swept_raster_;
+  // A sprite's local raster: a free row at either end.
+  static constexpr std::size_t kLocalRows = MaxSpriteRows + 2;
+  static constexpr std::size_t kLocalSpans = one_span_per_row ? 1 : MaxSpriteSpans;
+  ConvexFootprintRaster<kLocalRows> raster_;
+  FootprintRaster<kLocalRows, kLocalSpans> swept_raster_;
   int rotations_ = 0;
   int scales_ = 0;
   int reach_ = 0;
   Scalar cell_m_ = Scalar(0);
   CellCover cover_ = CellCover::centre;
-  bool swept_ = false;
   Scalar margin_ = Scalar(0);
 };
 

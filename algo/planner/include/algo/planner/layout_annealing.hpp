@@ -134,20 +134,77 @@ std::int64_t allowed_spill(const Layout& layout, double limit) {
                           : std::numeric_limits<std::int64_t>::max();
 }
 
+/// A gap no copy can serve (a table's corner a rounded swept path cannot reach from the table)
+/// does not end add_copies_at_gaps(): another is tried, up to kGapTries, the last with every
+/// sprite, kCellsPerSprite of its wiped cells on the gap (a narrow strip between a keep-out and
+/// the edge admits few).
+inline constexpr int kGapTries = 8;
+inline constexpr int kCellsPerSprite = 4;
+
+/// A gap for add_copies_at_gaps(): the first uncovered required cell from a random start
+/// (scan order wraps around), else the first uncovered inside cell; false if none.
+template <typename Layout>
+bool find_gap(const Layout& layout, Xorshift32& random, int& column, int& row) {
+  const auto& grid = layout.region().grid();
+  const auto& map = layout.map();
+  const std::size_t cells = grid.cells();
+  const std::size_t start = random.below(static_cast<std::uint32_t>(cells));
+  for (int pass = 0; pass < 2; ++pass) {
+    for (std::size_t k = 0; k < cells; ++k) {
+      const std::size_t i = (start + k) % cells;
+      const int c = static_cast<int>(i % static_cast<std::size_t>(grid.columns));
+      const int r = static_cast<int>(i / static_cast<std::size_t>(grid.columns));
+      if (layout.region().cell(c, r) == CellClass::inside && map.count(c, r) == 0 &&
+          (pass == 1 || !map.beside_keep_out(c, r))) {
+        column = c;
+        row = r;
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+/// The anchor cell that puts sprite `id` on the gap: a random one of its wiped cells on it
+/// (`on_a_wiped_cell`), else its centre; a sprite row without wiped cells leaves it centred.
+template <typename Sprites>
+void aim_at_gap(const Sprites& sprites, std::uint16_t id, int gap_column, int gap_row,
+                bool on_a_wiped_cell, Xorshift32& random, int& column, int& row) {
+  const auto& sprite = sprites.sprite(id);
+  column = gap_column - sprite.centre_column;
+  row = gap_row - sprite.centre_row;
+  if (!on_a_wiped_cell) {
+    return;
+  }
+  const auto k = static_cast<std::uint16_t>(random.below(sprite.rows));
+  const std::span<const CellSpan> spans = sprites.spans(id, k);
+  int wiped = 0;
+  for (const CellSpan& span : spans) {
+    wiped += span.end - span.first;
+  }
+  if (wiped == 0) {
+    return;
+  }
+  int at = static_cast<int>(random.below(static_cast<std::uint32_t>(wiped)));
+  for (const CellSpan& span : spans) {  // the at-th wiped cell of the row
+    if (at < span.end - span.first) {
+      column = gap_column - (span.first + at);
+      break;
+    }
+    at -= span.end - span.first;
+  }
+  row = gap_row - (sprite.first_row + k);
+}
+
 /// Places copies at gaps: each at an uncovered required cell (any uncovered inside cell when
 /// none is left), the best of a few random sprites laid over it — centred on it, or with a
 /// random one of its covered cells on it, so that a copy may hang over the table's edge to
 /// reach a strip between a keep-out and the edge. Best = most required cells newly covered,
 /// then least ERR. Shared by the annealer and the genetic optimiser.
-inline constexpr int kGapTries = 8;
-inline constexpr int kCellsPerSprite = 4;
-
 template <typename Layout>
 Status add_copies_at_gaps(Layout& layout, std::size_t count, Xorshift32& random) {
   const auto& grid = layout.region().grid();
   const auto& sprites = layout.sprites();
-  const auto& map = layout.map();
-  const std::size_t cells = grid.cells();
   auto required_uncovered = [&layout] {
     const CoverageCounts& sums = layout.counts();
     return sums.uncovered - sums.uncovered_next_to_keep_out;
@@ -155,64 +212,25 @@ Status add_copies_at_gaps(Layout& layout, std::size_t count, Xorshift32& random)
   for (std::size_t added = 0; added < count; ++added) {
     bool placed = false;
     CopyPlacement best{};
-    // A gap no copy can serve (a table's corner a rounded swept path cannot reach from the
-    // table) does not end the search: another gap is tried, up to kGapTries.
     for (int gap_try = 0; gap_try < kGapTries && !placed; ++gap_try) {
-      // A gap: the first uncovered cell from a random start (scan order wraps around).
-      const std::size_t start = random.below(static_cast<std::uint32_t>(cells));
       int gap_column = -1;
       int gap_row = -1;
-      for (int pass = 0; pass < 2 && gap_column < 0; ++pass) {
-        for (std::size_t k = 0; k < cells; ++k) {
-          const std::size_t i = (start + k) % cells;
-          const int c = static_cast<int>(i % static_cast<std::size_t>(grid.columns));
-          const int r = static_cast<int>(i / static_cast<std::size_t>(grid.columns));
-          if (layout.region().cell(c, r) == CellClass::inside && map.count(c, r) == 0 &&
-              (pass == 1 || !map.beside_keep_out(c, r))) {
-            gap_column = c;
-            gap_row = r;
-            break;
-          }
-        }
-      }
+      const bool gap = find_gap(layout, random, gap_column, gap_row);
       std::int64_t best_gain = 0;
       std::int64_t best_error = 0;
       const std::int64_t before = required_uncovered();
-      // The last gap tried, if no random sprite served it: every sprite, a few of its wiped
-      // cells on the gap (a narrow strip between a keep-out and the edge admits few).
-      const int every_sprite = gap_try == kGapTries - 1 && gap_column >= 0
-                                   ? kCellsPerSprite * static_cast<int>(sprites.size())
-                                   : 0;
+      const int every_sprite =
+          gap_try == kGapTries - 1 && gap ? kCellsPerSprite * static_cast<int>(sprites.size()) : 0;
       for (int attempt = 0; attempt < 96 + every_sprite && !(placed && attempt >= 24); ++attempt) {
         const bool systematic = attempt >= 96;
         const auto id = systematic ? static_cast<std::uint16_t>((attempt - 96) / kCellsPerSprite)
                                    : static_cast<std::uint16_t>(
                                          random.below(static_cast<std::uint32_t>(sprites.size())));
-        const auto& sprite = sprites.sprite(id);
         int c = 0;
         int r = 0;
-        if (gap_column >= 0 && (attempt < 64 || systematic)) {
-          c = gap_column - sprite.centre_column;
-          r = gap_row - sprite.centre_row;
-          if (attempt % 2 == 1 || systematic) {  // a random covered cell of the sprite on the gap
-            const auto k = static_cast<std::uint16_t>(random.below(sprite.rows));
-            const std::span<const CellSpan> spans = sprites.spans(id, k);
-            int wiped = 0;
-            for (const CellSpan& span : spans) {
-              wiped += span.end - span.first;
-            }
-            if (wiped > 0) {
-              int at = static_cast<int>(random.below(static_cast<std::uint32_t>(wiped)));
-              for (const CellSpan& span : spans) {  // the at-th wiped cell of the row
-                if (at < span.end - span.first) {
-                  c = gap_column - (span.first + at);
-                  break;
-                }
-                at -= span.end - span.first;
-              }
-              r = gap_row - (sprite.first_row + k);
-            }
-          }
+        if (gap && (attempt < 64 || systematic)) {
+          aim_at_gap(sprites, id, gap_column, gap_row, attempt % 2 == 1 || systematic, random, c,
+                     r);
         } else {  // no gap, or only keep-out contacts around it: anywhere on the grid
           c = static_cast<int>(random.below(static_cast<std::uint32_t>(grid.columns)));
           r = static_cast<int>(random.below(static_cast<std::uint32_t>(grid.rows)));
