@@ -208,8 +208,8 @@ void Application::command_wipe(const ConsoleCommand& /*command*/) {
   // Prepared here, in the background, so the tick only starts it; the tick reads it only once
   // the request is in (and not again before another wipe).
   TrajectoryGeneratorParameters<float> generator;
-  const float period_s = Controller::Executor::period_within_speed_limit(
-      primitive_.models, primitive_.period_s, scale_max, generator.filter.max_speed);
+  const float period_s = Controller::Executor::period_within_limits(
+      primitive_.models, primitive_.period_s, scale_max, generator.filter);
   generator.oscillator.step = 0.001f / period_s;
   const Status prepared = execution_plan_.prepare(primitive_.models, generator, plan_.copies.span(),
                                                   plan_.via.span(), primitive_.anchor());

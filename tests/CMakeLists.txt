@@ -111,6 +111,7 @@ wiper_add_unit_tests(arm_tests
 wiper_add_unit_tests(control_tests
   SOURCES algo/control/cartesian_impedance_test.cpp algo/control/damping_design_test.cpp
           algo/control/torque_limiter_test.cpp algo/control/plan_executor_test.cpp
+          algo/control/contact_force_observer_test.cpp algo/control/normal_force_loop_test.cpp
   LIBRARIES wiper_algo_control)
 
 wiper_add_unit_tests(hal_tests
@@ -177,7 +178,7 @@ set(sil_script ${CMAKE_CURRENT_SOURCE_DIR}/sil/sil_test.py)
 set(sil_arm ${PROJECT_SOURCE_DIR}/build/host/bin/arm_sim)
 set(sil_shipped_recording ${CMAKE_CURRENT_SOURCE_DIR}/tools/data/elliptic_stroke.csv)
 if(WIPER_RUN_IN_QEMU AND WIPER_BOARD STREQUAL "mps2-an386")
-  set(sil_tick_gate 18800)
+  set(sil_tick_gate 19550)
   add_test(NAME sil.teach_learn_plan_wipe
     COMMAND ${WIPER_HOST_PYTHON} ${sil_script} ${sil_arm} $<TARGET_FILE:wiper-firmware> m4
             ${sil_shipped_recording} --tick-budget ${sil_tick_gate} --runs 2)
@@ -197,7 +198,7 @@ if(WIPER_RUN_IN_QEMU AND WIPER_BOARD STREQUAL "mps2-an386")
 elseif(WIPER_RUN_IN_QEMU AND WIPER_BOARD STREQUAL "mps2-an500")
   add_test(NAME sil.teach_learn_plan_wipe_on_the_m7
     COMMAND ${WIPER_HOST_PYTHON} ${sil_script} ${sil_arm} $<TARGET_FILE:wiper-firmware> m7
-            ${sil_shipped_recording} --tick-budget 18100)
+            ${sil_shipped_recording} --tick-budget 18750)
   set_tests_properties(sil.teach_learn_plan_wipe_on_the_m7 PROPERTIES LABELS "sil;perf"
     TIMEOUT 600)
 endif()

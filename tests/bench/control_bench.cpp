@@ -66,6 +66,7 @@ int main() {
                wiper::Status::ok);
 
   const Vector qd = Vector::Constant(0.1f);
+  const Vector sensed = Vector::Constant(2.0f);  // link-side torques: any finite reading
   const V3 gravity(0.0f, 0.0f, -9.81f);
   std::uint32_t i = 0;
   Controller::Impedance::Jacobian jacobian;
@@ -95,7 +96,7 @@ int main() {
     wiper::bench::keep(impedance.design_damping(q, mass));
   });
   wiper::bench::measure(out, "  control tick: executor + generator + law", 2'000,
-                        [&] { wiper::bench::keep(controller.tick(posture(++i), qd)); });
+                        [&] { wiper::bench::keep(controller.tick(posture(++i), qd, sensed)); });
   wiper::bench::measure(out, "  background: redesign_damping (every 10 ticks)", 200,
                         [&] { wiper::bench::keep(controller.redesign_damping()); });
 
@@ -128,11 +129,13 @@ int main() {
     if (bus.receive(received) == Reception::accepted) {
       Vector q;
       Vector v;
+      Vector tau;
       for (int j = 0; j < 7; ++j) {
         q(j) = received.position_rad[static_cast<std::size_t>(j)];
         v(j) = received.velocity_rad_s[static_cast<std::size_t>(j)];
+        tau(j) = received.torque_nm[static_cast<std::size_t>(j)];
       }
-      const auto t = controller.tick(q, v);
+      const auto t = controller.tick(q, v, tau);
       JointCommand command;
       command.mode = CommandMode::torque;
       for (int j = 0; j < 7; ++j) {

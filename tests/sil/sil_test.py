@@ -28,13 +28,16 @@ paper's model: each stroke's hull along the measured path) >= 98 % of the table,
 coverage (a 2 cm tool's contact disc along the measured path, where it pressed with a fifth of
 the force or more) >= 70 % (the board plans with the stroke's hull: its loop's middle stays
 unwiped; 0.78 on the m4, 0.75 on the m7; `wipe plan --footprint swept` plans for the tool), the mean
-normal force within 2 % of the target and its RMS error below 3 N, the learnt period within 2 % of
+normal force within 2 % of the target on the strokes and over every sample in contact (transits
+included, up to the last stroke's end) with its RMS error there within 5 % (issue 18: the board's
+force loop on the force estimated from the joint torques), the learnt period within 2 % of
 the demonstration's (autocorrelation of the recording, computed here), the phase advance during a 1
 s push that starts half a period after a wrap at most 1 % of a period, every copy wiped after the
 push, the worst tick within the budget over the whole run (the fault and the reset included), no
 overrun, no frame lost and at most 3 answers missed until the dropout, the link back after the
-reset, a clean exit. Coverage and force are judged on the board's strokes only: each `event wrap`
-gives the period's begin and end on the bus clock (the transits to a copy are before the begin).
+reset, a clean exit. The hull coverage and the stroke force are judged on the board's strokes only:
+each `event wrap` gives the period's begin and end on the bus clock (the transits to a copy are
+before the begin).
 
 The bench runs on the board's time (arm_sim --bench-clock board): after a cycle in which
 arm_sim printed a board line or a bench event, it holds the board's answer, so the board's time
@@ -326,7 +329,10 @@ def run(arm_sim, image, preset, demo, region, tick_budget):
         "swept_coverage": report["swept_coverage"], "hull_coverage": report["hull_coverage"],
         "missed_area_m2": report["missed_area_m2"], "tool_radius_m": report["tool_radius_m"],
         "force_mean_n": report["force_mean_n"],
-        "force_rms_err_n": report["force_rms_err_n"], "periods": field(done, "periods"),
+        "force_rms_err_n": report["force_rms_err_n"],
+        "force_mean_contact_n": report["force_mean_contact_n"],
+        "force_rms_err_contact_n": report["force_rms_err_contact_n"],
+        "contact_samples": report["contact_samples"], "periods": field(done, "periods"),
         "phase_advance_during_push": advance, "pushed_s": pushed_s,
         "unbraked_advance": pushed_s / period, "period_taught_s": field(learned, "period_s"),
         "demonstration_period_s": round(demo_period, 5),
@@ -349,7 +355,10 @@ def run(arm_sim, image, preset, demo, region, tick_budget):
         (figures["hull_coverage"] >= 0.98, "hull coverage >= 98 %"),
         (figures["swept_coverage"] >= 0.70, "swept coverage (2 cm tool) >= 70 %"),
         (abs(figures["force_mean_n"] - FORCE_N) <= 0.02 * FORCE_N, "mean force within 2 %"),
-        (figures["force_rms_err_n"] <= 3.0, "RMS force error <= 3 N"),
+        (abs(figures["force_mean_contact_n"] - FORCE_N) <= 0.02 * FORCE_N,
+         "mean force in contact, transits included, within 2 %"),
+        (figures["force_rms_err_contact_n"] <= 0.05 * FORCE_N,
+         "RMS force error in contact, transits included, <= 5 %"),
         (abs(taught - demo_period) <= 0.02 * demo_period,
          f"learnt period {taught:.4f} s within 2 % of the demonstration's {demo_period:.4f} s"),
         (advance <= 0.01, f"the push halts the phase (advance {advance:.4f} <= 0.01 period)"),

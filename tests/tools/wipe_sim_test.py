@@ -89,6 +89,13 @@ class SimClosedLoop(unittest.TestCase):
     def path(cls, name):
         return os.path.join(cls.directory.name, name)
 
+    def assert_force_held(self, summary):
+        # Issue 18: over every sample in contact, transits included, the RMS error within 5 %
+        # of the 10 N set-point and the mean within 2 % (0.26 to 0.31 N and 10.01 N measured).
+        self.assertLessEqual(summary["force_rms_err_contact_n"], 0.5)
+        self.assertAlmostEqual(summary["force_mean_contact_n"], 10.0, delta=0.2)
+        self.assertLessEqual(summary["force_rms_err_n"], summary["force_rms_err_contact_n"] + 0.1)
+
     def sim(self, plan, *extra, log="log.csv"):
         out = self.path(log)
         result = run("sim", "--primitive", self.primitive, "--plan", plan, "--out", out, *extra)
@@ -107,8 +114,7 @@ class SimClosedLoop(unittest.TestCase):
         # The table is 0.5 m x 0.26 m, all of it wipeable.
         self.assertAlmostEqual(summary["missed_area_m2"],
                                (1.0 - summary["swept_coverage"]) * 0.5 * 0.26, delta=1e-6)
-        self.assertAlmostEqual(summary["force_mean_n"], 10.0, delta=1.0)
-        self.assertLess(summary["force_rms_err_n"], 2.5)
+        self.assert_force_held(summary)
         self.assertIsNone(summary["phase_advance_during_push"])
         self.assertEqual(summary["bus_crc_errors"] + summary["bus_lost"], 0)
         self.assertEqual(list(log[0].keys())[:len(LOG_COLUMNS)], LOG_COLUMNS)
@@ -159,7 +165,12 @@ class SimClosedLoop(unittest.TestCase):
                                    delta=1e-3)
             self.assertEqual(summary["tool_radius_m"], 0.02)  # the plan's tool
             self.assertGreaterEqual(summary["swept_coverage"], 0.99, name)
-            self.assertAlmostEqual(summary["force_mean_n"], 10.0, delta=1.0)
+            self.assert_force_held(summary)
+            # The estimate the force loop closes on (log's force_est_n) follows the table's push.
+            felt = [(row["force_n"], row["force_est_n"]) for row in log
+                    if row["force_n"] > 0.0 and row["state"] < 2]
+            estimate_rms = (sum((f - e) ** 2 for f, e in felt) / len(felt)) ** 0.5
+            self.assertLess(estimate_rms, 0.5, name)
         with open(self.plans["cup_swept"]) as file:
             plan = json.load(file)
         self.assertEqual(plan["footprint_model"], "swept")
@@ -170,6 +181,7 @@ class SimClosedLoop(unittest.TestCase):
     def test_a_table_with_a_keep_out(self):
         summary, _ = self.sim(self.plans["cup"], log="cup.csv")
         self.assertTrue(summary["completed"])
+        self.assert_force_held(summary)  # routed transits round the cup included
         self.assertGreaterEqual(summary["hull_coverage"], self.hull)
         self.assertGreaterEqual(summary["swept_coverage"], self.swept["cup"])
 

@@ -74,9 +74,8 @@ std::string BenchScript::command(const std::string& line, const sim::SimulatedAr
     swept_.emplace(region, band, kResolutionM);
     hull_.emplace(region, band, kResolutionM);
     tool_radius_m_ = tool_radius;
-    force_sum_ = 0.0;
-    force_error_sq_ = 0.0;
-    force_samples_ = 0;
+    stroke_force_ = {};
+    contact_force_ = {};
     stroke_.clear();
     strokes_ = 0;
     return "measuring";
@@ -102,15 +101,17 @@ std::string BenchScript::command(const std::string& line, const sim::SimulatedAr
       throw InputError("report before measure");
     }
     stroke_.clear();  // contact after the last stroke the board reported: not a stroke
-    const double n = static_cast<double>(std::max<long>(force_samples_, 1));
     const nlohmann::json report = {{"swept_coverage", swept_->coverage()},
                                    {"hull_coverage", hull_->coverage()},
                                    {"missed_area_m2", swept_->missed_area_m2()},
                                    {"tool_radius_m", tool_radius_m_},
                                    {"strokes", strokes_},
-                                   {"force_mean_n", force_sum_ / n},
-                                   {"force_rms_err_n", std::sqrt(force_error_sq_ / n)},
-                                   {"force_samples", force_samples_},
+                                   {"force_mean_n", stroke_force_.mean()},
+                                   {"force_rms_err_n", stroke_force_.rms_error()},
+                                   {"force_samples", stroke_force_.samples},
+                                   {"force_mean_contact_n", contact_force_.mean()},
+                                   {"force_rms_err_contact_n", contact_force_.rms_error()},
+                                   {"contact_samples", contact_force_.samples},
                                    {"wipeable_samples", swept_->wipeable_samples()}};
     swept_.reset();
     hull_.reset();
@@ -149,14 +150,15 @@ void BenchScript::flush_stroke(std::uint32_t begin_us, std::uint32_t end_us) {
   for (const Sample& s : stroke_) {
     // Serial order on the 32-bit bus clock: at or before the stroke's end.
     if (static_cast<std::int32_t>(s.time_us - end_us) <= 0) {
+      if (s.judged) {
+        contact_force_.add(s.contact_n, force_target_n_);  // transits included
+      }
       if (static_cast<std::int32_t>(s.time_us - begin_us) < 0) {
         continue;  // before the stroke began: the transit to it
       }
       points.push_back(s.p);
       if (s.judged) {
-        force_sum_ += s.contact_n;
-        force_error_sq_ += (s.contact_n - force_target_n_) * (s.contact_n - force_target_n_);
-        ++force_samples_;
+        stroke_force_.add(s.contact_n, force_target_n_);
       }
     } else {
       stroke_[kept++] = s;

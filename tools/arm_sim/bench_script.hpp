@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "algo/control/table_frame.hpp"
+#include "force_figures.hpp"
 #include "sim/bench_person.hpp"
 #include "sim/simulated_arm.hpp"
 #include "swept_coverage.hpp"
@@ -28,8 +29,10 @@ class BenchScript {
   /// object for report). The swept coverage is the tool's contact disc along its path wherever
   /// it pressed with a fifth of FORCE_N or more. A stroke is the contact between BEGIN_US
   /// (default: the previous stroke's end) and TIME_US on the board's bus clock; only strokes
-  /// count toward the hull coverage and the force, so the transits between copies and the rest
-  /// after the last one are left out. Throws InputError
+  /// count toward the hull coverage and the stroke force (force_mean_n, force_rms_err_n), so
+  /// the transits between copies and the rest after the last one are left out; the contact
+  /// force (force_*_contact_n) takes every sample in contact up to the last stroke's end,
+  /// transits included. Throws InputError
   /// for a line it cannot use.
   std::string command(const std::string& line, const sim::SimulatedArm& arm);
 
@@ -68,9 +71,8 @@ class BenchScript {
   std::optional<SweptCoverage> hull_;   // the strokes' hulls (the paper's model)
   double tool_radius_m_ = 0.0;
   double force_target_n_ = 0.0;
-  double force_sum_ = 0.0;
-  double force_error_sq_ = 0.0;
-  long force_samples_ = 0;
+  ForceFigures stroke_force_;   ///< the board's strokes (the paper's measure)
+  ForceFigures contact_force_;  ///< every sample in contact up to the last stroke's end
   std::vector<Sample> stroke_;
   long strokes_ = 0;
 };

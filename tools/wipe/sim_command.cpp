@@ -17,6 +17,7 @@
 #include "arm_reach.hpp"
 #include "command_line.hpp"
 #include "csv_table.hpp"
+#include "force_figures.hpp"
 #include "host_capacities.hpp"
 #include "json_input.hpp"
 #include "learn_command.hpp"
@@ -47,22 +48,6 @@ void check(Status status, const std::string& what) {
     throw InputError(what + " (" + std::string(to_string(status)) + ")");
   }
 }
-
-// The pressing force over a set of samples: its mean and RMS error from the set-point.
-struct ForceStats {
-  double sum = 0.0;
-  double error_sq = 0.0;
-  long samples = 0;
-  void add(double force_n, double target_n) {
-    sum += force_n;
-    error_sq += (force_n - target_n) * (force_n - target_n);
-    ++samples;
-  }
-  double mean() const { return samples > 0 ? sum / static_cast<double>(samples) : 0.0; }
-  double rms_error() const {
-    return samples > 0 ? std::sqrt(error_sq / static_cast<double>(samples)) : 0.0;
-  }
-};
 
 struct Push {
   bool given = false;
@@ -418,8 +403,8 @@ int run_plan(const CommandLine& options, bool terminal) {
     scale_max = std::fmax(scale_max, c.scale);
   }
   TrajectoryGeneratorParameters<double> generator;
-  const double period_s = Controller::Executor::period_within_speed_limit(
-      primitive.models, primitive.period_s, scale_max, generator.filter.max_speed);
+  const double period_s = Controller::Executor::period_within_limits(
+      primitive.models, primitive.period_s, scale_max, generator.filter);
   generator.oscillator.step = kDt / period_s;
   generator.oscillator.braking_gain =
       options.number("braking-gain", generator.oscillator.braking_gain, 0.0, 1000.0);
@@ -438,15 +423,15 @@ int run_plan(const CommandLine& options, bool terminal) {
   const bool logging = options.has("out");
   if (logging) {
     log << "t,x_des,y_des,x_meas,y_meas,phase,brake,placement,force_n,state,height_m,"
-           "force_cmd_n,limits,q1,q2,q3,q4,q5,q6,q7\n";
+           "force_cmd_n,limits,q1,q2,q3,q4,q5,q6,q7,force_est_n\n";
   }
   sim::BenchPerson person(setup.table, kDt);
   double phase_total = 0.0;  // periods: completed wraps + φ
   double phase_at_t0 = 0.0;
   double phase_at_t1 = 0.0;
   long wraps = 0;
-  ForceStats stroke_force;   // stroke cycles in contact (the paper's measure)
-  ForceStats contact_force;  // every sample in contact, transits included
+  ForceFigures stroke_force;   // stroke cycles in contact (the paper's measure)
+  ForceFigures contact_force;  // every sample in contact, transits included
   double worst_tracking = 0.0;
   std::vector<Eigen::Vector2d> stroke_points;
   double time = 0.0;
@@ -495,11 +480,11 @@ int run_plan(const CommandLine& options, bool terminal) {
       char row[320];
       std::snprintf(row, sizeof row,
                     "%.3f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%u,%.3f,%d,%.5f,%.3f,%u,"
-                    "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n",
+                    "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f\n",
                     time, s.desired.x(), s.desired.y(), s.tool_plane.x(), s.tool_plane.y(), s.phase,
                     s.braking, static_cast<unsigned>(s.placement), contact,
                     static_cast<int>(s.execution), s.tool_plane.z(), law.normal_force_n, limits,
-                    q(0), q(1), q(2), q(3), q(4), q(5), q(6));
+                    q(0), q(1), q(2), q(3), q(4), q(5), q(6), law.estimated_normal_force_n);
       log << row;
     }
     progress(terminal, time,

@@ -29,7 +29,9 @@ struct SimulatedArmParameters {
 /// A 7-joint rigid-body arm behind the simulated joints: M(q)·q̈ + C(q, q̇)·q̇ + g(q) = τ_motor −
 /// τ_friction + J_toolᵀ·F, with F the table's contact force and an outside force at the tool
 /// (a hand guiding it, a push). Semi-implicit Euler with `substeps` steps per cycle, double
-/// precision, deterministic (no clock, no randomness).
+/// precision, deterministic (no clock, no randomness). The link-side torque sensors read
+/// τ_motor − τ_friction (the drive's friction is on the motor's side of the sensor, as in the
+/// LWR's joints), averaged over the cycle.
 ///
 /// Simplifications: the links are rigid (no joint elasticity, no motor dynamics or torque
 /// loop: the commanded torque is applied); the joints have no hard stops; friction is viscous
@@ -96,7 +98,7 @@ class SimulatedArm final : public hal::mock::JointPlant {
       : dynamics_(dynamics), origin_(origin), normal_(normal), parameters_(parameters), q_(q0) {
     qd_.setZero();
     update_tool();
-    publish();
+    publish(dynamics_.bias(q_, qd_, parameters_.gravity));
   }
 
   void do_advance(const Joints& torque_nm, float dt_s) override {
@@ -106,6 +108,7 @@ class SimulatedArm final : public hal::mock::JointPlant {
       motor(i) = static_cast<double>(torque_nm[static_cast<std::size_t>(i)]);
     }
     Dynamics::MassMatrix mass;
+    Vector sensed = Vector::Zero();
     for (int s = 0; s < parameters_.substeps; ++s) {
       const Vector3 force = contact_force() + external_;
       Vector friction;
@@ -117,6 +120,7 @@ class SimulatedArm final : public hal::mock::JointPlant {
                           std::sqrt(v * v + parameters_.coulomb_velocity_rad_s *
                                                 parameters_.coulomb_velocity_rad_s);
       }
+      sensed += (motor - friction) / parameters_.substeps;
       const Vector tau = motor - friction + jacobian_.topRows<3>().transpose() * force -
                          dynamics_.bias(q_, qd_, parameters_.gravity);
       dynamics_.mass_matrix(q_, mass);
@@ -125,17 +129,22 @@ class SimulatedArm final : public hal::mock::JointPlant {
       q_ += qd_ * h;
       update_tool();
     }
-    publish();
+    publish(sensed);
   }
 
+  // The brakes sit on the motors' side: the sensors read what holds the links, g(q) less the
+  // table's and the outside force's share.
   void do_brake() override {
     qd_.setZero();
     update_tool();
-    publish();
+    const Vector3 force = contact_force() + external_;
+    publish(dynamics_.bias(q_, qd_, parameters_.gravity) -
+            jacobian_.topRows<3>().transpose() * force);
   }
 
   const Joints& position() const override { return q_float_; }
   const Joints& velocity() const override { return qd_float_; }
+  const Joints& sensed() const override { return sensed_float_; }
 
   // The table pushes back where the tool point is below its plane (no pull), and rubs against
   // the tool's in-plane motion with μ·F_n.
@@ -169,10 +178,11 @@ class SimulatedArm final : public hal::mock::JointPlant {
     tool_velocity_ = jacobian_.topRows<3>() * qd_;
   }
 
-  void publish() {
+  void publish(const Vector& sensed) {
     for (int i = 0; i < 7; ++i) {
       q_float_[static_cast<std::size_t>(i)] = static_cast<float>(q_(i));
       qd_float_[static_cast<std::size_t>(i)] = static_cast<float>(qd_(i));
+      sensed_float_[static_cast<std::size_t>(i)] = static_cast<float>(sensed(i));
     }
   }
 
@@ -190,6 +200,7 @@ class SimulatedArm final : public hal::mock::JointPlant {
   bool table_present_ = true;
   Joints q_float_{};
   Joints qd_float_{};
+  Joints sensed_float_{};
 };
 
 }  // namespace wiper::sim

@@ -292,15 +292,28 @@ TEST(CartesianImpedance, HoldKeepsTheLastMeasuredPoseAndRefusesTargets) {
   CHECK_EQUAL(Status::invalid_state, controller.set_target(controller.pose_of(q)));
 }
 
-TEST(CartesianImpedance, TheNormalForceFadesWithApproachSpeedAndTurnsBelowTheTable) {
-  wiper::ImpedanceParameters<double> p;
-  Controller controller = make(p);
-  const Vector q = wiping_posture();
-  CHECK_EQUAL(Status::ok, controller.start(q, test_mass(), Vector::Zero(), ImpedanceMode::execute));
+// A controller started in EXECUTE at the wiping posture, and the tool's Jacobian and position
+// there.
+struct Executing {
+  Controller controller = make();
+  Vector q = wiping_posture();
   Controller::Jacobian j;
   V3 position;
-  Eigen::Matrix3d r;
-  controller.tool_kinematics(q, j, position, r);
+  Executing() {
+    CHECK_EQUAL(Status::ok,
+                controller.start(q, test_mass(), Vector::Zero(), ImpedanceMode::execute));
+    Eigen::Matrix3d r;
+    controller.tool_kinematics(q, j, position, r);
+  }
+};
+
+TEST(CartesianImpedance, TheNormalForceFadesWithApproachSpeedAndTurnsBelowTheTable) {
+  const wiper::ImpedanceParameters<double> p;
+  Executing executing;
+  Controller& controller = executing.controller;
+  const Vector& q = executing.q;
+  const Controller::Jacobian& j = executing.j;
+  const V3& position = executing.position;
   // Joint velocities that move the tool straight down at a given speed (least squares).
   auto downward = [&](double speed) {
     Eigen::Matrix<double, 6, 1> twist = Eigen::Matrix<double, 6, 1>::Zero();
@@ -319,6 +332,30 @@ TEST(CartesianImpedance, TheNormalForceFadesWithApproachSpeedAndTurnsBelowTheTab
   CHECK(halfway->normal_guard_active);
   const auto fast = controller.step(q, downward(1.5 * guard), Vector::Zero());
   DOUBLES_EQUAL(0.0, fast->normal_force_n, 1e-12);
+}
+
+TEST(CartesianImpedance, InExecuteTheObservedContactForceIsRegulatedToTheSetPoint) {
+  // The sensors read the bias less Jᵀ of an 8.5 N push along n (at rest): the observer sees
+  // 8.5 N, and the next step presses 10 + k_P·1.5 + k_I·1.5·dt.
+  const wiper::ImpedanceParameters<double> p;
+  Executing arm;
+  const Vector bias = Vector::Constant(1.0);
+  const Vector sensed = bias - arm.j.topRows<3>().transpose() * (8.5 * table().normal());
+  const auto felt = arm.controller.observe_contact(Vector::Zero(), bias, sensed);
+  CHECK(felt.ok());
+  DOUBLES_EQUAL(8.5, *felt, 0.02);
+  const auto pressed = arm.controller.step(arm.q, Vector::Zero(), bias);
+  const double error = 10.0 - *felt;
+  DOUBLES_EQUAL(10.0 + p.force_loop.proportional * error +
+                    p.force_loop.integral_per_s * error * p.control_period_s,
+                pressed->normal_force_n, 1e-9);
+  CHECK(pressed->force_loop.in_contact);
+  DOUBLES_EQUAL(*felt, pressed->estimated_normal_force_n, 0.0);
+  // Non-finite sensors are refused and the estimate stands.
+  CHECK_EQUAL(Status::non_finite_input,
+              arm.controller.observe_contact(Vector::Zero(), bias, Vector::Constant(NAN)).status());
+  DOUBLES_EQUAL(*felt, arm.controller.step(arm.q, Vector::Zero(), bias)->estimated_normal_force_n,
+                0.0);
 }
 
 TEST(CartesianImpedance, JointsNearALimitArePushedBack) {

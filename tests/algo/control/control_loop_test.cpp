@@ -32,6 +32,7 @@ struct ScriptedLink {
   const Joints& position_rad() const { return q; }
   const Joints& velocity_rad_s() const { return dq; }
   const Joints& applied_torque_nm() const { return applied; }
+  const Joints& sensed_torque_nm() const { return sensed; }
   Status send(const Joints& torque_nm, bool torque_off) {
     sent = torque_nm;
     sent_torque_off = torque_off;
@@ -45,6 +46,7 @@ struct ScriptedLink {
   Joints q{0.0f, -0.73f, 0.0f, 1.48f, 0.0f, -0.94f, 0.0f};  // tool down over the table
   Joints dq{};
   Joints applied{};
+  Joints sensed{};
   Requests asked{};
   Joints sent{};
   bool sent_torque_off = false;

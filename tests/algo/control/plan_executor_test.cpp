@@ -294,3 +294,47 @@ TEST(PlanExecutor, AnEntryPhaseOutsideAPeriodOrABadEndIsRefused) {
   CHECK((plan.entry_point(0) - kept_entry).norm() == 0.0);
   CHECK(!plan.end().enabled);
 }
+
+namespace {
+
+// The stroke's peak |df/dφ| and |d²f/dφ²|, sampled twice as finely as the executor does, by
+// central differences (converged here: 500, 1 000 and 2 000 phases agree to 0.1 %; beyond
+// 10 000 the kernel sum's rounding, times N², takes over).
+void stroke_peaks(double& speed, double& acceleration) {
+  const auto m = models();
+  constexpr int kSamples = 2000;
+  const auto at = [&m](int i) {
+    const double phase = static_cast<double>((i + kSamples) % kSamples) / kSamples;
+    return Point(m[0].evaluate(phase), m[1].evaluate(phase));
+  };
+  speed = 0.0;
+  acceleration = 0.0;
+  for (int i = 0; i < kSamples; ++i) {
+    speed = std::fmax(speed, (at(i + 1) - at(i - 1)).norm() * kSamples / 2.0);
+    acceleration =
+        std::fmax(acceleration, (at(i + 1) - at(i) * 2.0 + at(i - 1)).norm() * kSamples * kSamples);
+  }
+}
+
+}  // namespace
+
+TEST(PlanExecutor, ThePeriodKeepsTheStrokeWithinTheFiltersSpeedAndAccelerationLimits) {
+  double speed = 0.0;
+  double acceleration = 0.0;
+  stroke_peaks(speed, acceleration);
+  wiper::SecondOrderFilterParameters filter;
+  const double scale = 1.3;
+  // Slow enough for both: the taught period stands.
+  DOUBLES_EQUAL(30.0, Executor::period_within_limits(models(), 30.0, scale, filter), 1e-12);
+  // Taught fast, the speed limit binds: v·s/T = 0.8·v_max.
+  filter.max_acceleration = 1e9;
+  DOUBLES_EQUAL(speed * scale / (0.8 * filter.max_speed),
+                Executor::period_within_limits(models(), 0.1, scale, filter),
+                0.01 * speed * scale / (0.8 * filter.max_speed));
+  // With the speed limit lifted the acceleration binds, to the full limit: a·s/T² = a_max.
+  filter.max_speed = 1e9;
+  filter.max_acceleration = 2.0;
+  const double expected = std::sqrt(acceleration * scale / filter.max_acceleration);
+  DOUBLES_EQUAL(expected, Executor::period_within_limits(models(), 0.1, scale, filter),
+                0.01 * expected);
+}

@@ -16,6 +16,7 @@ wiper::SecondOrderFilterParameters unlimited(double damping, double stiffness) {
   p.stiffness = stiffness;
   p.mass = 1.0;
   p.max_speed = 1e9;
+  p.max_acceleration = 1e9;
   return p;
 }
 
@@ -64,6 +65,31 @@ TEST(SecondOrderFilter, StaysStableAtAControlPeriodFarTooLongForEuler) {
     CHECK(std::fabs(filter.position()(0)) < 2.0);
   }
   DOUBLES_EQUAL(1.0, filter.position()(0), 1e-9);
+}
+
+TEST(SecondOrderFilter, AccelerationLimitBoundsEveryStepAndTheJumpIsStillReached) {
+  // A 5 cm jump of the goal (an H switch): unlimited, Eq. (8) starts at β·0.05 = 180 m/s².
+  wiper::SecondOrderFilterParameters p;  // defaults: 60 rad/s, 0.5 m/s, 6 m/s²
+  Filter2 filter = Filter2::create(p, Filter2::Vector(0.0, 0.0)).value();
+  const Filter2::Vector jump(0.03, 0.04);
+  Filter2::Vector velocity = filter.velocity();
+  double peak = 0.0;
+  for (int k = 0; k < 1000; ++k) {
+    CHECK(filter.step(jump) == wiper::Status::ok);
+    const double change = (filter.velocity() - velocity).norm() / p.dt;
+    CHECK(change <= p.max_acceleration * (1 + 1e-9));
+    peak = std::fmax(peak, change);
+    velocity = filter.velocity();
+  }
+  DOUBLES_EQUAL(p.max_acceleration, peak, 1e-9);  // the limit was reached, not avoided
+  DOUBLES_EQUAL(0.03, filter.position()(0), 1e-6);
+  DOUBLES_EQUAL(0.04, filter.position()(1), 1e-6);
+  DOUBLES_EQUAL(0.0, filter.velocity().norm(), 1e-6);
+  // A bad limit is refused.
+  p.max_acceleration = 0.0;
+  CHECK_EQUAL(wiper::Status::out_of_range, Filter2::create(p, jump).status());
+  p.max_acceleration = NAN;
+  CHECK_EQUAL(wiper::Status::non_finite_input, Filter2::create(p, jump).status());
 }
 
 TEST(SecondOrderFilter, SpeedLimitBoundsEveryStep) {

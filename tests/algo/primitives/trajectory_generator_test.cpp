@@ -34,11 +34,13 @@ wiper::TrajectoryGeneratorParameters<double> parameters(double period_s) {
   return p;
 }
 
-Generator make_generator(double period_s) {
+Generator make_generator(double period_s, double max_acceleration = 6.0) {
   const Generator::Models models = circle_models();
   const wiper::PlanarTransform<double> identity;
   const Vector start(models[0].evaluate(0.0), models[1].evaluate(0.0));
-  return Generator::create(models, parameters(period_s), identity, start).value();
+  wiper::TrajectoryGeneratorParameters<double> p = parameters(period_s);
+  p.filter.max_acceleration = max_acceleration;
+  return Generator::create(models, p, identity, start).value();
 }
 
 }  // namespace
@@ -171,9 +173,10 @@ TEST(TrajectoryGenerator, RefusesEmptyModelsAndBadParameters) {
 TEST(TrajectoryGenerator, TheFiltersLagIsNotATrackingErrorWhenTheArmsVelocityIsGiven) {
   // A fast stroke (0.5 s a turn): the set-point trails f̃ by (d/k)·ẏ ≈ 33 ms · 0.25 m/s. An arm
   // exactly on the set-point brakes the phase without its velocity, and not with it; an arm held
-  // still 4 cm off brakes it either way.
-  Generator with_velocity = make_generator(0.5);
-  Generator without = make_generator(0.5);
+  // still 4 cm off brakes it either way. Its ≈ 8 m/s² are beyond the filter's default limit (the
+  // executor would lengthen its period), so the limit is lifted here.
+  Generator with_velocity = make_generator(0.5, 1e9);
+  Generator without = make_generator(0.5, 1e9);
   double slowest_with = 1.0;
   double slowest_without = 1.0;
   Vector y_with = with_velocity.filter().position();

@@ -57,6 +57,8 @@ class BoardLink {
   const std::array<float, kJoints>& position_rad() const { return joints_.position_rad; }
   const std::array<float, kJoints>& velocity_rad_s() const { return joints_.velocity_rad_s; }
   const std::array<float, kJoints>& applied_torque_nm() const { return joints_.applied_torque_nm; }
+  /// What the joints' link-side torque sensors read (the drives' friction is not in it).
+  const std::array<float, kJoints>& sensed_torque_nm() const { return joints_.torque_nm; }
   /// The torque the last command carried (after the envelope).
   const std::array<float, kJoints>& sent_torque_nm() const { return sent_; }
   /// This cycle's stamp on the command (bus clock, µs).

@@ -4,9 +4,11 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "algo/control/contact_force_observer.hpp"
 #include "algo/control/damping_design.hpp"
 #include "algo/control/impedance_parameters.hpp"
 #include "algo/control/kinematic_chain.hpp"
+#include "algo/control/normal_force_loop.hpp"
 #include "algo/control/table_frame.hpp"
 #include "algo/control/tool_point.hpp"
 #include "algo/control/torque_limiter.hpp"
@@ -34,6 +36,8 @@ struct ImpedanceOutput {
   Eigen::Matrix<Scalar, 3, 1> tool_position;  ///< measured, base frame
   Eigen::Matrix<Scalar, 3, 1> tool_velocity;  ///< measured, base frame
   Scalar normal_force_n;                      ///< the pressing force commanded this cycle
+  Scalar estimated_normal_force_n;            ///< the table's push, from the joint torques
+  NormalForceCorrection<Scalar> force_loop;   ///< what the outer force loop added
   bool position_error_clipped;
   bool orientation_error_clipped;
   bool joint_limit_active;
@@ -42,20 +46,24 @@ struct ImpedanceOutput {
 };
 
 /// D designed on the task inertia Λ(q) for a stiffness (CartesianImpedanceController::
-/// design_damping), that Λ, which also feeds the set-point's acceleration forward, and the
-/// null-space projector's weight (J·Jᵀ + λ²I)⁻¹ at the same q: all three change slowly with q,
-/// so the tick takes them from a design a few milliseconds old.
-template <typename Scalar>
+/// design_damping), that Λ, which also feeds the set-point's acceleration forward, the
+/// null-space projector's weight (J·Jᵀ + λ²I)⁻¹ and the contact force observer's rows at the
+/// same q: all change slowly with q, so the tick takes them from a design a few milliseconds
+/// old.
+template <typename Scalar, int Joints>
 struct TaskDamping {
   Eigen::Matrix<Scalar, 6, 6> damping = Eigen::Matrix<Scalar, 6, 6>::Zero();
   /// Λ's translational columns: the set-point's acceleration (translational only) goes through
   /// them, and the rest of Λ is not needed in the tick.
   Eigen::Matrix<Scalar, 6, 3> inertia = Eigen::Matrix<Scalar, 6, 3>::Zero();
   Eigen::Matrix<Scalar, 6, 6> projector_weight = Eigen::Matrix<Scalar, 6, 6>::Zero();
+  ContactForceRows<Scalar, Joints> contact;
 };
 
 /// Cartesian impedance control of a torque-controlled arm (the paper's [1]; notes §1.2):
 ///   τ = Jᵀ(K·e + D·(ẋ_d − ẋ) + Λ·ẍ_d + F_ff) + N·τ₀ + τ_limits + c(q, q̇) + g(q),
+/// F_ff = −(F_n + ΔF)·n pressing into the table, ΔF an outer PI loop on the contact force
+/// estimated from the joint torques (observe_contact(); NormalForceLoop), in EXECUTE,
 /// e = [p_d − p; 2·vec(q_d·q⁻¹)] (hemisphere-corrected, so q_d and −q_d give the same τ), K and
 /// D from the mode's gains in the table frame, D by double diagonalisation on Λ(q) plus a floor,
 /// N = I − Jᵀ(J·Jᵀ + λ²I)⁻¹J the damped null-space projector of the posture torque τ₀ (Λ, D
@@ -77,6 +85,7 @@ class CartesianImpedanceController {
   using Quaternion = Eigen::Quaternion<Scalar>;
   using Chain = KinematicChain<Scalar, Joints>;
   using Output = ImpedanceOutput<Scalar, Joints>;
+  using Observer = ContactForceObserver<Scalar, Joints>;
 
   /// Errors of the parameters (ImpedanceParameters::validate) pass through.
   static Result<CartesianImpedanceController> create(
@@ -92,7 +101,18 @@ class CartesianImpedanceController {
     if (!limiter.ok()) {
       return limiter.status();
     }
-    return CartesianImpedanceController(chain, table, parameters, limiter.value());
+    Result<Observer> observer =
+        Observer::create(parameters.force_observer_time_constant_s, parameters.control_period_s);
+    if (!observer.ok()) {
+      return observer.status();
+    }
+    Result<NormalForceLoop<Scalar>> force_loop =
+        NormalForceLoop<Scalar>::create(parameters.force_loop, parameters.control_period_s);
+    if (!force_loop.ok()) {
+      return force_loop.status();
+    }
+    return CartesianImpedanceController(chain, table, parameters, limiter.value(), observer.value(),
+                                        force_loop.value());
   }
 
   /// Takes over the arm at its measured state: the target becomes the current pose, the
@@ -103,7 +123,7 @@ class CartesianImpedanceController {
     if (!q.allFinite() || !mass.allFinite() || !applied.allFinite()) {
       return Status::non_finite_input;
     }
-    TaskDamping<Scalar> designed;
+    TaskDamping<Scalar, Joints> designed;
     WIPER_TRY(design_damping(q, mass, stiffness_matrix(parameters_.gains(mode)), designed));
     WIPER_TRY(use_damping(designed));
     return start(q, applied, mode);
@@ -124,6 +144,9 @@ class CartesianImpedanceController {
     mode_ = mode;
     posture_ = q;
     target_ = pose_of(q);
+    observer_.restart();
+    force_loop_.restart();
+    estimate_ = Scalar(0);
     started_ = true;
     return Status::ok;
   }
@@ -165,14 +188,15 @@ class CartesianImpedanceController {
   /// Redesigns D for the current gains on the task inertia Λ = (J·M⁻¹·Jᵀ)⁻¹ and uses it. Λ
   /// changes slowly: call it at a lower rate than step(). Errors as below (D unchanged).
   Status design_damping(const Vector& q, const MassMatrix& mass) {
-    TaskDamping<Scalar> designed;
+    TaskDamping<Scalar, Joints> designed;
     WIPER_TRY(design_damping(q, mass, stiffness_matrix(), designed));
     return use_damping(designed);
   }
 
   /// The same for `gains` (K in the table frame, as the modes give it).
   Status design_damping(const Vector& q, const MassMatrix& mass,
-                        const ImpedanceGains<Scalar>& gains, TaskDamping<Scalar>& out) const {
+                        const ImpedanceGains<Scalar>& gains,
+                        TaskDamping<Scalar, Joints>& out) const {
     return design_damping(q, mass, stiffness_matrix(gains), out);
   }
 
@@ -181,7 +205,7 @@ class CartesianImpedanceController {
   /// the tick changes, so the background may run it while the tick runs. non_finite_input /
   /// degenerate_input (`out` untouched) for a bad M, pose or stiffness.
   Status design_damping(const Vector& q, const MassMatrix& mass, const Matrix6& stiffness,
-                        TaskDamping<Scalar>& out) const {
+                        TaskDamping<Scalar, Joints>& out) const {
     if (!q.allFinite() || !mass.allFinite() || !stiffness.allFinite()) {
       return Status::non_finite_input;
     }
@@ -213,10 +237,11 @@ class CartesianImpedanceController {
     if (jjt_cholesky.info() != Eigen::Success) {
       return Status::degenerate_input;
     }
-    TaskDamping<Scalar> result;
+    TaskDamping<Scalar, Joints> result;
     result.damping = designed;
     result.inertia = inertia.template leftCols<3>();
     result.projector_weight = jjt_cholesky.solve(Matrix6::Identity());
+    WIPER_TRY(contact_rows(jacobian, mass, result.contact));
     // Checked here, in the background, so that the tick takes a design as it is (take_damping).
     if (!finite(result)) {
       return Status::degenerate_input;
@@ -227,7 +252,7 @@ class CartesianImpedanceController {
 
   /// The law uses `designed` from the next step on (also before start()). non_finite_input
   /// (nothing changes) for NaN/Inf.
-  Status use_damping(const TaskDamping<Scalar>& designed) {
+  Status use_damping(const TaskDamping<Scalar, Joints>& designed) {
     if (!finite(designed)) {
       return Status::non_finite_input;
     }
@@ -244,7 +269,7 @@ class CartesianImpedanceController {
   /// The tick's way in: the newest design published to `designs` after the one `seen` names,
   /// straight into the law (one copy, no check: design_damping checked it), used from the next
   /// step. False when nothing newer came.
-  bool take_damping(const DoubleBuffer<TaskDamping<Scalar>>& designs, std::uint32_t& seen) {
+  bool take_damping(const DoubleBuffer<TaskDamping<Scalar, Joints>>& designs, std::uint32_t& seen) {
     if (!designs.take(design_, seen)) {
       return false;
     }
@@ -253,6 +278,21 @@ class CartesianImpedanceController {
   }
 
   bool has_damping() const { return has_damping_; }
+
+  /// The contact force observer's tick, before step(): the measured q̇, the bias c(q, q̇)·q̇ +
+  /// g(q) at this q and the link-side torque sensors. Returns the estimate F̂_n, which the next
+  /// step() regulates in EXECUTE. non_finite_input (the estimate unchanged) for NaN/Inf;
+  /// invalid_state before a damping is in use (its rows come with it).
+  Result<Scalar> observe_contact(const Vector& qd, const Vector& bias, const Vector& sensed) {
+    if (!has_damping_) {
+      return Status::invalid_state;
+    }
+    if (!qd.allFinite() || !bias.allFinite() || !sensed.allFinite()) {
+      return Status::non_finite_input;
+    }
+    estimate_ = observer_.update(design_.contact, qd, bias, sensed);
+    return estimate_;
+  }
 
   /// One cycle from the measured q, q̇ and the bias c(q, q̇)·q̇ + g(q). non_finite_input (nothing
   /// changes, the last torque stands) for NaN/Inf; invalid_state before start().
@@ -279,6 +319,7 @@ class CartesianImpedanceController {
       return Status::non_finite_input;
     }
     const ImpedanceGains<Scalar> gains_before = gains_;
+    const NormalForceLoop<Scalar> force_loop_before = force_loop_;
     gains_.approach(parameters_.gains(mode_), parameters_.gain_filter);
 
     const Vector6 twist = jacobian * qd;
@@ -313,7 +354,6 @@ class CartesianImpedanceController {
     wrench.template tail<3>() +=
         gains_.rotational_stiffness_nm_rad * error.template tail<3>() +
         gains_.rotational_damping_floor_nm_s_rad * velocity_error.template tail<3>();
-    wrench.template head<3>() += pressing_force(position, twist.template head<3>(), out);
 
     // τ₀ = K_n(q_n − q) − D_n·q̇, projected: N·τ₀ = τ₀ − Jᵀ(J·Jᵀ + λ²I)⁻¹·J·τ₀, the weight
     // (J·Jᵀ + λ²I)⁻¹ from the damping's design (a few ms old: J moves little meanwhile, and
@@ -327,11 +367,13 @@ class CartesianImpedanceController {
       nullspace *= parameters_.nullspace_torque_max_nm / nullspace_peak;
     }
 
+    wrench.template head<3>() += pressing_force(position, twist.template head<3>(), out);
     const Vector requested = jacobian.transpose() * wrench + nullspace +
                              joint_limit_torque(q, out.joint_limit_active) + bias;
     const Status limited = limiter_.limit(requested, out.limits);
     if (limited != Status::ok) {
       gains_ = gains_before;  // a NaN from a degenerate pose: nothing changes
+      force_loop_ = force_loop_before;
       return limited;
     }
     last_position_ = position;
@@ -369,16 +411,42 @@ class CartesianImpedanceController {
  private:
   CartesianImpedanceController(const Chain& chain, const TableFrame<Scalar>& table,
                                const ImpedanceParameters<Scalar>& parameters,
-                               const TorqueLimiter<Scalar, Joints>& limiter)
-      : chain_(chain), table_(table), parameters_(parameters), limiter_(limiter) {
+                               const TorqueLimiter<Scalar, Joints>& limiter,
+                               const Observer& observer, const NormalForceLoop<Scalar>& force_loop)
+      : chain_(chain),
+        table_(table),
+        parameters_(parameters),
+        limiter_(limiter),
+        observer_(observer),
+        force_loop_(force_loop) {
     axes_.col(0) = table.u();
     axes_.col(1) = table.v();
     axes_.col(2) = table.normal();
   }
 
-  static bool finite(const TaskDamping<Scalar>& design) {
+  static bool finite(const TaskDamping<Scalar, Joints>& design) {
     return design.damping.allFinite() && design.inertia.allFinite() &&
-           design.projector_weight.allFinite();
+           design.projector_weight.allFinite() && design.contact.force.allFinite() &&
+           design.contact.inertia.allFinite();
+  }
+
+  // The observer's rows: r = Jᵀ·(J·Jᵀ + μ²I)⁻¹·[n; 0], so r·Jᵀ·F = n·F for a force F at the
+  // tool, and M·r. μ is small (the plan keeps the arm well away from singular poses: the
+  // pseudo-inverse's λ would bias the estimate by λ²/σ², about 3 % at σ = 0.3 m).
+  Status contact_rows(const Jacobian& jacobian, const MassMatrix& mass,
+                      ContactForceRows<Scalar, Joints>& out) const {
+    constexpr Scalar kRegularisation = Scalar(1e-4);  // μ², m²
+    Matrix6 jjt = jacobian * jacobian.transpose();
+    jjt.diagonal().array() += kRegularisation;
+    const Eigen::LLT<Matrix6> cholesky(jjt);
+    if (cholesky.info() != Eigen::Success) {
+      return Status::degenerate_input;
+    }
+    Vector6 normal = Vector6::Zero();
+    normal.template head<3>() = table_.normal();
+    out.force = jacobian.transpose() * cholesky.solve(normal);
+    out.inertia = mass * out.force;
+    return Status::ok;
   }
 
   static Vector3 clip(const Vector3& v, Scalar limit, bool& clipped) {
@@ -396,9 +464,10 @@ class CartesianImpedanceController {
     return k;
   }
 
-  // F_ff = −F_n·n, faded by the approach speed toward the table; below the table plane by more
-  // than the allowed depth a spring pushes back instead (contact lost, the table is not there).
-  Vector3 pressing_force(const Vector3& position, const Vector3& velocity, Output& out) const {
+  // F_ff = −(F_n + ΔF)·n, ΔF the force loop's (EXECUTE only), faded by the approach speed
+  // toward the table; below the table plane by more than the allowed depth a spring pushes back
+  // instead (contact lost, the table is not there).
+  Vector3 pressing_force(const Vector3& position, const Vector3& velocity, Output& out) {
     const Vector3& n = table_.normal();
     const Scalar approach = -n.dot(velocity);
     const Scalar depth = -n.dot(position - table_.origin());
@@ -409,7 +478,13 @@ class CartesianImpedanceController {
       fade = fade < Scalar(0) ? Scalar(0) : fade;
       out.normal_guard_active = true;
     }
-    Vector3 force = -n * (gains_.normal_force_n * fade);
+    out.estimated_normal_force_n = estimate_;
+    if (mode_ == ImpedanceMode::execute) {
+      out.force_loop = force_loop_.update(gains_.normal_force_n, estimate_);
+    } else {
+      force_loop_.restart();
+    }
+    Vector3 force = -n * ((gains_.normal_force_n + out.force_loop.force_n) * fade);
     if (depth > parameters_.normal_depth_max_m) {
       force =
           n * (parameters_.normal_depth_stiffness_n_m * (depth - parameters_.normal_depth_max_m));
@@ -449,10 +524,13 @@ class CartesianImpedanceController {
   TableFrame<Scalar> table_;
   ImpedanceParameters<Scalar> parameters_;
   TorqueLimiter<Scalar, Joints> limiter_;
+  Observer observer_;
+  NormalForceLoop<Scalar> force_loop_;
+  Scalar estimate_ = Scalar(0);  // F̂_n, the last observe_contact()
   Matrix3 axes_ = Matrix3::Identity();
   ImpedanceMode mode_ = ImpedanceMode::hold;
   ImpedanceGains<Scalar> gains_{};
-  TaskDamping<Scalar> design_;  // D, Λ and N's weight of the last damping design
+  TaskDamping<Scalar, Joints> design_;  // D, Λ and N's weight of the last damping design
   CartesianTarget<Scalar> target_{};
   Vector posture_ = Vector::Zero();
   Vector3 last_position_ = Vector3::Zero();

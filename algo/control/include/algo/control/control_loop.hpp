@@ -29,6 +29,7 @@ concept JointLink = requires(Link& link, const Link& view, const std::array<floa
   { view.position_rad() } -> std::convertible_to<const std::array<float, 7>&>;
   { view.velocity_rad_s() } -> std::convertible_to<const std::array<float, 7>&>;
   { view.applied_torque_nm() } -> std::convertible_to<const std::array<float, 7>&>;
+  { view.sensed_torque_nm() } -> std::convertible_to<const std::array<float, 7>&>;  ///< link side
   { link.send(torque, true) } -> std::same_as<Status>;  ///< true: torque off whatever the link
 };
 
@@ -138,7 +139,7 @@ class ControlLoop {
       tick_.request = apply(request, plan);
       watch.lap(LoopProfile::request);
       const Result<typename Controller::Tick> law =
-          controller_.tick(q, vector_of(link.velocity_rad_s()));
+          controller_.tick(q, vector_of(link.velocity_rad_s()), vector_of(link.sensed_torque_nm()));
       if (!law.ok()) {
         tick_.law_failed = true;
         enter_fault();

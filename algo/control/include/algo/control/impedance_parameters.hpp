@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 
+#include "algo/control/normal_force_loop.hpp"
 #include "algo/core/result.hpp"
 #include "algo/core/scalar_math.hpp"
 
@@ -97,6 +98,13 @@ struct ImpedanceParameters {
   Scalar normal_speed_guard_m_s = Scalar(0.1);
   Scalar normal_depth_max_m = Scalar(0.02);
   Scalar normal_depth_stiffness_n_m = Scalar(1000);
+  /// The outer loop on the contact force estimated from the joint torques (EXECUTE), and the
+  /// estimate's filter (ContactForceObserver): 5 ms, well below the contact's ≈ 13 Hz. Chosen
+  /// on the simulated LWR4 (docs/arm-control.md, "The contact force"): k_P 1 → 3 takes the
+  /// RMS error from 0.24 to 0.20 N, k_I keeps the mean.
+  NormalForceLoopGains<Scalar> force_loop{Scalar(2), Scalar(30), Scalar(0.5), Scalar(0.2)};
+  Scalar force_observer_time_constant_s = Scalar(0.005);
+  Scalar control_period_s = Scalar(0.001);  ///< one step() (the board's tick)
 
   /// non_finite_input for NaN/Inf; out_of_range for a value outside its meaning (a filter not
   /// in (0, 1], a negative gain, soft >= guard speed, ...).
@@ -104,6 +112,7 @@ struct ImpedanceParameters {
     WIPER_TRY(teach.validate());
     WIPER_TRY(execute.validate());
     WIPER_TRY(hold.validate());
+    WIPER_TRY(force_loop.validate());
     const Scalar values[] = {damping_ratio,
                              gain_filter,
                              tool_length_m,
@@ -119,7 +128,9 @@ struct ImpedanceParameters {
                              normal_speed_soft_m_s,
                              normal_speed_guard_m_s,
                              normal_depth_max_m,
-                             normal_depth_stiffness_n_m};
+                             normal_depth_stiffness_n_m,
+                             force_observer_time_constant_s,
+                             control_period_s};
     for (const Scalar v : values) {
       if (!is_finite(v)) {
         return Status::non_finite_input;
@@ -131,7 +142,8 @@ struct ImpedanceParameters {
     if (!(gain_filter > Scalar(0) && gain_filter <= Scalar(1)) ||
         !(position_error_max_m > Scalar(0)) || !(orientation_error_max > Scalar(0)) ||
         !(torque_step_max_nm > Scalar(0)) || !(pseudo_inverse_damping > Scalar(0)) ||
-        !(normal_speed_soft_m_s < normal_speed_guard_m_s)) {
+        !(normal_speed_soft_m_s < normal_speed_guard_m_s) || !(control_period_s > Scalar(0)) ||
+        !(force_observer_time_constant_s >= control_period_s)) {
       return Status::out_of_range;
     }
     return Status::ok;

@@ -8,6 +8,7 @@
 
 #include "algo/control/execution_plan.hpp"
 #include "algo/core/result.hpp"
+#include "algo/core/scalar_math.hpp"
 #include "algo/primitives/trajectory_generator.hpp"
 
 namespace wiper {
@@ -125,25 +126,42 @@ class PlanExecutor {
   const Point& set_point() const { return set_point_; }
 
   /// The period at which a stroke taught with `period_s`, placed at up to `scale_max`, keeps
-  /// its set-point speed within `fraction` of the filter's limit (§III-C): the taught period if
-  /// it is slow enough, else longer. The limit would otherwise cut the stroke's corners and the
-  /// plan's footprints would not be what is wiped. Samples |df/dφ| at 1 000 phases.
-  static Scalar period_within_speed_limit(const typename Generator::Models& models, Scalar period_s,
-                                          Scalar scale_max, double max_speed,
-                                          Scalar fraction = Scalar(0.8)) {
+  /// its set-point speed within `fraction` of the filter's limit (§III-C) and its acceleration
+  /// within the filter's (a limit for the crossings between copies, which a stroke may use to
+  /// the full): the taught period if it is slow enough, else longer (the speed scales with
+  /// 1/T, the acceleration with 1/T²). The limits would otherwise cut the stroke's corners and
+  /// the plan's footprints would not be what is wiped. Samples f(φ) at 1 000 phases.
+  static Scalar period_within_limits(const typename Generator::Models& models, Scalar period_s,
+                                     Scalar scale_max, const SecondOrderFilterParameters& filter,
+                                     Scalar fraction = Scalar(0.8)) {
     constexpr int kSamples = 1000;
-    Scalar peak = Scalar(0);
-    Point previous(models[0].evaluate(Scalar(0)), models[1].evaluate(Scalar(0)));
+    const auto at = [&models](int i) {
+      const Scalar phase = static_cast<Scalar>((i + kSamples) % kSamples) / Scalar(kSamples);
+      return Point(models[0].evaluate(phase), models[1].evaluate(phase));
+    };
+    Scalar speed_peak = Scalar(0);         // |df/dφ|
+    Scalar acceleration_peak = Scalar(0);  // |d²f/dφ²|
+    Point previous = at(-1);
+    Point here = at(0);
     for (int i = 1; i <= kSamples; ++i) {
-      const Scalar phase = static_cast<Scalar>(i % kSamples) / Scalar(kSamples);
-      const Point p(models[0].evaluate(phase), models[1].evaluate(phase));
-      const Scalar step = (p - previous).norm() * Scalar(kSamples);  // |df/dφ|
-      peak = step > peak ? step : peak;
-      previous = p;
+      const Point next = at(i);
+      const Scalar speed = (next - here).norm() * Scalar(kSamples);
+      const Scalar acceleration =
+          (next - here * Scalar(2) + previous).norm() * Scalar(kSamples) * Scalar(kSamples);
+      speed_peak = speed > speed_peak ? speed : speed_peak;
+      acceleration_peak = acceleration > acceleration_peak ? acceleration : acceleration_peak;
+      previous = here;
+      here = next;
     }
-    const Scalar speed = peak * scale_max / period_s;
-    const Scalar allowed = fraction * static_cast<Scalar>(max_speed);
-    return speed > allowed ? period_s * speed / allowed : period_s;
+    const Scalar speed = speed_peak * scale_max / period_s;
+    const Scalar speed_allowed = fraction * static_cast<Scalar>(filter.max_speed);
+    const Scalar for_speed = speed > speed_allowed ? period_s * speed / speed_allowed : period_s;
+    const Scalar acceleration = acceleration_peak * scale_max / (period_s * period_s);
+    const auto acceleration_allowed = static_cast<Scalar>(filter.max_acceleration);
+    const Scalar for_acceleration = acceleration > acceleration_allowed
+                                        ? period_s * sqrt(acceleration / acceleration_allowed)
+                                        : period_s;
+    return for_speed > for_acceleration ? for_speed : for_acceleration;
   }
 
  private:

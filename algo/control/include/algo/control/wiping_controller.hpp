@@ -44,7 +44,7 @@ class WipingController {
   using Impedance = CartesianImpedanceController<Scalar, 7>;
   using Executor = PlanExecutor<Scalar, MaxKernels, MaxCopies, MaxVia>;
   using Tick = WipingTick<Scalar>;
-  using Damping = TaskDamping<Scalar>;
+  using Damping = TaskDamping<Scalar, 7>;
 
   /// What a damping design is for: the measured q and the gains in effect.
   struct DampingRequest {
@@ -131,13 +131,13 @@ class WipingController {
     return Status::ok;
   }
 
-  /// One tick from the measured q and q̇. non_finite_input (nothing changes) for NaN/Inf;
-  /// invalid_state before start().
-  Result<Tick> tick(const Vector& q, const Vector& qd) {
+  /// One tick from the measured q, q̇ and link-side joint torques. non_finite_input (nothing
+  /// changes) for NaN/Inf; invalid_state before start().
+  Result<Tick> tick(const Vector& q, const Vector& qd, const Vector& sensed) {
     if (!started_) {
       return Status::invalid_state;
     }
-    if (!q.allFinite() || !qd.allFinite()) {
+    if (!q.allFinite() || !qd.allFinite() || !sensed.allFinite()) {
       return Status::non_finite_input;
     }
     // One forward kinematics for the tick: the tool's pose and Jacobian and the dynamics.
@@ -181,6 +181,7 @@ class WipingController {
     }
     // c(q, q̇)·q̇ + g(q): the arm then moves as if free of its own dynamics.
     const Vector bias = dynamics_->bias(frames, qd, gravity_world_);
+    WIPER_TRY(impedance_->observe_contact(qd, bias, sensed).status());
     Result<ImpedanceOutput<Scalar, 7>> law =
         impedance_->step(q, qd, bias, jacobian, position, rotation);
     if (!law.ok()) {

@@ -16,6 +16,10 @@ struct SecondOrderFilterParameters {
                               ///< so y lags a moving f̃ by d/k = 33 ms
   double dt = 0.001;          ///< control period [s]
   double max_speed = 0.5;     ///< |ẏ| limit [m/s] over all degrees of freedom
+  /// |ÿ| limit [m/s²]: the filter's answer to a jump of f̃ (H switched) starts with β_y times
+  /// the jump (3 600 s⁻² · 1 cm = 36 m/s²), which the arm cannot follow without its torques
+  /// jumping and the contact force with them; strokes keep within it (the executor's period).
+  double max_acceleration = 6.0;
 };
 
 /// ÿ + α_y·ẏ + β_y·(y − f̃) = 0 with α_y = d/m, β_y = k/m (Eqs. (8)-(9)): the set-point y follows
@@ -23,23 +27,26 @@ struct SecondOrderFilterParameters {
 ///
 /// Discretised exactly for f̃ held over each control period (zero-order hold): x' = Φx + Γf̃
 /// with Φ = e^{A·dt}, so the filter is stable for every d, m, k > 0 and every dt. Φ and Γ are
-/// computed once, in double. After each step the speed |ẏ| is limited to max_speed (the
-/// velocity is projected onto that ball and the position moves by ẏ·dt), so one step never
-/// moves y by more than max_speed·dt.
+/// computed once, in double. After each step the change of ẏ is limited to max_acceleration·dt
+/// (the position then moves by the mean velocity) and the speed |ẏ| to max_speed (the velocity
+/// is projected onto that ball and the position moves by ẏ·dt), so one step never moves y by
+/// more than max_speed·dt nor changes ẏ by more than max_acceleration·dt.
 template <typename Scalar, int Dofs>
 class SecondOrderFilter {
  public:
   using Vector = Eigen::Matrix<Scalar, Dofs, 1>;
 
-  /// non_finite_input for NaN/Inf anywhere; out_of_range unless d >= 0, m, k, dt, max_speed > 0.
+  /// non_finite_input for NaN/Inf anywhere; out_of_range unless d >= 0, m, k, dt, max_speed,
+  /// max_acceleration > 0.
   static Result<SecondOrderFilter> create(const SecondOrderFilterParameters& p,
                                           const Vector& initial_position) {
     if (!std::isfinite(p.damping) || !std::isfinite(p.mass) || !std::isfinite(p.stiffness) ||
-        !std::isfinite(p.dt) || !std::isfinite(p.max_speed) || !all_finite(initial_position)) {
+        !std::isfinite(p.dt) || !std::isfinite(p.max_speed) || !std::isfinite(p.max_acceleration) ||
+        !all_finite(initial_position)) {
       return Status::non_finite_input;
     }
     if (p.damping < 0.0 || !(p.mass > 0.0) || !(p.stiffness > 0.0) || !(p.dt > 0.0) ||
-        !(p.max_speed > 0.0)) {
+        !(p.max_speed > 0.0) || !(p.max_acceleration > 0.0)) {
       return Status::out_of_range;
     }
     SecondOrderFilter filter;
@@ -57,6 +64,13 @@ class SecondOrderFilter {
     }
     Vector position = phi_yy_ * position_ + phi_yv_ * velocity_ + gamma_y_ * goal;
     Vector velocity = phi_vy_ * position_ + phi_vv_ * velocity_ + gamma_v_ * goal;
+    const Vector change = velocity - velocity_;
+    const Scalar change_limit = max_acceleration_ * dt_;
+    const Scalar change_squared = change.squaredNorm();
+    if (change_squared > change_limit * change_limit) {
+      velocity = velocity_ + change * (change_limit / sqrt(change_squared));
+      position = position_ + (velocity_ + velocity) * (Scalar(0.5) * dt_);
+    }
     const Scalar speed_squared = velocity.squaredNorm();
     if (speed_squared > max_speed_ * max_speed_) {
       velocity = velocity * (max_speed_ / sqrt(speed_squared));
@@ -133,12 +147,14 @@ class SecondOrderFilter {
     gamma_y_ = static_cast<Scalar>(result(0, 2));
     gamma_v_ = static_cast<Scalar>(result(1, 2));
     max_speed_ = static_cast<Scalar>(parameters_.max_speed);
+    max_acceleration_ = static_cast<Scalar>(parameters_.max_acceleration);
     dt_ = static_cast<Scalar>(parameters_.dt);
   }
 
   SecondOrderFilterParameters parameters_{};
   Scalar phi_yy_{}, phi_yv_{}, phi_vy_{}, phi_vv_{}, gamma_y_{}, gamma_v_{};
   Scalar max_speed_{};
+  Scalar max_acceleration_{};
   Scalar dt_{};
   Vector position_ = Vector::Zero();
   Vector velocity_ = Vector::Zero();

@@ -7,8 +7,9 @@
 namespace wiper::hal::mock {
 
 /// The mechanics behind the simulated joints (the arm's side of the bus): the joints' motor
-/// torques go in, positions and velocities come out. The bus endpoint (SimulatedJoints) owns the
-/// protocol, the watchdog and the joints' own torque limits; a plant only integrates.
+/// torques go in, positions, velocities and what the link-side torque sensors read come out. The
+/// bus endpoint (SimulatedJoints) owns the protocol, the watchdog and the joints' own torque
+/// limits; a plant only integrates.
 class JointPlant {
  public:
   using Joints = std::array<float, bus::kJoints>;
@@ -19,6 +20,9 @@ class JointPlant {
   void brake() { do_brake(); }
   const Joints& position_rad() const { return position(); }
   const Joints& velocity_rad_s() const { return velocity(); }
+  /// The link-side torque sensors over the last step: the motor torque less the drive's
+  /// friction (the gear sits before the sensor, as in the LWR's joints).
+  const Joints& sensed_torque_nm() const { return sensed(); }
 
  protected:
   JointPlant() = default;
@@ -31,6 +35,7 @@ class JointPlant {
   virtual void do_brake() = 0;
   virtual const Joints& position() const = 0;
   virtual const Joints& velocity() const = 0;
+  virtual const Joints& sensed() const = 0;
 };
 
 /// Seven independent joints, q̈ = (τ + τ_ext − b·q̇) / I: enough for the bus's own tests. The
@@ -51,8 +56,8 @@ class IndependentJoints final : public JointPlant {
  private:
   void do_advance(const Joints& torque_nm, float dt_s) override {
     for (std::size_t j = 0; j < bus::kJoints; ++j) {
-      const float ddq = (torque_nm[j] + external_[j] - parameters_.friction_nm_s[j] * dq_[j]) /
-                        parameters_.inertia_kg_m2[j];
+      sensed_[j] = torque_nm[j] - parameters_.friction_nm_s[j] * dq_[j];
+      const float ddq = (sensed_[j] + external_[j]) / parameters_.inertia_kg_m2[j];
       dq_[j] += ddq * dt_s;  // semi-implicit Euler
       q_[j] += dq_[j] * dt_s;
       external_[j] = 0.0f;
@@ -61,14 +66,17 @@ class IndependentJoints final : public JointPlant {
   void do_brake() override {
     dq_.fill(0.0f);
     external_.fill(0.0f);
+    sensed_.fill(0.0f);
   }
   const Joints& position() const override { return q_; }
   const Joints& velocity() const override { return dq_; }
+  const Joints& sensed() const override { return sensed_; }
 
   Parameters parameters_{};
   Joints q_{};
   Joints dq_{};
   Joints external_{};
+  Joints sensed_{};
 };
 
 }  // namespace wiper::hal::mock

@@ -165,11 +165,12 @@ class SimulatedJoints {
         (braked_ ? 1u : 0u) | (missed_ >= parameters_.hold_after_missed ? 8u : 0u));
     const JointPlant::Joints& q = plant_.position_rad();
     const JointPlant::Joints& dq = plant_.velocity_rad_s();
+    const JointPlant::Joints& sensed = plant_.sensed_torque_nm();
     for (std::size_t j = 0; j < bus::kJoints; ++j) {
       frame.position_urad[j] = static_cast<std::int32_t>(std::lround(q[j] * 1e6f));
       frame.velocity_urad_s[j] = static_cast<std::int32_t>(std::lround(dq[j] * 1e6f));
-      frame.torque_mnm[j] = static_cast<std::int32_t>(std::lround(applied_[j] * 1e3f));
-      frame.applied_torque_mnm[j] = frame.torque_mnm[j];
+      frame.torque_mnm[j] = static_cast<std::int32_t>(std::lround(sensed[j] * 1e3f));
+      frame.applied_torque_mnm[j] = static_cast<std::int32_t>(std::lround(applied_[j] * 1e3f));
     }
     frame.joint_valid_mask = 0x7F;
     std::array<std::byte, bus::kStateFrameBytes> bytes{};
