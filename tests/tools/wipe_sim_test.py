@@ -178,6 +178,49 @@ class SimClosedLoop(unittest.TestCase):
         self.assertEqual(plan["tracking_margin_m"], 0.005)
         self.assertEqual(len(plan["swept_path"]), 128)
 
+    def test_a_rewipe_plans_what_the_wipe_missed_and_wipes_it(self):
+        # The hull plan leaves the elliptic loop's middle unwiped (0.59 of the table swept by a
+        # 2 cm tool); the re-wipe plans the missed cells with the swept footprint, the rest of the
+        # table free to cover, and wipes them from where the tool is.
+        summary, log = self.sim(self.plans["plain"], "--rewipe", "--rewipe-footprint", "swept",
+                                "--out-map", self.path("rewiped.json"), log="rewipe.csv")
+        self.assertTrue(summary["completed"])
+        self.assertTrue(summary["rewipe_completed"])
+        self.assertGreater(summary["rewipe_copies"], 0)
+        self.assertGreater(summary["rewipe_cells_to_wipe"], 0)
+        self.assertGreaterEqual(summary["rewipe_swept_coverage"], 0.999)
+        self.assertLess(summary["swept_coverage"], 0.7)  # the first pass's own, as before
+        self.assertAlmostEqual(summary["rewipe_missed_area_m2"],
+                               (1.0 - summary["rewipe_swept_coverage"]) * 0.5 * 0.26, delta=1e-6)
+        self.assertLessEqual(summary["rewipe_force_rms_err_contact_n"], 1.0)
+        # log.csv: a pass column, 1 then 2; each pass's coverage recomputed from its rows.
+        self.assertEqual(list(log[0].keys())[-1], "pass")
+        passes = [int(row["pass"]) for row in log]
+        self.assertEqual(passes, sorted(passes))
+        self.assertEqual(set(passes), {1, 2})
+        first = [row for row in log if row["pass"] == 1]
+        self.assertAlmostEqual(disc_union_coverage(first, 0.5, 0.26, 0.02, 2.0),
+                               summary["swept_coverage"], delta=0.01)
+        self.assertAlmostEqual(disc_union_coverage(log, 0.5, 0.26, 0.02, 2.0),
+                               summary["rewipe_swept_coverage"], delta=0.01)
+        with open(self.path("rewiped.json")) as file:
+            self.assertEqual(json.load(file)["passes"], 2)
+        # wipe plan --wiped: a map with nothing missed leaves nothing to re-wipe (exit 1, one
+        # line); a map that is not one is refused.
+        with open(self.path("rewiped.json")) as file:
+            clean = json.load(file)
+        clean["rows"] = [row.replace("2", "1") for row in clean["rows"]]
+        with open(self.path("clean.json"), "w") as file:
+            json.dump(clean, file)
+        for wiped, message in (("clean.json", "nothing to re-wipe"),
+                               ("primitive.json", "not a wiped map")):
+            refused = run("plan", "--region", str(TABLE), "--primitive", self.primitive,
+                          "--wiped", self.path(wiped), "--out", self.path("never.json"))
+            self.assertEqual(refused.returncode, 1, wiped)
+            self.assertIn(message, refused.stderr)
+            self.assertEqual(len(refused.stderr.strip().splitlines()), 1)
+            self.assertFalse(os.path.exists(self.path("never.json")))
+
     def test_a_table_with_a_keep_out(self):
         summary, _ = self.sim(self.plans["cup"], log="cup.csv")
         self.assertTrue(summary["completed"])

@@ -8,21 +8,25 @@
 namespace wiper::tools {
 
 CommandLine::CommandLine(const std::vector<std::string>& arguments,
-                         const std::set<std::string>& known) {
+                         const std::set<std::string>& known, const std::set<std::string>& flags) {
   for (std::size_t i = 0; i < arguments.size(); ++i) {
     const std::string& argument = arguments[i];
     if (argument.rfind("--", 0) != 0) {
       throw UsageError("unexpected argument '" + argument + "'");
     }
     const std::string name = argument.substr(2);
-    if (known.count(name) == 0) {
+    if (known.count(name) == 0 && flags.count(name) == 0) {
       throw UsageError("unknown option '" + argument + "'");
-    }
-    if (i + 1 >= arguments.size()) {
-      throw UsageError("option '" + argument + "' needs a value");
     }
     if (values_.count(name) != 0) {
       throw UsageError("option '" + argument + "' given twice");
+    }
+    if (flags.count(name) != 0) {
+      values_[name] = "";
+      continue;
+    }
+    if (i + 1 >= arguments.size()) {
+      throw UsageError("option '" + argument + "' needs a value");
     }
     values_[name] = arguments[++i];
   }

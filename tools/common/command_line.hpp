@@ -19,11 +19,13 @@ struct InputError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// `--name value` options of one subcommand.
+/// `--name value` options (and `--flag`s) of one subcommand.
 class CommandLine {
  public:
-  /// Parses `arguments`; every option must be in `known`. Throws UsageError.
-  CommandLine(const std::vector<std::string>& arguments, const std::set<std::string>& known);
+  /// Parses `arguments`; every option must be in `known` (followed by its value) or in `flags`
+  /// (alone: has() tells). Throws UsageError.
+  CommandLine(const std::vector<std::string>& arguments, const std::set<std::string>& known,
+              const std::set<std::string>& flags = {});
 
   std::optional<std::string> text(const std::string& name) const;
   std::string required_text(const std::string& name) const;

@@ -35,13 +35,15 @@ constexpr Subcommand kSubcommands[] = {
      "          [--out plan.json] [--tool-radius R]\n"
      "          [--coverage C] [--spill-limit S] [--iterations I] [--copies N]\n"
      "          [--optimizer sa|ga] [--scale-range LO,HI] [--weights D1,D2,D3]\n"
-     "          [--start-layout lattice|gaps]\n"
+     "          [--start-layout lattice|gaps] [--footprint hull|swept]\n"
+     "          [--tracking-margin M] [--wiped MAP.json]\n"
      "          [--arm lwr4 [--table-origin X,Y,Z]]\n",
      "copies of the stroke covering a table, ordered into a path"},
     {"sim",
      "wipe sim --primitive primitive.json --plan plan.json [--push T0,T1,DX,DY]\n"
      "         [--out log.csv] [--force N] [--table-origin X,Y,Z] [--resolution M]\n"
-     "         [--braking-gain A]\n"
+     "         [--braking-gain A] [--tool-radius R] [--out-map MAP.json]\n"
+     "         [--rewipe [--rewipe-footprint hull|swept]]\n"
      "wipe sim --teach DEMO.csv --out-primitive primitive.json [--kernels N]\n"
      "         [--table-origin X,Y,Z]\n",
      "a plan wiped on the simulated LWR4, or a demonstration taught to it"},

@@ -177,6 +177,53 @@ int load_region(const nlohmann::json& json, const std::string& path, int raster,
   return options.cells_along_longer_side;
 }
 
+// Marks wiped every inside cell of `region` without a missed sample of `map` (SweptCoverage::
+// map(): '2' missed, at sample centres) in it; returns the cells left to wipe.
+std::size_t mark_wiped_cells(const nlohmann::json& map, const std::string& path,
+                             RegionType& region) {
+  if (!map.contains("cell_m") || !map["cell_m"].is_number() || !map.contains("origin") ||
+      !map.contains("rows") || !map["rows"].is_array() || !(map["cell_m"].get<double>() > 0.0)) {
+    throw InputError("'" + path + "' is not a wiped map (write it with wipe sim --out-map)");
+  }
+  const double step = map["cell_m"].get<double>();
+  const Point origin = points_from_json(nlohmann::json::array({map["origin"]}), "origin")[0];
+  const auto& grid = region.grid();
+  std::vector<char> missed(grid.cells(), 0);
+  for (std::size_t r = 0; r < map["rows"].size(); ++r) {
+    const nlohmann::json& row = map["rows"][r];
+    if (!row.is_string()) {
+      throw InputError("'" + path + "': rows must be strings");
+    }
+    const std::string text = row.get<std::string>();
+    for (std::size_t c = 0; c < text.size(); ++c) {
+      if (text[c] != '0' && text[c] != '1' && text[c] != '2') {
+        throw InputError("'" + path + "': map cells are 0, 1 or 2");
+      }
+      if (text[c] != '2') {
+        continue;
+      }
+      const double x = static_cast<double>(origin.x()) + (static_cast<double>(c) + 0.5) * step;
+      const double y = static_cast<double>(origin.y()) + (static_cast<double>(r) + 0.5) * step;
+      const double cell = static_cast<double>(grid.cell_m);
+      const auto column =
+          static_cast<long>(std::floor((x - static_cast<double>(grid.origin_x)) / cell));
+      const auto grid_row =
+          static_cast<long>(std::floor((y - static_cast<double>(grid.origin_y)) / cell));
+      if (column >= 0 && grid_row >= 0 && column < grid.columns && grid_row < grid.rows) {
+        missed[grid.index(static_cast<int>(column), static_cast<int>(grid_row))] = 1;
+      }
+    }
+  }
+  for (int r = 0; r < grid.rows; ++r) {
+    for (int c = 0; c < grid.columns; ++c) {
+      if (missed[grid.index(c, r)] == 0) {
+        check(region.mark_wiped(c, r), "'" + path + "'");
+      }
+    }
+  }
+  return region.inside_cells();
+}
+
 // Two finite numbers "A,B" (`form` names them in the error).
 Point parse_pair(const std::string& text, const std::string& option, const std::string& form) {
   std::istringstream in(text);
@@ -242,7 +289,8 @@ int run_plan(const std::vector<std::string>& arguments) {
                                         "start-layout", "arm",
                                         "table-origin", "end",
                                         "entries",      "spill-limit",
-                                        "footprint",    "tracking-margin"});
+                                        "footprint",    "tracking-margin",
+                                        "wiped"});
   const std::string region_path = options.required_text("region");
   const std::string primitive_path = options.required_text("primitive");
   // 0: auto, from the footprint (raster_resolution.hpp).
@@ -401,6 +449,16 @@ int run_plan(const std::vector<std::string>& arguments) {
   }
   raster = load_region(region_json, region_path, raster, *extent, planner_options.sprites,
                        region_options, *region);
+  // A re-wipe (--wiped MAP.json, `wipe sim --out-map`'s): only the cells where the map shows a
+  // missed sample stay to be wiped; the rest of the table is free to cover.
+  std::optional<std::size_t> rewipe_cells;
+  if (const auto wiped = options.text("wiped")) {
+    rewipe_cells = mark_wiped_cells(read_json(*wiped), *wiped, *region);
+    if (*rewipe_cells == 0) {
+      throw InputError("'" + *wiped + "' shows nothing missed on '" + region_path +
+                       "': there is nothing to re-wipe");
+    }
+  }
 
   // The arm's reach (--arm lwr4): cells beyond it are blocked as the board blocks them, at the
   // corners of blocks about the board's cells (a corner grid of about its 1000 cells).
@@ -545,6 +603,9 @@ int run_plan(const std::vector<std::string>& arguments) {
   // The stroke's hull grown by the tool: the footprint (--footprint hull), else its outline.
   document["footprint"] = points_json(footprint.span());
   document["footprint_model"] = footprint_model;
+  document["rewipe"] = rewipe_cells ? nlohmann::json({{"wiped_map", *options.text("wiped")},
+                                                      {"cells_to_wipe", *rewipe_cells}})
+                                    : nlohmann::json(nullptr);
   document["tool_radius_m"] = tool_radius_option;
   document["tool"] = {{"shape", "disc"}, {"radius_m", tool_radius_option}};
   if (footprint_model == "swept") {

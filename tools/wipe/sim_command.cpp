@@ -5,6 +5,8 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -22,6 +24,7 @@
 #include "json_input.hpp"
 #include "learn_command.hpp"
 #include "output_file.hpp"
+#include "plan_command.hpp"
 #include "sim/bench_person.hpp"
 #include "sim/lwr4_arm.hpp"
 #include "sim/simulated_cell.hpp"
@@ -370,7 +373,109 @@ int run_teach(const CommandLine& options, bool terminal) {
   return 0;
 }
 
-int run_plan(const CommandLine& options, bool terminal) {
+// One row of log.csv (1 kHz): what the law did this tick and the arm's joints.
+void log_row(std::ostringstream& log, double time, const Controller::Tick& s, double contact,
+             const Vector& q, int pass) {
+  const ImpedanceOutput<double, 7>& law = s.impedance;
+  const unsigned limits =
+      (law.position_error_clipped ? 1u : 0u) | (law.orientation_error_clipped ? 2u : 0u) |
+      (law.joint_limit_active ? 4u : 0u) | (law.normal_guard_active ? 8u : 0u) |
+      (law.limits.magnitude_limited ? 16u : 0u) | (law.limits.rate_limited ? 32u : 0u);
+  char row[320];
+  std::snprintf(row, sizeof row,
+                "%.3f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%u,%.3f,%d,%.5f,%.3f,%u,"
+                "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%d\n",
+                time, s.desired.x(), s.desired.y(), s.tool_plane.x(), s.tool_plane.y(), s.phase,
+                s.braking, static_cast<unsigned>(s.placement), contact,
+                static_cast<int>(s.execution), s.tool_plane.z(), law.normal_force_n, limits, q(0),
+                q(1), q(2), q(3), q(4), q(5), q(6), law.estimated_normal_force_n, pass);
+  log << row;
+}
+
+// std::cout into a string while it lives (wipe plan's summary line, run inside wipe sim).
+class CapturedOutput {
+ public:
+  CapturedOutput() : previous_(std::cout.rdbuf(text_.rdbuf())) {}
+  ~CapturedOutput() { std::cout.rdbuf(previous_); }
+  CapturedOutput(const CapturedOutput&) = delete;
+  CapturedOutput& operator=(const CapturedOutput&) = delete;
+  std::string text() const { return text_.str(); }
+
+ private:
+  std::ostringstream text_;
+  std::streambuf* previous_;
+};
+
+// The re-wipe (issue 18): what the wipe missed (the swept map) planned as wipe plan plans it,
+// on the same region with the rest marked wiped (--wiped), from where the tool is, then
+// executed by `execute` (returns when it was done, -1 if not). Returns the re-wipe's figures.
+template <typename Execute>
+nlohmann::json plan_and_run_rewipe(const CommandLine& options, const std::string& plan_path,
+                                   const std::string& primitive_path, const SweptCoverage& swept,
+                                   const Eigen::Vector2d& tool_at, Execute&& execute) {
+  nlohmann::json out = {{"rewipe_copies", 0},
+                        {"rewipe_completed", true},
+                        {"rewipe_duration_s", 0.0},
+                        {"rewipe_plan", nullptr}};
+  if (!(swept.missed_area_m2() > 0.0)) {
+    return out;  // nothing missed: nothing to re-wipe
+  }
+  const nlohmann::json first = read_json(plan_path);
+  std::string directory_template =
+      (std::filesystem::temp_directory_path() / "wipe-rewipe-XXXXXX").string();
+  if (mkdtemp(directory_template.data()) == nullptr) {
+    throw InputError("cannot make a directory for the re-wipe's plan");
+  }
+  const std::filesystem::path directory(directory_template);
+  struct Cleanup {
+    std::filesystem::path path;
+    ~Cleanup() {
+      std::error_code ignored;
+      std::filesystem::remove_all(path, ignored);
+    }
+  } cleanup{directory};
+  const std::string region = (directory / "region.json").string();
+  const std::string wiped = (directory / "wiped.json").string();
+  const std::string plan = (directory / "plan.json").string();
+  write_atomically(region, first.at("region").dump());
+  write_atomically(wiped, swept.map().dump());
+  const std::string model =
+      options.text("rewipe-footprint").value_or(first.value("footprint_model", "hull"));
+  std::vector<std::string> arguments = {
+      "--region",    region,
+      "--primitive", primitive_path,
+      "--wiped",     wiped,
+      "--out",       plan,
+      "--footprint", model,
+      "--seed",      std::to_string(first.value("seed", 1)),
+      "--start",     std::to_string(tool_at.x()) + "," + std::to_string(tool_at.y())};
+  if (const double radius = first.value("tool_radius_m", 0.0); radius > 0.0) {
+    arguments.insert(arguments.end(), {"--tool-radius", std::to_string(radius)});
+  }
+  if (first.contains("arm") && first["arm"].is_object() && first["arm"].contains("table_origin")) {
+    const nlohmann::json& o = first["arm"]["table_origin"];
+    arguments.insert(arguments.end(), {"--arm", "lwr4", "--table-origin",
+                                       o[0].dump() + "," + o[1].dump() + "," + o[2].dump()});
+  }
+  nlohmann::json planned;
+  {
+    const CapturedOutput captured;
+    if (run_plan(arguments) != 0) {
+      throw InputError("the re-wipe could not be planned");
+    }
+    planned = nlohmann::json::parse(captured.text().substr(0, captured.text().find('\n')));
+  }
+  const LoadedPlan again = load_plan(plan);
+  const double done_at = execute(again, plan);
+  const nlohmann::json written = read_json(plan);
+  out["rewipe_copies"] = again.copies.size();
+  out["rewipe_cells_to_wipe"] = written.at("rewipe").at("cells_to_wipe");
+  out["rewipe_completed"] = done_at >= 0.0;
+  out["rewipe_plan"] = planned;
+  return out;
+}
+
+int run_wipe(const CommandLine& options, bool terminal) {
   const std::string primitive_path = options.required_text("primitive");
   const std::string plan_path = options.required_text("plan");
   const Push push = options.has("push") ? parse_push(*options.text("push")) : Push{};
@@ -398,32 +503,11 @@ int run_plan(const CommandLine& options, bool terminal) {
       make_setup(origin, plan.centre, for_the_arm ? plan.path : plan.outline, for_the_arm);
   auto cell = make_cell(setup, force_n);
   settle(*cell, 1000);
-  double scale_max = 0.0;
-  for (const auto& c : plan.copies) {
-    scale_max = std::fmax(scale_max, c.scale);
-  }
-  TrajectoryGeneratorParameters<double> generator;
-  const double period_s = Controller::Executor::period_within_limits(
-      primitive.models, primitive.period_s, scale_max, generator.filter);
-  generator.oscillator.step = kDt / period_s;
-  generator.oscillator.braking_gain =
-      options.number("braking-gain", generator.oscillator.braking_gain, 0.0, 1000.0);
-  // Prepared before the execute request, as the board prepares it in the background.
-  const auto execution = std::make_unique<Loop::Plan>();
-  check(execution->prepare(primitive.models, generator, plan.copies, plan.via, primitive.anchor,
-                           ExecutionLimits<double>{}, plan.end),
-        "'" + plan_path + "' cannot be executed");
-
-  // Generous: three periods per copy (braking, the filter's crossings) and a metre of transit
-  // per copy at the transit speed.
-  const double transit_m = static_cast<double>(plan.copies.size());
-  const double time_limit =
-      3.0 * period_s * static_cast<double>(plan.copies.size()) + transit_m / 0.15 + 20.0;
   std::ostringstream log;
   const bool logging = options.has("out");
   if (logging) {
     log << "t,x_des,y_des,x_meas,y_meas,phase,brake,placement,force_n,state,height_m,"
-           "force_cmd_n,limits,q1,q2,q3,q4,q5,q6,q7,force_est_n\n";
+           "force_cmd_n,limits,q1,q2,q3,q4,q5,q6,q7,force_est_n,pass\n";
   }
   sim::BenchPerson person(setup.table, kDt);
   double phase_total = 0.0;  // periods: completed wraps + φ
@@ -435,67 +519,111 @@ int run_plan(const CommandLine& options, bool terminal) {
   double worst_tracking = 0.0;
   std::vector<Eigen::Vector2d> stroke_points;
   double time = 0.0;
-  double done_at = -1.0;
-  LoopRequest request = LoopRequest::execute;  // with the first tick
-  while (time < time_limit) {
-    if (push.given && time >= push.t0 && time - kDt < push.t0) {
-      person.push(Eigen::Vector2d(push.dx, push.dy), push.t1, cell->arm().tool_position());
-      phase_at_t0 = phase_total;
+
+  // One pass: `pass_plan` prepared as the board prepares it (in the background, before the
+  // execute request) and executed from where the tool is until every copy is wiped and 0.5 s
+  // more, or its time limit. Returns when it was done (-1: not), its period.
+  struct PassEnd {
+    double done_at = -1.0;
+    double period_s = 0.0;
+  };
+  auto run_pass = [&](const LoadedPlan& pass_plan, int pass, const std::string& path) {
+    double scale_max = 0.0;
+    for (const auto& c : pass_plan.copies) {
+      scale_max = std::fmax(scale_max, c.scale);
     }
-    const Controller::Tick& s = tick(*cell, person.force(time, cell->arm()), request,
-                                     execution.get(), "'" + plan_path + "' cannot be executed");
-    request = LoopRequest::none;
-    if (s.wrapped) {
-      ++wraps;
+    TrajectoryGeneratorParameters<double> generator;
+    PassEnd end;
+    end.period_s = Controller::Executor::period_within_limits(primitive.models, primitive.period_s,
+                                                              scale_max, generator.filter);
+    generator.oscillator.step = kDt / end.period_s;
+    generator.oscillator.braking_gain =
+        options.number("braking-gain", generator.oscillator.braking_gain, 0.0, 1000.0);
+    const auto execution = std::make_unique<Loop::Plan>();
+    check(execution->prepare(primitive.models, generator, pass_plan.copies, pass_plan.via,
+                             primitive.anchor, ExecutionLimits<double>{}, pass_plan.end),
+          "'" + path + "' cannot be executed");
+    // Generous: three periods per copy (braking, the filter's crossings) and a metre of
+    // transit per copy at the transit speed.
+    const auto copies = static_cast<double>(pass_plan.copies.size());
+    const double time_limit = time + 3.0 * end.period_s * copies + copies / 0.15 + 20.0;
+    LoopRequest request = LoopRequest::execute;  // with the first tick
+    while (time < time_limit) {
+      if (push.given && time >= push.t0 && time - kDt < push.t0) {
+        person.push(Eigen::Vector2d(push.dx, push.dy), push.t1, cell->arm().tool_position());
+        phase_at_t0 = phase_total;
+      }
+      const Controller::Tick& s = tick(*cell, person.force(time, cell->arm()), request,
+                                       execution.get(), "'" + path + "' cannot be executed");
+      request = LoopRequest::none;
+      if (s.wrapped) {
+        ++wraps;
+      }
+      phase_total = static_cast<double>(wraps) + s.phase;
+      if (push.given && time >= push.t1 && time - kDt < push.t1) {
+        phase_at_t1 = phase_total;
+      }
+      const double contact = cell->arm().contact_normal_force();
+      const bool stroke = s.execution == ExecutionState::stroke;
+      if (stroke && contact > 0.0) {
+        stroke_points.emplace_back(s.tool_plane.x(), s.tool_plane.y());
+      }
+      if (s.wrapped || (s.execution == ExecutionState::done && !stroke_points.empty())) {
+        hull.add_stroke(stroke_points, plan.tool_radius_m);
+        stroke_points.clear();
+      }
+      swept.press(setup.table.to_plane(cell->arm().tool_position()).head<2>(), contact, force_n,
+                  tool_radius);
+      if (contact > 0.0 && !person.disturbing() && s.execution != ExecutionState::done) {
+        contact_force.add(contact, force_n);
+      }
+      if (stroke && contact > 0.0 && !person.disturbing()) {
+        stroke_force.add(contact, force_n);
+        worst_tracking = std::fmax(worst_tracking, (s.desired - s.tool_plane.head<2>()).norm());
+      }
+      if (logging) {
+        log_row(log, time, s, contact, cell->arm().q(), pass);
+      }
+      progress(terminal, time,
+               (pass > 1 ? "re-wipe, copy " : "copy ") + std::to_string(s.placement + 1) + "/" +
+                   std::to_string(pass_plan.copies.size()));
+      time += kDt;
+      if (s.execution == ExecutionState::done && end.done_at < 0.0) {
+        end.done_at = time;
+      }
+      if (end.done_at >= 0.0 && time > end.done_at + 0.5) {
+        break;
+      }
     }
-    phase_total = static_cast<double>(wraps) + s.phase;
-    if (push.given && time >= push.t1 && time - kDt < push.t1) {
-      phase_at_t1 = phase_total;
-    }
-    const double contact = cell->arm().contact_normal_force();
-    const bool stroke = s.execution == ExecutionState::stroke;
-    if (stroke && contact > 0.0) {
-      stroke_points.emplace_back(s.tool_plane.x(), s.tool_plane.y());
-    }
-    if (s.wrapped || (s.execution == ExecutionState::done && !stroke_points.empty())) {
-      hull.add_stroke(stroke_points, plan.tool_radius_m);
-      stroke_points.clear();
-    }
-    swept.press(setup.table.to_plane(cell->arm().tool_position()).head<2>(), contact, force_n,
-                tool_radius);
-    if (contact > 0.0 && !person.disturbing() && s.execution != ExecutionState::done) {
-      contact_force.add(contact, force_n);
-    }
-    if (stroke && contact > 0.0 && !person.disturbing()) {
-      stroke_force.add(contact, force_n);
-      worst_tracking = std::fmax(worst_tracking, (s.desired - s.tool_plane.head<2>()).norm());
-    }
-    if (logging) {
-      const ImpedanceOutput<double, 7>& law = s.impedance;
-      const unsigned limits =
-          (law.position_error_clipped ? 1u : 0u) | (law.orientation_error_clipped ? 2u : 0u) |
-          (law.joint_limit_active ? 4u : 0u) | (law.normal_guard_active ? 8u : 0u) |
-          (law.limits.magnitude_limited ? 16u : 0u) | (law.limits.rate_limited ? 32u : 0u);
-      const Vector& q = cell->arm().q();
-      char row[320];
-      std::snprintf(row, sizeof row,
-                    "%.3f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%u,%.3f,%d,%.5f,%.3f,%u,"
-                    "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f\n",
-                    time, s.desired.x(), s.desired.y(), s.tool_plane.x(), s.tool_plane.y(), s.phase,
-                    s.braking, static_cast<unsigned>(s.placement), contact,
-                    static_cast<int>(s.execution), s.tool_plane.z(), law.normal_force_n, limits,
-                    q(0), q(1), q(2), q(3), q(4), q(5), q(6), law.estimated_normal_force_n);
-      log << row;
-    }
-    progress(terminal, time,
-             "copy " + std::to_string(s.placement + 1) + "/" + std::to_string(plan.copies.size()));
-    time += kDt;
-    if (s.execution == ExecutionState::done && done_at < 0.0) {
-      done_at = time;
-    }
-    if (done_at >= 0.0 && time > done_at + 0.5) {
-      break;
-    }
+    return end;
+  };
+  const PassEnd wiped = run_pass(plan, 1, plan_path);
+  const double done_at = wiped.done_at;
+  const double period_s = wiped.period_s;
+  const double swept_one_pass = swept.coverage();
+  const double missed_one_pass = swept.missed_area_m2();
+  const nlohmann::json hull_one_pass = hull.coverage();
+  const ForceFigures stroke_force_one_pass = stroke_force;
+  const ForceFigures contact_force_one_pass = contact_force;
+  const long wraps_one_pass = wraps;
+  std::optional<nlohmann::json> rewipe;
+  if (options.has("rewipe") && done_at >= 0.0) {
+    const double started = time;
+    const ForceFigures contact_before = contact_force;
+    rewipe = plan_and_run_rewipe(options, plan_path, primitive_path, swept,
+                                 setup.table.to_plane(cell->arm().tool_position()).head<2>(),
+                                 [&](const LoadedPlan& again, const std::string& path) {
+                                   return run_pass(again, 2, path).done_at;
+                                 });
+    (*rewipe)["rewipe_swept_coverage"] = swept.coverage();
+    (*rewipe)["rewipe_missed_area_m2"] = swept.missed_area_m2();
+    (*rewipe)["rewipe_duration_s"] = time - started;
+    ForceFigures pass_two;
+    pass_two.sum = contact_force.sum - contact_before.sum;
+    pass_two.error_sq = contact_force.error_sq - contact_before.error_sq;
+    pass_two.samples = contact_force.samples - contact_before.samples;
+    (*rewipe)["rewipe_force_mean_contact_n"] = pass_two.mean();
+    (*rewipe)["rewipe_force_rms_err_contact_n"] = pass_two.rms_error();
   }
   if (terminal) {
     std::fprintf(stderr, "\r%60s\r", "");
@@ -505,21 +633,21 @@ int run_plan(const CommandLine& options, bool terminal) {
   }
   const auto& counters = cell->bench().link().bus().counters();
   nlohmann::json summary = {
-      {"swept_coverage", swept.coverage()},
-      {"hull_coverage", hull.coverage()},
-      {"missed_area_m2", swept.missed_area_m2()},
+      {"swept_coverage", swept_one_pass},
+      {"hull_coverage", hull_one_pass},
+      {"missed_area_m2", missed_one_pass},
       {"tool_radius_m", tool_radius},
-      {"force_mean_n", stroke_force.mean()},
-      {"force_rms_err_n", stroke_force.rms_error()},
-      {"force_mean_contact_n", contact_force.mean()},
-      {"force_rms_err_contact_n", contact_force.rms_error()},
-      {"contact_samples", contact_force.samples},
+      {"force_mean_n", stroke_force_one_pass.mean()},
+      {"force_rms_err_n", stroke_force_one_pass.rms_error()},
+      {"force_mean_contact_n", contact_force_one_pass.mean()},
+      {"force_rms_err_contact_n", contact_force_one_pass.rms_error()},
+      {"contact_samples", contact_force_one_pass.samples},
       {"duration_s", done_at >= 0.0 ? done_at : time},
       {"phase_advance_during_push",
        push.given ? nlohmann::json(phase_at_t1 - phase_at_t0) : nlohmann::json(nullptr)},
       {"completed", done_at >= 0.0},
       {"copies", plan.copies.size()},
-      {"periods", wraps},
+      {"periods", wraps_one_pass},
       {"force_target_n", force_n},
       {"period_s", period_s},
       {"period_taught_s", primitive.period_s},
@@ -531,8 +659,12 @@ int run_plan(const CommandLine& options, bool terminal) {
   if (logging) {
     summary["out"] = *options.text("out");
   }
+  if (rewipe) {
+    summary.update(*rewipe);
+  }
   if (options.has("out-map")) {
-    nlohmann::json map = swept.map();
+    nlohmann::json map = swept.map();  // after the re-wipe too, with --rewipe
+    map["passes"] = rewipe ? 2 : 1;
     map["tool_radius_m"] = tool_radius;
     map["swept_coverage"] = swept.coverage();
     map["force_target_n"] = force_n;
@@ -547,13 +679,15 @@ int run_plan(const CommandLine& options, bool terminal) {
 
 int run_sim(const std::vector<std::string>& arguments) {
   const CommandLine options(
-      arguments, {"primitive", "plan", "push", "out", "teach", "out-primitive", "kernels",
-                  "table-origin", "force", "resolution", "braking-gain", "tool-radius", "out-map"});
+      arguments,
+      {"primitive", "plan", "push", "out", "teach", "out-primitive", "kernels", "table-origin",
+       "force", "resolution", "braking-gain", "tool-radius", "out-map", "rewipe-footprint"},
+      {"rewipe"});
   const bool terminal = isatty(STDERR_FILENO) != 0;
   if (options.has("teach")) {
     return run_teach(options, terminal);
   }
-  return run_plan(options, terminal);
+  return run_wipe(options, terminal);
 }
 
 }  // namespace wiper::tools

@@ -82,6 +82,7 @@ std::int64_t reference_error() {
           break;
         case wiper::CellClass::forbidden:
         case wiper::CellClass::blocked:
+        case wiper::CellClass::wiped:
           break;
       }
     }
@@ -125,8 +126,9 @@ TEST(CoverageMap, AnEmptyTableCostsTwentyPerInsideCell) {
   LONGS_EQUAL(g_map.full_error(), g_map.error());
 }
 
-TEST(CoverageMap, IncrementalErrorEqualsAFullRecomputeAfterManyRandomMoves) {
-  make_table_with_a_vase();
+// Copies placed off the vase and moved at random: the map's incremental ERR, its sums and its
+// counts against a full recompute and the test's own counts.
+static void check_random_moves() {
   CHECK_EQUAL(wiper::Status::ok, g_map.reset(g_region));
   g_counts.fill(0);
   const Footprint::Vertices hull = stroke_hull();
@@ -167,6 +169,32 @@ TEST(CoverageMap, IncrementalErrorEqualsAFullRecomputeAfterManyRandomMoves) {
       UNSIGNED_LONGS_EQUAL(g_counts[g_region.grid().index(c, r)], g_map.count(c, r));
     }
   }
+}
+
+TEST(CoverageMap, IncrementalErrorEqualsAFullRecomputeAfterManyRandomMoves) {
+  make_table_with_a_vase();
+  check_random_moves();
+}
+
+TEST(CoverageMap, CellsWipedAlreadyCostNothingCoveredOrNot) {
+  // A re-wipe's region: the table's left 40 % wiped. Only the rest counts, empty or covered.
+  make_table_with_a_vase();
+  const std::size_t inside = g_region.inside_cells();
+  std::size_t wiped = 0;
+  for (int r = 0; r < g_region.grid().rows; ++r) {
+    for (int c = 0; c < 40; ++c) {
+      const bool was_inside = g_region.cell(c, r) == wiper::CellClass::inside;
+      CHECK_EQUAL(wiper::Status::ok, g_region.mark_wiped(c, r));
+      wiped += was_inside ? 1u : 0u;
+      CHECK(!was_inside || g_region.cell(c, r) == wiper::CellClass::wiped);
+    }
+  }
+  CHECK(wiped > 1000);
+  UNSIGNED_LONGS_EQUAL(inside - wiped, g_region.inside_cells());
+  CHECK_EQUAL(wiper::Status::out_of_range, g_region.mark_wiped(-1, 0));
+  CHECK_EQUAL(wiper::Status::ok, g_map.reset(g_region));
+  LONGS_EQUAL(20 * static_cast<long long>(g_region.inside_cells()), g_map.error());
+  check_random_moves();
 }
 
 TEST(CoverageMap, ACellNearAKeepOutIsFoundInAnySpanOfItsRowAndOnlyThere) {

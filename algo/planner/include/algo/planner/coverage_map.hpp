@@ -81,8 +81,8 @@ class CoverageMap {
         beside += beside_keep_out_[i];
         kinds_[i] = classes_[i] == CellClass::outside
                         ? kOutside
-                        : (is_forbidden(classes_[i])
-                               ? kForbidden
+                        : (is_forbidden(classes_[i]) || classes_[i] == CellClass::wiped
+                               ? kNoGain
                                : (beside_keep_out_[i] != 0 ? kBestEffort : kRequired));
         near_bits_.set(i, region.near_keep_out(c, r));
       }
@@ -322,6 +322,8 @@ class CoverageMap {
       case CellClass::forbidden:
       case CellClass::blocked:
         return 0;  // never covered in a valid layout; contacts are counted apart
+      case CellClass::wiped:
+        return 0;  // free either way
     }
     return 0;
   }
@@ -489,7 +491,7 @@ class CoverageMap {
   static constexpr std::uint8_t kOutside = 0;
   static constexpr std::uint8_t kRequired = 2;    // inside, counted by the coverage target
   static constexpr std::uint8_t kBestEffort = 4;  // inside, next to a keep-out
-  static constexpr std::uint8_t kForbidden = 6;
+  static constexpr std::uint8_t kNoGain = 6;      // forbidden (never covered), or wiped already
   std::array<std::uint8_t, MaxCells> kinds_{};
   CellBits<MaxCells> near_bits_;  // near_keep_out_in()'s
 };

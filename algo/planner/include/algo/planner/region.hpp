@@ -20,6 +20,9 @@ enum class CellClass : std::uint8_t {
   /// Forbidden with no polygon to test a copy against exactly (beyond the arm's reach): a copy
   /// touching it at all is refused.
   blocked = 3,
+  /// On the table and wiped already (a re-wipe plans only what a wipe missed): a copy may cover
+  /// it, at no cost, and need not.
+  wiped = 4,
 };
 
 /// Whether no copy may touch the cell (a keep-out's, or blocked).
@@ -230,6 +233,22 @@ class Region {
   /// As forbid(), but the cell is blocked: no polygon says where in it the obstacle is (the
   /// arm's reach), so a copy touching it at all is refused.
   Status block(int column, int row) { return exclude(column, row, CellClass::blocked); }
+
+  /// An inside cell wiped already (a re-wipe's region: the cells a wipe missed stay inside)
+  /// becomes CellClass::wiped, out of what is to be wiped and free to cover; any other cell is
+  /// left as it is. out_of_range (nothing changed) for a cell off the grid.
+  Status mark_wiped(int column, int row) {
+    if (column < 0 || row < 0 || column >= grid_.columns || row >= grid_.rows) {
+      return Status::out_of_range;
+    }
+    const std::size_t at = grid_.index(column, row);
+    if (classes_[at] == CellClass::inside) {
+      classes_[at] = CellClass::wiped;
+      flags_[at] = static_cast<std::uint8_t>(flags_[at] & ~kBestEffort);
+      --inside_cells_;
+    }
+    return Status::ok;
+  }
 
  private:
   Status exclude(int column, int row, CellClass kind) {
