@@ -307,7 +307,10 @@ int run_plan(const std::vector<std::string>& arguments) {
           ? static_cast<std::uint64_t>(options.integer("iterations", 1, 1, 100000000000L))
           : kUnboundedIterations;
   const double coverage = options.number("coverage", 0.995, 1e-6, 1.0);
-  const double spill_limit = options.number("spill-limit", 0.05, 0.0, 1e6);
+  // A re-wipe (--wiped) plans a few missed cells with copies that hang over the wiped table
+  // and its edges: spill there costs little (d3 = 1 unless --weights says) and is no limit.
+  const bool rewipe = options.has("wiped");
+  const double spill_limit = options.number("spill-limit", rewipe ? 1e6 : 0.05, 0.0, 1e6);
   // What a copy wipes: the stroke's hull grown by the tool (the paper's model, the default),
   // or the tool's disc swept along the stroke (a 2 cm tool unless --tool-radius says).
   const std::string footprint_model = options.text("footprint").value_or("hull");
@@ -420,6 +423,9 @@ int run_plan(const std::vector<std::string>& arguments) {
     planner_options.stroke_path = stroke_path;
   }
 
+  if (rewipe) {
+    planner_options.weights.outside = 1;
+  }
   if (const auto weights = options.text("weights")) {
     // Eq. (10)'s d₁, d₂, d₃: an uncovered inside cell, a cover beyond the first, a spilled one.
     std::istringstream in(*weights);

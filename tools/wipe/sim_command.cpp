@@ -610,11 +610,19 @@ int run_wipe(const CommandLine& options, bool terminal) {
   if (options.has("rewipe") && done_at >= 0.0) {
     const double started = time;
     const ForceFigures contact_before = contact_force;
-    rewipe = plan_and_run_rewipe(options, plan_path, primitive_path, swept,
-                                 setup.table.to_plane(cell->arm().tool_position()).head<2>(),
-                                 [&](const LoadedPlan& again, const std::string& path) {
-                                   return run_pass(again, 2, path).done_at;
-                                 });
+    try {
+      rewipe = plan_and_run_rewipe(options, plan_path, primitive_path, swept,
+                                   setup.table.to_plane(cell->arm().tool_position()).head<2>(),
+                                   [&](const LoadedPlan& again, const std::string& path) {
+                                     return run_pass(again, 2, path).done_at;
+                                   });
+    } catch (const InputError& error) {
+      // The wipe's figures still stand; the re-wipe says why it did not happen (exit 1).
+      rewipe = nlohmann::json{{"rewipe_copies", 0},
+                              {"rewipe_completed", false},
+                              {"rewipe_plan", nullptr},
+                              {"rewipe_error", error.what()}};
+    }
     (*rewipe)["rewipe_swept_coverage"] = swept.coverage();
     (*rewipe)["rewipe_missed_area_m2"] = swept.missed_area_m2();
     (*rewipe)["rewipe_duration_s"] = time - started;
@@ -672,7 +680,7 @@ int run_wipe(const CommandLine& options, bool terminal) {
     summary["out_map"] = *options.text("out-map");
   }
   std::cout << summary.dump() << '\n';
-  return done_at >= 0.0 ? 0 : 1;
+  return done_at >= 0.0 && (!rewipe || (*rewipe)["rewipe_completed"].get<bool>()) ? 0 : 1;
 }
 
 }  // namespace
