@@ -324,11 +324,21 @@ class PlanContract(unittest.TestCase):
                 x = a * qx + b_neg * qy + tx
                 y = b * qx + a2 * qy + ty
                 self.assertTrue(x0 - slack <= x <= x1 + slack and y0 - slack <= y <= y1 + slack)
-        # The paper's model, the default: no tool unless given, no path.
+        # The paper's model: no tool unless given, no path; the default without a tool.
         _, hull_plan, _ = self.plan(PLAIN, "--footprint", "hull", name="hull.json")
         self.assertEqual(hull_plan["footprint_model"], "hull")
         self.assertEqual(hull_plan["tool_radius_m"], 0.0)
         self.assertNotIn("swept_path", hull_plan)
+        _, default_plan, _ = self.plan(PLAIN, name="default.json")
+        self.assertEqual(default_plan["footprint_model"], "hull")
+        # A tool given: the swept footprint is the default (issue 18), the hull on request.
+        _, tool_plan, _ = self.plan(PLAIN, "--tool-radius", "0.03", name="tool.json")
+        self.assertEqual(tool_plan["footprint_model"], "swept")
+        self.assertEqual(tool_plan["tool"], {"shape": "disc", "radius_m": 0.03})
+        _, grown, _ = self.plan(PLAIN, "--tool-radius", "0.03", "--footprint", "hull",
+                                name="grown.json")
+        self.assertEqual(grown["footprint_model"], "hull")
+        self.assertEqual(grown["tool_radius_m"], 0.03)
 
     def test_usage_errors(self):
         square = json.dumps({"outline": [[0, 0], [1, 0], [1, 1], [0, 1]]})

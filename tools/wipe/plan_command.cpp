@@ -311,9 +311,12 @@ int run_plan(const std::vector<std::string>& arguments) {
   // and its edges: spill there costs little (d3 = 1 unless --weights says) and is no limit.
   const bool rewipe = options.has("wiped");
   const double spill_limit = options.number("spill-limit", rewipe ? 1e6 : 0.05, 0.0, 1e6);
-  // What a copy wipes: the stroke's hull grown by the tool (the paper's model, the default),
-  // or the tool's disc swept along the stroke (a 2 cm tool unless --tool-radius says).
-  const std::string footprint_model = options.text("footprint").value_or("hull");
+  // What a copy wipes: the tool's disc swept along the stroke (the default when a tool is given,
+  // --tool-radius R > 0; a 2 cm tool unless it says), or the stroke's hull grown by the tool
+  // (the paper's model, the default without one).
+  const bool tool_given = options.number("tool-radius", 0.0, 0.0, 10.0) > 0.0;
+  const std::string footprint_model =
+      options.text("footprint").value_or(tool_given ? "swept" : "hull");
   if (footprint_model != "swept" && footprint_model != "hull") {
     throw UsageError("--footprint must be swept or hull, got '" + footprint_model + "'");
   }
