@@ -27,6 +27,12 @@ Controller::MassMatrix test_mass() {
   return m;
 }
 
+#if defined(WIPER_TARGET_TESTS)
+constexpr int kPostures = 10;  // soft double on the M3/M4: the host takes 50
+#else
+constexpr int kPostures = 50;
+#endif
+
 }  // namespace
 
 TEST_GROUP(ContactForceObserver){};
@@ -38,7 +44,7 @@ TEST(ContactForceObserver, TheDesignsRowsTakeAToolForceBackToItsNormalPart) {
       wiper::KinematicChain<double, 7>::create(wiper::arm_models::kuka_lwr4<double>()).value();
   const Controller controller = Controller::create(chain, table(), {}).value();
   wiper::test::Xorshift32 random(7);
-  for (int k = 0; k < 50; ++k) {
+  for (int k = 0; k < kPostures; ++k) {
     Vector q;
     q << 0.0, 0.6, 0.0, -1.4, 0.0, 0.9, 0.0;
     for (int i = 0; i < 7; ++i) {
