@@ -76,8 +76,11 @@ class SimClosedLoop(unittest.TestCase):
         for name, table in (("plain", TABLE), ("cup", TABLE_CUP)):
             for model in ("hull", "swept"):
                 out = cls.path(f"plan_{name}_{model}.json")
+                # No time budget: each search ends on its own target (0.1 to 2.3 s here), so
+                # the plan is the seed's on any machine, however busy.
                 planned = run("plan", "--region", str(table), "--primitive", cls.primitive,
-                              "--seed", "1", "--out", out, "--footprint", model)
+                              "--seed", "1", "--out", out, "--footprint", model,
+                              "--budget-ms", "0")
                 assert planned.returncode == 0, planned.stderr
                 cls.plans[name if model == "hull" else f"{name}_swept"] = out
 
