@@ -602,7 +602,7 @@ int run_wipe(const CommandLine& options, bool terminal) {
   const double period_s = wiped.period_s;
   const double swept_one_pass = swept.coverage();
   const double missed_one_pass = swept.missed_area_m2();
-  const nlohmann::json hull_one_pass = hull.coverage();
+  const double hull_one_pass = hull.coverage();
   const ForceFigures stroke_force_one_pass = stroke_force;
   const ForceFigures contact_force_one_pass = contact_force;
   const long wraps_one_pass = wraps;

@@ -59,27 +59,22 @@ class ContactForceObserver {
       balance_filtered_ = balance;
       primed_ = true;
     }
-    // (q̇ − q̇_f)/T is this tick's filtered q̈; q̇_f then moves on by dt of it.
+    // (q̇ − q̇_f)/T is this tick's filtered q̈; q̇_f then moves on by dt of it, the same
+    // first-order step as the balance's.
     const Vector acceleration = (qd - velocity_filtered_) / time_constant_;
-    velocity_filtered_ += dt_ * acceleration;
+    velocity_filtered_ += alpha_ * (qd - velocity_filtered_);
     balance_filtered_ += alpha_ * (balance - balance_filtered_);
-    estimate_ = rows.inertia.dot(acceleration) + balance_filtered_;
-    return estimate_;
+    return rows.inertia.dot(acceleration) + balance_filtered_;
   }
-
-  Scalar estimate() const { return estimate_; }
-  Scalar time_constant_s() const { return time_constant_; }
 
  private:
   ContactForceObserver(Scalar time_constant_s, Scalar dt_s)
-      : time_constant_(time_constant_s), dt_(dt_s), alpha_(dt_s / time_constant_s) {}
+      : time_constant_(time_constant_s), alpha_(dt_s / time_constant_s) {}
 
   Scalar time_constant_;
-  Scalar dt_;
-  Scalar alpha_;
+  Scalar alpha_;  // dt / T
   Vector velocity_filtered_ = Vector::Zero();
   Scalar balance_filtered_ = Scalar(0);
-  Scalar estimate_ = Scalar(0);
   bool primed_ = false;
 };
 

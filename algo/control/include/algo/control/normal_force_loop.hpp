@@ -62,7 +62,7 @@ class NormalForceLoop {
     return NormalForceLoop(gains, dt_s);
   }
 
-  /// Drops the integral (a new contact phase, EXECUTE left).
+  /// Drops the integral (EXECUTE left: the next contact starts from the set-point).
   void restart() { integral_ = Scalar(0); }
 
   /// One tick for the set-point `target` and the estimate; a set-point of zero or less gives
@@ -88,7 +88,6 @@ class NormalForceLoop {
   }
 
   Scalar integral() const { return integral_; }
-  const NormalForceLoopGains<Scalar>& gains() const { return gains_; }
 
  private:
   NormalForceLoop(const NormalForceLoopGains<Scalar>& gains, Scalar dt_s)
