@@ -42,9 +42,9 @@ class Demo(unittest.TestCase):
         self.assertLess(summary["nrms"], 0.05)
         self.assertGreaterEqual(summary["copies"], 3)
         self.assertGreaterEqual(summary["hull_coverage"], 0.97)
-        # The 2 cm tool along the measured path: the roundish loop's middle stays unwiped on a
-        # plan made with the stroke's hull (a floor until the swept footprint, issue 18).
-        self.assertGreaterEqual(summary["swept_coverage"], 0.75)
+        # The 2 cm tool along the measured path, planned with its disc swept along the stroke
+        # (issue 18): 99 % of the table really wiped in one pass (0.998 measured).
+        self.assertGreaterEqual(summary["swept_coverage"], 0.99)
         self.assertEqual(summary["tool_radius_m"], 0.02)
         self.assertAlmostEqual(summary["force_mean_n"], 10.0, delta=1.0)
         self.assertLess(summary["phase_advance_during_push"], 0.1)
@@ -53,7 +53,7 @@ class Demo(unittest.TestCase):
         zigzag = summary["zigzag"]
         self.assertAlmostEqual(zigzag["period_s"], 1.6, delta=0.1)  # the zigzag's ~1.6 s period
         self.assertGreaterEqual(zigzag["hull_coverage"], 0.97)
-        self.assertGreaterEqual(zigzag["swept_coverage"], 0.97)
+        self.assertGreaterEqual(zigzag["swept_coverage"], 0.99)  # 0.997 measured
         self.assertAlmostEqual(zigzag["force_mean_n"], 10.0, delta=1.0)
         for name in ("stroke.png", "coverage.png", "round.png", "zigzag.png", "push.png",
                      "oscillator.png", "wiped_round.png", "wiped_zigzag.png"):

@@ -340,6 +340,31 @@ class PlanContract(unittest.TestCase):
         self.assertEqual(grown["footprint_model"], "hull")
         self.assertEqual(grown["tool_radius_m"], 0.03)
 
+    def test_a_strip_narrower_than_the_stroke_is_wiped_by_smaller_copies(self):
+        # A 0.5 x 0.1 m strip: the elliptic loop (25 x 15 cm, its 2 cm tool's path at most 1 cm
+        # off the table) fits across it at no scale of the paper's 0.9-1.3. Asked for that range,
+        # the plan is refused (one line, no file); by default the low end is lowered until the
+        # target is reached, and plan.json says which range it took.
+        strip = os.path.join(self.directory.name, "strip.json")
+        with open(strip, "w") as file:
+            json.dump({"outline": [[0, 0], [0.5, 0], [0.5, 0.1], [0, 0.1]]}, file)
+        out = os.path.join(self.directory.name, "never.json")
+        refused = run("plan", "--region", strip, "--primitive", self.primitive, "--tool-radius",
+                      "0.02", "--scale-range", "0.9,1.3", "--budget-ms", "0", "--out", out)
+        self.assertEqual(refused.returncode, 1)
+        self.assertIn("no copy fits on the table", refused.stderr)
+        self.assertEqual(len(refused.stderr.strip().splitlines()), 1)
+        self.assertFalse(os.path.exists(out))
+        summary, plan, path = self.plan(strip, "--tool-radius", "0.02", "--budget-ms", "0",
+                                        name="strip_plan.json")
+        self.assertTrue(summary["reached_target"])
+        self.assertLess(plan["scale_range"][0], 0.9)
+        self.assertAlmostEqual(plan["scale_range"][1], 1.3, places=6)
+        self.assertTrue(any(p["scale"] < 0.9 for p in plan["placements"]))
+        self.assertTrue(all(plan["scale_range"][0] - 1e-6 <= p["scale"] <= 1.3 + 1e-6
+                            for p in plan["placements"]))
+        self.assertGreaterEqual(self.judge(path)["true_coverage"], 0.99)
+
     def test_usage_errors(self):
         square = json.dumps({"outline": [[0, 0], [1, 0], [1, 1], [0, 1]]})
         self.expect_failure(square, "--raster", "2", exit_code=2)
@@ -355,6 +380,13 @@ class PlanContract(unittest.TestCase):
         self.expect_failure(square, "--footprint", "disc", exit_code=2)
         self.expect_failure(square, "--footprint", "swept", "--tool-radius", "0", exit_code=2)
         self.expect_failure(square, "--footprint", "swept", "--tracking-margin", "0.02",
+                            exit_code=2)
+        # The keep-out clearance: at least the tracking margin, finite, for swept plans only.
+        self.expect_failure(square, "--tool-radius", "0.02", "--keep-out-clearance", "0.004",
+                            exit_code=2)
+        self.expect_failure(square, "--tool-radius", "0.02", "--keep-out-clearance", "nan",
+                            exit_code=2)
+        self.expect_failure(square, "--footprint", "hull", "--keep-out-clearance", "0.01",
                             exit_code=2)
         result = run("plan", "--primitive", self.primitive)
         self.assertEqual(result.returncode, 2)

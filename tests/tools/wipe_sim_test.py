@@ -176,6 +176,11 @@ class SimClosedLoop(unittest.TestCase):
             self.assertLess(estimate_rms, 0.5, name)
         with open(self.plans["cup_swept"]) as file:
             plan = json.load(file)
+        # Beside the cup: the band of the plan's clearance is not judged, and the pressing
+        # tool's disc, copies and transits, kept off the cup (2 mm at the closest, measured).
+        self.assertEqual(plan["keep_out_clearance_m"], 0.01)
+        self.assertEqual(summary["keep_out_band_m"], 0.01)
+        self.assertGreater(summary["keep_out_closest_m"], 0.0)
         self.assertEqual(plan["footprint_model"], "swept")
         self.assertEqual(plan["tool"], {"shape": "disc", "radius_m": 0.02})
         self.assertEqual(plan["tracking_margin_m"], 0.005)
@@ -223,6 +228,18 @@ class SimClosedLoop(unittest.TestCase):
             self.assertIn(message, refused.stderr)
             self.assertEqual(len(refused.stderr.strip().splitlines()), 1)
             self.assertFalse(os.path.exists(self.path("never.json")))
+
+    def test_a_rewipe_beside_a_cup_reaches_what_the_wipe_missed(self):
+        # The swept plan round the cup (0.997 swept in one pass): its misses — the scallops
+        # between copies, the corners — planned with copies down to 0.3 of the stroke and
+        # wiped, the tool still kept off the cup: 99.9 % over both passes (0.9997 measured).
+        summary, _ = self.sim(self.plans["cup_swept"], "--rewipe", log="cup_rewipe.csv")
+        self.assertTrue(summary["rewipe_completed"])
+        self.assertGreater(summary["rewipe_copies"], 0)
+        self.assertGreaterEqual(summary["swept_coverage"], 0.99)
+        self.assertGreaterEqual(summary["rewipe_swept_coverage"], 0.999)
+        self.assertGreater(summary["keep_out_closest_m"], 0.0)
+        self.assertAlmostEqual(summary["rewipe_plan"]["copies"], summary["rewipe_copies"])
 
     def test_a_table_with_a_keep_out(self):
         summary, _ = self.sim(self.plans["cup"], log="cup.csv")

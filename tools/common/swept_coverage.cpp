@@ -95,7 +95,7 @@ SweptCoverage::SweptCoverage(const nlohmann::json& region, double keep_out_band_
     resolution_m_ = cell;
   } else {
     const Polygon outline = polygon_of(region.at("outline"), "outline");
-    std::vector<Polygon> keep_outs;
+    std::vector<Polygon>& keep_outs = keep_outs_;
     if (region.contains("keep_out")) {
       for (const nlohmann::json& k : region["keep_out"]) {
         keep_outs.push_back(polygon_of(k, "keep_out"));
@@ -223,6 +223,11 @@ void SweptCoverage::press(const Eigen::Vector2d& at, double normal_force_n, doub
   if (normal_force_n > 0.0 && normal_force_n >= kPressingShare * set_point_n) {
     sweep(pressed_.value_or(at), at, radius_m);
     pressed_ = at;
+    for (const Polygon& k : keep_outs_) {
+      const double distance =
+          (inside(k, at) ? -boundary_distance(k, at) : boundary_distance(k, at)) - radius_m;
+      keep_out_closest_m_ = std::min(keep_out_closest_m_.value_or(INFINITY), distance);
+    }
   } else {
     pressed_.reset();
   }

@@ -38,6 +38,11 @@ class SweptCoverage {
   /// from the previous pressing sample; a sample that does not press ends the sweep.
   void press(const Eigen::Vector2d& at, double normal_force_n, double set_point_n, double radius_m);
 
+  /// The least distance from the pressing tool's disc to a keep-out over every press()ed
+  /// sample (negative: the disc reached into one); none for a region without keep-out polygons
+  /// (a mask) or before the tool pressed.
+  std::optional<double> keep_out_closest_m() const { return keep_out_closest_m_; }
+
   /// Covered wipeable samples / wipeable samples.
   double coverage() const;
   /// The wipeable area not covered (m²): samples × the sample's area.
@@ -60,6 +65,8 @@ class SweptCoverage {
   long rows_ = 0;
   std::vector<long> index_;                 // grid cell → wipeable sample or −1
   std::optional<Eigen::Vector2d> pressed_;  // the last pressing sample of press()
+  std::vector<std::vector<Eigen::Vector2d>> keep_outs_;
+  std::optional<double> keep_out_closest_m_;
 };
 
 }  // namespace wiper::tools

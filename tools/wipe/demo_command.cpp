@@ -16,6 +16,7 @@
 
 #include "command_line.hpp"
 #include "output_file.hpp"
+#include "swept_coverage.hpp"
 
 extern char** environ;
 
@@ -174,11 +175,13 @@ int run_demo(const std::vector<std::string>& arguments) {
     progress("teach and learn on the simulated arm (" + demo.string() + ")");
     const nlohmann::json learned = step_json(
         "teaching", self, {"sim", "--teach", demo.string(), "--out-primitive", primitive});
+    // Planned for the tool the wipe is judged with (its disc swept along the stroke).
+    const std::string tool_radius = fixed(SweptCoverage::kDefaultToolRadiusM, 3);
     progress("plan the table (" + table.string() + ")");
     const nlohmann::json planned =
         step_json("planning", self,
                   {"plan", "--region", table.string(), "--primitive", primitive, "--seed",
-                   std::to_string(seed), "--out", plan});
+                   std::to_string(seed), "--out", plan, "--tool-radius", tool_radius});
     // Without a push first (the paper's Fig. 5): its duration puts the push in the middle.
     progress("wipe it (the paper's Fig. 5)");
     const nlohmann::json unpushed =
@@ -203,7 +206,7 @@ int run_demo(const std::vector<std::string>& arguments) {
     const nlohmann::json zigzag_planned =
         step_json("planning the zigzag", self,
                   {"plan", "--region", table.string(), "--primitive", zigzag_primitive, "--seed",
-                   std::to_string(seed), "--out", zigzag_plan});
+                   std::to_string(seed), "--out", zigzag_plan, "--tool-radius", tool_radius});
     const nlohmann::json zigzag_wiped =
         step_json("wiping the zigzag", self,
                   {"sim", "--primitive", zigzag_primitive, "--plan", zigzag_plan, "--out",

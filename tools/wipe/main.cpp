@@ -36,7 +36,7 @@ constexpr Subcommand kSubcommands[] = {
      "          [--coverage C] [--spill-limit S] [--iterations I] [--copies N]\n"
      "          [--optimizer sa|ga] [--scale-range LO,HI] [--weights D1,D2,D3]\n"
      "          [--start-layout lattice|gaps] [--footprint hull|swept]\n"
-     "          [--tracking-margin M] [--wiped MAP.json]\n"
+     "          [--tracking-margin M] [--keep-out-clearance C] [--wiped MAP.json]\n"
      "          [--arm lwr4 [--table-origin X,Y,Z]]\n",
      "copies of the stroke covering a table, ordered into a path"},
     {"sim",

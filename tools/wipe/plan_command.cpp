@@ -70,7 +70,7 @@ std::string describe(Status status) {
     case Status::unreachable:
       return "keep-outs cut the table apart: some copies cannot be reached";
     case Status::keep_out_contact:
-      return "no copy fits clear of the keep-outs";
+      return "no copy fits on the table clear of the keep-outs (a smaller --scale-range may)";
     case Status::out_of_range:
       return "a value is out of range";
     default:
@@ -178,7 +178,8 @@ int load_region(const nlohmann::json& json, const std::string& path, int raster,
 }
 
 // Marks wiped every inside cell of `region` without a missed sample of `map` (SweptCoverage::
-// map(): '2' missed, at sample centres) in it; returns the cells left to wipe.
+// map(): '2' missed, at sample centres) in it or its eight neighbours; returns the cells left to
+// wipe.
 std::size_t mark_wiped_cells(const nlohmann::json& map, const std::string& path,
                              RegionType& region) {
   if (!map.contains("cell_m") || !map["cell_m"].is_number() || !map.contains("origin") ||
@@ -209,8 +210,16 @@ std::size_t mark_wiped_cells(const nlohmann::json& map, const std::string& path,
           static_cast<long>(std::floor((x - static_cast<double>(grid.origin_x)) / cell));
       const auto grid_row =
           static_cast<long>(std::floor((y - static_cast<double>(grid.origin_y)) / cell));
-      if (column >= 0 && grid_row >= 0 && column < grid.columns && grid_row < grid.rows) {
-        missed[grid.index(static_cast<int>(column), static_cast<int>(grid_row))] = 1;
+      // The cell holding the sample and its eight neighbours: a copy wipes a cell when it holds
+      // its centre, so a missed sample off the centre is planned for from every side.
+      for (long dr = -1; dr <= 1; ++dr) {
+        for (long dc = -1; dc <= 1; ++dc) {
+          const long cc = column + dc;
+          const long rr = grid_row + dr;
+          if (cc >= 0 && rr >= 0 && cc < grid.columns && rr < grid.rows) {
+            missed[grid.index(static_cast<int>(cc), static_cast<int>(rr))] = 1;
+          }
+        }
       }
     }
   }
@@ -290,7 +299,7 @@ int run_plan(const std::vector<std::string>& arguments) {
                                         "table-origin", "end",
                                         "entries",      "spill-limit",
                                         "footprint",    "tracking-margin",
-                                        "wiped"});
+                                        "wiped",        "keep-out-clearance"});
   const std::string region_path = options.required_text("region");
   const std::string primitive_path = options.required_text("primitive");
   // 0: auto, from the footprint (raster_resolution.hpp).
@@ -334,6 +343,15 @@ int run_plan(const std::vector<std::string>& arguments) {
   if (footprint_model == "swept" && !(tracking_margin < tool_radius)) {
     throw UsageError("--tracking-margin must be below the tool's radius");
   }
+  // The band round each keep-out the tool keeps clear of (swept plans): not required, not
+  // judged. The path keeps the tool's radius plus the band less the margin from the keep-out, so
+  // the tool's edge reaches the band while it runs the margin off its path (default: two
+  // margins, the edge then a margin from the keep-out at the worst tracking the margin allows).
+  const double keep_out_clearance_option = options.number(
+      "keep-out-clearance", 2.0 * tracking_margin_option, tracking_margin_option, 1.0);
+  if (options.has("keep-out-clearance") && footprint_model != "swept") {
+    throw UsageError("--keep-out-clearance is for swept plans (--footprint swept)");
+  }
   const std::string out = options.text("out").value_or("plan.json");
   const auto copies = static_cast<std::size_t>(
       options.integer("copies", 0, 0, static_cast<long>(Capacity::copies)));
@@ -360,6 +378,7 @@ int run_plan(const std::vector<std::string>& arguments) {
   planner_options.search.spill_limit = spill_limit;
   planner_options.tool_radius_m = tool_radius;
   planner_options.tracking_margin_m = tracking_margin;
+  planner_options.keep_out_band_m = static_cast<float>(keep_out_clearance_option);
   planner_options.search.fixed_copies = copies;
   planner_options.search.start = start_layout == "gaps" ? LayoutStart::gaps : LayoutStart::lattice;
   planner_options.optimizer =
@@ -448,80 +467,104 @@ int run_plan(const std::vector<std::string>& arguments) {
                                static_cast<std::int32_t>(d3)};
   }
   const nlohmann::json region_json = read_json(region_path);
+  // The scales a copy may take: --scale-range's; else the paper's [0.9, 1.3], and while the
+  // target is not reached, smaller copies allowed too (the low end 0.6, then 0.3) for what those
+  // cannot reach (a strip narrower than the stroke beside a keep-out); a re-wipe's few missed
+  // cells: [0.3, 1.3] from the start.
+  std::vector<float> low_scales = {planner_options.sprites.min_scale};
+  if (!options.has("scale-range")) {
+    low_scales = rewipe ? std::vector<float>{0.3f} : std::vector<float>{0.9f, 0.6f, 0.3f};
+  }
+  const int raster_option = raster;
   const auto region = std::make_unique<RegionType>();
-  // A swept copy's wiped band ends 2 tracking margins short of the keep-out clearance (its
-  // path keeps the tool's radius and the margin away, it wipes radius − margin): best effort.
-  RegionOptions<float> region_options;
-  if (footprint_model == "swept") {  // its cells by centre, keep-outs or not
-    region_options.best_effort_band_m = 2.0f * tracking_margin;
-    region_options.cover_with_keep_outs = CellCover::centre;
-  }
-  raster = load_region(region_json, region_path, raster, *extent, planner_options.sprites,
-                       region_options, *region);
-  // A re-wipe (--wiped MAP.json, `wipe sim --out-map`'s): only the cells where the map shows a
-  // missed sample stay to be wiped; the rest of the table is free to cover.
   std::optional<std::size_t> rewipe_cells;
-  if (const auto wiped = options.text("wiped")) {
-    rewipe_cells = mark_wiped_cells(read_json(*wiped), *wiped, *region);
-    if (*rewipe_cells == 0) {
-      throw InputError("'" + *wiped + "' shows nothing missed on '" + region_path +
-                       "': there is nothing to re-wipe");
-    }
-  }
-
-  // The arm's reach (--arm lwr4): cells beyond it are blocked as the board blocks them, at the
-  // corners of blocks about the board's cells (a corner grid of about its 1000 cells).
   std::optional<ArmReach> arm;
   ReachMaskReport<float> reach_report;
-  if (const auto model = options.text("arm")) {
-    if (*model != "lwr4") {
-      throw UsageError("--arm must be lwr4, got '" + *model + "'");
-    }
-    const auto& grid = region->grid();
-    const double cell = static_cast<double>(grid.cell_m);
-    const Eigen::Vector2d centre(static_cast<double>(grid.origin_x) + 0.5 * cell * grid.columns,
-                                 static_cast<double>(grid.origin_y) + 0.5 * cell * grid.rows);
-    arm.emplace(options.text("table-origin")
-                    ? ArmReach::parse_origin(*options.text("table-origin"), "table-origin")
-                    : ArmReach::centring(centre));
-    const int stride = std::max(
-        1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(grid.cells()) / 1000.0))));
-    check(block_unreachable_cells<kMaxCells + 2>(
-              *region, [&](const Point& p) { return arm->at(p); }, stride, reach_report),
-          "the arm's reach");
-    if (region->inside_cells() == 0) {
-      throw InputError(
-          "cannot plan '" + region_path + "': the whole table is beyond the LWR4's reach (at " +
-          ArmReach::where(reach_report.unreachable_at.x(), reach_report.unreachable_at.y()) +
-          "); give --table-origin");
-    }
-  } else if (options.text("table-origin")) {
-    throw UsageError("--table-origin needs --arm lwr4");
-  }
-
   ProgressState progress;
-  progress.terminal = isatty(STDERR_FILENO) != 0;
-  progress.has_deadline = budget_ms > 0;
   const auto started = std::chrono::steady_clock::now();
-  progress.started = started;
-  progress.deadline = started + std::chrono::milliseconds(budget_ms);
-  planner_options.search.progress = report_progress;
-  planner_options.search.progress_context = &progress;
-
   const auto planner = std::make_unique<Planner>();
   const auto plan = std::make_unique<Plan>();
-  const Status planned = planner->plan(*region, footprint.span(), anchor, planner_options, *plan);
-  if (progress.terminal) {
-    std::fprintf(stderr, "\r%60s\r", "");
+  for (std::size_t attempt = 0; attempt < low_scales.size(); ++attempt) {
+    planner_options.sprites.min_scale = low_scales[attempt];
+    // A swept copy's wiped band ends at the keep-out clearance (--keep-out-clearance): within it
+    // nothing is required.
+    RegionOptions<float> region_options;
+    if (footprint_model == "swept") {  // its cells by centre, keep-outs or not
+      region_options.best_effort_band_m = static_cast<float>(keep_out_clearance_option);
+      region_options.cover_with_keep_outs = CellCover::centre;
+    }
+    raster = load_region(region_json, region_path, raster_option, *extent, planner_options.sprites,
+                         region_options, *region);
+    // A re-wipe (--wiped MAP.json, `wipe sim --out-map`'s): only the cells where the map shows a
+    // missed sample stay to be wiped; the rest of the table is free to cover.
+    if (const auto wiped = options.text("wiped")) {
+      rewipe_cells = mark_wiped_cells(read_json(*wiped), *wiped, *region);
+      if (*rewipe_cells == 0) {
+        throw InputError("'" + *wiped + "' shows nothing missed on '" + region_path +
+                         "': there is nothing to re-wipe");
+      }
+    }
+
+    // The arm's reach (--arm lwr4): cells beyond it are blocked as the board blocks them, at the
+    // corners of blocks about the board's cells (a corner grid of about its 1000 cells).
+    arm.reset();
+    reach_report = {};
+    if (const auto model = options.text("arm")) {
+      if (*model != "lwr4") {
+        throw UsageError("--arm must be lwr4, got '" + *model + "'");
+      }
+      const auto& grid = region->grid();
+      const double cell = static_cast<double>(grid.cell_m);
+      const Eigen::Vector2d centre(static_cast<double>(grid.origin_x) + 0.5 * cell * grid.columns,
+                                   static_cast<double>(grid.origin_y) + 0.5 * cell * grid.rows);
+      arm.emplace(options.text("table-origin")
+                      ? ArmReach::parse_origin(*options.text("table-origin"), "table-origin")
+                      : ArmReach::centring(centre));
+      const int stride = std::max(
+          1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(grid.cells()) / 1000.0))));
+      check(block_unreachable_cells<kMaxCells + 2>(
+                *region, [&](const Point& p) { return arm->at(p); }, stride, reach_report),
+            "the arm's reach");
+      if (region->inside_cells() == 0) {
+        throw InputError(
+            "cannot plan '" + region_path + "': the whole table is beyond the LWR4's reach (at " +
+            ArmReach::where(reach_report.unreachable_at.x(), reach_report.unreachable_at.y()) +
+            "); give --table-origin");
+      }
+    } else if (options.text("table-origin")) {
+      throw UsageError("--table-origin needs --arm lwr4");
+    }
+
+    progress.terminal = isatty(STDERR_FILENO) != 0;
+    progress.has_deadline = budget_ms > 0;
+    const auto attempt_started = std::chrono::steady_clock::now();
+    progress.started = attempt_started;
+    progress.deadline = attempt_started + std::chrono::milliseconds(budget_ms);
+    planner_options.search.progress = report_progress;
+    planner_options.search.progress_context = &progress;
+
+    const Status planned = planner->plan(*region, footprint.span(), anchor, planner_options, *plan);
+    if (progress.terminal) {
+      std::fprintf(stderr, "\r%60s\r", "");
+    }
+    if (planned == Status::over_capacity && planner->copies_needed() > Capacity::copies) {
+      throw InputError("cannot plan '" + region_path + "': the table needs at least " +
+                       std::to_string(planner->copies_needed()) +
+                       " copies of this footprint, more than the planner holds (" +
+                       std::to_string(Capacity::copies) +
+                       "): teach a larger stroke, raise --scale-range or plan a smaller region");
+    }
+    // Not reached with the search run to its end (not cut by --budget-ms or --iterations):
+    // smaller copies may reach what these could not.
+    const bool last = attempt + 1 == low_scales.size();
+    const bool searched_out = !plan->metrics.search_stopped && !options.has("iterations");
+    if (!last && (planned == Status::keep_out_contact ||
+                  (planned == Status::ok && !plan->metrics.reached_target && searched_out))) {
+      continue;
+    }
+    check(planned, "cannot plan '" + region_path + "'");
+    break;
   }
-  if (planned == Status::over_capacity && planner->copies_needed() > Capacity::copies) {
-    throw InputError("cannot plan '" + region_path + "': the table needs at least " +
-                     std::to_string(planner->copies_needed()) +
-                     " copies of this footprint, more than the planner holds (" +
-                     std::to_string(Capacity::copies) +
-                     "): teach a larger stroke, raise --scale-range or plan a smaller region");
-  }
-  check(planned, "cannot plan '" + region_path + "'");
   const double time_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
 
@@ -620,6 +663,10 @@ int run_plan(const std::vector<std::string>& arguments) {
   if (footprint_model == "swept") {
     document["tracking_margin_m"] = tracking_margin_option;
   }
+  // The band round each keep-out neither required nor judged (a hull plan: the region's own).
+  document["keep_out_clearance_m"] = footprint_model == "swept"
+                                         ? keep_out_clearance_option
+                                         : static_cast<double>(region->keep_out_clearance());
   if (!swept_path.empty()) {  // stroke coordinates, as the footprint: H of each copy places it
     document["swept_path"] = points_json(swept_path);
   }

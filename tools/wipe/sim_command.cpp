@@ -105,6 +105,7 @@ struct LoadedPlan {
   std::vector<Point2<double>> via;
   nlohmann::json region;
   double cell_m = 0.0;
+  double keep_out_clearance_m = 0.0;  ///< the band round a keep-out neither required nor judged
   double tool_radius_m = 0.0;
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();
   std::vector<Eigen::Vector2d> outline;  ///< the table's corners (or the copies' anchors)
@@ -150,6 +151,10 @@ LoadedPlan load_plan(const std::string& path) {
     plan.arm_origin = Eigen::Vector3d(o[0].get<double>(), o[1].get<double>(), o[2].get<double>());
   }
   plan.cell_m = json["raster"].value("cell_m", 0.0);
+  plan.keep_out_clearance_m = json.value("keep_out_clearance_m", 0.0);
+  if (!(plan.keep_out_clearance_m >= 0.0) || !(plan.keep_out_clearance_m <= 1.0)) {
+    throw InputError("'" + path + "': keep_out_clearance_m must be within [0, 1] m");
+  }
   plan.tool_radius_m = json.value("tool_radius_m", 0.0);
   if (json["placements"].empty() || json["placements"].size() > kMaxCopies) {
     throw InputError("'" + path + "': 1 to " + std::to_string(kMaxCopies) + " placements expected");
@@ -482,7 +487,8 @@ int run_wipe(const CommandLine& options, bool terminal) {
   const double force_n = options.number("force", 10.0, 0.0, 50.0);
   const Primitive primitive = load_primitive(primitive_path);
   const LoadedPlan plan = load_plan(plan_path);
-  const double band = plan.cell_m > 0.0 ? plan.cell_m : 0.01;
+  // Not judged beside a keep-out: the plan's clearance, at least a raster cell (by centre).
+  const double band = std::fmax(plan.cell_m > 0.0 ? plan.cell_m : 0.01, plan.keep_out_clearance_m);
   const double resolution = options.number("resolution", 0.002, 0.0005, 0.05);
   // What the tool really wiped (its contact disc along the measured path, wherever it pressed
   // with at least a fifth of the set-point) and the paper's model of it (each stroke's hull).
@@ -670,6 +676,11 @@ int run_wipe(const CommandLine& options, bool terminal) {
   if (rewipe) {
     summary.update(*rewipe);
   }
+  // Beside the keep-outs: the band not judged, and how near the pressing tool came (both passes).
+  summary["keep_out_band_m"] = band;
+  summary["keep_out_closest_m"] = swept.keep_out_closest_m()
+                                      ? nlohmann::json(*swept.keep_out_closest_m())
+                                      : nlohmann::json(nullptr);
   if (options.has("out-map")) {
     nlohmann::json map = swept.map();  // after the re-wipe too, with --rewipe
     map["passes"] = rewipe ? 2 : 1;

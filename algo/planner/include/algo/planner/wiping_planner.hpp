@@ -69,6 +69,11 @@ struct PlannerOptions {
   /// The swept footprint is the disc of tool_radius_m − tracking_margin_m: what the tool wipes
   /// even when it runs that far off its path (the arm's tracking error), 0 <= margin < radius.
   Scalar tracking_margin_m = Scalar(0);
+  /// The band round each keep-out the swept tool keeps clear of, beyond the region's clearance:
+  /// the placed path keeps tool_radius_m + keep_out_band_m − tracking_margin_m from a keep-out,
+  /// so the tool's edge reaches the band while it runs the margin off its path. At least the
+  /// margin; negative: two margins.
+  Scalar keep_out_band_m = Scalar(-1);
   /// How far the swept footprint's path (the tool's centre) may run off the table: half the
   /// tool's disc still on it at the default, half the radius. Negative: that default.
   Scalar path_overhang_m = Scalar(-1);
@@ -193,11 +198,15 @@ class WipingPlanner {
       return Status::empty_input;
     }
     if (!is_finite(options.tracking_margin_m) || !is_finite(options.tool_radius_m) ||
-        !is_finite(options.path_overhang_m)) {
+        !is_finite(options.path_overhang_m) || !is_finite(options.keep_out_band_m)) {
       return Status::non_finite_input;
     }
+    const Scalar keep_out_band = options.keep_out_band_m >= Scalar(0)
+                                     ? options.keep_out_band_m
+                                     : Scalar(2) * options.tracking_margin_m;
     if (swept && !(options.tracking_margin_m >= Scalar(0) &&
-                   options.tracking_margin_m < options.tool_radius_m)) {
+                   options.tracking_margin_m < options.tool_radius_m &&
+                   keep_out_band >= options.tracking_margin_m)) {
       return Status::out_of_range;
     }
     WIPER_TRY(validate(options.search));
@@ -213,8 +222,12 @@ class WipingPlanner {
       WIPER_TRY(sprites_.build(relative_.span(), region.grid().cell_m, sprite_options));
     }
     // The anchor is on the tool's path, a tool radius inside the footprint, which keeps the
-    // region's clearance from keep-outs: routes keep the radius and half the clearance.
-    const Scalar route_clearance = options.tool_radius_m + region.keep_out_clearance() / Scalar(2);
+    // region's clearance from keep-outs: routes keep the radius and half the clearance. A swept
+    // plan's routes keep what its paths keep (the tool presses on them too).
+    const Scalar route_clearance =
+        swept ? options.tool_radius_m + keep_out_band - options.tracking_margin_m +
+                    region.keep_out_clearance() / Scalar(2)
+              : options.tool_radius_m + region.keep_out_clearance() / Scalar(2);
     WIPER_TRY(router_.build(region, route_clearance));
     WIPER_TRY(layout_.reset(region, sprites_, options.weights));
     if constexpr (kSwept) {
@@ -222,10 +235,11 @@ class WipingPlanner {
         const Scalar overhang = options.path_overhang_m >= Scalar(0)
                                     ? options.path_overhang_m
                                     : options.tool_radius_m / Scalar(2);
-        // The tool reaches its radius from the path, and the tracking error beyond.
+        // The tool reaches its radius from the path, its edge kept the band less the margin
+        // from a keep-out.
         layout_.set_path_sprites(&path_sprites_,
                                  static_cast<int>(std::floor(overhang / region.grid().cell_m)),
-                                 options.tool_radius_m + options.tracking_margin_m);
+                                 options.tool_radius_m + keep_out_band - options.tracking_margin_m);
       }
     }
     // Every anchor clear for the router (a copy whose anchor is not is no copy: moved, never
