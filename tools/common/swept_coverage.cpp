@@ -95,10 +95,9 @@ SweptCoverage::SweptCoverage(const nlohmann::json& region, double keep_out_band_
     resolution_m_ = cell;
   } else {
     const Polygon outline = polygon_of(region.at("outline"), "outline");
-    std::vector<Polygon>& keep_outs = keep_outs_;
     if (region.contains("keep_out")) {
       for (const nlohmann::json& k : region["keep_out"]) {
-        keep_outs.push_back(polygon_of(k, "keep_out"));
+        keep_outs_.push_back(polygon_of(k, "keep_out"));
       }
     }
     Eigen::Vector2d low = outline[0];
@@ -114,7 +113,7 @@ SweptCoverage::SweptCoverage(const nlohmann::json& region, double keep_out_band_
           continue;
         }
         bool clear = true;
-        for (const Polygon& k : keep_outs) {
+        for (const Polygon& k : keep_outs_) {
           clear = clear && !inside(k, p) && boundary_distance(k, p) > keep_out_band_m;
         }
         if (clear) {

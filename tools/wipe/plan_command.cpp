@@ -189,6 +189,7 @@ std::size_t mark_wiped_cells(const nlohmann::json& map, const std::string& path,
   const double step = map["cell_m"].get<double>();
   const Point origin = points_from_json(nlohmann::json::array({map["origin"]}), "origin")[0];
   const auto& grid = region.grid();
+  const double cell = static_cast<double>(grid.cell_m);
   std::vector<char> missed(grid.cells(), 0);
   for (std::size_t r = 0; r < map["rows"].size(); ++r) {
     const nlohmann::json& row = map["rows"][r];
@@ -205,7 +206,6 @@ std::size_t mark_wiped_cells(const nlohmann::json& map, const std::string& path,
       }
       const double x = static_cast<double>(origin.x()) + (static_cast<double>(c) + 0.5) * step;
       const double y = static_cast<double>(origin.y()) + (static_cast<double>(r) + 0.5) * step;
-      const double cell = static_cast<double>(grid.cell_m);
       const auto column =
           static_cast<long>(std::floor((x - static_cast<double>(grid.origin_x)) / cell));
       const auto grid_row =
@@ -481,6 +481,10 @@ int run_plan(const std::vector<std::string>& arguments) {
   std::optional<ArmReach> arm;
   ReachMaskReport<float> reach_report;
   ProgressState progress;
+  progress.terminal = isatty(STDERR_FILENO) != 0;
+  progress.has_deadline = budget_ms > 0;
+  planner_options.search.progress = report_progress;
+  planner_options.search.progress_context = &progress;
   const auto started = std::chrono::steady_clock::now();
   const auto planner = std::make_unique<Planner>();
   const auto plan = std::make_unique<Plan>();
@@ -535,13 +539,9 @@ int run_plan(const std::vector<std::string>& arguments) {
       throw UsageError("--table-origin needs --arm lwr4");
     }
 
-    progress.terminal = isatty(STDERR_FILENO) != 0;
-    progress.has_deadline = budget_ms > 0;
-    const auto attempt_started = std::chrono::steady_clock::now();
-    progress.started = attempt_started;
-    progress.deadline = attempt_started + std::chrono::milliseconds(budget_ms);
-    planner_options.search.progress = report_progress;
-    planner_options.search.progress_context = &progress;
+    // Each range's search has the whole --budget-ms.
+    progress.started = std::chrono::steady_clock::now();
+    progress.deadline = progress.started + std::chrono::milliseconds(budget_ms);
 
     const Status planned = planner->plan(*region, footprint.span(), anchor, planner_options, *plan);
     if (progress.terminal) {
