@@ -56,6 +56,28 @@ bool Application::background_pending() {
          periods_.load() != reported_periods_;
 }
 
+void Application::deferred() {
+  (void)loop_.background();
+  mark_pressed();
+}
+
+void Application::mark_pressed() {
+  // The tick may write the next point meanwhile (it preempts this): read until the sequence
+  // number stands still around the point (a point missed so is 1 ms of path, 0.3 mm).
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    const std::uint32_t sequence = pressed_sequence_.load();
+    if (sequence == marked_sequence_.load()) {
+      return;
+    }
+    const Point2<float> tool(pressed_x_.load(), pressed_y_.load());
+    if (pressed_sequence_.load() == sequence) {
+      wiped_.mark(tool);
+      marked_sequence_.store(sequence);
+      return;
+    }
+  }
+}
+
 void Application::use_workspace(WorkspaceUse use) {
   if (workspace_use_ == use) {
     return;
@@ -146,13 +168,24 @@ void Application::run_learning() {
 void Application::run_planning() {
   use_workspace(WorkspaceUse::planning);
   const Point2<float> start(tool_x_.load(), tool_y_.load());
+  const bool rewipe = rewipe_requested_;
+  rewipe_requested_ = false;
+  table_.rewipe = rewipe ? &wiped_ : nullptr;
+  if (!rewipe) {
+    wiped_.invalidate();  // a record is of the plan it was wiped by
+  }
   // The tick does not read the plan outside EXECUTE: the planner writes it in place (and
   // only on success).
   const Result<TablePlanReport> report =
       workspace_.planner.plan(table_, primitive_, start, *reach_, plan_);
+  table_.rewipe = nullptr;
   hal::ConsoleStream out(*reply_port_);
   if (report.ok()) {
     has_plan_ = true;
+    if (!rewipe && table_.tool_radius_m > 0.0f) {
+      (void)wiped_.begin(workspace_.planner.region(), table_.tool_radius_m,
+                         TablePlanner::keep_out_band_m(table_.tool_radius_m));
+    }
     const PlanMetrics& m = report->metrics;
     out << "event planned copies=" << plan_.copies.size()
         << " coverage=" << hal::Decimal{m.coverage, 5}
@@ -163,8 +196,14 @@ void Application::run_planning() {
         << " cell_m=" << hal::Decimal{report->cell_m, 4}
         << " unreachable=" << hal::Decimal{report->unreachable, 4}
         << " iterations=" << static_cast<std::uint32_t>(m.iterations)
-        << " search_stopped=" << (m.search_stopped ? 1 : 0) << "\n";
-    save_records();
+        << " search_stopped=" << (m.search_stopped ? 1 : 0)
+        << " tool_m=" << hal::Decimal{table_.tool_radius_m, 4};
+    if (rewipe) {
+      out << " rewipe_cells=" << workspace_.planner.rewipe_cells() << "\n";
+    } else {
+      out << "\n";
+      save_records();  // (a re-wipe's plan is not the table's: the stored plan stays)
+    }
   } else if (report.status() == Status::unreachable) {
     // Beyond the arm, or too near a joint limit or a singularity (ReachLimits).
     const Point2<float>& at = workspace_.planner.unreachable_at();
@@ -176,9 +215,19 @@ void Application::run_planning() {
     out << "event error plan over_capacity needs=" << workspace_.planner.copies_needed()
         << " capacity=" << TablePlanner::kCopyCapacity << "\n";
   } else {
-    out << "event error plan " << wiper::to_string(report.status()) << "\n";
+    out << "event error " << (rewipe ? "rewipe " : "plan ") << wiper::to_string(report.status())
+        << "\n";
   }
   (void)transition(AppState::plan, AppState::idle);
+  if (rewipe && report.ok()) {  // and the re-wipe's plan is wiped at once
+    const Result<float> period_s = start_wipe();
+    if (period_s.ok()) {
+      out << "event rewipe copies=" << plan_.copies.size()
+          << " period_s=" << hal::Decimal{*period_s, 5} << "\n";
+    } else {
+      out << "event error rewipe " << wiper::to_string(period_s.status()) << "\n";
+    }
+  }
 }
 
 void Application::save_records() {

@@ -15,6 +15,7 @@
 #include "stroke_learner.hpp"
 #include "stroke_recorder.hpp"
 #include "table_planner.hpp"
+#include "wiped_record.hpp"
 
 namespace wiper::firmware {
 
@@ -93,8 +94,11 @@ class Application {
   /// The tick's deferred work (the control loop's background: the damping design it asked
   /// for), due after a tick. Run it where the tick preempts it and it preempts background()'s
   /// long jobs: the board's deferred interrupt (PendSV), or right after the tick without one.
-  void deferred() { (void)loop_.background(); }
-  bool deferred_due() const { return loop_.background_due(); }
+  /// It also marks the tool's pressing points on the record of what was wiped (WipedRecord).
+  void deferred();
+  bool deferred_due() const {
+    return loop_.background_due() || pressed_sequence_.load() != marked_sequence_.load();
+  }
 
   AppState state() const { return state_.load(); }
   const Counters& counters() const { return counters_; }
@@ -141,7 +145,9 @@ class Application {
   void command_learn(const ConsoleCommand& command);
   void command_table(const ConsoleCommand& command);
   void command_keep_out(const ConsoleCommand& command);
+  void command_tool(const ConsoleCommand& command);
   void command_plan(const ConsoleCommand& command);
+  void command_rewipe();
   void command_wipe(const ConsoleCommand& command);
   void command_stop();
   void command_reset();
@@ -149,6 +155,9 @@ class Application {
   void command_erase();
   void run_learning();
   void run_planning();
+  /// Prepares the plan's execution and asks the tick to start it; the period it runs at.
+  Result<float> start_wipe();
+  void mark_pressed();
   void use_workspace(WorkspaceUse use);
   void save_records();
   bool transition(AppState from, AppState to) { return state_.compare_exchange_strong(from, to); }
@@ -197,6 +206,15 @@ class Application {
   bool has_plan_ = false;
   TableRequest table_;
   float force_n_ = 10.0f;
+  // What the tool wiped since the plan (tool R > 0), for `rewipe`: the tick hands each tool
+  // point at which it pressed with a fifth of the force set-point or more (the bench's
+  // measure) to the deferred work, which marks it; a sequence number tells a new one.
+  WipedRecord wiped_;
+  std::atomic<float> pressed_x_{0.0f};
+  std::atomic<float> pressed_y_{0.0f};
+  std::atomic<std::uint32_t> pressed_sequence_{0};
+  std::atomic<std::uint32_t> marked_sequence_{0};
+  bool rewipe_requested_ = false;  // the PLAN in progress is a re-wipe's
 
   std::optional<CommandReader> reader_;
   std::optional<PortConsole> reply_port_;

@@ -12,6 +12,11 @@ namespace wiper::firmware {
 inline constexpr std::size_t kMaxKernels = 25;
 /// Vertices of the stroke's simplified footprint.
 inline constexpr std::size_t kMaxHullVertices = 48;
+/// Wiped spans in one raster row of a swept footprint (a ring's two; a path that crosses a row
+/// more often is planned by its hull).
+inline constexpr std::size_t kMaxSpansPerRow = 2;
+/// The tool's largest contact radius (`tool R`), metres.
+inline constexpr float kMaxToolRadiusM = 0.1f;
 /// Copies of the stroke in one plan.
 inline constexpr std::size_t kMaxCopies = 48;
 /// Transition waypoints of a whole plan.

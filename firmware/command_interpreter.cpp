@@ -41,10 +41,14 @@ void Application::handle(const ConsoleCommand& command) {
     command_table(command);
   } else if (verb == "keepout") {
     command_keep_out(command);
+  } else if (verb == "tool") {
+    command_tool(command);
   } else if (verb == "plan") {
     command_plan(command);
   } else if (verb == "wipe") {
     command_wipe(command);
+  } else if (verb == "rewipe") {
+    command_rewipe();
   } else if (verb == "stop") {
     command_stop();
   } else if (verb == "reset") {
@@ -78,7 +82,8 @@ void Application::command_status() {
       << " primitive=" << (has_primitive_ ? 1 : 0) << " plan=" << plan_.copies.size()
       << " periods=" << periods_.load() << " phase=" << hal::Decimal{phase_.load(), 4}
       << " tool=" << hal::Decimal{tool_x_.load(), 5} << "," << hal::Decimal{tool_y_.load(), 5}
-      << " time_us=" << time_us_.load() << " tick_max_ns=" << counters_.tick_max_ns.load()
+      << " tool_m=" << hal::Decimal{table_.tool_radius_m, 4} << " time_us=" << time_us_.load()
+      << " tick_max_ns=" << counters_.tick_max_ns.load()
       << " tick_max_execute_ns=" << counters_.tick_max_execute_ns.load()
       << " tick_max_at_us=" << counters_.tick_max_at_us.load()
       << " tick_max_cycles=" << counters_.tick_max_cycles.load() << " tick_parts_ns=";
@@ -137,6 +142,7 @@ void Application::command_table(const ConsoleCommand& command) {
     return;
   }
   table_.keep_outs.clear();
+  wiped_.invalidate();  // the record is of the table it was planned on
   hal::ConsoleStream(*reply_port_) << "ok table vertices=" << table_.outline.size() << "\n";
 }
 
@@ -155,7 +161,31 @@ void Application::command_keep_out(const ConsoleCommand& command) {
                                    << " vertices x,y; at most " << kMaxKeepOuts << " keep-outs\n";
     return;
   }
+  wiped_.invalidate();
   hal::ConsoleStream(*reply_port_) << "ok keepout count=" << table_.keep_outs.size() << "\n";
+}
+
+void Application::command_tool(const ConsoleCommand& command) {
+  if (state_.load() == AppState::plan) {
+    reply_error("tool", Status::invalid_state) << "not while planning\n";
+    return;
+  }
+  float radius = 0.0f;
+  Status parsed =
+      command.count == 1 ? parse_number(command.arguments[0], radius) : Status::malformed_input;
+  if (parsed == Status::ok && !(radius >= 0.0f && radius <= kMaxToolRadiusM)) {
+    parsed = Status::out_of_range;
+  }
+  if (parsed != Status::ok) {
+    reply_error("tool", parsed) << "tool R: the contact radius, 0 to "
+                                << hal::Decimal{kMaxToolRadiusM, 2} << " m\n";
+    return;
+  }
+  // The next plan's footprint: what the tool's disc sweeps (0: the tool point's hull). The
+  // record of the last wipe was made with the old one.
+  table_.tool_radius_m = radius;
+  wiped_.invalidate();
+  hal::ConsoleStream(*reply_port_) << "ok tool tool_m=" << hal::Decimal{radius, 4} << "\n";
 }
 
 void Application::command_plan(const ConsoleCommand& command) {
@@ -201,6 +231,16 @@ void Application::command_wipe(const ConsoleCommand& /*command*/) {
     reply_error("wipe", Status::invalid_state) << "a request is still pending\n";
     return;
   }
+  const Result<float> period_s = start_wipe();
+  if (!period_s.ok()) {
+    reply_error("wipe", period_s.status()) << "the plan cannot be executed\n";
+    return;
+  }
+  hal::ConsoleStream(*reply_port_) << "ok wipe copies=" << plan_.copies.size()
+                                   << " period_s=" << hal::Decimal{*period_s, 5} << "\n";
+}
+
+Result<float> Application::start_wipe() {
   float scale_max = 0.0f;
   for (const ExecutionCopy<float>& copy : plan_.copies) {
     scale_max = std::fmax(scale_max, copy.scale);
@@ -211,15 +251,38 @@ void Application::command_wipe(const ConsoleCommand& /*command*/) {
   const float period_s = Controller::Executor::period_within_limits(
       primitive_.models, primitive_.period_s, scale_max, generator.filter);
   generator.oscillator.step = 0.001f / period_s;
-  const Status prepared = execution_plan_.prepare(primitive_.models, generator, plan_.copies.span(),
-                                                  plan_.via.span(), primitive_.anchor());
-  if (prepared != Status::ok) {
-    reply_error("wipe", prepared) << "the plan cannot be executed\n";
+  WIPER_TRY(execution_plan_.prepare(primitive_.models, generator, plan_.copies.span(),
+                                    plan_.via.span(), primitive_.anchor()));
+  request_.store(Request::execute);
+  return period_s;
+}
+
+void Application::command_rewipe() {
+  const AppState now = state_.load();
+  if ((now != AppState::idle && now != AppState::done) || !controller_started_.load()) {
+    reply_error("rewipe", Status::invalid_state)
+        << "rewipe from idle or done with the link active\n";
     return;
   }
-  request_.store(Request::execute);
-  hal::ConsoleStream(*reply_port_) << "ok wipe copies=" << plan_.copies.size()
-                                   << " period_s=" << hal::Decimal{period_s, 5} << "\n";
+  if (!has_primitive_ || !has_plan_ || !wiped_.valid()) {
+    reply_error("rewipe", Status::no_record)
+        << "no record of a wipe with a tool since the plan (tool R, plan, wipe)\n";
+    return;
+  }
+  if (wiped_.missed_samples() == 0) {
+    reply_error("rewipe", Status::empty_input) << "the record shows nothing missed\n";
+    return;
+  }
+  if (request_.load() != Request::none) {
+    reply_error("rewipe", Status::invalid_state) << "a request is still pending\n";
+    return;
+  }
+  rewipe_requested_ = true;
+  (void)transition(now, AppState::plan);
+  hal::ConsoleStream(*reply_port_)
+      << "ok rewipe missed_samples=" << wiped_.missed_samples()
+      << " wanted_samples=" << wiped_.wanted_samples()
+      << " swept_coverage=" << hal::Decimal{wiped_.swept_coverage(), 5} << "\n";
 }
 
 void Application::command_stop() {

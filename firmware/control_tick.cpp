@@ -4,6 +4,12 @@
 #include "application.hpp"
 
 namespace wiper::firmware {
+namespace {
+
+// A sample wipes when the tool presses with this fraction of the force set-point or more.
+constexpr float kPressingFraction = 0.2f;
+
+}  // namespace
 
 void Application::control_tick(bool previous_overran) {
   counters_.ticks.fetch_add(1);
@@ -97,6 +103,13 @@ void Application::follow_loop(Request request, const Loop::Tick& tick) {
       stroke_begin_us_ = time_us;  // a copy's next period, if it has one
       wrap_copy_.store(last_tick_.placement);
       periods_.fetch_add(1);
+    }
+    // Pressing (the bench's measure: a fifth of the set-point or more, from the joint torques):
+    // the deferred work marks it on the record of what was wiped.
+    if (last_tick_.impedance.estimated_normal_force_n >= kPressingFraction * force_n_) {
+      pressed_x_.store(last_tick_.tool_plane.x());
+      pressed_y_.store(last_tick_.tool_plane.y());
+      pressed_sequence_.fetch_add(1);
     }
     if (last_tick_.execution == ExecutionState::done) {
       (void)transition(AppState::execute, AppState::done);  // the loop holds there

@@ -6,6 +6,16 @@
 #include "algo/control/execution_plan.hpp"
 
 namespace wiper::firmware {
+namespace {
+
+// The arm's tracking error a swept footprint allows for (as `wipe plan`'s: 5 mm, the 95th
+// percentile off the planned path measured on the shipped tables), at most half the radius.
+constexpr float kTrackingMarginM = 0.005f;
+// A re-wipe's smallest copies (as `wipe plan --wiped`'s).
+constexpr float kRewipeMinScale = 0.3f;
+constexpr float kHuge = 1e30f;
+
+}  // namespace
 
 int TablePlanner::cells_along_longer_side(float width_m, float height_m, float stroke_m) {
   const float longer = std::fmax(width_m, height_m);
@@ -28,14 +38,42 @@ int TablePlanner::cells_along_longer_side(float width_m, float height_m, float s
   return n;
 }
 
-Status TablePlanner::block_cells_beyond_reach(const Reach& reach) {
+float TablePlanner::keep_out_band_m(float tool_radius_m) {
+  return 2.0f * std::fmin(kTrackingMarginM, 0.5f * tool_radius_m);
+}
+
+Status TablePlanner::keep_missed_cells(const WipedRecord& record) {
+  if (!record.valid() || !record.of(region_.grid())) {
+    return Status::invalid_state;  // not a record of this table's raster
+  }
+  const GridGeometry<float>& grid = region_.grid();
+  for (int row = 0; row < grid.rows; ++row) {
+    for (int column = 0; column < grid.columns; ++column) {
+      if (region_.cell(column, row) == CellClass::inside && !record.missed_near_cell(column, row)) {
+        WIPER_TRY(region_.mark_wiped(column, row));
+      }
+    }
+  }
+  rewipe_cells_ = region_.inside_cells();
+  return rewipe_cells_ == 0 ? Status::empty_input : Status::ok;
+}
+
+Status TablePlanner::block_cells_beyond_reach(const Reach& reach, const Box<float>& path_box) {
   if (region_.grid().columns > static_cast<int>(kMaxGridColumns)) {
     return Status::over_capacity;
   }
   Reach::Reach found;
   ReachMaskReport<float> report;
-  WIPER_TRY(block_unreachable_cells<kMaxGridColumns + 1>(
-      region_, [&](const Point2<float>& p) { return reach.at(p, found); }, 1, report));
+  // Beyond `path_box` the tool point never goes (a swept footprint's path stays on the table):
+  // the arm need not reach there.
+  auto reachable = [&](const Point2<float>& p) {
+    if (p.x() < path_box.min_x || p.x() > path_box.max_x || p.y() < path_box.min_y ||
+        p.y() > path_box.max_y) {
+      return Status::ok;
+    }
+    return reach.at(p, found);
+  };
+  WIPER_TRY(block_unreachable_cells<kMaxGridColumns + 1>(region_, reachable, 1, report));
   if (report.any_unreachable) {
     unreachable_at_ = report.unreachable_at;
   }
@@ -67,13 +105,31 @@ Result<TablePlanReport> TablePlanner::plan(const TableRequest& table, const Prim
       stroke_m = std::fmax(stroke_m, (a - b).norm());
     }
   }
+  const float tool_radius = table.tool_radius_m;
+  if (!is_finite(tool_radius)) {
+    return Status::non_finite_input;
+  }
+  if (!(tool_radius >= 0.0f && tool_radius <= kMaxToolRadiusM)) {
+    return Status::out_of_range;
+  }
+  const bool swept = tool_radius > 0.0f;
+  // A swept footprint reaches the tool's radius beyond the path, on every side.
+  const float footprint_m = stroke_m + 2.0f * tool_radius;
   // The raster reaches past the outline by the largest copy's radius, so what spills over the
   // edge is on it, and cells the arm cannot reach there are forbidden like a keep-out.
   RegionOptions<float> region_options;
-  region_options.margin_m = 0.5f * stroke_m * kMaxScale;
+  region_options.margin_m = 0.5f * footprint_m * kMaxScale;
   region_options.cells_along_longer_side =
       cells_along_longer_side(high.x() - low.x() + 2.0f * region_options.margin_m,
-                              high.y() - low.y() + 2.0f * region_options.margin_m, stroke_m);
+                              high.y() - low.y() + 2.0f * region_options.margin_m, footprint_m);
+  // The swept footprint is what the tool wipes while it runs up to the tracking margin off its
+  // path; it keeps a band of two margins round each keep-out clear, not required (as `wipe plan
+  // --footprint swept` at its defaults), and wipes cells by their centre.
+  const float tracking_margin = std::fmin(kTrackingMarginM, 0.5f * tool_radius);
+  if (swept) {
+    region_options.best_effort_band_m = keep_out_band_m(tool_radius);
+    region_options.cover_with_keep_outs = CellCover::centre;
+  }
   std::array<std::span<const Point2<float>>, kMaxKeepOuts> keep_outs{};
   for (std::size_t i = 0; i < table.keep_outs.size(); ++i) {
     keep_outs[i] = table.keep_outs[i].span();
@@ -83,16 +139,42 @@ Result<TablePlanReport> TablePlanner::plan(const TableRequest& table, const Prim
       std::span<const std::span<const Point2<float>>>(keep_outs.data(), table.keep_outs.size()),
       region_options, region_));
   const std::size_t inside_cells = region_.inside_cells();
-  WIPER_TRY(block_cells_beyond_reach(reach));
+  // Where the tool point may go: a hull's copies anywhere on the raster (their spill over the
+  // edge is on it), a swept footprint's path on the table and its overhang, a cell beyond.
+  Box<float> path_box{-kHuge, -kHuge, kHuge, kHuge};
+  if (swept) {
+    const float beyond = 0.5f * tool_radius + 2.0f * region_.grid().cell_m;
+    path_box = {low.x() - beyond, low.y() - beyond, high.x() + beyond, high.y() + beyond};
+  }
+  WIPER_TRY(block_cells_beyond_reach(reach, path_box));
   if (region_.inside_cells() == 0) {
     return Status::unreachable;  // unreachable_at_: a corner of the region's cells
+  }
+  rewipe_cells_ = 0;
+  if (table.rewipe != nullptr) {
+    WIPER_TRY(keep_missed_cells(*table.rewipe));
   }
 
   PlannerOptions<float> options;
   options.sprites.rotations = 12;  // 12 × 3 sprites: the board's sprite capacity
   options.sprites.scales = 3;
   options.sprites.max_scale = kMaxScale;
-  options.sprites.max_scale = kMaxScale;
+  if (swept) {  // the tool's path over one period, as the executor runs it (the kernel models)
+    swept_path_.clear();
+    for (std::size_t k = 0; k < swept_path_.capacity(); ++k) {
+      const float phase = static_cast<float>(k) / static_cast<float>(swept_path_.capacity());
+      (void)swept_path_.push_back(
+          {primitive.models[0].evaluate(phase), primitive.models[1].evaluate(phase)});
+    }
+    options.footprint = FootprintModel::swept;
+    options.swept_path = swept_path_.span();
+    options.tool_radius_m = tool_radius;
+    options.tracking_margin_m = tracking_margin;
+  }
+  if (table.rewipe != nullptr) {  // spots of a few cells; spill costs as a missed cell does
+    options.sprites.min_scale = kRewipeMinScale;
+    options.weights.outside = 1;
+  }
   options.search.seed = table.seed;
   options.search.iterations = table.iterations;
   if (table.clock_ns != nullptr) {  // the time budget, on the board's clock
@@ -107,7 +189,31 @@ Result<TablePlanReport> TablePlanner::plan(const TableRequest& table, const Prim
   options.search.coverage_target = static_cast<double>(table.coverage);
   options.has_start = true;
   options.start = start;
-  WIPER_TRY(planner_.plan(region_, primitive.hull.span(), primitive.anchor(), options, result_));
+  // A swept footprint stays on the table, so a table narrower than the stroke has no room for
+  // a copy at the paper's scales: while the search, run to its end, places none or misses the
+  // target, smaller copies are allowed too (the low end 0.6, then 0.3; as `wipe plan` does).
+  // Each range's search has the whole time budget. A hull's copies may spill: its scales stay.
+  const std::array<float, 3> low_scales{options.sprites.min_scale, 0.6f, kRewipeMinScale};
+  const std::size_t ranges = swept && table.rewipe == nullptr ? low_scales.size() : 1;
+  for (std::size_t attempt = 0; attempt < ranges; ++attempt) {
+    options.sprites.min_scale = low_scales[attempt];
+    if (table.clock_ns != nullptr) {
+      deadline_.deadline_ns =
+          table.clock_ns() + static_cast<std::uint64_t>(table.budget_ms) * 1000000u;
+    }
+    const Status planned =
+        planner_.plan(region_, primitive.hull.span(), primitive.anchor(), options, result_);
+    const bool searched_out =
+        !result_.metrics.search_stopped && table.iterations == kUnboundedIterations;
+    const bool narrower =
+        planned == Status::keep_out_contact ||
+        (planned == Status::ok && !result_.metrics.reached_target && searched_out);
+    if (attempt + 1 < ranges && narrower) {
+      continue;
+    }
+    WIPER_TRY(planned);
+    break;
+  }
 
   // The path the arm will follow, point by point (the hull vertices are the stroke's extremes;
   // between them the reach changes by millimetres).

@@ -7,6 +7,7 @@
 #include "algo/planner/reach_mask.hpp"
 #include "algo/planner/wiping_planner.hpp"
 #include "stored_data.hpp"
+#include "wiped_record.hpp"
 
 namespace wiper::firmware {
 
@@ -18,10 +19,17 @@ struct TableRequest {
   std::uint32_t seed = 1;
   std::uint64_t iterations = kUnboundedIterations;  ///< an upper bound (the search ends itself)
   float coverage = 0.995f;
+  /// The tool's contact radius (`tool R`): 0 plans the paper's footprint, the hull of the tool
+  /// point's path; above 0 the area the tool's disc sweeps along it (FootprintModel::swept).
+  float tool_radius_m = 0.0f;
   /// The board's clock (board::now_ns; none: no time budget) and the most the search may take
   /// by it: then the best plan so far stands (metrics.search_stopped).
   std::uint64_t (*clock_ns)() = nullptr;
   std::uint32_t budget_ms = 60000;
+  /// A re-wipe: the record of what the last wipe of this table wiped (made over this table's
+  /// raster, WipedRecord::begin on region()); only the cells it shows missed, or beside a missed
+  /// sample, are to be wiped, with copies of 0.3 to 1.3 (spots of a few cells).
+  const WipedRecord* rewipe = nullptr;
 };
 
 struct TablePlanReport {
@@ -33,13 +41,15 @@ struct TablePlanReport {
 };
 
 /// PLAN (§III-A/B) on the board: the region rastered within kMaxCells, the planner's layout,
-/// routes and order for the stroke's footprint (the tool point's hull over one period, as in
-/// the paper; `wipe plan` on the host can grow it by a tool radius), copied into a Plan. Every
-/// buffer is a member (about 60 KiB): one static planner, run from the background.
+/// routes and order for the stroke's footprint, copied into a Plan. The footprint: with no
+/// tool (radius 0) the tool point's hull over one period, as in the paper; with one, what its
+/// disc sweeps along the stroke's path, less a tracking margin (as `wipe plan --footprint
+/// swept`, entered at the anchor). Every buffer is a member (about 70 KiB): one static planner,
+/// run from the background.
 class TablePlanner {
  public:
   using Capacity = PlannerCapacity<kMaxCells, kMaxCopies, kMaxOutlineVertices, kMaxKeepOuts,
-                                   kMaxHullVertices, 16, 36, kMaxVia, 256>;
+                                   kMaxHullVertices, 16, 36, kMaxVia, 256, 1, kMaxSpansPerRow>;
   using Planner = WipingPlanner<float, Capacity>;
 
   using Reach = ReachCheck<float, 7>;
@@ -51,8 +61,18 @@ class TablePlanner {
   /// planned and the report says how much was beyond reach; unreachable if all of it is. Then
   /// the arm must reach what it will follow, in order: each transit's waypoints and each copy's
   /// footprint vertices; else unreachable. unreachable_at() tells a point it could not reach.
+  /// A re-wipe (TableRequest::rewipe): invalid_state for a record not of this table's raster,
+  /// empty_input when it shows nothing missed.
   Result<TablePlanReport> plan(const TableRequest& table, const Primitive& primitive,
                                const Point2<float>& start, const Reach& reach, Plan& out);
+
+  /// The last plan's raster (after plan() returned ok: what WipedRecord::begin records over).
+  const Planner::RegionType& region() const { return region_; }
+  /// The band round each keep-out a swept footprint keeps clear of (not wanted): two tracking
+  /// margins.
+  static float keep_out_band_m(float tool_radius_m);
+  /// Cells to wipe in the last re-wipe (0 for a plan of the table).
+  std::size_t rewipe_cells() const { return rewipe_cells_; }
 
   /// After `plan` failed with unreachable on the arm's reach: the table point.
   const Point2<float>& unreachable_at() const { return unreachable_at_; }
@@ -68,7 +88,8 @@ class TablePlanner {
   static constexpr std::size_t kMaxGridColumns = 100;  ///< cells_along_longer_side's most
 
  private:
-  Status block_cells_beyond_reach(const Reach& reach);
+  Status block_cells_beyond_reach(const Reach& reach, const Box<float>& path_box);
+  Status keep_missed_cells(const WipedRecord& record);
 
   struct PlanDeadline {
     std::uint64_t (*clock_ns)() = nullptr;
@@ -76,10 +97,12 @@ class TablePlanner {
   };
 
   Planner::RegionType region_;
+  StaticVector<Point2<float>, kMaxHullVertices> swept_path_;  // a swept footprint's
   Planner planner_;
   Planner::Plan result_;
   Point2<float> unreachable_at_ = Point2<float>::Zero();
   PlanDeadline deadline_{};
+  std::size_t rewipe_cells_ = 0;
 };
 
 }  // namespace wiper::firmware

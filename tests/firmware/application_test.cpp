@@ -139,6 +139,90 @@ void check_restart_keeps_the_records(Bench& bench) {
   UNSIGNED_LONGS_EQUAL(planned->copies.size(), loaded->copies.size());
 }
 
+// TEACH then LEARN: a hand that anticipates the arm's inertia draws an ellipse 20 × 10 cm at
+// 1.5 s a turn, 2 cm over the table, for 7 s after a second's approach from where the tool
+// hovers. Returns the `event learned` line ("" if none).
+std::string teach_ellipse(Bench& bench) {
+  bench.send("teach");
+  CHECK(!bench.await("ok teach").empty());
+  CHECK(!bench.await("event state teach").empty());
+  wiper::sim::GuidingHand hand;
+  hand.felt_mass_kg = 4.0;
+  const V3 hover = bench.arm.tool_position();
+  const wiper::TableFrame<double> frame = table();
+  const double w = 2 * kPi / 1.5;
+  auto on_ellipse = [&](double t) {
+    return frame.to_world(0.10 * std::sin(w * t), 0.05 * (1 - std::cos(w * t)), 0.02);
+  };
+  for (int k = 0; k < 8000; ++k) {
+    const double t = 0.001 * k;
+    const double blend = std::fmin(1.0, t);
+    const V3 target = (1 - blend) * hover + blend * on_ellipse(t);
+    const V3 velocity = (((1 - blend) * hover + blend * on_ellipse(t + 0.001)) - target) / 0.001;
+    bench.tick(hand.force(target, velocity, bench.arm.tool_position(), bench.arm.tool_velocity()));
+  }
+  bench.send("learn 25");
+  CHECK(!bench.await("ok learn").empty());
+  return bench.await("event learned", 100);
+}
+
+// The bench's own measure of the wiped area, independent of the board's: a disc of `radius`
+// about the simulated arm's true tool point wherever the table pushed back with 2 N or more
+// (a fifth of the set-point), on 2 mm samples of the w × h table centred on the frame's origin.
+struct WipedArea {
+  WipedArea(double width_m, double height_m, double radius_m)
+      : width(width_m),
+        height(height_m),
+        radius(radius_m),
+        columns(static_cast<int>(width_m / kStep)),
+        rows(static_cast<int>(height_m / kStep)),
+        wiped(static_cast<std::size_t>(columns * rows), 0) {}
+
+  void add(const Arm& arm) {
+    if (arm.contact_normal_force() < 2.0) {
+      return;
+    }
+    const V3 p = table().to_plane(arm.tool_position());
+    for (int r = 0; r < rows; ++r) {
+      const double y = -0.5 * height + (r + 0.5) * kStep;
+      if (std::fabs(y - p.y()) > radius) {
+        continue;
+      }
+      for (int c = 0; c < columns; ++c) {
+        const double x = -0.5 * width + (c + 0.5) * kStep;
+        if ((x - p.x()) * (x - p.x()) + (y - p.y()) * (y - p.y()) <= radius * radius) {
+          wiped[static_cast<std::size_t>(r * columns + c)] = 1;
+        }
+      }
+    }
+  }
+  double coverage() const {
+    double sum = 0.0;
+    for (const char w : wiped) {
+      sum += w;
+    }
+    return sum / static_cast<double>(wiped.size());
+  }
+
+  static constexpr double kStep = 0.002;
+  double width;
+  double height;
+  double radius;
+  int columns;
+  int rows;
+  std::vector<char> wiped;
+};
+
+// Ticks until the board leaves EXECUTE (at most 200 s), measuring what it wipes.
+void wipe_to_the_end(Bench& bench, WipedArea& area) {
+  CHECK(!bench.await("event state execute").empty());
+  for (int k = 0; k < 200000 && bench.app.state() == AppState::execute; ++k) {
+    bench.tick();
+    area.add(bench.arm);
+  }
+  CHECK_TEXT(bench.app.state() == AppState::done, wiper::firmware::to_string(bench.app.state()));
+}
+
 }  // namespace
 
 TEST_GROUP(Application){};
@@ -166,28 +250,7 @@ TEST(Application, TeachLearnPlanAndWipeOverTheCommandProtocol) {
 
   // TEACH: a hand that anticipates the arm's inertia draws an ellipse 20 × 10 cm at 1.5 s a
   // turn, 2 cm over the table, for 7 s after a second's approach from where the tool hovers.
-  bench.send("teach");
-  CHECK(!bench.await("ok teach").empty());
-  CHECK(!bench.await("event state teach").empty());
-  wiper::sim::GuidingHand hand;
-  hand.felt_mass_kg = 4.0;
-  const V3 hover = bench.arm.tool_position();
-  const wiper::TableFrame<double> frame = table();
-  const double w = 2 * kPi / 1.5;
-  auto on_ellipse = [&](double t) {
-    return frame.to_world(0.10 * std::sin(w * t), 0.05 * (1 - std::cos(w * t)), 0.02);
-  };
-  for (int k = 0; k < 8000; ++k) {
-    const double t = 0.001 * k;
-    const double blend = std::fmin(1.0, t);
-    const V3 target = (1 - blend) * hover + blend * on_ellipse(t);
-    const V3 velocity = (((1 - blend) * hover + blend * on_ellipse(t + 0.001)) - target) / 0.001;
-    bench.tick(hand.force(target, velocity, bench.arm.tool_position(), bench.arm.tool_velocity()));
-  }
-  bench.send("learn 25");
-  CHECK(!bench.await("ok learn").empty());
-  const std::string learned = bench.await("event learned", 100);
-  CHECK_TEXT(!learned.empty(), "learning ends");
+  const std::string learned = teach_ellipse(bench);
   DOUBLES_EQUAL(1.5, Bench::field(learned, "period_s"), 0.03);
   CHECK(Bench::field(learned, "nrms") < 0.05);
   CHECK(!bench.await("event state idle").empty());
@@ -253,4 +316,72 @@ TEST(Application, TeachLearnPlanAndWipeOverTheCommandProtocol) {
   UNSIGNED_LONGS_EQUAL(0, bench.app.counters().law_errors.load());
   CHECK(bench.app.link().state() == wiper::hal::bus::LinkState::active);
   check_restart_keeps_the_records(bench);
+}
+
+TEST(Application, ToolPlansTheSweptFootprintAndRewipeWipesWhatItsRecordShowsMissed) {
+  const auto owned = std::make_unique<Bench>();
+  Bench& bench = *owned;
+  CHECK_EQUAL(Status::ok, bench.start());
+  for (int k = 0; k < 800; ++k) {
+    bench.tick();
+  }
+  // `tool R`: refused with its cause and nothing changed, out of range, not a number, none.
+  bench.send("tool 0.02");
+  CHECK(!bench.await("ok tool tool_m=0.02").empty());
+  for (const auto& [bad, cause] :
+       std::vector<std::pair<std::string, std::string>>{{"tool -0.01", "out_of_range"},
+                                                        {"tool 0.5", "out_of_range"},
+                                                        {"tool nan", "malformed_input"},
+                                                        {"tool 1e39", "non_finite_input"},
+                                                        {"tool x", "malformed_input"},
+                                                        {"tool", "malformed_input"},
+                                                        {"tool 0.01 0.02", "malformed_input"}}) {
+    bench.send(bad);
+    const std::string refused = bench.await("error tool " + cause);
+    CHECK_TEXT(!refused.empty(), bad.c_str());
+  }
+  bench.send("status");
+  const std::string status = bench.await("ok status");
+  CHECK_TEXT(status.find(" tool_m=0.02 ") != std::string::npos, status.c_str());
+  bench.send("rewipe");
+  CHECK(!bench.await("error rewipe no_record").empty());
+
+  CHECK(!teach_ellipse(bench).empty());
+  CHECK(!bench.await("event state idle").empty());
+  bench.send("table -0.2,-0.1 0.2,-0.1 0.2,0.1 -0.2,0.1");
+  CHECK(!bench.await("ok table vertices=4").empty());
+  bench.send("plan 3");
+  const std::string planned = bench.await("event planned", 100);
+  std::string said;
+  for (const std::string& line : bench.lines) {
+    said += line + "\n";
+  }
+  CHECK_TEXT(!planned.empty(), said.c_str());
+  CHECK(!bench.await("event state idle").empty());
+  // WIPE, measured by the bench on its own; the board keeps its own record.
+  WipedArea area(0.4, 0.2, 0.02);
+  bench.send("wipe");
+  CHECK(!bench.await("ok wipe").empty());
+  wipe_to_the_end(bench, area);
+  const double one_pass = area.coverage();
+  std::printf("\n  swept coverage after one pass %.4f (%s)\n", one_pass, planned.c_str());
+  CHECK_TEXT(one_pass >= 0.975, planned.c_str());
+
+  // REWIPE: the board's record agrees with the bench's measure; what it shows missed is planned
+  // and wiped at once.
+  bench.send("rewipe");
+  const std::string rewipe = bench.await("ok rewipe");
+  CHECK_TEXT(!rewipe.empty(), bench.lines.back().c_str());
+  std::printf("  %s\n", rewipe.c_str());
+  DOUBLES_EQUAL(one_pass, Bench::field(rewipe, "swept_coverage"), 0.02);
+  const std::string replanned = bench.await("event planned", 100);
+  CHECK_TEXT(Bench::field(replanned, "rewipe_cells") >= 1, replanned.c_str());
+  const std::string started = bench.await("event rewipe", 100);
+  CHECK_TEXT(!started.empty(), bench.lines.back().c_str());
+  wipe_to_the_end(bench, area);
+  std::printf("  swept coverage over both passes %.4f (%s)\n", area.coverage(), started.c_str());
+  // What stays is the table's corners: on the board's raster (2.2 cm cells here, set by its
+  // sprites' 16 rows) a path keeps a cell's reach from the edge (issue 18's note).
+  CHECK(area.coverage() >= 0.985);
+  CHECK(area.coverage() > one_pass + 0.005);
 }

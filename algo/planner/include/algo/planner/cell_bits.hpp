@@ -16,6 +16,7 @@ class CellBits {
     const std::uint32_t bit = std::uint32_t{1} << (cell % 32);
     words_[cell / 32] = value ? (words_[cell / 32] | bit) : (words_[cell / 32] & ~bit);
   }
+  bool test(std::size_t cell) const { return (words_[cell / 32] >> (cell % 32) & 1u) != 0; }
   /// Whether any of cells [first, last] (first <= last) is set.
   bool any_in(std::size_t first, std::size_t last) const {
     const std::size_t first_word = first / 32;
