@@ -212,6 +212,7 @@ void Application::command_plan(const ConsoleCommand& command) {
   }
   table_.seed = seed;
   table_.iterations = iterations > 0 ? iterations : kUnboundedIterations;
+  rewipe_requested_ = false;  // (a re-wipe a fault cut short before it ran is not this plan)
   (void)transition(now, AppState::plan);
   hal::ConsoleStream(*reply_port_) << "ok plan\n";
 }
@@ -277,8 +278,11 @@ void Application::command_rewipe() {
     reply_error("rewipe", Status::invalid_state) << "a request is still pending\n";
     return;
   }
-  rewipe_requested_ = true;
-  (void)transition(now, AppState::plan);
+  if (!transition(now, AppState::plan)) {  // the tick changed the state meanwhile (a fault)
+    reply_error("rewipe", Status::invalid_state) << "the state changed; try again\n";
+    return;
+  }
+  rewipe_requested_ = true;  // (the background reads it only in PLAN, after this returns)
   hal::ConsoleStream(*reply_port_)
       << "ok rewipe missed_samples=" << wiped_.missed_samples()
       << " wanted_samples=" << wiped_.wanted_samples()
