@@ -12,8 +12,9 @@ namespace wiper::firmware {
 inline constexpr std::size_t kMaxKernels = 25;
 /// Vertices of the stroke's simplified footprint.
 inline constexpr std::size_t kMaxHullVertices = 48;
-/// Wiped spans in one raster row of a swept footprint (a ring's two; a path that crosses a row
-/// more often is planned by its hull).
+/// Wiped spans a raster row of a swept footprint, on average over a sprite's rows (a ring has
+/// two; a footprint of more spans than rows × this is refused over_capacity: plan it with
+/// `tool 0`, its hull).
 inline constexpr std::size_t kMaxSpansPerRow = 2;
 /// The tool's largest contact radius (`tool R`), metres.
 inline constexpr float kMaxToolRadiusM = 0.1f;
