@@ -208,7 +208,7 @@ class Application {
   float force_n_ = 10.0f;
   // What the tool wiped since the plan (tool R > 0), for `rewipe`: the tick hands each tool
   // point at which it pressed with a fifth of the force set-point or more (the bench's
-  // measure) to the deferred work, which marks it; a sequence number tells a new one.
+  // measure) to the deferred work, which marks it; a sequence number tells it one is waiting.
   WipedRecord wiped_;
   std::atomic<float> pressed_x_{0.0f};
   std::atomic<float> pressed_y_{0.0f};

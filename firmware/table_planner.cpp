@@ -38,8 +38,12 @@ int TablePlanner::cells_along_longer_side(float width_m, float height_m, float s
   return n;
 }
 
+float TablePlanner::tracking_margin_m(float tool_radius_m) {
+  return std::fmin(kTrackingMarginM, 0.5f * tool_radius_m);
+}
+
 float TablePlanner::keep_out_band_m(float tool_radius_m) {
-  return 2.0f * std::fmin(kTrackingMarginM, 0.5f * tool_radius_m);
+  return 2.0f * tracking_margin_m(tool_radius_m);
 }
 
 Status TablePlanner::keep_missed_cells(const WipedRecord& record) {
@@ -125,7 +129,6 @@ Result<TablePlanReport> TablePlanner::plan(const TableRequest& table, const Prim
   // The swept footprint is what the tool wipes while it runs up to the tracking margin off its
   // path; it keeps a band of two margins round each keep-out clear, not required (as `wipe plan
   // --footprint swept` at its defaults), and wipes cells by their centre.
-  const float tracking_margin = std::fmin(kTrackingMarginM, 0.5f * tool_radius);
   if (swept) {
     region_options.best_effort_band_m = keep_out_band_m(tool_radius);
     region_options.cover_with_keep_outs = CellCover::centre;
@@ -169,7 +172,7 @@ Result<TablePlanReport> TablePlanner::plan(const TableRequest& table, const Prim
     options.footprint = FootprintModel::swept;
     options.swept_path = swept_path_.span();
     options.tool_radius_m = tool_radius;
-    options.tracking_margin_m = tracking_margin;
+    options.tracking_margin_m = tracking_margin_m(tool_radius);
   }
   if (table.rewipe != nullptr) {  // spots of a few cells; spill costs as a missed cell does
     options.sprites.min_scale = kRewipeMinScale;
@@ -177,9 +180,8 @@ Result<TablePlanReport> TablePlanner::plan(const TableRequest& table, const Prim
   }
   options.search.seed = table.seed;
   options.search.iterations = table.iterations;
-  if (table.clock_ns != nullptr) {  // the time budget, on the board's clock
-    deadline_ = {table.clock_ns,
-                 table.clock_ns() + static_cast<std::uint64_t>(table.budget_ms) * 1000000u};
+  if (table.clock_ns != nullptr) {  // the time budget, on the board's clock (set per range)
+    deadline_.clock_ns = table.clock_ns;
     options.search.progress = [](void* context, const SearchProgress& /*progress*/) {
       const auto* deadline = static_cast<const PlanDeadline*>(context);
       return deadline->clock_ns() < deadline->deadline_ns;

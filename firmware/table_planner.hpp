@@ -71,6 +71,8 @@ class TablePlanner {
   /// The band round each keep-out a swept footprint keeps clear of (not wanted): two tracking
   /// margins.
   static float keep_out_band_m(float tool_radius_m);
+  /// The arm's tracking error a swept footprint allows for: 5 mm, at most half the radius.
+  static float tracking_margin_m(float tool_radius_m);
   /// Cells to wipe in the last re-wipe (0 for a plan of the table).
   std::size_t rewipe_cells() const { return rewipe_cells_; }
 

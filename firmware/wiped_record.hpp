@@ -27,8 +27,8 @@ class WipedRecord {
   static constexpr int kSamplesPerCell = 2;
   static constexpr std::size_t kMaxSamples = kMaxCells * kSamplesPerCell * kSamplesPerCell;
 
-  /// A new record, nothing wiped, over `region`'s raster (as planned: its keep-outs and the
-  /// cells beyond reach), for a tool of `tool_radius_m` (> 0) and a band `band_m` round each
+  /// Starts the record afresh, nothing wiped, over `region`'s raster (as planned: its keep-outs and
+  /// the cells beyond reach), for a tool of `tool_radius_m` (> 0) and a band `band_m` round each
   /// keep-out that is not wanted. out_of_range for a radius or band out of range, nothing
   /// changed; over_capacity for a raster beyond kMaxCells.
   template <typename RegionType>
@@ -42,7 +42,6 @@ class WipedRecord {
     }
     const float step = std::fmax(grid.cell_m / static_cast<float>(kSamplesPerCell),
                                  2.0f * tool_radius_m / static_cast<float>(kSamplesAcrossTool));
-    origin_ = Point2<float>(grid.origin_x, grid.origin_y);
     step_m_ = step;
     columns_ = static_cast<int>(std::ceil(static_cast<float>(grid.columns) * grid.cell_m / step));
     rows_ = static_cast<int>(std::ceil(static_cast<float>(grid.rows) * grid.cell_m / step));
@@ -50,7 +49,6 @@ class WipedRecord {
     columns_ = std::min(columns_, grid.columns * kSamplesPerCell);
     rows_ = std::min(rows_, grid.rows * kSamplesPerCell);
     radius_m_ = tool_radius_m;
-    cell_m_ = grid.cell_m;
     grid_ = grid;
     wanted_.clear();
     wiped_.clear();
@@ -80,7 +78,7 @@ class WipedRecord {
     if (!valid_ || !std::isfinite(tool.x()) || !std::isfinite(tool.y())) {
       return;
     }
-    const Point2<float> local = (tool - origin_) / step_m_;
+    const Point2<float> local = (tool - origin()) / step_m_;
     const float reach = radius_m_ / step_m_;
     if (!(local.x() > -reach && local.y() > -reach &&
           local.x() < static_cast<float>(columns_) + reach &&
@@ -125,9 +123,9 @@ class WipedRecord {
   /// begin() was given, or in one of its eight neighbours: a copy wipes a cell by its centre,
   /// so a sample missed off a cell's centre is planned for from every side.
   bool missed_near_cell(int column, int row) const {
-    const float low_x = static_cast<float>(column - 1) * cell_m_ / step_m_;
-    const float low_y = static_cast<float>(row - 1) * cell_m_ / step_m_;
-    const float span = 3.0f * cell_m_ / step_m_;
+    const float low_x = static_cast<float>(column - 1) * grid_.cell_m / step_m_;
+    const float low_y = static_cast<float>(row - 1) * grid_.cell_m / step_m_;
+    const float span = 3.0f * grid_.cell_m / step_m_;
     const int first_column = std::max(0, static_cast<int>(std::ceil(low_x - 0.5f)));
     const int last_column =
         std::min(columns_ - 1, static_cast<int>(std::ceil(low_x + span - 0.5f)) - 1);
@@ -145,13 +143,14 @@ class WipedRecord {
   }
 
  private:
+  Point2<float> origin() const { return {grid_.origin_x, grid_.origin_y}; }
   std::size_t index(int column, int row) const {
     return static_cast<std::size_t>(row) * static_cast<std::size_t>(columns_) +
            static_cast<std::size_t>(column);
   }
   Point2<float> centre(int column, int row) const {
-    return origin_ + step_m_ * Point2<float>(static_cast<float>(column) + 0.5f,
-                                             static_cast<float>(row) + 0.5f);
+    return origin() + step_m_ * Point2<float>(static_cast<float>(column) + 0.5f,
+                                              static_cast<float>(row) + 0.5f);
   }
   // On the table, off every keep-out and its band, in a cell the arm reaches.
   template <typename RegionType>
@@ -173,9 +172,7 @@ class WipedRecord {
 
   CellBits<kMaxSamples> wanted_;
   CellBits<kMaxSamples> wiped_;
-  Point2<float> origin_ = Point2<float>::Zero();
   float step_m_ = 1.0f;
-  float cell_m_ = 1.0f;
   GridGeometry<float> grid_{0.0f, 0.0f, 1.0f, 0, 0};
   float radius_m_ = 0.0f;
   int columns_ = 0;
