@@ -17,14 +17,15 @@ constexpr float kHuge = 1e30f;
 
 }  // namespace
 
-int TablePlanner::cells_along_longer_side(float width_m, float height_m, float stroke_m) {
+int TablePlanner::cells_along_longer_side(float width_m, float height_m, float stroke_m,
+                                          std::size_t sprite_rows) {
   const float longer = std::fmax(width_m, height_m);
   const float shorter = std::fmin(width_m, height_m);
   if (!(shorter > 0.0f)) {
     return 1;
   }
   // A copy, at any rotation and the largest scale, must span at most sprite_rows − 2 rows.
-  const float smallest_cell = stroke_m * kMaxScale / static_cast<float>(Capacity::sprite_rows - 2);
+  const float smallest_cell = stroke_m * kMaxScale / static_cast<float>(sprite_rows - 2);
   // n along the longer side gives about n · (n · shorter / longer + 1) cells.
   auto fits = [&](int n) {
     const auto cells = static_cast<float>(n);
@@ -119,13 +120,16 @@ Result<TablePlanReport> TablePlanner::plan(const TableRequest& table, const Prim
   const bool swept = tool_radius > 0.0f;
   // A swept footprint reaches the tool's radius beyond the path, on every side.
   const float footprint_m = stroke_m + 2.0f * tool_radius;
-  // The raster reaches past the outline by the largest copy's radius, so what spills over the
-  // edge is on it, and cells the arm cannot reach there are forbidden like a keep-out.
+  // A hull's raster reaches past the outline by the largest copy's radius, so what spills over
+  // the edge is on it, and cells the arm cannot reach there are forbidden like a keep-out. A
+  // swept footprint's path stays on the table: its copies reach the tool's radius past the edge
+  // (spill off the raster counts as spill on it), and its raster is finer for it.
+  const Sprites& sprites = swept ? kSweptSprites : kHullSprites;
   RegionOptions<float> region_options;
-  region_options.margin_m = 0.5f * footprint_m * kMaxScale;
-  region_options.cells_along_longer_side =
-      cells_along_longer_side(high.x() - low.x() + 2.0f * region_options.margin_m,
-                              high.y() - low.y() + 2.0f * region_options.margin_m, footprint_m);
+  region_options.margin_m = swept ? tool_radius : 0.5f * footprint_m * kMaxScale;
+  region_options.cells_along_longer_side = cells_along_longer_side(
+      high.x() - low.x() + 2.0f * region_options.margin_m,
+      high.y() - low.y() + 2.0f * region_options.margin_m, footprint_m, sprites.rows);
   // The swept footprint is what the tool wipes while it runs up to the tracking margin off its
   // path; it keeps a band of two margins round each keep-out clear, not required (as `wipe plan
   // --footprint swept` at its defaults), and wipes cells by their centre.
@@ -150,7 +154,8 @@ Result<TablePlanReport> TablePlanner::plan(const TableRequest& table, const Prim
     path_box = {low.x() - beyond, low.y() - beyond, high.x() + beyond, high.y() + beyond};
   }
   WIPER_TRY(block_cells_beyond_reach(reach, path_box));
-  if (region_.inside_cells() == 0) {
+  const std::size_t reachable_cells = region_.inside_cells();
+  if (reachable_cells == 0) {
     return Status::unreachable;  // unreachable_at_: a corner of the region's cells
   }
   rewipe_cells_ = 0;
@@ -159,8 +164,8 @@ Result<TablePlanReport> TablePlanner::plan(const TableRequest& table, const Prim
   }
 
   PlannerOptions<float> options;
-  options.sprites.rotations = 12;  // 12 × 3 sprites: the board's sprite capacity
-  options.sprites.scales = 3;
+  options.sprites.rotations = sprites.rotations;
+  options.sprites.scales = sprites.scales;
   options.sprites.max_scale = kMaxScale;
   if (swept) {  // the tool's path over one period, as the executor runs it (the kernel models)
     swept_path_.clear();
@@ -263,7 +268,7 @@ Result<TablePlanReport> TablePlanner::plan(const TableRequest& table, const Prim
   (void)out.via.assign(result_.via.span());
   const GridGeometry<float>& grid = region_.grid();
   const float unreachable =
-      static_cast<float>(inside_cells - region_.inside_cells()) / static_cast<float>(inside_cells);
+      static_cast<float>(inside_cells - reachable_cells) / static_cast<float>(inside_cells);
   return TablePlanReport{result_.metrics, grid.columns, grid.rows, grid.cell_m, unreachable};
 }
 

@@ -48,8 +48,24 @@ struct TablePlanReport {
 /// run from the background.
 class TablePlanner {
  public:
-  using Capacity = PlannerCapacity<kMaxCells, kMaxCopies, kMaxOutlineVertices, kMaxKeepOuts,
-                                   kMaxHullVertices, 16, 36, kMaxVia, 256, 1, kMaxSpansPerRow>;
+  /// The sprites' pool: 12 rotations × 3 scales of a hull at most 16 rows each, or 8 × 3 of a
+  /// swept footprint at most 24 rows each (a finer raster: its edge is what the tool misses).
+  struct Sprites {
+    int rotations;
+    int scales;
+    std::size_t rows;
+  };
+  static constexpr Sprites kHullSprites{12, 3, 16};
+  static constexpr Sprites kSweptSprites{8, 3, 24};
+  using Capacity =
+      PlannerCapacity<kMaxCells, kMaxCopies, kMaxOutlineVertices, kMaxKeepOuts, kMaxHullVertices,
+                      kSweptSprites.rows, 36, kMaxVia, 256, 1, kMaxSpansPerRow, 36 * 16>;
+  static_assert(kHullSprites.rows <= Capacity::sprite_rows &&
+                    kHullSprites.rotations * kHullSprites.scales * kHullSprites.rows <=
+                        Capacity::pool_rows &&
+                    kSweptSprites.rotations * kSweptSprites.scales * kSweptSprites.rows <=
+                        Capacity::pool_rows,
+                "every sprite at its most rows fits the pool");
   using Planner = WipingPlanner<float, Capacity>;
 
   using Reach = ReachCheck<float, 7>;
@@ -84,8 +100,9 @@ class TablePlanner {
   static constexpr std::size_t kCopyCapacity = Capacity::copies;
 
   /// The cells along the longer side that keep a w × h box within kMaxCells and a stroke of
-  /// diameter `stroke_m` within the sprites' rows (the paper's 100 at most).
-  static int cells_along_longer_side(float width_m, float height_m, float stroke_m);
+  /// diameter `stroke_m` within `sprite_rows` rows (the paper's 100 at most).
+  static int cells_along_longer_side(float width_m, float height_m, float stroke_m,
+                                     std::size_t sprite_rows);
   static constexpr float kMaxScale = 1.3f;             ///< the paper's s ∈ [0.9, 1.3]
   static constexpr std::size_t kMaxGridColumns = 100;  ///< cells_along_longer_side's most
 

@@ -365,7 +365,7 @@ TEST(Application, ToolPlansTheSweptFootprintAndRewipeWipesWhatItsRecordShowsMiss
   wipe_to_the_end(bench, area);
   const double one_pass = area.coverage();
   std::printf("\n  swept coverage after one pass %.4f (%s)\n", one_pass, planned.c_str());
-  CHECK_TEXT(one_pass >= 0.975, planned.c_str());
+  CHECK_TEXT(one_pass >= 0.99, planned.c_str());  // issue 18's bound for one pass
 
   // REWIPE: the board's record agrees with the bench's measure; what it shows missed is planned
   // and wiped at once.
@@ -373,15 +373,15 @@ TEST(Application, ToolPlansTheSweptFootprintAndRewipeWipesWhatItsRecordShowsMiss
   const std::string rewipe = bench.await("ok rewipe");
   CHECK_TEXT(!rewipe.empty(), bench.lines.back().c_str());
   std::printf("  %s\n", rewipe.c_str());
-  DOUBLES_EQUAL(one_pass, Bench::field(rewipe, "swept_coverage"), 0.02);
+  DOUBLES_EQUAL(one_pass, Bench::field(rewipe, "swept_coverage"), 0.005);
   const std::string replanned = bench.await("event planned", 100);
   CHECK_TEXT(Bench::field(replanned, "rewipe_cells") >= 1, replanned.c_str());
   const std::string started = bench.await("event rewipe", 100);
   CHECK_TEXT(!started.empty(), bench.lines.back().c_str());
   wipe_to_the_end(bench, area);
   std::printf("  swept coverage over both passes %.4f (%s)\n", area.coverage(), started.c_str());
-  // What stays is the table's corners: on the board's raster (2.2 cm cells here, set by its
-  // sprites' 16 rows) a path keeps a cell's reach from the edge (issue 18's note).
-  CHECK(area.coverage() >= 0.985);
-  CHECK(area.coverage() > one_pass + 0.005);
+  // Issue 18's bound after one re-wipe. What stays are slivers a few millimetres wide along the
+  // far edge, narrower than the record's samples (0.69 cm here).
+  CHECK(area.coverage() >= 0.999);
+  CHECK(area.coverage() > one_pass);
 }

@@ -22,7 +22,8 @@ namespace wiper {
 template <std::size_t Cells, std::size_t Copies, std::size_t OutlineVertices = 64,
           std::size_t KeepOuts = 8, std::size_t HullVertices = 64, std::size_t SpriteRows = 64,
           std::size_t Sprites = 256, std::size_t Via = 512, std::size_t OpenSet = 4096,
-          std::size_t EntryPhases = 1, std::size_t SpansPerRow = 1>
+          std::size_t EntryPhases = 1, std::size_t SpansPerRow = 1,
+          std::size_t PoolRows = Sprites* SpriteRows>
 struct PlannerCapacity {
   static constexpr std::size_t cells = Cells;
   static constexpr std::size_t copies = Copies;
@@ -31,7 +32,9 @@ struct PlannerCapacity {
   static constexpr std::size_t hull_vertices = HullVertices;
   static constexpr std::size_t sprite_rows = SpriteRows;  ///< rows of one placed footprint
   static constexpr std::size_t sprites = Sprites;         ///< rotations × scales
-  static constexpr std::size_t pool_rows = Sprites * SpriteRows;
+  /// Rows of all sprites together: every sprite at its most rows by default; fewer when no
+  /// set of sprites planned uses them all (fewer rotations when the rows are many).
+  static constexpr std::size_t pool_rows = PoolRows;
   /// Wiped spans: one per row for the stroke's hull; a swept footprint (FootprintModel::swept)
   /// needs two on a ring's rows, more for a path that crosses a row often.
   static constexpr std::size_t spans_per_row = SpansPerRow;
