@@ -292,6 +292,24 @@ TEST(CartesianImpedance, HoldKeepsTheLastMeasuredPoseAndRefusesTargets) {
   CHECK_EQUAL(Status::invalid_state, controller.set_target(controller.pose_of(q)));
 }
 
+TEST(CartesianImpedance, HoldWithAnOffsetHoldsTheLastPoseMovedByItAndANaNOffsetChangesNothing) {
+  Controller controller = make();
+  const Vector q = wiping_posture();
+  CHECK_EQUAL(Status::ok, controller.start(q, test_mass(), Vector::Zero(), ImpedanceMode::execute));
+  CHECK_EQUAL(Status::ok, controller.step(q, Vector::Zero(), Vector::Zero()).status());
+  const V3 lift = table().normal() * 0.02;
+  CHECK_EQUAL(Status::non_finite_input,
+              controller.set_mode(ImpedanceMode::hold, V3(0.0, std::nan(""), 0.0)));
+  CHECK(controller.mode() == ImpedanceMode::execute);
+  CHECK_EQUAL(Status::ok, controller.set_mode(ImpedanceMode::hold, lift));
+  CHECK((controller.target().position - (controller.pose_of(q).position + lift)).norm() < 1e-12);
+  // 2 cm above the table's plane from where the tool was: along its normal, nowhere else.
+  const V3 moved = controller.target().position - controller.pose_of(q).position;
+  DOUBLES_EQUAL(0.02, table().normal().dot(moved), 1e-12);
+  DOUBLES_EQUAL(0.0, table().u().dot(moved), 1e-12);
+  DOUBLES_EQUAL(0.0, table().v().dot(moved), 1e-12);
+}
+
 // A controller started in EXECUTE at the wiping posture, and the tool's Jacobian and position
 // there.
 struct Executing {
@@ -405,5 +423,14 @@ TEST(CartesianImpedance, BadInputIsRefusedAndNothingChanges) {
   CHECK_EQUAL(Status::out_of_range, Controller::create(lwr4(), table(), p).status());
   p = {};
   p.tool_length_m = NAN;
+  CHECK_EQUAL(Status::non_finite_input, Controller::create(lwr4(), table(), p).status());
+  p = {};
+  p.lift_at_end_m = -0.01;  // into the table
+  CHECK_EQUAL(Status::out_of_range, Controller::create(lwr4(), table(), p).status());
+  p = {};
+  p.lift_at_end_m = p.position_error_max_m * 1.5;  // beyond what the error clip would pull
+  CHECK_EQUAL(Status::out_of_range, Controller::create(lwr4(), table(), p).status());
+  p = {};
+  p.lift_at_end_m = NAN;
   CHECK_EQUAL(Status::non_finite_input, Controller::create(lwr4(), table(), p).status());
 }

@@ -231,8 +231,17 @@ TEST(ControlLoop, APlanExecutesAndWhenItIsDoneTheLawHolds) {
   }
   CHECK_TEXT(!g_loop.controller().executing(), "the plan ends");
   CHECK(ticks > 400);  // one period of 500 ticks, less the filter's lead
+  const auto& last_stroke = g_loop.last_tick().law.tool_plane;
+  const wiper::Point2<float> ended = last_stroke.head<2>();
+  const float height = last_stroke.z();
   cycle(link, LoopRequest::none, false);
   CHECK(g_loop.last_tick().law.mode == wiper::ImpedanceMode::hold);
+  // It holds off the table: lift_at_end_m above where the last stroke ended, nowhere else.
+  const auto held = g_loop.controller().impedance().target().position;
+  const auto plane = g_loop.controller().table().to_plane(held);
+  DOUBLES_EQUAL(ended.x(), plane.x(), 1e-4);
+  DOUBLES_EQUAL(ended.y(), plane.y(), 1e-4);
+  DOUBLES_EQUAL(height + wiper::ImpedanceParameters<float>{}.lift_at_end_m, plane.z(), 1e-4);
 }
 
 TEST(ControlLoop, TheDampingIsDesignedInTheBackgroundAtItsOwnRate) {

@@ -152,13 +152,17 @@ class CartesianImpedanceController {
   }
 
   /// Switches the mode; the gains follow through the filter. HOLD holds the last measured pose
-  /// (velocity zero). invalid_state before start().
-  Status set_mode(ImpedanceMode mode) {
+  /// (velocity zero), moved by `hold_offset_m` (a lift off the table). invalid_state before
+  /// start(); non_finite_input for NaN/Inf in the offset (nothing changes).
+  Status set_mode(ImpedanceMode mode, const Vector3& hold_offset_m = Vector3::Zero()) {
     if (!started_) {
       return Status::invalid_state;
     }
+    if (!hold_offset_m.allFinite()) {
+      return Status::non_finite_input;
+    }
     if (mode == ImpedanceMode::hold && mode_ != ImpedanceMode::hold) {
-      target_.position = last_position_;
+      target_.position = last_position_ + hold_offset_m;
       target_.velocity = Vector3::Zero();
       target_.orientation = last_orientation_;
     }

@@ -147,7 +147,7 @@ class ControlLoop {
         tick_.law = law.value();
         tick_.law_ran = true;
         if (controller_.executing() && law->execution == ExecutionState::done) {
-          (void)controller_.hold();  // where the last stroke ended
+          (void)controller_.hold_off_the_table();  // above where the last stroke ended
         }
       }
     }

@@ -105,6 +105,10 @@ struct ImpedanceParameters {
   NormalForceLoopGains<Scalar> force_loop{Scalar(2), Scalar(30), Scalar(0.5), Scalar(0.2)};
   Scalar force_observer_time_constant_s = Scalar(0.005);
   Scalar control_period_s = Scalar(0.001);  ///< one step() (the board's tick)
+  /// A wipe's end: HOLD this far off the table along its normal, so the tool rests in the air
+  /// and the next wipe (a re-wipe) presses from the approach, as the first did, not from a
+  /// tool left lying on the table while the force ramps up.
+  Scalar lift_at_end_m = Scalar(0.02);
 
   /// non_finite_input for NaN/Inf; out_of_range for a value outside its meaning (a filter not
   /// in (0, 1], a negative gain, soft >= guard speed, ...).
@@ -130,7 +134,8 @@ struct ImpedanceParameters {
                              normal_depth_max_m,
                              normal_depth_stiffness_n_m,
                              force_observer_time_constant_s,
-                             control_period_s};
+                             control_period_s,
+                             lift_at_end_m};
     for (const Scalar v : values) {
       if (!is_finite(v)) {
         return Status::non_finite_input;
@@ -143,7 +148,8 @@ struct ImpedanceParameters {
         !(position_error_max_m > Scalar(0)) || !(orientation_error_max > Scalar(0)) ||
         !(torque_step_max_nm > Scalar(0)) || !(pseudo_inverse_damping > Scalar(0)) ||
         !(normal_speed_soft_m_s < normal_speed_guard_m_s) || !(control_period_s > Scalar(0)) ||
-        !(force_observer_time_constant_s >= control_period_s)) {
+        !(force_observer_time_constant_s >= control_period_s) ||
+        !(lift_at_end_m <= position_error_max_m)) {
       return Status::out_of_range;
     }
     return Status::ok;

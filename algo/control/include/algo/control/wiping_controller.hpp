@@ -115,6 +115,17 @@ class WipingController {
     return impedance_->set_mode(ImpedanceMode::hold);
   }
 
+  /// HOLD at the wipe's end: the last measured pose lifted off the table along its normal by
+  /// ImpedanceParameters::lift_at_end_m.
+  Status hold_off_the_table() {
+    if (!started_) {
+      return Status::invalid_state;
+    }
+    executing_ = false;
+    return impedance_->set_mode(ImpedanceMode::hold,
+                                table_->normal() * impedance_->parameters().lift_at_end_m);
+  }
+
   /// EXECUTE a prepared plan from where the tool is: the executor starts there and reads the
   /// plan in place while it executes (see PlanExecutor::start for the errors; nothing changes
   /// on one). Bounded time: the plan was prepared in the background.
