@@ -183,6 +183,14 @@ if(WIPER_RUN_IN_QEMU AND WIPER_BOARD STREQUAL "mps2-an386")
     COMMAND ${WIPER_HOST_PYTHON} ${sil_script} ${sil_arm} $<TARGET_FILE:wiper-firmware> m4
             ${sil_shipped_recording} --tick-budget ${sil_tick_gate} --runs 2)
   set_tests_properties(sil.teach_learn_plan_wipe PROPERTIES LABELS "sil;perf" TIMEOUT 600)
+  # The board planning for a 2 cm tool (`tool 0.02`: the swept footprint), then `rewipe` from
+  # its own record (issue 18): >= 99 % in one pass, >= 99.9 % after the re-wipe, the force
+  # held in both. Once: the runs above check that a run repeats.
+  add_test(NAME sil.tool_plans_its_sweep_and_rewipes_what_it_missed
+    COMMAND ${WIPER_HOST_PYTHON} ${sil_script} ${sil_arm} $<TARGET_FILE:wiper-firmware> m4
+            ${sil_shipped_recording} --tick-budget ${sil_tick_gate} --tool 0.02)
+  set_tests_properties(sil.tool_plans_its_sweep_and_rewipes_what_it_missed PROPERTIES
+    LABELS "sil;perf" TIMEOUT 600)
   # A second recording (a robot's circles on a car rim, ~2.6 s a period) on a table with a
   # keep-out, where CI lays the shared recordings beside the clone.
   set(sil_second_recording ${PROJECT_SOURCE_DIR}/../shared/data/robot_wipe_circles.csv)

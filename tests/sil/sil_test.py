@@ -16,18 +16,22 @@ time per instruction, a 250 MHz controller (the stm32h743 runs at 480 MHz, a Cor
 host time that the virtual clock does not see: the arm steps once per tick, on the board's time.
 
     sil_test.py ARM_SIM IMAGE PRESET DEMO_CSV [--region R.json] [--tick-budget N] [--runs N]
+                [--tool R]
 
 --region: the table (`outline`, optional `keep_out`, table-plane metres: the format of `wipe
 plan --region`); default a 0.4 m x 0.2 m table on the table frame's origin. --tick-budget: the
 worst tick allowed, in instructions (default 20,000: docs/firmware.md, "Tick budget").
 --runs: the whole script this many times (default 1); each run must give the same figures
-(forces to 1e-3 N, everything else exactly, wall time aside).
+(forces to 1e-3 N, everything else exactly, wall time aside). --tool R: `tool R` before the plan
+(the board plans the tool's swept footprint), then `rewipe` after the wipe.
 
 Checks (each printed, and the figures as one JSON line whose keys stay): the hull coverage (the
-paper's model: each stroke's hull along the measured path) >= 98 % of the table, the swept
-coverage (a 2 cm tool's contact disc along the measured path, where it pressed with a fifth of
-the force or more) >= 70 % (the board plans with the stroke's hull: its loop's middle stays
-unwiped; 0.78 on the m4, 0.75 on the m7; `wipe plan --footprint swept` plans for the tool), the mean
+paper's model: each stroke's hull along the measured path) >= 98 % of the table on a hull plan,
+the swept coverage (a 2 cm tool's contact disc along the measured path, where it pressed with a
+fifth of the force or more) >= 70 % on a hull plan (its loop's middle stays unwiped; 0.78 on the
+m4, 0.75 on the m7) and >= 99 % with --tool; with --tool also the board's record of what it
+wiped (`ok rewipe … swept_coverage=`) within 0.005 of the bench's measure, >= 99.9 % after the
+re-wipe (the bench's maps go on over both passes) and the re-wipe's own force as below; the mean
 normal force within 2 % of the target on the strokes and over every sample in contact (transits
 included, up to the last stroke's end) with its RMS error there within 5 % (issue 18: the board's
 force loop on the force estimated from the joint torques), the learnt period within 2 % of
@@ -204,7 +208,22 @@ def field(line, key):
     raise Failure(f"no {key}= in '{line}'")
 
 
-def run(arm_sim, image, preset, demo, region, tick_budget):
+def follow_wipe(bench, on_wrap):
+    """EXECUTE to its end: each stroke told to the bench's measure as the board reports it
+    (`event wrap`), then on_wrap(line); returns `event state done`."""
+    while True:
+        line = bench.board("event", 900)
+        if line.startswith("event wrap"):
+            bench.ask(f"stroke-end {int(field(line, 'time_us'))} {int(field(line, 'begin_us'))}",
+                      "stroke ")
+            on_wrap(line)
+        elif line.startswith("event state done"):
+            return line
+        elif line.startswith("event state") and not line.startswith("event state execute"):
+            raise Failure(f"the wipe ended in '{line}'")
+
+
+def run(arm_sim, image, preset, demo, region, tick_budget, tool_m):
     log = lambda text: print(text, flush=True)  # noqa: E731
     started = time.monotonic()
     # The simulation bus: two FIFOs the firmware opens by semihosting (-append-like argument).
@@ -253,7 +272,10 @@ def run(arm_sim, image, preset, demo, region, tick_budget):
         for keep_out in region.get("keep_out", []):
             send("keepout " + " ".join(f"{x},{y}" for x, y in keep_out))
             bench.board("ok keepout", 10)
-        send("plan 1 100000")
+        if tool_m > 0:  # the board plans what the tool's disc sweeps along the stroke
+            send(f"tool {tool_m}")
+            bench.board("ok tool", 10)
+        send("plan 1 100000")  # (a bound on the search: its run time under QEMU)
         planned = bench.board("event planned", 600)
         bench.board("event state idle", 30)
         copies = int(field(planned, "copies"))
@@ -271,28 +293,46 @@ def run(arm_sim, image, preset, demo, region, tick_budget):
         period_us = int(field(wiping, "period_s") * 1e6)
         bench.board("event state execute", 10)
         pushed = None
-        done = None
-        while done is None:
-            line = bench.board("event", 900)
-            if line.startswith("event wrap"):
-                bench.ask(f"stroke-end {int(field(line, 'time_us'))} {int(field(line, 'begin_us'))}",
-                          "stroke ")
-                if pushed is None and field(line, "periods") >= 3:
-                    at_us = int(field(line, "time_us")) + period_us // 2
-                    bench.ask(f"push 0.05,0 1.0 {at_us}", "push scheduled")
-                    bench.wait_for("push started", 120)
-                    send("status")
-                    before = bench.board("ok status", 10)
-                    bench.wait_for("push released", 120)
-                    send("status")
-                    after = bench.board("ok status", 10)
-                    bench.wait_for("push done", 120)  # and a second to settle
-                    pushed = (before, after)
-            elif line.startswith("event state done"):
-                done = line
-            elif line.startswith("event state"):
-                raise Failure(f"the wipe ended in '{line}'")
-        report = json.loads(bench.ask("report", "{"))
+
+        def on_wrap(line):
+            nonlocal pushed
+            if pushed is None and field(line, "periods") >= 3:
+                at_us = int(field(line, "time_us")) + period_us // 2
+                bench.ask(f"push 0.05,0 1.0 {at_us}", "push scheduled")
+                bench.wait_for("push started", 120)
+                send("status")
+                before = bench.board("ok status", 10)
+                bench.wait_for("push released", 120)
+                send("status")
+                after = bench.board("ok status", 10)
+                bench.wait_for("push done", 120)  # and a second to settle
+                pushed = (before, after)
+
+        done = follow_wipe(bench, on_wrap)
+        rewiped = None
+        if tool_m == 0:
+            report = json.loads(bench.ask("report", "{"))
+        else:
+            # REWIPE from the board's own record of its tool path. The bench's coverage maps go
+            # on from the first pass; its force figures start again as the re-wipe starts (the
+            # tool rests on the table between the two: no wipe's). Nothing missed: the board
+            # says so (`error rewipe empty_input`) and does nothing.
+            send("rewipe")
+            record = bench.wait_for(("board: ok rewipe", "board: error rewipe empty_input"), 10)
+            replanned, rewiping = "rewipe_cells=0", "copies=0"
+            if record.startswith("board: ok"):
+                replanned = bench.board("event planned", 600)
+                rewiping = bench.board("event rewipe", 30)
+                report = json.loads(bench.ask("report continue", "{"))
+                bench.board("event state execute", 10)
+                bench.forget_board_lines()  # the re-wipe's plan's states, seen before its execute
+                follow_wipe(bench, lambda line: None)
+                both = json.loads(bench.ask("report", "{"))
+            else:
+                report = json.loads(bench.ask("report", "{"))
+                record = f"swept_coverage={report['swept_coverage']} missed_samples=0"
+                both = report
+            rewiped = (record, replanned, rewiping, both)
         os.unlink(region_file.name)
         send("status")
         wiped = bench.board("ok status", 10)
@@ -349,11 +389,34 @@ def run(arm_sim, image, preset, demo, region, tick_budget):
         "bus_crc_errors": summary["crc"], "bus_lost": summary["lost"],
         "joint_fault": summary["joint_fault"], "qemu_exit": status,
         "icount": ICOUNT, "wall_s": round(time.monotonic() - started, 1)}
+    one_pass = 0.99 if tool_m > 0 else 0.70
+    checks = []
+    if rewiped is not None:
+        record, replanned, rewiping, both = rewiped
+        figures.update({
+            "plan_tool_m": tool_m,
+            "record_swept_coverage": field(record, "swept_coverage"),
+            "record_missed_samples": field(record, "missed_samples"),
+            "rewipe_cells": field(replanned, "rewipe_cells"),
+            "rewipe_copies": field(rewiping, "copies"),
+            "rewipe_swept_coverage": both["swept_coverage"],
+            "rewipe_force_mean_contact_n": both["force_mean_contact_n"],
+            "rewipe_force_rms_err_contact_n": both["force_rms_err_contact_n"]})
+        checks += [
+            (abs(figures["record_swept_coverage"] - figures["swept_coverage"]) <= 0.005,
+             "the board's record of what it wiped within 0.005 of the bench's measure"),
+            (figures["rewipe_swept_coverage"] >= 0.999, "swept coverage after one re-wipe >= 99.9 %"),
+            (abs(figures["rewipe_force_mean_contact_n"] - FORCE_N) <= 0.02 * FORCE_N and
+             figures["rewipe_force_rms_err_contact_n"] <= 0.05 * FORCE_N,
+             "the re-wipe's mean force in contact within 2 %, its RMS error <= 5 %")]
     print(json.dumps(figures), flush=True)
     taught = figures["period_taught_s"]
     checks = [
-        (figures["hull_coverage"] >= 0.98, "hull coverage >= 98 %"),
-        (figures["swept_coverage"] >= 0.70, "swept coverage (2 cm tool) >= 70 %"),
+        # (The hull of the tool point's path: a swept plan's paths keep off the table's edge.)
+        (figures["hull_coverage"] >= 0.98 or tool_m > 0, "hull coverage >= 98 % (hull plans)"),
+        (figures["swept_coverage"] >= one_pass,
+         f"swept coverage (2 cm tool) >= {one_pass * 100:.0f} %" +
+         (f" (planned for a {tool_m} m tool)" if tool_m > 0 else " (planned for the hull)")),
         (abs(figures["force_mean_n"] - FORCE_N) <= 0.02 * FORCE_N, "mean force within 2 %"),
         (abs(figures["force_mean_contact_n"] - FORCE_N) <= 0.02 * FORCE_N,
          "mean force in contact, transits included, within 2 %"),
@@ -372,7 +435,7 @@ def run(arm_sim, image, preset, demo, region, tick_budget):
         ("link=active" in final and "state=idle" in final, "the link is back after the reset"),
         (summary["joint_fault"] == 0 and summary["crc"] == 0, "the joints saw no fault"),
         (status == 0, "the firmware exits cleanly"),
-    ]
+    ] + checks
     failed = [what for ok, what in checks if not ok]
     for ok, what in checks:
         print(f"{'ok' if ok else 'FAILED'}: {what}", flush=True)
@@ -403,6 +466,8 @@ def main(argv):
     parser.add_argument("--region", help="the table: outline and keep_out, table-plane metres")
     parser.add_argument("--tick-budget", type=int, default=20000,
                         help="the worst tick allowed, instructions")
+    parser.add_argument("--tool", type=float, default=0.0,
+                        help="the board's `tool R` (metres) before the plan, then a `rewipe`")
     parser.add_argument("--runs", type=int, default=1,
                         help="run the script this many times: every run must give the same figures")
     args = parser.parse_args(argv[1:])
@@ -415,7 +480,7 @@ def main(argv):
         for k in range(1, max(args.runs, 1) + 1):
             print(f"--- run {k} of {args.runs}", flush=True)
             failed, figures = run(args.arm_sim, args.image, args.preset, args.demo_csv, region,
-                                  args.tick_budget)
+                                  args.tick_budget, args.tool)
             status |= failed
             if first is None:
                 first = figures

@@ -97,6 +97,11 @@ std::string BenchScript::command(const std::string& line, const sim::SimulatedAr
     return "stroke " + std::to_string(strokes_);
   }
   if (verb == "report") {
+    std::string then;
+    in >> then;
+    if (!then.empty() && then != "continue") {
+      throw InputError("report takes nothing or 'continue', got '" + then + "'");
+    }
     if (!swept_) {
       throw InputError("report before measure");
     }
@@ -113,8 +118,14 @@ std::string BenchScript::command(const std::string& line, const sim::SimulatedAr
                                    {"force_rms_err_contact_n", contact_force_.rms_error()},
                                    {"contact_samples", contact_force_.samples},
                                    {"wipeable_samples", swept_->wipeable_samples()}};
-    swept_.reset();
-    hull_.reset();
+    if (then.empty()) {
+      swept_.reset();
+      hull_.reset();
+    } else {  // `continue`: the maps go on (a re-wipe adds to them), the next wipe's forces its own
+      stroke_force_ = {};
+      contact_force_ = {};
+      strokes_ = 0;
+    }
     return report.dump();
   }
   throw InputError("unknown bench line '" + line + "'");

@@ -23,7 +23,9 @@ class BenchScript {
 
   /// One control line: `demo PATH`, `push DX,DY SECONDS [AT_US]`, `measure REGION_JSON BAND_M
   /// FORCE_N [TOOL_RADIUS_M]` (the tool's contact disc, 0.02 m if not given), `stroke-end
-  /// TIME_US [BEGIN_US]`, `report`. A push with AT_US starts with the
+  /// TIME_US [BEGIN_US]`, `report [continue]` (`continue`: the coverage maps go on, so the next
+  /// report's coverage is over a wipe and its re-wipe, and the force figures start again: the
+  /// next report's are the re-wipe's own; else the measure ends). A push with AT_US starts with the
   /// first step the board stamps AT_US or later (bus microseconds: a moment on the board's and
   /// the arm's time, not the bench's), and says "push started" then. Returns the reply line (a JSON
   /// object for report). The swept coverage is the tool's contact disc along its path wherever
