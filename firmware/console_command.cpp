@@ -1,5 +1,6 @@
 #include "console_command.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -12,24 +13,39 @@ bool is_digit(char c) {
 }
 
 // A decimal number: [sign] digits [. digits] [e [sign] digits]. Parsed by hand (strtof is not
-// in the heap-free runtime) in double, which holds every float's decimal exactly enough.
+// in the heap-free runtime) in double: the first 19 significant digits make the mantissa (a
+// float needs 9), the rest only move the decimal point, and the power of ten is applied in
+// steps of at most 10^±300, so that no digit count or exponent overflows on its own ("0e444"
+// is 0, "0.<270 zeros>1e300" is 1e29, 400 digits then e-400 is about 1): only the value itself
+// may be beyond a float's range.
 Status parse_decimal(std::string_view text, double& out) {
+  constexpr int kMantissaDigits = 19;
+  constexpr long kExponentCap = 100000;  // beyond any double's range from any mantissa here
   std::size_t i = 0;
   double sign = 1.0;
   if (i < text.size() && (text[i] == '-' || text[i] == '+')) {
     sign = text[i] == '-' ? -1.0 : 1.0;
     ++i;
   }
-  double value = 0.0;
+  double mantissa = 0.0;
+  long power = 0;  // of ten, applied to the mantissa
+  int significant = 0;
   std::size_t digits = 0;
+  auto take = [&](char c, bool fraction) {
+    if (significant < kMantissaDigits) {
+      mantissa = mantissa * 10.0 + (c - '0');
+      significant += mantissa != 0.0 ? 1 : 0;
+      power -= fraction ? 1 : 0;
+    } else if (!fraction) {
+      ++power;  // an integer digit beyond the mantissa's
+    }
+  };
   for (; i < text.size() && is_digit(text[i]); ++i, ++digits) {
-    value = value * 10.0 + (text[i] - '0');
+    take(text[i], false);
   }
   if (i < text.size() && text[i] == '.') {
-    double scale = 0.1;
     for (++i; i < text.size() && is_digit(text[i]); ++i, ++digits) {
-      value += (text[i] - '0') * scale;
-      scale *= 0.1;
+      take(text[i], true);
     }
   }
   if (digits == 0) {
@@ -37,23 +53,29 @@ Status parse_decimal(std::string_view text, double& out) {
   }
   if (i < text.size() && (text[i] == 'e' || text[i] == 'E')) {
     ++i;
-    int exponent_sign = 1;
+    long exponent_sign = 1;
     if (i < text.size() && (text[i] == '-' || text[i] == '+')) {
       exponent_sign = text[i] == '-' ? -1 : 1;
       ++i;
     }
-    int exponent = 0;
+    long exponent = 0;
     std::size_t exponent_digits = 0;
-    for (; i < text.size() && is_digit(text[i]) && exponent < 1000; ++i, ++exponent_digits) {
-      exponent = exponent * 10 + (text[i] - '0');
+    for (; i < text.size() && is_digit(text[i]); ++i, ++exponent_digits) {
+      exponent = std::min(exponent * 10 + (text[i] - '0'), kExponentCap);
     }
     if (exponent_digits == 0) {
       return Status::malformed_input;
     }
-    value *= std::pow(10.0, exponent_sign * exponent);
+    power += exponent_sign * exponent;
   }
   if (i != text.size()) {
     return Status::malformed_input;
+  }
+  double value = mantissa;
+  while (power != 0 && value != 0.0 && std::isfinite(value)) {
+    const long step = power > 300 ? 300 : (power < -300 ? -300 : power);
+    value *= std::pow(10.0, static_cast<double>(step));
+    power -= step;
   }
   out = sign * value;
   return Status::ok;

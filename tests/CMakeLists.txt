@@ -122,6 +122,7 @@ wiper_add_unit_tests(hal_tests
 
 wiper_add_unit_tests(firmware_tests
   SOURCES firmware/stroke_recorder_test.cpp firmware/stored_data_test.cpp
+          firmware/console_command_test.cpp
           firmware/stroke_learner_test.cpp firmware/wiped_record_test.cpp
   LIBRARIES wiper_firmware_app)
 
