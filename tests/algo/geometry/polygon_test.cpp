@@ -51,6 +51,16 @@ TEST(Polygon, RefusesBadOutlines) {
   const std::array<Point, 5> spike{Point(0, 0), Point(2, 0), Point(2, 1), Point(1, 1),
                                    Point(2.5, 1)};  // folds back along the top edge
   CHECK_EQUAL(wiper::Status::self_intersecting, Polygon::create(spike).status());
+  // A repeated first vertex gives the collinearity test no direction: a quadrilateral of no
+  // area, not a line, whose zero-length edge touches its neighbours' neighbours (found by
+  // tests/fuzz/region_fuzz; it was zero_area).
+  const std::array<Point, 5> repeated{Point(-1, -1), Point(-1, -1), Point(1, 0), Point(2, -1),
+                                      Point(0, 0)};
+  CHECK_EQUAL(wiper::Status::self_intersecting, Polygon::create(repeated).status());
+  const std::array<Point, 4> one_point{Point(1, 1), Point(1, 1), Point(1, 1), Point(1, 1)};
+  CHECK_EQUAL(wiper::Status::zero_area, Polygon::create(one_point).status());
+  const std::array<Point, 4> on_a_line{Point(1, 1), Point(1, 1), Point(2, 2), Point(3, 3)};
+  CHECK_EQUAL(wiper::Status::zero_area, Polygon::create(on_a_line).status());
   const std::array<Point, 3> nan{Point(0, 0), Point(1, std::numeric_limits<double>::quiet_NaN()),
                                  Point(0, 1)};
   CHECK_EQUAL(wiper::Status::non_finite_input, Polygon::create(nan).status());

@@ -290,9 +290,15 @@ class Polygon {
            p.y() >= std::min(a.y(), b.y()) && p.y() <= std::max(a.y(), b.y());
   }
 
+  // On one line (or one point): the line through the first vertex and the first other one
+  // (a repeated first vertex gives no direction, found by the fuzzer: tests/fuzz/region_fuzz).
   bool all_collinear() const {
-    for (std::size_t i = 2; i < size(); ++i) {
-      if (cross(vertices_[0], vertices_[1], vertices_[i]) != Scalar(0)) {
+    std::size_t other = 1;
+    while (other < size() && vertices_[other] == vertices_[0]) {
+      ++other;
+    }
+    for (std::size_t i = other + 1; i < size(); ++i) {
+      if (cross(vertices_[0], vertices_[other], vertices_[i]) != Scalar(0)) {
         return false;
       }
     }
