@@ -144,6 +144,8 @@ TEST(KernelFit, RefusesBadSamplesAndLeavesTheModelAlone) {
   values[3] = std::numeric_limits<double>::infinity();
   CHECK_EQUAL(wiper::Status::non_finite_input,
               g_fit.fit(phases, values, options, g_model).status());
+  values[3] = 1e200;  // finite, but its square is not: the error cannot be measured
+  CHECK_EQUAL(wiper::Status::out_of_range, g_fit.fit(phases, values, options, g_model).status());
   values[3] = 0.0;
   phases[5] = 1.0;
   CHECK_EQUAL(wiper::Status::out_of_range, g_fit.fit(phases, values, options, g_model).status());

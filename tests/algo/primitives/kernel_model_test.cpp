@@ -129,3 +129,20 @@ TEST(KernelModel, RefusesBadKernels) {
   const std::array<Kernel, 1> wide{{{0.1, 1.0, Model::kMinimumWidth - 0.1}}};
   CHECK_EQUAL(wiper::Status::out_of_range, Model::create(wide).status());
 }
+
+TEST(KernelModel, ACentreFarBeyondAnyIntegerIsStillAPhase) {
+  // c/h = ±2^70 + 1/4 is the phase 1/4 of some period (found by stored_payload_fuzz: a stored
+  // centre once went through a cast to long long, undefined this far out).
+  const double width = 32.0;
+  const double turns = std::ldexp(1.0, 70);
+  const std::array<Kernel, 2> far{{{1.0, width * (turns + 0.25), width},
+                                   {1.0, width * (-turns + 0.25), width}}};
+  const auto model = Model::create(far);
+  CHECK(model.ok());
+  for (std::size_t i = 0; i < 2; ++i) {
+    // 2^70 + 1/4 is not representable: the centre lands on a whole period, phase 0.
+    const double phase = model->kernel(i).center / model->kernel(i).width;
+    CHECK(phase >= 0.0 && phase < 1.0);
+  }
+  DOUBLES_EQUAL(2.0, model->evaluate_all(0.0), 1e-12);
+}

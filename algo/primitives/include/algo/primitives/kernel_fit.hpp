@@ -45,8 +45,9 @@ class KernelFit {
 
   /// phases in [0, 1) and values, one sample each. Errors, nothing written to `model`:
   /// empty_input (no samples), non_finite_input, out_of_range (a phase outside [0, 1), or
-  /// kernels < 1), over_capacity (kernels > MaxKernels), degenerate_input (sizes differ, or
-  /// fewer than 3 samples per kernel, or phases so bunched the least-squares system is singular).
+  /// kernels < 1, or values so large the squared error overflows Scalar), over_capacity
+  /// (kernels > MaxKernels), degenerate_input (sizes differ, or fewer than 3 samples per
+  /// kernel, or phases so bunched the least-squares system is singular).
   Result<KernelFitReport<Scalar>> fit(std::span<const Scalar> phases,
                                       std::span<const Scalar> values,
                                       const KernelFitOptions& options, Model& model) {
@@ -76,6 +77,9 @@ class KernelFit {
     const Scalar least_squares_error = energy(parameters());
     const std::size_t iterations = conjugate_gradient(options);
     const Scalar final_error = energy(parameters());
+    if (!is_finite(least_squares_error) || !is_finite(final_error)) {
+      return Status::out_of_range;  // found by kernel_fit_fuzz: values near 1e19 in float
+    }
 
     std::array<GaussKernel<Scalar>, MaxKernels> kernels{};
     for (std::size_t i = 0; i < count_; ++i) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <span>
 
@@ -59,11 +60,10 @@ class KernelModel {
         return Status::out_of_range;
       }
       // The centre as a phase in [0, 1): the kernel is the same for c and c + n·h.
+      // floor, not a cast to an integer: a stored centre can be far beyond any integer's range
+      // (found by stored_payload_fuzz).
       double center_phase = static_cast<double>(k.center) / static_cast<double>(k.width);
-      center_phase -= static_cast<double>(static_cast<long long>(center_phase));
-      if (center_phase < 0.0) {
-        center_phase += 1.0;
-      }
+      center_phase -= std::floor(center_phase);
       phases[i] = center_phase < 1.0 ? center_phase : 0.0;
       order[i] = i;
     }
