@@ -27,11 +27,24 @@ std::vector<std::string> split(const std::string& line) {
 
 }  // namespace
 
-CsvTable::CsvTable(const std::string& path) : path_(path) {
+namespace {
+
+std::ifstream open_for_reading(const std::string& path) {
   std::ifstream file(path);
   if (!file) {
     throw InputError("cannot read '" + path + "'");
   }
+  return file;
+}
+
+}  // namespace
+
+CsvTable::CsvTable(const std::string& path) : path_(path) {
+  std::ifstream file = open_for_reading(path);
+  *this = CsvTable(file, path);
+}
+
+CsvTable::CsvTable(std::istream& file, const std::string& path) : path_(path) {
   std::string line;
   if (!std::getline(file, line)) {
     throw InputError("'" + path + "' is empty: expected a header row");
@@ -54,7 +67,8 @@ CsvTable::CsvTable(const std::string& path) : path_(path) {
       char* end = nullptr;
       errno = 0;
       const double value = std::strtod(fields[i].c_str(), &end);
-      if (fields[i].empty() || errno == ERANGE || *end != '\0') {
+      // Whole: strtod stops at a NUL byte inside the field, which is not a number's end.
+      if (fields[i].empty() || errno == ERANGE || end != fields[i].c_str() + fields[i].size()) {
         throw InputError(path + ":" + std::to_string(line_number) + ": '" + fields[i] +
                          "' in column '" + names_[i] + "' is not a number");
       }

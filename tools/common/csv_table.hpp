@@ -1,5 +1,6 @@
 #pragma once
 
+#include <istream>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,8 @@ class CsvTable {
   /// Reads `path`. Throws InputError for a missing file, an empty file, a row with the wrong
   /// number of fields or a field that is not a number (the message names file and line).
   explicit CsvTable(const std::string& path);
+  /// The same from a stream; `name` stands for the file in messages.
+  CsvTable(std::istream& in, const std::string& name);
 
   /// The column named `name`. Throws InputError if there is none.
   const std::vector<double>& column(const std::string& name) const;

@@ -11,10 +11,14 @@ nlohmann::json read_json(const std::string& path) {
   if (!file) {
     throw InputError("cannot read '" + path + "'");
   }
+  return read_json(file, path);
+}
+
+nlohmann::json read_json(std::istream& in, const std::string& name) {
   try {
-    return nlohmann::json::parse(file);
-  } catch (const nlohmann::json::parse_error& error) {
-    throw InputError("'" + path + "' is not JSON: " + error.what());
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& error) {  // a syntax error, a number overflow (406)
+    throw InputError("'" + name + "' is not JSON: " + error.what());
   }
 }
 
