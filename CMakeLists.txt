@@ -10,6 +10,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 set(WIPER_BOARD "host" CACHE STRING "Board folder under board/ to build for")
 option(WIPER_SANITIZE "Host build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(WIPER_FUZZ "Host build of the libFuzzer fuzzers alone (clang; tests/fuzz)" OFF)
 
 # Nothing reads errno after a math call: let sqrt and friends compile to the instruction alone
 # (no error-path call), on host and target alike.
@@ -40,6 +41,18 @@ if(WIPER_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# The fuzzers (tests/fuzz): clang's libFuzzer with AddressSanitizer and UndefinedBehaviorSanitizer
+# on everything they link (fuzzer-no-link: coverage for the libraries, the fuzzers link the
+# engine).
+if(WIPER_FUZZ)
+  if(CMAKE_CROSSCOMPILING OR NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "WIPER_FUZZ is a host option for clang (the fuzz preset)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # One set of Eigen settings for host and target (struct layout and checks must agree everywhere).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 add_library(wiper_eigen INTERFACE)
@@ -58,6 +71,11 @@ target_compile_options(wiper_eigen INTERFACE
 
 add_subdirectory(algo)
 add_subdirectory(hal)
+if(WIPER_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 add_subdirectory(board)
 add_subdirectory(firmware)
 if(NOT CMAKE_CROSSCOMPILING)

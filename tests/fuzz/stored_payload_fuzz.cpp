@@ -1,0 +1,80 @@
+// The primitive's and the plan's flash payloads (firmware/stored_data.hpp) from arbitrary bytes,
+// as a record of the right kind and CRC but a wrong or hostile body would bring them: decode
+// refuses with a typed error and leaves its output untouched, and what it accepts is a
+// primitive or plan the board can run (finite, within capacity) that encodes back to the same
+// bytes.
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <span>
+
+#include "fuzz_check.hpp"
+#include "stored_data.hpp"
+
+namespace firmware = wiper::firmware;
+using wiper::Status;
+
+namespace {
+
+bool finite(const wiper::Point2<float>& p) {
+  return std::isfinite(p.x()) && std::isfinite(p.y());
+}
+
+void primitive(std::span<const std::byte> bytes) {
+  static firmware::Primitive decoded;
+  decoded = {};
+  decoded.period_s = 42.0f;
+  const Status status = firmware::decode(bytes, decoded);
+  if (status != Status::ok) {
+    FUZZ_CHECK(decoded.period_s == 42.0f && decoded.hull.empty());
+    return;
+  }
+  FUZZ_CHECK(std::isfinite(decoded.period_s) && decoded.period_s > 0.0f);
+  FUZZ_CHECK(decoded.hull.size() <= firmware::kMaxHullVertices);
+  for (const auto& p : decoded.hull) {
+    FUZZ_CHECK(finite(p));
+  }
+  FUZZ_CHECK(std::isfinite(decoded.models[0].evaluate(0.37f)) &&
+             std::isfinite(decoded.models[1].evaluate(0.37f)));
+  static std::array<std::byte, firmware::kPrimitivePayloadMax> again{};
+  const auto length = firmware::encode(decoded, again);
+  FUZZ_CHECK(length.ok() && *length == bytes.size());
+  FUZZ_CHECK(std::memcmp(again.data(), bytes.data(), bytes.size()) == 0);
+}
+
+void plan(std::span<const std::byte> bytes) {
+  static firmware::Plan decoded;
+  decoded = {};
+  (void)decoded.via.push_back({7.0f, 7.0f});
+  const Status status = firmware::decode(bytes, decoded);
+  if (status != Status::ok) {
+    FUZZ_CHECK(decoded.copies.empty() && decoded.via.size() == 1);
+    return;
+  }
+  for (const auto& copy : decoded.copies) {
+    FUZZ_CHECK(finite(copy.anchor) && std::isfinite(copy.rotation_rad) &&
+               std::isfinite(copy.scale) && copy.scale > 0.0f);
+    FUZZ_CHECK(copy.first_via + copy.via_count <= decoded.via.size());
+  }
+  for (const auto& p : decoded.via) {
+    FUZZ_CHECK(finite(p));
+  }
+  static std::array<std::byte, firmware::kPlanPayloadMax> again{};
+  const auto length = firmware::encode(decoded, again);
+  FUZZ_CHECK(length.ok() && *length == bytes.size());
+  FUZZ_CHECK(std::memcmp(again.data(), bytes.data(), bytes.size()) == 0);
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (size > firmware::kPlanPayloadMax + 16) {
+    return 0;
+  }
+  const std::span<const std::byte> bytes(reinterpret_cast<const std::byte*>(data), size);
+  primitive(bytes);
+  plan(bytes);
+  return 0;
+}
