@@ -79,7 +79,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const double rate = std::fmin(static_cast<double>(n - 1) / duration, options.max_grid_rate_hz);
   const double step = 1.0 / rate;
   const wiper::PeriodReport& r = *report;
-  FUZZ_CHECK(std::isfinite(r.period_s) && r.period_s >= options.min_period_s - step &&
+  FUZZ_CHECK(std::isfinite(r.period_s) && r.period_s >= options.min_period_s - 0.5 * step &&
              r.period_s >= 1.5 * step && 1.5 * r.period_s <= duration + step);
   // Cycles are cut at one-period steps, each re-aligned by at most an eighth of a period.
   FUZZ_CHECK(r.cycles >= 1 &&

@@ -140,3 +140,9 @@ TEST(FixedPoint, GeneratorFollowsTheFloatResultOverTenPeriods) {
   LONGS_EQUAL(wraps_float, wraps_fixed);
   DOUBLES_EQUAL(0.0, worst / amplitude, 1e-3);
 }
+
+TEST(FixedPoint, FloorRoundsTowardsMinusInfinity) {
+  for (const double x : {2.75, 2.0, 0.0, -0.25, -2.0, -2.25, 127.5, -128.0}) {
+    DOUBLES_EQUAL(std::floor(x), d(floor(Q(x))), 0.0);
+  }
+}

@@ -135,8 +135,8 @@ TEST(KernelModel, ACentreFarBeyondAnyIntegerIsStillAPhase) {
   // centre once went through a cast to long long, undefined this far out).
   const double width = 32.0;
   const double turns = std::ldexp(1.0, 70);
-  const std::array<Kernel, 2> far{{{1.0, width * (turns + 0.25), width},
-                                   {1.0, width * (-turns + 0.25), width}}};
+  const std::array<Kernel, 2> far{
+      {{1.0, width * (turns + 0.25), width}, {1.0, width * (-turns + 0.25), width}}};
   const auto model = Model::create(far);
   CHECK(model.ok());
   for (std::size_t i = 0; i < 2; ++i) {

@@ -106,6 +106,22 @@ TEST(PeriodExtraction, ReportsTheCycleToCycleSpreadOfANoisyDemonstration) {
   DOUBLES_EQUAL(0.0, worst_distance_to_circle(0.05, 0.3), 0.003);
 }
 
+TEST(PeriodExtraction, NeverReportsAPeriodBelowTheShortestSearched) {
+  // A 1 s circle at 50 Hz (the board's grid) with 1.015 s the shortest period allowed: the
+  // lag of 1 s (50 samples) lies below it, so the answer is the next repetition, 2 s, never a
+  // refinement of the lag it was told to skip (period_extraction_fuzz found 1.5 steps short).
+  record({400, 50.0, 1.0, 0.05});
+  wiper::PeriodExtractionOptions options;
+  options.min_period_s = 1.015;
+  const std::span<const double> t(g_t.data(), 400);
+  const auto report = g_extractor.extract(
+      t, {std::span<const double>(g_x.data(), 400), std::span<const double>(g_y.data(), 400)},
+      options);
+  CHECK(report.ok());
+  CHECK(report->period_s >= options.min_period_s - 0.5 / 50.0);
+  DOUBLES_EQUAL(2.0, report->period_s, 0.02);
+}
+
 TEST(PeriodExtraction, RefusesLessThanOneAndAHalfCycles) {
   record({300, 250.0, 1.0, 0.05});  // 1.2 s of a 1 s rhythm
   CHECK_EQUAL(wiper::Status::too_few_cycles, extract(300).status());

@@ -82,6 +82,9 @@ class Fixed {
 
   // The scalar_math.hpp vocabulary, found by argument-dependent lookup.
   friend constexpr Fixed abs(Fixed a) { return a.raw_ < 0 ? -a : a; }
+  friend constexpr Fixed floor(Fixed a) {  // two's complement: clearing the fraction floors
+    return from_raw(a.raw_ & ~((std::int32_t{1} << FractionBits) - 1));
+  }
   friend constexpr bool is_finite(Fixed) { return true; }
   friend constexpr bool is_nan(Fixed) { return false; }
   friend constexpr bool is_positive_infinity(Fixed) { return false; }

@@ -25,6 +25,10 @@ T abs(T x) {
   return std::fabs(x);
 }
 template <std::floating_point T>
+T floor(T x) {
+  return std::floor(x);
+}
+template <std::floating_point T>
 bool is_finite(T x) {
   return std::isfinite(x);
 }

@@ -77,7 +77,10 @@ class KernelFit {
     const Scalar least_squares_error = energy(parameters());
     const std::size_t iterations = conjugate_gradient(options);
     const Scalar final_error = energy(parameters());
-    if (!is_finite(least_squares_error) || !is_finite(final_error)) {
+    const Scalar samples = static_cast<Scalar>(phases.size());
+    const Scalar rms = sqrt(Scalar(2) * final_error / samples);
+    const Scalar least_squares_rms = sqrt(Scalar(2) * least_squares_error / samples);
+    if (!is_finite(rms) || !is_finite(least_squares_rms)) {
       return Status::out_of_range;  // found by kernel_fit_fuzz: values near 1e19 in float
     }
 
@@ -92,10 +95,7 @@ class KernelFit {
       return made.status();
     }
     model = made.value();
-    const Scalar samples = static_cast<Scalar>(phases.size());
-    return KernelFitReport<Scalar>{sqrt(Scalar(2) * final_error / samples),
-                                   sqrt(Scalar(2) * least_squares_error / samples), iterations,
-                                   evaluations_};
+    return KernelFitReport<Scalar>{rms, least_squares_rms, iterations, evaluations_};
   }
 
  private:
@@ -172,10 +172,9 @@ class KernelFit {
 
   Activation activation(const Parameters& p, std::size_t i, Scalar phase) const {
     const Scalar center_phase = p(index(1, i)) / static_cast<Scalar>(count_);
-    Scalar wrapped = center_phase - static_cast<Scalar>(static_cast<long long>(center_phase));
-    if (wrapped < Scalar(0)) {
-      wrapped = wrapped + Scalar(1);
-    }
+    // floor, not a cast: a centre driven to NaN or far out by wild samples stays defined (found
+    // by kernel_fit_fuzz); the fit then refuses its non-finite error.
+    const Scalar wrapped = center_phase - floor(center_phase);
     const Scalar d = Model::circular_offset(wrapped, phase);
     const Scalar a = p(index(2, i)) * width_scale_ * d;
     if (!(abs(a) < Scalar(Model::kCutoff))) {

@@ -84,7 +84,9 @@ class PeriodExtractor {
       correlation_[lag] = autocorrelation(lag);
     }
     double periodicity = 0.0;
-    const double period = find_period(static_cast<std::size_t>(min_lag),
+    // The search starts at the first whole lag at or past the shortest period, so the refined
+    // period is at most half a grid step short of it (period_extraction_fuzz).
+    const double period = find_period(static_cast<std::size_t>(std::ceil(min_lag)),
                                       static_cast<std::size_t>(max_lag), periodicity);
     if (!(period > 0.0)) {
       return Status::too_few_cycles;

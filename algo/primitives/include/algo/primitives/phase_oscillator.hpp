@@ -9,7 +9,7 @@ namespace wiper {
 template <typename Scalar>
 struct PhaseOscillatorParameters {
   /// m: phase advance per control step when tracking is perfect, i.e. dt / period; in (0, 1).
-  Scalar step;
+  Scalar step{};
   /// α_φ [1/m]: tracking errors well below 1/α_φ barely brake (the "low reaction zone").
   /// Default 60 /m with k_φ = 8, a sharp knee at 1.7 cm: a 5 mm tracking error costs 0.07 % of
   /// the speed, 1 cm 1.7 %, 1.7 cm half, and a push that holds the arm 4 cm off leaves 0.1 %.
