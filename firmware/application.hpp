@@ -129,6 +129,8 @@ class Application {
   union Workspace {
     Workspace() {}
     ~Workspace() {}
+    Workspace(const Workspace&) = delete;
+    Workspace& operator=(const Workspace&) = delete;
     struct Teaching {
       Recorder recorder;
       StrokeLearner learner;

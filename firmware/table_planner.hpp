@@ -57,13 +57,15 @@ class TablePlanner {
   };
   static constexpr Sprites kHullSprites{12, 3, 16};
   static constexpr Sprites kSweptSprites{8, 3, 24};
-  using Capacity =
-      PlannerCapacity<kMaxCells, kMaxCopies, kMaxOutlineVertices, kMaxKeepOuts, kMaxHullVertices,
-                      kSweptSprites.rows, 36, kMaxVia, 256, 1, kMaxSpansPerRow, 36 * 16>;
+  using Capacity = PlannerCapacity<kMaxCells, kMaxCopies, kMaxOutlineVertices, kMaxKeepOuts,
+                                   kMaxHullVertices, kSweptSprites.rows, 36, kMaxVia, 256, 1,
+                                   kMaxSpansPerRow, std::size_t{36} * 16>;
   static_assert(kHullSprites.rows <= Capacity::sprite_rows &&
-                    kHullSprites.rotations * kHullSprites.scales * kHullSprites.rows <=
+                    static_cast<std::size_t>(kHullSprites.rotations) *
+                            static_cast<std::size_t>(kHullSprites.scales) * kHullSprites.rows <=
                         Capacity::pool_rows &&
-                    kSweptSprites.rotations * kSweptSprites.scales * kSweptSprites.rows <=
+                    static_cast<std::size_t>(kSweptSprites.rotations) *
+                            static_cast<std::size_t>(kSweptSprites.scales) * kSweptSprites.rows <=
                         Capacity::pool_rows,
                 "every sprite at its most rows fits the pool");
   using Planner = WipingPlanner<float, Capacity>;

@@ -16,7 +16,7 @@ bool SimulationLink::send(hal::SimChannel channel, std::span<const std::byte> pa
   if (to_arm_ < 0 || payload.size() > kMaxPayloadBytes) {
     return false;
   }
-  std::array<std::byte, hal::kSimRecordHeaderBytes + kMaxPayloadBytes> record;
+  std::array<std::byte, hal::kSimRecordHeaderBytes + kMaxPayloadBytes> record{};
   hal::put_sim_record_header(
       channel, payload.size(),
       std::span<std::byte, hal::kSimRecordHeaderBytes>(record.data(), hal::kSimRecordHeaderBytes));

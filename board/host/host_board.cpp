@@ -19,14 +19,14 @@ constexpr std::uint32_t kControlRateHz = 1000;
 class StdoutConsole final : public hal::Console {
  private:
   void do_write(const char* text, std::size_t length) override {
-    std::fwrite(text, 1, length, stdout);
+    (void)std::fwrite(text, 1, length, stdout);  // a console that cannot print: nothing to do
   }
-  void do_flush() override { std::fflush(stdout); }
+  void do_flush() override { (void)std::fflush(stdout); }
 };
 
 std::uint64_t monotonic_ns() {
   timespec now{};
-  clock_gettime(CLOCK_MONOTONIC, &now);
+  (void)clock_gettime(CLOCK_MONOTONIC, &now);  // cannot fail for CLOCK_MONOTONIC
   return static_cast<std::uint64_t>(now.tv_sec) * 1'000'000'000u +
          static_cast<std::uint64_t>(now.tv_nsec);
 }
@@ -87,7 +87,7 @@ class StdioPort final : public hal::ByteTransport {
  private:
   std::size_t do_write(std::span<const std::byte> bytes) override {
     const std::size_t written = std::fwrite(bytes.data(), 1, bytes.size(), stdout);
-    std::fflush(stdout);
+    (void)std::fflush(stdout);
     return written;
   }
   std::size_t do_read(std::span<std::byte> out) override {
@@ -164,8 +164,8 @@ namespace wiper {
 
 // Weak: the host unit-test runner replaces it with one that fails the current test.
 __attribute__((weak)) void assertion_failed(const char* expression, const char* file, int line) {
-  std::fflush(stdout);
-  std::fprintf(stderr, "\n*** assertion failed: %s\n    at %s:%d\n", expression, file, line);
+  (void)std::fflush(stdout);
+  (void)std::fprintf(stderr, "\n*** assertion failed: %s\n    at %s:%d\n", expression, file, line);
   std::_Exit(static_cast<int>(board::ExitCode::assertion_failed));
 }
 

@@ -172,8 +172,8 @@ Status FlashBank2::do_program(std::size_t offset, std::span<const std::byte> byt
   }
   Status status = Status::ok;
   for (std::size_t w = 0; w < words && status == Status::ok; ++w) {
-    std::array<std::uint32_t, 8> word;
-    word.fill(0xFFFFFFFFu);
+    std::array<std::uint32_t, 8> word{};
+    word.fill(0xFFFFFFFFu);  // erased flash: the bytes past the data stay as they are
     const std::size_t first = w * kFlashWordBytes;
     const std::size_t n =
         bytes.size() - first < kFlashWordBytes ? bytes.size() - first : kFlashWordBytes;

@@ -19,7 +19,7 @@ class InterruptsMasked {
   InterruptsMasked& operator=(const InterruptsMasked&) = delete;
 
  private:
-  std::uint32_t primask_;
+  std::uint32_t primask_ = 0;  // written by the constructor's mrs
 };
 
 }  // namespace

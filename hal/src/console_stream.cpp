@@ -1,5 +1,7 @@
 #include "hal/console_stream.hpp"
 
+#include <cmath>
+
 namespace wiper::hal {
 
 int format_unsigned(std::uint64_t value, char* buffer) {
@@ -79,7 +81,7 @@ ConsoleStream& ConsoleStream::operator<<(Decimal decimal) {
   for (int i = 1; i < significant; ++i) {
     scale *= 10u;
   }
-  auto mantissa = static_cast<std::uint64_t>(value * static_cast<double>(scale) + 0.5);
+  auto mantissa = static_cast<std::uint64_t>(std::llround(value * static_cast<double>(scale)));
   if (mantissa >= scale * 10u) {
     mantissa /= 10u;
     ++exponent;
@@ -99,7 +101,7 @@ ConsoleStream& ConsoleStream::operator<<(Decimal decimal) {
       }
       return *this << all;
     }
-    const auto integer_digits = static_cast<std::size_t>(exponent + 1);
+    const std::size_t integer_digits = static_cast<std::size_t>(exponent) + 1;
     if (all.size() <= integer_digits) {
       *this << all;
       for (std::size_t i = all.size(); i < integer_digits; ++i) {

@@ -16,8 +16,11 @@ struct Hex {
 /// A floating-point value printed with `significant` significant digits (1..9): fixed notation
 /// for 1e-4 <= |x| < 1e9, scientific otherwise; "nan", "inf", "-inf" for non-finite values.
 struct Decimal {
+  constexpr Decimal(double v, int digits = 6) : value(v), significant(digits) {}
+  // A float widens on purpose here (printing is not the 1 kHz path): said, not implied.
+  constexpr Decimal(float v, int digits = 6) : value(static_cast<double>(v)), significant(digits) {}
   double value;
-  int significant = 6;
+  int significant;
 };
 
 /// Formats numbers onto a Console without newlib stdio (whose printf family pulls the heap

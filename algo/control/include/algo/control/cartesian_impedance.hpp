@@ -38,10 +38,10 @@ struct ImpedanceOutput {
   Scalar normal_force_n;                      ///< the pressing force commanded this cycle
   Scalar estimated_normal_force_n;            ///< the table's push, from the joint torques
   NormalForceCorrection<Scalar> force_loop;   ///< what the outer force loop added
-  bool position_error_clipped;
-  bool orientation_error_clipped;
-  bool joint_limit_active;
-  bool normal_guard_active;
+  bool position_error_clipped = false;
+  bool orientation_error_clipped = false;
+  bool joint_limit_active = false;
+  bool normal_guard_active = false;
   TorqueLimitReport limits;
 };
 

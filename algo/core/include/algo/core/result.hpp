@@ -67,6 +67,8 @@ class [[nodiscard]] Result {
   union Storage {
     Storage() {}
     ~Storage() {}
+    Storage(const Storage&) = delete;
+    Storage& operator=(const Storage&) = delete;
     T value;
   } storage_;
   Status status_;

@@ -20,6 +20,7 @@ class StaticVector {
   using value_type = T;
 
   StaticVector() = default;
+  ~StaticVector() = default;
   // Copies only the elements in use: the rest may be uninitialised (Eigen types do not
   // zero themselves), and reading them would be undefined.
   StaticVector(const StaticVector& other) : size_(other.size_) {

@@ -84,7 +84,7 @@ Status rasterize_convex(std::type_identity_t<std::span<const Point2<Scalar>>> hu
   if (last < first) {
     return Status::ok;  // entirely off the grid
   }
-  if (static_cast<std::size_t>(last - first + 1) > MaxRows) {
+  if (static_cast<std::size_t>(last - first) + 1 > MaxRows) {
     return Status::over_capacity;
   }
   // x-extent of the polygon on the horizontal line y (clamped into its y-range).

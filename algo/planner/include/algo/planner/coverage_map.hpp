@@ -319,11 +319,10 @@ class CoverageMap {
                       : static_cast<std::int64_t>(weights_.extra_inside) * (p - 1);
       case CellClass::outside:
         return static_cast<std::int64_t>(weights_.outside) * p;
-      case CellClass::forbidden:
+      case CellClass::forbidden:  // never covered in a valid layout: contacts count apart
       case CellClass::blocked:
-        return 0;  // never covered in a valid layout; contacts are counted apart
-      case CellClass::wiped:
-        return 0;  // free either way
+      case CellClass::wiped:  // free either way
+        return 0;
     }
     return 0;
   }

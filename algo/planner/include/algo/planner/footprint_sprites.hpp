@@ -424,7 +424,7 @@ class FootprintSprites {
                     Scalar scale) {
     Turned turned;
     WIPER_TRY(turn(hull, cosine, sine, scale, turned));
-    LocalGrid local;
+    LocalGrid local{};
     WIPER_TRY(local_grid(turned.min_x, turned.max_x, turned.min_y, turned.max_y, local));
     WIPER_TRY(
         (rasterize_convex<Scalar, kLocalRows>(turned.points.span(), local.grid, raster_, cover_)));
@@ -435,7 +435,7 @@ class FootprintSprites {
                           Scalar sine, Scalar scale) {
     Turned turned;
     WIPER_TRY(turn(path, cosine, sine, scale, turned));
-    LocalGrid local;
+    LocalGrid local{};
     WIPER_TRY(local_grid(turned.min_x - radius, turned.max_x + radius, turned.min_y - radius,
                          turned.max_y + radius, local));
     WIPER_TRY((rasterize_swept<Scalar, kLocalRows, kLocalSpans>(

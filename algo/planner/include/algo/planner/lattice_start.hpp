@@ -65,7 +65,8 @@ bool lattice_covers(const Sprites& sprites, std::uint16_t id, int dx, int ox, in
 template <typename Sprites>
 CellLattice densest_lattice(const Sprites& sprites, std::span<std::uint32_t> classes) {
   CellLattice best;
-  for (std::uint16_t id = 0; id < sprites.size(); ++id) {
+  for (std::size_t index = 0; index < sprites.size(); ++index) {
+    const auto id = static_cast<std::uint16_t>(index);
     const auto& sprite = sprites.sprite(id);
     int widest = 0;
     for (std::uint16_t k = 0; k < sprite.rows; ++k) {

@@ -231,8 +231,10 @@ class TransitionRouter {
   // The octile distance to the goal: consistent, so a cell is final when it leaves the heap.
   Scalar heuristic(int cell) const {
     const auto& grid = region_->grid();
+    const int row = cell / grid.columns;
+    const int goal_row = goal_ / grid.columns;
     const Scalar dx = abs(static_cast<Scalar>(cell % grid.columns - goal_ % grid.columns));
-    const Scalar dy = abs(static_cast<Scalar>(cell / grid.columns - goal_ / grid.columns));
+    const Scalar dy = abs(static_cast<Scalar>(row - goal_row));
     const Scalar lo = dx < dy ? dx : dy;
     const Scalar hi = dx < dy ? dy : dx;
     return grid.cell_m * (hi + (Scalar(1.41421356) - Scalar(1)) * lo);
@@ -288,7 +290,7 @@ class TransitionRouter {
       if (child >= heap_size_) {
         break;
       }
-      if (child + 1 < heap_size_ && before(heap_[static_cast<std::size_t>(child + 1)],
+      if (child + 1 < heap_size_ && before(heap_[static_cast<std::size_t>(child) + 1],
                                            heap_[static_cast<std::size_t>(child)])) {
         ++child;
       }
