@@ -81,11 +81,9 @@ add_subdirectory(firmware)
 if(NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(sim)
 endif()
-# The host tools are plain C++ over the libraries the sanitizer build already checks: they
-# build in the host preset only, to keep the sanitizer build (its instrumentation makes every
-# Eigen-heavy file several times slower to compile) short.
+# The host tools and examples, in the host and the sanitizer presets alike.
 include(CTest)
-if(NOT CMAKE_CROSSCOMPILING AND NOT WIPER_SANITIZE)
+if(NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(tools)
   add_subdirectory(examples)
 endif()
