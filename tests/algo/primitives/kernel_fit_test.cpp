@@ -152,3 +152,33 @@ TEST(KernelFit, RefusesBadSamplesAndLeavesTheModelAlone) {
   UNSIGNED_LONGS_EQUAL(before.size(), g_model.size());
   DOUBLES_EQUAL(before.kernel(0).weight, g_model.kernel(0).weight, 0.0);
 }
+
+namespace {
+wiper::KernelFit<float, 4> g_float_fit;
+}  // namespace
+
+TEST(KernelFit, TheReportedErrorIsTheReturnedModelsEvenWhenACentreRunsFarOut) {
+  // 33 samples, 31 of them at phase 0 and one a subnormal: the line search throws the kernel's
+  // centre 133112 spacings out, where h·c in float no longer holds the phase the fit measured
+  // (kernel_fit_fuzz). The model must be the one whose error is reported.
+  std::array<float, 33> phases{};
+  std::array<float, 33> values{};
+  phases[0] = 0.661120355f;
+  values[0] = 0.739246309f;
+  phases[1] = 0.747058809f;
+  values[1] = 8.54652914e-39f;
+  wiper::KernelFitOptions options;
+  options.kernels = 1;
+  options.max_iterations = 2;
+  wiper::KernelModel<float, 4> model;
+  const auto report = g_float_fit.fit(phases, values, options, model);
+  CHECK(report.ok());
+  double sum = 0.0;
+  for (std::size_t j = 0; j < phases.size(); ++j) {
+    const double error =
+        static_cast<double>(model.evaluate_all(phases[j])) - static_cast<double>(values[j]);
+    sum += error * error;
+  }
+  DOUBLES_EQUAL(static_cast<double>(report->rms),
+                std::sqrt(sum / static_cast<double>(phases.size())), 1e-6);
+}

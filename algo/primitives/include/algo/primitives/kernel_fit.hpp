@@ -76,6 +76,12 @@ class KernelFit {
     }
     const Scalar least_squares_error = energy(parameters());
     const std::size_t iterations = conjugate_gradient(options);
+    // Centres back into [0, N) spacings before the model takes them: wild samples can drive
+    // one a hundred thousand spacings out, where h·c loses the phase (kernel_fit_fuzz).
+    const auto spacings = static_cast<Scalar>(count_);
+    for (std::size_t i = 0; i < count_; ++i) {
+      center_[i] = center_[i] - spacings * floor(center_[i] / spacings);
+    }
     const Scalar final_error = energy(parameters());
     const Scalar samples = static_cast<Scalar>(phases.size());
     const Scalar rms = sqrt(Scalar(2) * final_error / samples);
