@@ -101,6 +101,9 @@ void Application::report_changes() {
   if (error != Status::ok) {
     out << "event error " << wiper::to_string(error) << "\n";
   }
+  if (stalled_.exchange(false)) {
+    out << "event error wipe stalled copy=" << stalled_copy_.load() << "\n";
+  }
   const std::uint32_t periods = periods_.load();
   if (periods != reported_periods_) {
     if (periods > reported_periods_) {

@@ -79,6 +79,12 @@ class Application {
 
   /// Repeated overruns after which the tick asks for HOLD.
   static constexpr std::uint32_t kOverrunsToHold = 3;
+  /// The stall watchdog: in EXECUTE, the phase braked to under this fraction of its speed
+  /// (Eq. (4)'s factor: someone holds the tool, or it is stuck) for `stall S` seconds (default
+  /// kDefaultStallS) → HOLD, with `event error wipe stalled copy=K`.
+  static constexpr float kStalledBraking = 0.1f;
+  static constexpr float kDefaultStallS = 10.0f;
+  static constexpr float kMaxStallS = 3600.0f;
 
   /// Sets up the arm model (KUKA LWR4), the default table frame and the bus; loads the stored
   /// primitive and plan if there are valid ones. invalid_state without a bus or command port.
@@ -148,6 +154,7 @@ class Application {
   void command_table(const ConsoleCommand& command);
   void command_keep_out(const ConsoleCommand& command);
   void command_tool(const ConsoleCommand& command);
+  void command_stall(const ConsoleCommand& command);
   void command_plan(const ConsoleCommand& command);
   void command_rewipe();
   void command_wipe(const ConsoleCommand& command);
@@ -164,6 +171,7 @@ class Application {
   void save_records();
   bool transition(AppState from, AppState to) { return state_.compare_exchange_strong(from, to); }
   static LoopRequest to_loop(Request request);
+  void watch_for_a_stall();
   void follow_loop(Request request, const Loop::Tick& tick);
   void report_changes();
   Recorder& recorder() { return workspace_.teaching.recorder; }
@@ -197,6 +205,13 @@ class Application {
   std::atomic<std::uint32_t> time_us_{0};  ///< the bus clock after the last tick: 1000 per tick
   bool hold_requested_ = false;
   bool exit_requested_ = false;
+  // The stall watchdog: its limit in ticks (set by the background's `stall S`), the tick's count
+  // of braked ticks, a HOLD it asks of the next tick, and the copy that stalled for the event.
+  std::atomic<std::uint32_t> stall_limit_ticks_{static_cast<std::uint32_t>(kDefaultStallS * 1000)};
+  std::uint32_t braked_ticks_ = 0;
+  bool stall_hold_pending_ = false;
+  std::atomic<bool> stalled_{false};
+  std::atomic<std::uint16_t> stalled_copy_{0};
   std::atomic<bool> lockstep_{false};
 
   Workspace workspace_;

@@ -3,6 +3,8 @@
 // tick (a request) or to the background (LEARN, PLAN). Nothing changes on an error.
 #include "application.hpp"
 
+#include <cmath>
+
 namespace wiper::firmware {
 namespace {
 
@@ -43,6 +45,8 @@ void Application::handle(const ConsoleCommand& command) {
     command_keep_out(command);
   } else if (verb == "tool") {
     command_tool(command);
+  } else if (verb == "stall") {
+    command_stall(command);
   } else if (verb == "plan") {
     command_plan(command);
   } else if (verb == "wipe") {
@@ -287,6 +291,25 @@ void Application::command_rewipe() {
       << "ok rewipe missed_samples=" << wiped_.missed_samples()
       << " wanted_samples=" << wiped_.wanted_samples()
       << " swept_coverage=" << hal::Decimal{wiped_.swept_coverage(), 5} << "\n";
+}
+
+void Application::command_stall(const ConsoleCommand& command) {
+  float seconds = 0.0f;
+  Status parsed =
+      command.count == 1 ? parse_number(command.arguments[0], seconds) : Status::malformed_input;
+  if (parsed == Status::ok && !(seconds >= 0.001f && seconds <= kMaxStallS)) {
+    parsed = Status::out_of_range;
+  }
+  if (parsed != Status::ok) {
+    reply_error("stall", parsed)
+        << "stall S: seconds the phase may stay braked in a wipe, 0.001 to "
+        << hal::Decimal{kMaxStallS, 4} << "\n";
+    return;
+  }
+  const auto ticks = static_cast<std::uint32_t>(std::lround(seconds * 1000.0f));
+  stall_limit_ticks_.store(ticks);
+  hal::ConsoleStream(*reply_port_)
+      << "ok stall stall_s=" << hal::Decimal{static_cast<float>(ticks) / 1000.0f, 6} << "\n";
 }
 
 void Application::command_stop() {

@@ -21,7 +21,13 @@ void Application::control_tick(bool previous_overran) {
   } else {
     consecutive_overruns_ = 0;
   }
-  const Request request = request_.exchange(Request::none);
+  Request request = request_.exchange(Request::none);
+  if (stall_hold_pending_) {
+    stall_hold_pending_ = false;
+    if (request == Request::none) {
+      request = Request::hold;  // the stall watchdog's; a command of the bench's goes first
+    }
+  }
   const Loop::Tick& tick = loop_.tick(*link_, to_loop(request), hold_requested_, &execution_plan_);
   link_state_.store(link_->state());
   follow_loop(request, tick);
@@ -77,6 +83,7 @@ void Application::follow_loop(Request request, const Loop::Tick& tick) {
       if (applied) {
         periods_.store(0);
         in_stroke_ = false;
+        braked_ticks_ = 0;
         state_.store(AppState::execute);
       }
       break;
@@ -114,7 +121,24 @@ void Application::follow_loop(Request request, const Loop::Tick& tick) {
     if (last_tick_.execution == ExecutionState::done) {
       (void)transition(AppState::execute, AppState::done);  // the loop holds there
     }
+    watch_for_a_stall();
   }
+}
+
+// The stall watchdog: a phase braked (the tool held, or stuck) for the stall limit asks the next
+// tick for HOLD, as the `stop` command would, and tells the bench which copy stalled.
+void Application::watch_for_a_stall() {
+  if (state_.load() != AppState::execute || !(last_tick_.braking < kStalledBraking)) {
+    braked_ticks_ = 0;
+    return;
+  }
+  if (++braked_ticks_ < stall_limit_ticks_.load()) {
+    return;
+  }
+  braked_ticks_ = 0;
+  stall_hold_pending_ = true;
+  stalled_copy_.store(last_tick_.placement);
+  stalled_.store(true);
 }
 
 LoopRequest Application::to_loop(Request request) {

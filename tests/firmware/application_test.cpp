@@ -385,3 +385,53 @@ TEST(Application, ToolPlansTheSweptFootprintAndRewipeWipesWhatItsRecordShowsMiss
   CHECK(area.coverage() >= 0.999);
   CHECK(area.coverage() > one_pass);
 }
+
+TEST(Application, AWipeHeldLongerThanTheStallLimitHoldsAndSaysWhichCopy) {
+  const auto owned = std::make_unique<Bench>();
+  Bench& bench = *owned;
+  CHECK_EQUAL(Status::ok, bench.start());
+  for (int k = 0; k < 800; ++k) {
+    bench.tick();
+  }
+  // `stall S`: refused with its cause and nothing changed; 1 s taken.
+  for (const auto& [bad, cause] :
+       std::vector<std::pair<std::string, std::string>>{{"stall 0", "out_of_range"},
+                                                        {"stall -1", "out_of_range"},
+                                                        {"stall 5000", "out_of_range"},
+                                                        {"stall nan", "malformed_input"},
+                                                        {"stall", "malformed_input"},
+                                                        {"stall 1 2", "malformed_input"}}) {
+    bench.send(bad);
+    CHECK_TEXT(!bench.await("error stall " + cause).empty(), bad.c_str());
+  }
+  bench.send("stall 1");
+  CHECK(!bench.await("ok stall stall_s=1").empty());
+
+  CHECK(!teach_ellipse(bench).empty());
+  CHECK(!bench.await("event state idle").empty());
+  bench.send("table -0.2,-0.1 0.2,-0.1 0.2,0.1 -0.2,0.1");
+  CHECK(!bench.await("ok table vertices=4").empty());
+  bench.send("plan 3 100000");
+  CHECK(!bench.await("event planned", 100).empty());
+  bench.send("wipe");
+  CHECK(!bench.await("event state execute").empty());
+  for (int k = 0; k < 3000; ++k) {
+    bench.tick();
+  }
+  // A person holds the tool 5 cm aside for 3 s: the phase brakes at once (Eq. (4)), and once it
+  // has stayed braked for the limit the board holds and says which copy it was wiping.
+  const double held_at_s = bench.now_s;
+  const auto copy = bench.app.last_tick().placement;
+  bench.person.push(Eigen::Vector2d(0.05, 0.0), held_at_s + 3.0, bench.arm.tool_position());
+  const std::string stalled = bench.await("event error wipe stalled", 3000);
+  CHECK_TEXT(!stalled.empty(), bench.lines.back().c_str());
+  const double after_s = bench.now_s - held_at_s;
+  CHECK_TEXT(after_s > 1.0 && after_s < 1.3, std::to_string(after_s).c_str());
+  DOUBLES_EQUAL(copy, Bench::field(stalled, "copy"), 0.0);
+  CHECK(!bench.await("event state idle", 10).empty());
+  CHECK(bench.app.state() == AppState::idle);
+  CHECK(bench.app.link().state() == wiper::hal::bus::LinkState::active);  // HOLD, not a fault
+  UNSIGNED_LONGS_EQUAL(0, bench.app.counters().law_errors.load());
+  // Under the default limit (10 s), a hold of 3 s only halts the phase: see the test above for
+  // a push of 1 s through to the end of the wipe.
+}
