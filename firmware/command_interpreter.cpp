@@ -27,7 +27,7 @@ Status parse_polygon(std::span<const std::string_view> words, Polygon& out) {
 
 hal::ConsoleStream Application::reply_error(std::string_view verb, Status status) {
   hal::ConsoleStream out(*reply_port_);
-  out << "error " << verb << " " << wiper::to_string(status) << " ";
+  out << "error " << hal::Escaped{verb} << " " << wiper::to_string(status) << " ";
   return out;
 }
 

@@ -7,10 +7,11 @@ add_library(wiper_tool_support STATIC
   common/output_file.cpp
   common/json_input.cpp
   common/swept_coverage.cpp
+  common/quote_input.cpp
   common/host_assert.cpp)
 target_include_directories(wiper_tool_support PUBLIC common)
 target_link_libraries(wiper_tool_support PUBLIC wiper_algo_geometry nlohmann_json::nlohmann_json
-  PRIVATE wiper_warnings)
+  PRIVATE wiper_hal wiper_warnings)
 
 add_subdirectory(wipe)
 add_subdirectory(plan_judge)

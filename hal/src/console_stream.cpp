@@ -37,6 +37,45 @@ ConsoleStream& ConsoleStream::operator<<(long long value) {
   return *this << static_cast<unsigned long long>(value);
 }
 
+int escape_byte(char c, char out[4]) {
+  const auto byte = static_cast<unsigned char>(c);
+  if (byte >= 0x20u && byte <= 0x7Eu && c != '\\') {
+    out[0] = c;
+    return 1;
+  }
+  out[0] = '\\';
+  switch (c) {
+    case '\\':
+      out[1] = '\\';
+      return 2;
+    case '\n':
+      out[1] = 'n';
+      return 2;
+    case '\r':
+      out[1] = 'r';
+      return 2;
+    case '\t':
+      out[1] = 't';
+      return 2;
+    default:
+      break;
+  }
+  constexpr const char* kDigits = "0123456789abcdef";
+  out[1] = 'x';
+  out[2] = kDigits[byte >> 4u];
+  out[3] = kDigits[byte & 0xFu];
+  return 4;
+}
+
+ConsoleStream& ConsoleStream::operator<<(Escaped escaped) {
+  for (const char c : escaped.text) {
+    char out[4];
+    const int length = escape_byte(c, out);
+    *this << std::string_view(out, static_cast<std::size_t>(length));
+  }
+  return *this;
+}
+
 ConsoleStream& ConsoleStream::operator<<(Hex hex) {
   static constexpr char kDigits[] = "0123456789abcdef";
   const int digits = hex.digits < 1 ? 1 : (hex.digits > 8 ? 8 : hex.digits);

@@ -247,6 +247,9 @@ TEST(Application, TeachLearnPlanAndWipeOverTheCommandProtocol) {
   CHECK(!bench.await("error learn invalid_state").empty());
   bench.send("polish");
   CHECK(!bench.await("error polish").empty());
+  // Outside text in a reply is quoted escaped: one line of printable characters.
+  bench.send("pol\x1bish\tnow");
+  CHECK(!bench.await("error pol\\x1bish\\tnow invalid_state unknown command").empty());
 
   // TEACH: a hand that anticipates the arm's inertia draws an ellipse 20 × 10 cm at 1.5 s a
   // turn, 2 cm over the table, for 7 s after a second's approach from where the tool hovers.

@@ -46,6 +46,6 @@ find_package(nlohmann_json 3.10 REQUIRED)
 set(tools_common ${PROJECT_SOURCE_DIR}/tools/common)
 wiper_fuzzer(host_input_fuzz RUNS 100000
              SOURCES ${tools_common}/csv_table.cpp ${tools_common}/json_input.cpp
-                     ${tools_common}/command_line.cpp
-             LIBRARIES wiper_algo_geometry nlohmann_json::nlohmann_json)
+                     ${tools_common}/command_line.cpp ${tools_common}/quote_input.cpp
+             LIBRARIES wiper_algo_geometry wiper_hal nlohmann_json::nlohmann_json)
 target_include_directories(host_input_fuzz PRIVATE ${tools_common})

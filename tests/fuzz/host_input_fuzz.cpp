@@ -1,5 +1,6 @@
 // The host tools' readers (`wipe learn --demo D.csv`, `wipe plan --region R.json`, plan.json
-// and primitive.json) on arbitrary text: they throw InputError (with a message) or nothing,
+// and primitive.json) on arbitrary text: they throw InputError (a one-line message of printable
+// characters) or nothing,
 // never anything else, and what CsvTable accepts is what an independent split and strtod of
 // the same text give; points_from_json accepts exactly lists of number pairs.
 #include <cerrno>
@@ -19,6 +20,20 @@
 namespace tools = wiper::tools;
 
 namespace {
+
+// A message for a person: not empty, one line of printable characters (outside text in it is
+// quoted escaped), whatever the input held.
+bool one_printable_line(const char* message) {
+  if (message[0] == '\0') {
+    return false;
+  }
+  for (const char* c = message; *c != '\0'; ++c) {
+    if (static_cast<unsigned char>(*c) < 0x20u || static_cast<unsigned char>(*c) > 0x7Eu) {
+      return false;
+    }
+  }
+  return true;
+}
 
 std::string trimmed(const std::string& field) {  // as CsvTable trims: spaces, tabs, CR
   const auto first = field.find_first_not_of(" \t\r");
@@ -107,7 +122,7 @@ void csv(const std::string& text) {
     }
   } catch (const tools::InputError& error) {
     FUZZ_CHECK(!accept);
-    FUZZ_CHECK(error.what()[0] != '\0');
+    FUZZ_CHECK(one_printable_line(error.what()));
   }
 }
 
@@ -121,7 +136,7 @@ void json(const std::string& text) {
           const auto points = tools::points_from_json(value[key], key);
           FUZZ_CHECK(value[key].is_array() && points.size() == value[key].size());
         } catch (const tools::InputError& error) {
-          FUZZ_CHECK(error.what()[0] != '\0');
+          FUZZ_CHECK(one_printable_line(error.what()));
         }
       }
     }
@@ -131,10 +146,10 @@ void json(const std::string& text) {
         FUZZ_CHECK(value[k].size() == 2 && value[k][0].is_number() && value[k][1].is_number());
       }
     } catch (const tools::InputError& error) {
-      FUZZ_CHECK(error.what()[0] != '\0');
+      FUZZ_CHECK(one_printable_line(error.what()));
     }
   } catch (const tools::InputError& error) {
-    FUZZ_CHECK(error.what()[0] != '\0');
+    FUZZ_CHECK(one_printable_line(error.what()));
   }
 }
 

@@ -83,3 +83,52 @@ TEST(TickArithmetic, DifferenceIsRightAcrossTheWrap) {
   UNSIGNED_LONGS_EQUAL(5u, wiper::hal::ticks_between(10u, 15u));
   UNSIGNED_LONGS_EQUAL(0u, wiper::hal::ticks_between(0xFFFFFFFFu, 0xFFFFFFFFu));
 }
+
+namespace {
+
+// The byte an escape stands for, read back by the rule (a reference decoder); -1 if malformed.
+int unescaped(const char* text, int length) {
+  if (length == 1) {
+    return text[0] == '\\' ? -1 : static_cast<unsigned char>(text[0]);
+  }
+  if (text[0] != '\\') {
+    return -1;
+  }
+  if (length == 2) {
+    switch (text[1]) {
+      case 'n':
+        return '\n';
+      case 'r':
+        return '\r';
+      case 't':
+        return '\t';
+      case '\\':
+        return '\\';
+      default:
+        return -1;
+    }
+  }
+  auto hex = [](char c) { return c >= 'a' ? c - 'a' + 10 : c - '0'; };
+  return length == 4 && text[1] == 'x' ? hex(text[2]) * 16 + hex(text[3]) : -1;
+}
+
+void check_escape_round_trip(int byte) {
+  char out[4] = {};
+  const int length = wiper::hal::escape_byte(static_cast<char>(byte), out);
+  CHECK(length >= 1 && length <= 4);
+  for (int i = 0; i < length; ++i) {
+    CHECK(out[i] >= ' ' && out[i] <= '~');  // printable: the message stays one line
+  }
+  LONGS_EQUAL(byte, unescaped(out, length));
+}
+
+}  // namespace
+
+TEST(ConsoleStream, EscapesEveryByteToPrintableCharactersThatReadBack) {
+  for (int byte = 0; byte < 256; ++byte) {
+    check_escape_round_trip(byte);
+  }
+  using wiper::hal::Escaped;
+  CHECK(prints(Escaped{"plan"}, "plan"));
+  CHECK(prints(Escaped{std::string_view("a\r\n\x1b\\\0", 6)}, "a\\r\\n\\x1b\\\\\\x00"));
+}

@@ -130,6 +130,21 @@ class LearnRefusals(unittest.TestCase):
             with self.subTest(name=name):
                 self.refuse(["--demo", str(DATA / name)], 1, text)
 
+    def test_control_characters_in_the_input_are_quoted_escaped_on_one_line(self):
+        # A carriage return inside a number (a file saved on another system, cut mid-line) and
+        # an escape byte: the message quotes the field escaped, one line, no raw control byte.
+        with tempfile.TemporaryDirectory() as directory:
+            demo = pathlib.Path(directory) / "carriage_return.csv"
+            demo.write_bytes(b"t,x,y\n0,0.1\r5,0\n0.01,\x1b0,0\n")
+            result = subprocess.run([WIPE, "learn", "--demo", str(demo), "--out",
+                                     str(pathlib.Path(directory) / "p.json")],
+                                    capture_output=True, timeout=120)
+            self.assertEqual(result.returncode, 1)
+            message = result.stderr.rstrip(b"\n")
+            self.assertNotIn(b"\n", message)
+            self.assertTrue(all(0x20 <= b <= 0x7E for b in message), message)
+            self.assertIn(b"'0.1\\r5' in column 'x' is not a number", message)
+
     def test_missing_file(self):
         self.refuse(["--demo", str(DATA / "no_such_file.csv")], 1, "cannot read")
 

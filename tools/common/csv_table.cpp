@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "command_line.hpp"
+#include "quote_input.hpp"
 
 namespace wiper::tools {
 namespace {
@@ -69,8 +70,8 @@ CsvTable::CsvTable(std::istream& file, const std::string& path) : path_(path) {
       const double value = std::strtod(fields[i].c_str(), &end);
       // Whole: strtod stops at a NUL byte inside the field, which is not a number's end.
       if (fields[i].empty() || errno == ERANGE || end != fields[i].c_str() + fields[i].size()) {
-        throw InputError(path + ":" + std::to_string(line_number) + ": '" + fields[i] +
-                         "' in column '" + names_[i] + "' is not a number");
+        throw InputError(path + ":" + std::to_string(line_number) + ": " + quote_input(fields[i]) +
+                         " in column " + quote_input(names_[i]) + " is not a number");
       }
       columns_[i].push_back(value);
     }
@@ -84,7 +85,7 @@ const std::vector<double>& CsvTable::column(const std::string& name) const {
       return columns_[i];
     }
   }
-  throw InputError("'" + path_ + "' has no column '" + name + "'");
+  throw InputError("'" + path_ + "' has no column " + quote_input(name));
 }
 
 }  // namespace wiper::tools

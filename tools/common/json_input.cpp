@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include "command_line.hpp"
+#include "quote_input.hpp"
 
 namespace wiper::tools {
 
@@ -18,7 +19,7 @@ nlohmann::json read_json(std::istream& in, const std::string& name) {
   try {
     return nlohmann::json::parse(in);
   } catch (const nlohmann::json::exception& error) {  // a syntax error, a number overflow (406)
-    throw InputError("'" + name + "' is not JSON: " + error.what());
+    throw InputError("'" + name + "' is not JSON: " + escape_input(error.what()));
   }
 }
 
@@ -29,7 +30,9 @@ std::vector<Point2<float>> points_from_json(const nlohmann::json& value, const s
   std::vector<Point2<float>> points;
   for (const nlohmann::json& point : value) {
     if (!point.is_array() || point.size() != 2 || !point[0].is_number() || !point[1].is_number()) {
-      throw InputError(what + " must be a list of [x, y] points, got " + point.dump());
+      // ASCII only (\u escapes), invalid UTF-8 replaced: the message stays printable.
+      throw InputError(what + " must be a list of [x, y] points, got " +
+                       point.dump(-1, ' ', true, nlohmann::json::error_handler_t::replace));
     }
     points.emplace_back(point[0].get<float>(), point[1].get<float>());
   }

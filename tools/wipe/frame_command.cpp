@@ -11,6 +11,7 @@
 #include "command_line.hpp"
 #include "hal/bus/frame.hpp"
 #include "json_input.hpp"
+#include "quote_input.hpp"
 
 namespace wiper::tools {
 namespace {
@@ -157,7 +158,9 @@ int encode_stdout(const CommandLine& options) {
       throw InputError("'" + *path + "' must hold one JSON object of frame fields");
     }
     if (json.contains("type") && json["type"] != type) {
-      throw InputError("'" + *path + "' holds a " + json["type"].dump() + " frame, not " + type);
+      throw InputError("'" + *path + "' holds a " +
+                       json["type"].dump(-1, ' ', true, nlohmann::json::error_handler_t::replace) +
+                       " frame, not " + type);
     }
     static const std::vector<std::string> kHeader = {"type",     "data_id",      "session_id",
                                                      "sequence", "ack_sequence", "time_us"};
@@ -190,8 +193,8 @@ int encode_stdout(const CommandLine& options) {
       }
     }
     if (!known) {
-      throw InputError("\"mode\" must be torque_off, torque, hold_damp or brake, got '" + mode +
-                       "'");
+      throw InputError("\"mode\" must be torque_off, torque, hold_damp or brake, got " +
+                       quote_input(mode));
     }
     f.enable_request = flag(json, "enable_request");
     f.fault_reset = flag(json, "fault_reset");

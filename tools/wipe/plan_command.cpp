@@ -22,6 +22,7 @@
 #include "host_capacities.hpp"
 #include "json_input.hpp"
 #include "output_file.hpp"
+#include "quote_input.hpp"
 #include "stroke_models.hpp"
 #include "swept_coverage.hpp"
 
@@ -145,8 +146,8 @@ int load_region(const nlohmann::json& json, const std::string& path, int raster,
       columns = text.size();
       for (const char c : text) {
         if (c < '0' || c > '2') {
-          throw InputError("'" + path + "': mask cells are 0, 1 or 2, got '" + std::string(1, c) +
-                           "'");
+          throw InputError("'" + path + "': mask cells are 0, 1 or 2, got " +
+                           quote_input(std::string_view(&c, 1)));
         }
         cells.push_back(static_cast<std::uint8_t>(c - '0'));
       }

@@ -13,6 +13,15 @@ struct Hex {
   int digits = 8;
 };
 
+/// Outside text quoted in a message, escaped so that the message stays one line of printable
+/// characters: a backslash, \n, \r, \t and \xNN for any other byte outside ' '…'~'.
+struct Escaped {
+  std::string_view text;
+};
+
+/// One byte as Escaped prints it, into `out`; returns how many characters (1 to 4).
+int escape_byte(char c, char out[4]);
+
 /// A floating-point value printed with `significant` significant digits (1..9): fixed notation
 /// for 1e-4 <= |x| < 1e9, scientific otherwise; "nan", "inf", "-inf" for non-finite values.
 struct Decimal {
@@ -45,6 +54,7 @@ class ConsoleStream {
     return *this << static_cast<unsigned long long>(value);
   }
   ConsoleStream& operator<<(Hex hex);
+  ConsoleStream& operator<<(Escaped escaped);
   ConsoleStream& operator<<(Decimal decimal);
 
   Console& console() { return console_; }
