@@ -81,10 +81,13 @@ add_subdirectory(firmware)
 if(NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(sim)
 endif()
-# The host tools and examples, in the host and the sanitizer presets alike.
+# The host tools in the host and the sanitizer presets (there only `wipe`, whose input paths
+# its tests run), the examples in the host preset.
 include(CTest)
 if(NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(tools)
+endif()
+if(NOT CMAKE_CROSSCOMPILING AND NOT WIPER_SANITIZE)
   add_subdirectory(examples)
 endif()
 
