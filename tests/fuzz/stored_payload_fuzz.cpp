@@ -1,8 +1,9 @@
 // The primitive's and the plan's flash payloads (firmware/stored_data.hpp) from arbitrary bytes,
 // as a record of the right kind and CRC but a wrong or hostile body would bring them: decode
 // refuses with a typed error and leaves its output untouched, and what it accepts is a
-// primitive or plan the board can run (finite, within capacity) that encodes back to the same
-// bytes.
+// primitive or plan the board can run (finite, within capacity) that encodes back: a plan to
+// the same bytes, a primitive to its canonical form (kernels sorted, centres within their
+// period), which is a fixed point.
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -38,10 +39,19 @@ void primitive(std::span<const std::byte> bytes) {
   }
   FUZZ_CHECK(std::isfinite(decoded.models[0].evaluate(0.37f)) &&
              std::isfinite(decoded.models[1].evaluate(0.37f)));
+  // The board writes a model's kernels in their canonical form (sorted by centre phase, each
+  // centre within its period), which a hostile body need not be in: what decode accepted
+  // encodes to the same length, and that encoding is a fixed point (decodes and encodes back
+  // to itself).
   static std::array<std::byte, firmware::kPrimitivePayloadMax> again{};
   const auto length = firmware::encode(decoded, again);
   FUZZ_CHECK(length.ok() && *length == bytes.size());
-  FUZZ_CHECK(std::memcmp(again.data(), bytes.data(), bytes.size()) == 0);
+  static firmware::Primitive redecoded;
+  FUZZ_CHECK(firmware::decode(std::span(again).first(*length), redecoded) == Status::ok);
+  static std::array<std::byte, firmware::kPrimitivePayloadMax> once_more{};
+  const auto relength = firmware::encode(redecoded, once_more);
+  FUZZ_CHECK(relength.ok() && *relength == *length);
+  FUZZ_CHECK(std::memcmp(once_more.data(), again.data(), *length) == 0);
 }
 
 void plan(std::span<const std::byte> bytes) {

@@ -146,3 +146,18 @@ TEST(KernelModel, ACentreFarBeyondAnyIntegerIsStillAPhase) {
   }
   DOUBLES_EQUAL(2.0, model->evaluate_all(0.0), 1e-12);
 }
+
+TEST(KernelModel, ACentreJustBelowAWholePeriodStaysInsideItInFloat) {
+  // c/h = −1.5e-11: the phase 1 − 1.5e-11 exists in double but rounds to 1 in float, which
+  // is phase 0 (found by stored_payload_fuzz: the model wrote back c = h, read as another).
+  using FloatModel = wiper::KernelModel<float, 4>;
+  const std::array<wiper::GaussKernel<float>, 1> kernel{{{1.0f, -2.17907e6f, 1.44118e17f}}};
+  const auto model = FloatModel::create(kernel);
+  CHECK(model.ok());
+  const float phase = model->kernel(0).center / model->kernel(0).width;
+  CHECK(phase >= 0.0f && phase < 1.0f);
+  const std::array<wiper::GaussKernel<float>, 1> again{{model->kernel(0)}};
+  const auto remade = FloatModel::create(again);
+  CHECK(remade.ok());
+  CHECK(remade->kernel(0).center == model->kernel(0).center);
+}

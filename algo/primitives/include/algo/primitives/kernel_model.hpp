@@ -65,11 +65,19 @@ class KernelModel {
       double center_phase = static_cast<double>(k.center) / static_cast<double>(k.width);
       center_phase -= std::floor(center_phase);
       phases[i] = center_phase < 1.0 ? center_phase : 0.0;
+      // Just under 1 in double can round to 1 in Scalar: that is phase 0 as well, so that the
+      // stored phase stays in [0, 1) and the model writes back as it reads (stored_payload_fuzz).
+      if (!(static_cast<Scalar>(phases[i]) < Scalar(1))) {
+        phases[i] = 0.0;
+      }
       order[i] = i;
     }
     // Kept sorted by centre, so evaluate() can visit only the kernels near φ.
     std::sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(kernels.size()),
-              [&](std::size_t a, std::size_t b) { return phases[a] < phases[b]; });
+              [&](std::size_t a, std::size_t b) {
+                // Ties by the given order: a model made from its own kernels keeps their order.
+                return phases[a] < phases[b] || (phases[a] == phases[b] && a < b);
+              });
     double reach = 0.0;
     for (std::size_t i = 0; i < kernels.size(); ++i) {
       const GaussKernel<Scalar>& k = kernels[order[i]];
