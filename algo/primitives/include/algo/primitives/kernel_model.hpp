@@ -76,7 +76,7 @@ class KernelModel {
     std::sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(kernels.size()),
               [&](std::size_t a, std::size_t b) {
                 // Ties by the given order: a model made from its own kernels keeps their order.
-                return phases[a] < phases[b] || (phases[a] == phases[b] && a < b);
+                return phases[a] != phases[b] ? phases[a] < phases[b] : a < b;
               });
     double reach = 0.0;
     for (std::size_t i = 0; i < kernels.size(); ++i) {
