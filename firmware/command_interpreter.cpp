@@ -23,6 +23,19 @@ Status parse_polygon(std::span<const std::string_view> words, Polygon& out) {
   return Status::ok;
 }
 
+// A command's one argument, a number within [low, high]: malformed_input for none or more,
+// the number's own error, out_of_range outside; `out` is written only on ok.
+Status parse_one_number_within(const ConsoleCommand& command, float low, float high, float& out) {
+  float value = 0.0f;
+  WIPER_TRY(command.count == 1 ? parse_number(command.arguments[0], value)
+                               : Status::malformed_input);
+  if (!(value >= low && value <= high)) {
+    return Status::out_of_range;
+  }
+  out = value;
+  return Status::ok;
+}
+
 }  // namespace
 
 hal::ConsoleStream Application::reply_error(std::string_view verb, Status status) {
@@ -175,11 +188,7 @@ void Application::command_tool(const ConsoleCommand& command) {
     return;
   }
   float radius = 0.0f;
-  Status parsed =
-      command.count == 1 ? parse_number(command.arguments[0], radius) : Status::malformed_input;
-  if (parsed == Status::ok && !(radius >= 0.0f && radius <= kMaxToolRadiusM)) {
-    parsed = Status::out_of_range;
-  }
+  const Status parsed = parse_one_number_within(command, 0.0f, kMaxToolRadiusM, radius);
   if (parsed != Status::ok) {
     reply_error("tool", parsed) << "tool R: the contact radius, 0 to "
                                 << hal::Decimal{kMaxToolRadiusM, 2} << " m\n";
@@ -295,11 +304,7 @@ void Application::command_rewipe() {
 
 void Application::command_stall(const ConsoleCommand& command) {
   float seconds = 0.0f;
-  Status parsed =
-      command.count == 1 ? parse_number(command.arguments[0], seconds) : Status::malformed_input;
-  if (parsed == Status::ok && !(seconds >= 0.001f && seconds <= kMaxStallS)) {
-    parsed = Status::out_of_range;
-  }
+  const Status parsed = parse_one_number_within(command, 0.001f, kMaxStallS, seconds);
   if (parsed != Status::ok) {
     reply_error("stall", parsed)
         << "stall S: seconds the phase may stay braked in a wipe, 0.001 to "
