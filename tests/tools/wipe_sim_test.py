@@ -8,6 +8,7 @@ output file for bad input.
 """
 import csv
 import json
+import math
 import os
 import pathlib
 import subprocess
@@ -271,6 +272,43 @@ class SimClosedLoop(unittest.TestCase):
         self.assertGreater(moved, 0.1)
         self.assertGreaterEqual(summary["hull_coverage"], self.hull)
         self.assertGreater(summary["duration_s"], quiet_summary["duration_s"])
+
+    def test_a_resume_wipes_the_copies_left_as_the_whole_plan_wipes_them(self):
+        full, full_log = self.sim(self.plans["plain"], log="full.csv")
+        copies = full["copies"]
+        first = copies // 2
+        summary, log = self.sim(self.plans["plain"], "--resume-from", str(first),
+                                log="resumed.csv")
+        self.assertTrue(summary["completed"])
+        self.assertEqual(summary["first_copy"], first)
+        self.assertEqual(summary["copies"], copies)
+        self.assertEqual(summary["periods"], copies - first)  # one period per copy left
+        placements = [int(row["placement"]) for row in log]
+        self.assertEqual(placements, sorted(placements))
+        self.assertEqual((min(placements), max(placements)), (first, copies - 1))
+        self.assert_force_held(summary)
+        # The same copies under the same H: each stroke set-point of the resumed run lies on
+        # the full run's path of that copy (within the filter's lag; the first copy left starts
+        # from rest where the full run carried the set-point over from the copy before).
+        stroke = 1  # ExecutionState::stroke
+        for copy in range(first + 1, copies):
+            reference = [(r["x_des"], r["y_des"]) for r in full_log
+                         if int(r["placement"]) == copy and int(r["state"]) == stroke]
+            resumed = [(r["x_des"], r["y_des"]) for r in log
+                       if int(r["placement"]) == copy and int(r["state"]) == stroke]
+            self.assertTrue(reference and resumed)
+            farthest = max(min(math.hypot(x - u, y - v) for u, v in reference[::5])
+                           for x, y in resumed[::25])
+            self.assertLess(farthest, 0.01, f"copy {copy}")
+        # What the resumed run swept is a part of what the whole plan sweeps.
+        self.assertGreater(summary["swept_coverage"], 0.2)
+        self.assertLess(summary["swept_coverage"], full["swept_coverage"])
+        for bad in ("-1", str(copies), "1.5", "x"):
+            with self.subTest(resume_from=bad):
+                result = run("sim", "--primitive", self.primitive, "--plan", self.plans["plain"],
+                             "--resume-from", bad)
+                self.assertEqual(result.returncode, 2, result.stderr)
+                self.assertIn("--resume-from", result.stderr.strip().splitlines()[0])
 
 
 class SimTeach(unittest.TestCase):

@@ -280,8 +280,9 @@ std::unique_ptr<Cell> make_cell(const Setup& setup, double force_n) {
 const Controller::Tick& tick(Cell& cell, const V3& hand_force = V3::Zero(),
                              LoopRequest request = LoopRequest::none,
                              const Loop::Plan* plan = nullptr,
-                             const std::string& refused = "the control loop refused a request") {
-  const Loop::Tick& t = cell.tick(hand_force, request, plan);
+                             const std::string& refused = "the control loop refused a request",
+                             std::size_t first_copy = 0) {
+  const Loop::Tick& t = cell.tick(hand_force, request, plan, first_copy);
   check(t.request, refused);
   if (!t.law_ran) {
     throw InputError(t.law_failed ? "the control law refused a state (the loop faulted)"
@@ -487,6 +488,9 @@ int run_wipe(const CommandLine& options, bool terminal) {
   const double force_n = options.number("force", 10.0, 0.0, 50.0);
   const Primitive primitive = load_primitive(primitive_path);
   const LoadedPlan plan = load_plan(plan_path);
+  // A resume (the board's `resume`): the copies before it were wiped by an earlier run.
+  const auto first_copy = static_cast<std::size_t>(
+      options.integer("resume-from", 0, 0, static_cast<long>(plan.copies.size()) - 1));
   // Not judged beside a keep-out: the plan's clearance, at least a raster cell (by centre).
   const double band = std::fmax(plan.cell_m > 0.0 ? plan.cell_m : 0.01, plan.keep_out_clearance_m);
   const double resolution = options.number("resolution", 0.002, 0.0005, 0.05);
@@ -527,13 +531,15 @@ int run_wipe(const CommandLine& options, bool terminal) {
   double time = 0.0;
 
   // One pass: `pass_plan` prepared as the board prepares it (in the background, before the
-  // execute request) and executed from where the tool is until every copy is wiped and 0.5 s
-  // more, or its time limit. Returns when it was done (-1: not), its period.
+  // execute request) and executed from where the tool is, from copy `from_copy` on, until
+  // every copy is wiped and 0.5 s more, or its time limit. Returns when it was done (-1: not),
+  // its period.
   struct PassEnd {
     double done_at = -1.0;
     double period_s = 0.0;
   };
-  auto run_pass = [&](const LoadedPlan& pass_plan, int pass, const std::string& path) {
+  auto run_pass = [&](const LoadedPlan& pass_plan, int pass, const std::string& path,
+                      std::size_t from_copy) {
     double scale_max = 0.0;
     for (const auto& c : pass_plan.copies) {
       scale_max = std::fmax(scale_max, c.scale);
@@ -559,8 +565,9 @@ int run_wipe(const CommandLine& options, bool terminal) {
         person.push(Eigen::Vector2d(push.dx, push.dy), push.t1, cell->arm().tool_position());
         phase_at_t0 = phase_total;
       }
-      const Controller::Tick& s = tick(*cell, person.force(time, cell->arm()), request,
-                                       execution.get(), "'" + path + "' cannot be executed");
+      const Controller::Tick& s =
+          tick(*cell, person.force(time, cell->arm()), request, execution.get(),
+               "'" + path + "' cannot be executed", from_copy);
       request = LoopRequest::none;
       if (s.wrapped) {
         ++wraps;
@@ -603,7 +610,7 @@ int run_wipe(const CommandLine& options, bool terminal) {
     }
     return end;
   };
-  const PassEnd wiped = run_pass(plan, 1, plan_path);
+  const PassEnd wiped = run_pass(plan, 1, plan_path, first_copy);
   const double done_at = wiped.done_at;
   const double period_s = wiped.period_s;
   const double swept_one_pass = swept.coverage();
@@ -620,7 +627,7 @@ int run_wipe(const CommandLine& options, bool terminal) {
       rewipe = plan_and_run_rewipe(options, plan_path, primitive_path, swept,
                                    setup.table.to_plane(cell->arm().tool_position()).head<2>(),
                                    [&](const LoadedPlan& again, const std::string& path) {
-                                     return run_pass(again, 2, path).done_at;
+                                     return run_pass(again, 2, path, 0).done_at;
                                    });
     } catch (const InputError& error) {
       // The wipe's figures still stand; the re-wipe says why it did not happen (exit 1).
@@ -661,6 +668,7 @@ int run_wipe(const CommandLine& options, bool terminal) {
        push.given ? nlohmann::json(phase_at_t1 - phase_at_t0) : nlohmann::json(nullptr)},
       {"completed", done_at >= 0.0},
       {"copies", plan.copies.size()},
+      {"first_copy", first_copy},
       {"periods", wraps_one_pass},
       {"force_target_n", force_n},
       {"period_s", period_s},
@@ -697,11 +705,11 @@ int run_wipe(const CommandLine& options, bool terminal) {
 }  // namespace
 
 int run_sim(const std::vector<std::string>& arguments) {
-  const CommandLine options(
-      arguments,
-      {"primitive", "plan", "push", "out", "teach", "out-primitive", "kernels", "table-origin",
-       "force", "resolution", "braking-gain", "tool-radius", "out-map", "rewipe-footprint"},
-      {"rewipe"});
+  const CommandLine options(arguments,
+                            {"primitive", "plan", "push", "out", "teach", "out-primitive",
+                             "kernels", "table-origin", "force", "resolution", "braking-gain",
+                             "tool-radius", "out-map", "rewipe-footprint", "resume-from"},
+                            {"rewipe"});
   const bool terminal = isatty(STDERR_FILENO) != 0;
   if (options.has("teach")) {
     return run_teach(options, terminal);

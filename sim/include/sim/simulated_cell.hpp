@@ -39,10 +39,12 @@ class SimulatedCell {
     return loop_.started() ? Status::ok : Status::timeout;
   }
 
-  /// One cycle with `hand_force` (N, base frame) on the tool and the application's `request`.
+  /// One cycle with `hand_force` (N, base frame) on the tool and the application's `request`
+  /// (an execute request starts `plan` from `first_copy`).
   const Tick& tick(const Eigen::Vector3d& hand_force = Eigen::Vector3d::Zero(),
-                   LoopRequest request = LoopRequest::none, const Plan* plan = nullptr) {
-    const Tick& t = loop_.tick(bench_.link(), request, false, plan);
+                   LoopRequest request = LoopRequest::none, const Plan* plan = nullptr,
+                   std::size_t first_copy = 0) {
+    const Tick& t = loop_.tick(bench_.link(), request, false, plan, first_copy);
     (void)loop_.background();
     arm_.set_external_force(hand_force);
     bench_.step_arm();

@@ -87,6 +87,45 @@ TEST(PlanExecutor, OnePeriodPerCopyInOrderWithHSwitchedAtTheWrap) {
   CHECK((executor.set_point() - copies[2].anchor).norm() < 0.02);
 }
 
+TEST(PlanExecutor, StartedFromALaterCopyItRunsAsThePlanOfTheCopiesLeft) {
+  // A resume: the arm stopped somewhere off the plan; copies 1 and 2 are left. The reference
+  // is the plan made of those two copies alone, started from the same point.
+  const std::array<Copy, 3> copies{{{Point(0.3, 0.2), 0.0, 1.0, 0, 0},
+                                    {Point(0.6, 0.2), 0.5, 1.1, 0, 0},
+                                    {Point(0.6, 0.5), -1.0, 0.9, 0, 0}}};
+  static Executor resumed;
+  static Executor reference;
+  static Plan plan;
+  static Plan left;
+  CHECK_EQUAL(Status::ok, plan.prepare(models(), parameters(), copies, {}, stroke_anchor()));
+  CHECK_EQUAL(Status::ok, left.prepare(models(), parameters(), std::span(copies).subspan(1), {},
+                                       stroke_anchor()));
+  const Point stopped_at(0.45, 0.1);
+  CHECK_EQUAL(Status::out_of_range, resumed.start(plan, stopped_at, 3));  // past the last copy
+  CHECK_EQUAL(Status::invalid_state, resumed.step(stopped_at).status());  // nothing started
+  CHECK_EQUAL(Status::ok, resumed.start(plan, stopped_at, 1));
+  CHECK_EQUAL(Status::ok, reference.start(left, stopped_at));
+  Point measured = stopped_at;
+  std::array<int, 3> wraps{};
+  int steps = 0;
+  for (; steps < 20000 && resumed.state() != ExecutionState::done; ++steps) {
+    const auto s = resumed.step(measured);
+    const auto r = reference.step(measured);
+    CHECK_EQUAL(Status::ok, s.status());
+    CHECK(s->state == r->state);
+    CHECK_EQUAL(r->placement + 1, s->placement);
+    CHECK((s->desired - r->desired).norm() < 1e-12);
+    DOUBLES_EQUAL(r->phase, s->phase, 1e-12);
+    wraps[s->placement] += s->wrapped ? 1 : 0;
+    measured = s->desired;
+  }
+  CHECK(reference.state() == ExecutionState::done);
+  CHECK(steps > 8000);       // two periods at least
+  CHECK_EQUAL(0, wraps[0]);  // copy 0 was done before the stop
+  CHECK_EQUAL(1, wraps[1]);
+  CHECK_EQUAL(1, wraps[2]);
+}
+
 TEST(PlanExecutor, ATransitFollowsItsWaypointsAtTheTransitSpeed) {
   const std::array<Point, 2> via{{Point(0.3, 0.6), Point(0.8, 0.6)}};
   const std::array<Copy, 2> copies{

@@ -98,10 +98,11 @@ class ControlLoop {
   }
 
   /// One cycle. `hold`: the application asks the link for HOLD (the tick overran). `plan`: what
-  /// an execute request starts (prepared, and unchanged while it executes). Bounded time, never
-  /// waits.
+  /// an execute request starts (prepared, and unchanged while it executes), from `first_copy`
+  /// on (a resume; 0 for the whole plan). Bounded time, never waits.
   template <JointLink Link>
-  const Tick& tick(Link& link, LoopRequest request, bool hold, const Plan* plan = nullptr) {
+  const Tick& tick(Link& link, LoopRequest request, bool hold, const Plan* plan = nullptr,
+                   std::size_t first_copy = 0) {
     Stopwatch watch(clock_);
     (void)controller_.take_damping(designs_, design_seen_);
     watch.lap(LoopProfile::handover);
@@ -136,7 +137,7 @@ class ControlLoop {
         started_ =
             synced_ || controller_.start(q, vector_of(link.applied_torque_nm())) == Status::ok;
       }
-      tick_.request = apply(request, plan);
+      tick_.request = apply(request, plan, first_copy);
       watch.lap(LoopProfile::request);
       const Result<typename Controller::Tick> law =
           controller_.tick(q, vector_of(link.velocity_rad_s()), vector_of(link.sensed_torque_nm()));
@@ -254,7 +255,7 @@ class ControlLoop {
     return Eigen::Map<const Eigen::Matrix<float, 7, 1>>(a.data()).template cast<Scalar>();
   }
 
-  Status apply(LoopRequest request, const Plan* plan) {
+  Status apply(LoopRequest request, const Plan* plan, std::size_t first_copy) {
     switch (request) {
       case LoopRequest::teach:
         return controller_.teach();
@@ -264,7 +265,7 @@ class ControlLoop {
         if (plan == nullptr) {
           return Status::invalid_state;
         }
-        return controller_.execute(*plan);
+        return controller_.execute(*plan, first_copy);
       default:
         return Status::ok;
     }

@@ -50,22 +50,27 @@ class PlanExecutor {
 
   using Plan = ExecutionPlan<Scalar, MaxKernels, MaxCopies, MaxVia>;
 
-  /// Starts `plan` at the measured position: first the transit into copy 0 (through its
-  /// waypoints). The plan is read in place until the executor is started again: it must not
-  /// change meanwhile. empty_input for a plan not prepared; non_finite_input for NaN/Inf.
-  /// Nothing changes on an error.
-  Status start(const Plan& plan, const Point& measured) {
+  /// Starts `plan` at the measured position: first the transit into copy `first_copy` (through
+  /// its waypoints), then that copy and the ones after it — 0 for the whole plan, the first copy
+  /// not completed to resume one that stopped. The plan is read in place until the executor is
+  /// started again: it must not change meanwhile. empty_input for a plan not prepared;
+  /// out_of_range for a first copy past its last; non_finite_input for NaN/Inf. Nothing changes
+  /// on an error.
+  Status start(const Plan& plan, const Point& measured, std::size_t first_copy = 0) {
     if (plan.empty()) {
       return Status::empty_input;
+    }
+    if (first_copy >= plan.size()) {
+      return Status::out_of_range;
     }
     if (!measured.allFinite()) {
       return Status::non_finite_input;
     }
     plan_ = &plan;
     generator_ = plan.generator();  // prepared: the one copy of its models, here and not later
-    current_ = 0;
+    current_ = first_copy;
     set_point_ = measured;
-    begin_transit(0, measured, transit_into(0), false);
+    begin_transit(first_copy, measured, transit_into(first_copy), false);
     return Status::ok;
   }
 

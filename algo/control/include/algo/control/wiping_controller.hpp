@@ -126,15 +126,16 @@ class WipingController {
                                 table_->normal() * impedance_->parameters().lift_at_end_m);
   }
 
-  /// EXECUTE a prepared plan from where the tool is: the executor starts there and reads the
-  /// plan in place while it executes (see PlanExecutor::start for the errors; nothing changes
-  /// on one). Bounded time: the plan was prepared in the background.
-  Status execute(const typename Executor::Plan& plan) {
+  /// EXECUTE a prepared plan from where the tool is, from copy `first_copy` on (a resume): the
+  /// executor starts there and reads the plan in place while it executes (see
+  /// PlanExecutor::start for the errors; nothing changes on one). Bounded time: the plan was
+  /// prepared in the background.
+  Status execute(const typename Executor::Plan& plan, std::size_t first_copy = 0) {
     if (!started_) {
       return Status::invalid_state;
     }
     const Point2<Scalar> here(last_plane_.x(), last_plane_.y());
-    WIPER_TRY(executor_.start(plan, here));
+    WIPER_TRY(executor_.start(plan, here, first_copy));
     WIPER_TRY(impedance_->set_mode(ImpedanceMode::execute));
     pressing_orientation_ =
         Eigen::Quaternion<Scalar>(table_->tool_rotation_near(last_orientation_.toRotationMatrix()));
