@@ -6,6 +6,8 @@ add_library(wiper_firmware_app STATIC
   stroke_learner.cpp
   table_planner.cpp
   console_command.cpp
+  wipe_progress.cpp
+  boot_count.cpp
   records.cpp
   command_interpreter.cpp
   control_tick.cpp

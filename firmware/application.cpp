@@ -35,18 +35,88 @@ Status Application::init(const Ports& ports) {
   const Result<TablePlanner::Reach> reach = Cell::reach_check(*dynamics, table);
   WIPER_TRY(reach.status());
   reach_.emplace(reach.value());
-  link_.emplace(*ports.bus);
+  link_.emplace(*ports.bus, ports.bus_session);
   reader_.emplace(*ports.commands);
   reply_port_.emplace(*ports.commands);
+  retained_ = RetainedProgress(ports.retained);
   if (ports.storage != nullptr) {
     WIPER_TRY(records_.open(*ports.storage));
     const Records::Loaded loaded = records_.load(primitive_, plan_);
     has_primitive_ = loaded.primitive;
     has_plan_ = loaded.plan;
   }
-  hal::ConsoleStream(*reply_port_) << "event ready primitive=" << (has_primitive_ ? 1 : 0)
-                                   << " plan=" << plan_.copies.size() << "\n";
+  restore_progress();
+  hal::ConsoleStream(*reply_port_)
+      << "event ready primitive=" << (has_primitive_ ? 1 : 0) << " plan=" << plan_.copies.size()
+      << " next_copy=" << next_copy_.load() << " progress=" << progress_source_ << "\n";
   return Status::ok;
+}
+
+void Application::plan_changed() {
+  plan_fingerprint_ = fingerprint(plan_);
+  next_copy_.store(0);
+}
+
+WipeProgress Application::progress() const {
+  return {plan_fingerprint_, next_copy_.load(), static_cast<std::uint16_t>(plan_.copies.size())};
+}
+
+void Application::restore_progress() {
+  plan_changed();
+  if (records_.available()) {
+    WipeProgress saved;
+    if (records_.load(saved) == Status::ok) {
+      saved_progress_ = saved;
+    }
+  }
+  if (!has_plan_) {
+    return;
+  }
+  // The newest first: RAM holds every copy completed; flash, the last stop or fault.
+  const WipeProgress here = progress();
+  WipeProgress retained;
+  const bool in_ram = retained_.read(retained) == Status::ok;
+  if (in_ram && retained.plan_fingerprint == here.plan_fingerprint &&
+      retained.copies == here.copies) {
+    next_copy_.store(retained.next_copy);
+    progress_source_ = "ram";
+  } else if (saved_progress_ && saved_progress_->plan_fingerprint == here.plan_fingerprint &&
+             saved_progress_->copies == here.copies) {
+    next_copy_.store(saved_progress_->next_copy);
+    progress_source_ = "flash";
+  }
+  retained_progress_ = progress();
+  retained_.write(retained_progress_);
+}
+
+void Application::keep_progress(AppState was, AppState now) {
+  if (!has_plan_) {
+    return;
+  }
+  const WipeProgress current = progress();
+  if (current != retained_progress_) {
+    retained_.write(current);
+    retained_progress_ = current;
+  }
+  if (was == AppState::execute && (now == AppState::idle || now == AppState::fault)) {
+    save_progress();  // stopped, stalled, or faulted: once per interruption
+  }
+}
+
+void Application::save_progress() {
+  const WipeProgress current = progress();
+  if (!records_.available() || (saved_progress_ && *saved_progress_ == current)) {
+    return;
+  }
+  const Status saved = records_.save(current);
+  ++progress_writes_;
+  if (saved != Status::ok) {
+    hal::ConsoleStream(*reply_port_)
+        << "event error save-progress " << wiper::to_string(saved) << "\n";
+    saved_progress_.reset();  // unknown: the next save writes
+    return;
+  }
+  saved_progress_ = current;
 }
 
 bool Application::background_pending() {
@@ -113,6 +183,7 @@ void Application::report_changes() {
     reported_periods_ = periods;
   }
   const AppState now = state_.load();
+  keep_progress(reported_state_, now);
   if (now != reported_state_) {
     out << "event state " << to_string(now);
     if (now == AppState::done) {
@@ -157,6 +228,7 @@ void Application::run_learning() {
     has_plan_ = false;  // a plan is for the stroke it was made with
     plan_.copies.clear();
     plan_.via.clear();
+    plan_changed();
     out << "event learned period_s=" << hal::Decimal{primitive_.period_s, 5}
         << " nrms=" << hal::Decimal{primitive_.nrms, 4} << " cycles=" << report->period.cycles
         << " kernels=" << report->kernels << " hull=" << primitive_.hull.size()
@@ -185,6 +257,7 @@ void Application::run_planning() {
   hal::ConsoleStream out(*reply_port_);
   if (report.ok()) {
     has_plan_ = true;
+    plan_changed();
     if (!rewipe && table_.tool_radius_m > 0.0f) {
       (void)wiped_.begin(workspace_.planner.region(), table_.tool_radius_m,
                          TablePlanner::keep_out_band_m(table_.tool_radius_m));

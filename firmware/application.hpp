@@ -15,6 +15,7 @@
 #include "stroke_learner.hpp"
 #include "stroke_recorder.hpp"
 #include "table_planner.hpp"
+#include "wipe_progress.hpp"
 #include "wiped_record.hpp"
 
 namespace wiper::firmware {
@@ -53,6 +54,11 @@ class Application {
     hal::FlashStorage* storage = nullptr;     ///< the records (optional)
     /// The board's clock (board::now_ns), to time the tick's parts for `status` (optional).
     std::uint64_t (*clock_ns)() = nullptr;
+    /// RAM that keeps its contents across a warm reset (board::retained_memory()), for the
+    /// wipe's progress (optional: without it a reset resumes from the last stop or fault).
+    std::span<std::byte> retained{};
+    /// The joint bus's session this boot opens (boot_count.hpp; 1 by default).
+    std::uint32_t bus_session = 1;
   };
 
   /// Counters for the console (written by the tick, read anywhere).
@@ -117,6 +123,13 @@ class Application {
   /// The last tick's result (EXECUTE's set-point, phase, braking; the measured tool point).
   const Controller::Tick& last_tick() const { return last_tick_; }
   std::uint32_t periods_completed() const { return periods_.load(); }
+  /// The first copy of the plan not yet wiped (`resume` starts there), and where the progress
+  /// came from at init: "ram" (retained across a warm reset), "flash" (the last stop or fault),
+  /// "none".
+  std::uint16_t next_copy() const { return next_copy_.load(); }
+  const char* progress_source() const { return progress_source_; }
+  /// Progress records written to flash since init (docs/reliability.md, "Resume").
+  std::uint32_t progress_writes() const { return progress_writes_; }
   /// Lock-step pacing (`pace lockstep`, for a simulated arm, docs/firmware.md): the main loop
   /// runs a tick when the arm's answer to the last command has arrived, instead of the tick
   /// interrupt. poll_answer() receives it (true once it is in; the next tick uses it).
@@ -158,14 +171,28 @@ class Application {
   void command_plan(const ConsoleCommand& command);
   void command_rewipe();
   void command_wipe(const ConsoleCommand& command);
+  void command_resume();
+  /// Whether `verb` may start a wipe now: the state, the link, the records, no request pending
+  /// (the error is replied otherwise).
+  bool may_start_wipe(std::string_view verb);
   void command_stop();
   void command_reset();
   void command_save();
   void command_erase();
   void run_learning();
   void run_planning();
-  /// Prepares the plan's execution and asks the tick to start it; the period it runs at.
-  Result<float> start_wipe();
+  /// Prepares the plan's execution and asks the tick to start it from `first_copy`; the period
+  /// it runs at.
+  Result<float> start_wipe(std::uint16_t first_copy = 0);
+  /// The plan changed (planned, learnt, loaded): its fingerprint, and nothing of it wiped yet.
+  void plan_changed();
+  WipeProgress progress() const;
+  /// At init: the progress retained in RAM if it is of the loaded plan, else the flash's.
+  void restore_progress();
+  /// In the background: the retained copy follows every copy completed; a wipe that stopped or
+  /// faulted saves its progress to flash once.
+  void keep_progress(AppState was, AppState now);
+  void save_progress();
   void mark_pressed();
   void use_workspace(WorkspaceUse use);
   void save_records();
@@ -179,6 +206,7 @@ class Application {
   std::optional<hal::bus::BoardLink> link_;
   Loop loop_;
   Loop::Plan execution_plan_;                 // what an execute request starts (prepared before it)
+  std::uint16_t execution_first_copy_ = 0;    // … and from which copy
   std::optional<TablePlanner::Reach> reach_;  // what a plan must keep within (set by init)
   Controller::Tick last_tick_{};
   Counters counters_;
@@ -232,6 +260,17 @@ class Application {
   std::atomic<std::uint32_t> pressed_sequence_{0};
   std::atomic<std::uint32_t> marked_sequence_{0};
   bool rewipe_requested_ = false;  // the PLAN in progress is a re-wipe's
+
+  // The wipe's progress (docs/reliability.md, "Resume"): the first copy not completed (the
+  // tick's at each wrap, the background's when a plan or a wipe starts), the plan it is of,
+  // the copy retained in RAM and the one saved in flash.
+  std::atomic<std::uint16_t> next_copy_{0};
+  std::uint32_t plan_fingerprint_ = 0;
+  RetainedProgress retained_{{}};
+  WipeProgress retained_progress_{};
+  std::optional<WipeProgress> saved_progress_;
+  std::uint32_t progress_writes_ = 0;
+  const char* progress_source_ = "none";
 
   std::optional<CommandReader> reader_;
   std::optional<PortConsole> reply_port_;

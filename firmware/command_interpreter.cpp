@@ -64,6 +64,8 @@ void Application::handle(const ConsoleCommand& command) {
     command_plan(command);
   } else if (verb == "wipe") {
     command_wipe(command);
+  } else if (verb == "resume") {
+    command_resume();
   } else if (verb == "rewipe") {
     command_rewipe();
   } else if (verb == "stop") {
@@ -113,7 +115,7 @@ void Application::command_status() {
   for (std::size_t p = 0; p < parts.of_worst_tick.size(); ++p) {
     out << (p > 0 ? "," : "") << parts.of_worst_tick[p];
   }
-  out << "\n";
+  out << " next_copy=" << next_copy_.load() << " progress_writes=" << progress_writes_ << "\n";
 }
 
 void Application::command_teach() {
@@ -230,19 +232,27 @@ void Application::command_plan(const ConsoleCommand& command) {
   hal::ConsoleStream(*reply_port_) << "ok plan\n";
 }
 
-void Application::command_wipe(const ConsoleCommand& /*command*/) {
+bool Application::may_start_wipe(std::string_view verb) {
   const AppState now = state_.load();
   if ((now != AppState::idle && now != AppState::done) || !controller_started_.load()) {
-    reply_error("wipe", Status::invalid_state) << "wipe from idle or done with the link active\n";
-    return;
+    reply_error(verb, Status::invalid_state)
+        << hal::Escaped{verb} << " from idle or done with the link active\n";
+    return false;
   }
   if (!has_primitive_ || !has_plan_) {
-    reply_error("wipe", Status::no_record) << "learn a stroke and plan a table first\n";
-    return;
+    reply_error(verb, Status::no_record) << "learn a stroke and plan a table first\n";
+    return false;
   }
   if (request_.load() != Request::none) {
     // The tick may take that request at any moment: the plan it would start stays as it is.
-    reply_error("wipe", Status::invalid_state) << "a request is still pending\n";
+    reply_error(verb, Status::invalid_state) << "a request is still pending\n";
+    return false;
+  }
+  return true;
+}
+
+void Application::command_wipe(const ConsoleCommand& /*command*/) {
+  if (!may_start_wipe("wipe")) {
     return;
   }
   const Result<float> period_s = start_wipe();
@@ -254,7 +264,27 @@ void Application::command_wipe(const ConsoleCommand& /*command*/) {
                                    << " period_s=" << hal::Decimal{*period_s, 5} << "\n";
 }
 
-Result<float> Application::start_wipe() {
+void Application::command_resume() {
+  if (!may_start_wipe("resume")) {
+    return;
+  }
+  const std::uint16_t first = next_copy_.load();
+  if (first >= plan_.copies.size()) {
+    reply_error("resume", Status::empty_input)
+        << "every copy of the plan is wiped (wipe starts it again)\n";
+    return;
+  }
+  const Result<float> period_s = start_wipe(first);
+  if (!period_s.ok()) {
+    reply_error("resume", period_s.status()) << "the plan cannot be executed\n";
+    return;
+  }
+  hal::ConsoleStream(*reply_port_)
+      << "ok resume from_copy=" << first << " copies=" << plan_.copies.size()
+      << " period_s=" << hal::Decimal{*period_s, 5} << "\n";
+}
+
+Result<float> Application::start_wipe(std::uint16_t first_copy) {
   float scale_max = 0.0f;
   for (const ExecutionCopy<float>& copy : plan_.copies) {
     scale_max = std::fmax(scale_max, copy.scale);
@@ -267,6 +297,12 @@ Result<float> Application::start_wipe() {
   generator.oscillator.step = 0.001f / period_s;
   WIPER_TRY(execution_plan_.prepare(primitive_.models, generator, plan_.copies.span(),
                                     plan_.via.span(), primitive_.anchor()));
+  execution_first_copy_ = first_copy;
+  next_copy_.store(first_copy);
+  if (saved_progress_ && saved_progress_->plan_fingerprint == plan_fingerprint_ &&
+      saved_progress_->next_copy > first_copy) {
+    save_progress();  // flash never claims more than is wiped (a power cut keeps no RAM)
+  }
   request_.store(Request::execute);
   return period_s;
 }
@@ -346,6 +382,7 @@ void Application::command_erase() {
     return;
   }
   const Status erased = records_.erase();
+  saved_progress_.reset();
   if (erased != Status::ok) {
     reply_error("erase", erased) << "the flash refused\n";
     return;

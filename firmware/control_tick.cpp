@@ -28,7 +28,8 @@ void Application::control_tick(bool previous_overran) {
       request = Request::hold;  // the stall watchdog's; a command of the bench's goes first
     }
   }
-  const Loop::Tick& tick = loop_.tick(*link_, to_loop(request), hold_requested_, &execution_plan_);
+  const Loop::Tick& tick = loop_.tick(*link_, to_loop(request), hold_requested_, &execution_plan_,
+                                      execution_first_copy_);
   link_state_.store(link_->state());
   follow_loop(request, tick);
   time_us_.store(link_->time_us() + 1000);
@@ -110,6 +111,7 @@ void Application::follow_loop(Request request, const Loop::Tick& tick) {
       stroke_begin_us_ = time_us;  // a copy's next period, if it has one
       wrap_copy_.store(last_tick_.placement);
       periods_.fetch_add(1);
+      next_copy_.store(static_cast<std::uint16_t>(last_tick_.placement + 1));  // one period each
     }
     // Pressing (the bench's measure: a fifth of the set-point or more, from the joint torques):
     // the deferred work marks it on the record of what was wiped.

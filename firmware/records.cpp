@@ -35,10 +35,16 @@ Status Records::open(hal::FlashStorage& storage) {
       storage, 0, primitive_slot, kPrimitiveRecordKind, kPrimitiveRecordVersion);
   Result<hal::RecordStore> plan = hal::RecordStore::create(storage, 2 * primitive_slot, plan_slot,
                                                            kPlanRecordKind, kPlanRecordVersion);
+  Result<hal::RecordStore> progress =
+      hal::RecordStore::create(storage, 2 * (primitive_slot + plan_slot),
+                               slot_bytes(kProgressPayloadBytes, storage.sector_bytes()),
+                               kProgressRecordKind, kProgressRecordVersion);
   WIPER_TRY(primitive.status());
   WIPER_TRY(plan.status());
+  WIPER_TRY(progress.status());
   primitive_store_.emplace(primitive.value());
   plan_store_.emplace(plan.value());
+  progress_store_.emplace(progress.value());
   return Status::ok;
 }
 
@@ -52,6 +58,15 @@ Records::Loaded Records::load(Primitive& primitive, Plan& plan) {
   return loaded;
 }
 
+Status Records::load(WipeProgress& progress) {
+  if (!available()) {
+    return Status::invalid_state;
+  }
+  const Result<hal::StoredRecord> stored = progress_store_->load(buffer_);
+  WIPER_TRY(stored.status());
+  return decode(std::span(buffer_).first(stored->payload_bytes), progress);
+}
+
 Status Records::save(const Primitive& primitive) {
   return available() ? save_into(*primitive_store_, primitive, buffer_) : Status::invalid_state;
 }
@@ -60,13 +75,18 @@ Status Records::save(const Plan& plan) {
   return available() ? save_into(*plan_store_, plan, buffer_) : Status::invalid_state;
 }
 
+Status Records::save(const WipeProgress& progress) {
+  return available() ? save_into(*progress_store_, progress, buffer_) : Status::invalid_state;
+}
+
 Status Records::erase() {
   if (!available()) {
     return Status::invalid_state;
   }
   const Status primitive = primitive_store_->erase();
   const Status plan = plan_store_->erase();
-  return primitive != Status::ok ? primitive : plan;
+  const Status progress = progress_store_->erase();
+  return primitive != Status::ok ? primitive : (plan != Status::ok ? plan : progress);
 }
 
 }  // namespace wiper::firmware

@@ -8,12 +8,13 @@
 #include "hal/flash_storage.hpp"
 #include "hal/record_store.hpp"
 #include "stored_data.hpp"
+#include "wipe_progress.hpp"
 
 namespace wiper::firmware {
 
-/// The board's records in flash (docs/persistence.md): the learnt primitive and the plan, each
-/// an A/B record store, the primitive's slots first. Without storage every call is a no-op that
-/// says so (invalid_state).
+/// The board's records in flash (docs/persistence.md): the learnt primitive, the plan and the
+/// wipe's progress, each an A/B record store, in that order. Without storage every call is a no-op
+/// that says so (invalid_state).
 class Records {
  public:
   /// Lays the two stores out on `storage` from byte 0. The record store's errors pass through
@@ -29,16 +30,21 @@ class Records {
   };
   Loaded load(Primitive& primitive, Plan& plan);
 
+  /// The newest valid progress: no_record without one; the store's and decoder's errors.
+  Status load(WipeProgress& progress);
+
   /// Saves one record. The encoder's and the store's errors pass through.
   Status save(const Primitive& primitive);
   Status save(const Plan& plan);
+  Status save(const WipeProgress& progress);
 
-  /// Erases both (a factory reset): load() finds nothing afterwards.
+  /// Erases all three (a factory reset): load() finds nothing afterwards.
   Status erase();
 
  private:
   std::optional<hal::RecordStore> primitive_store_;
   std::optional<hal::RecordStore> plan_store_;
+  std::optional<hal::RecordStore> progress_store_;
   std::array<std::byte, kPlanPayloadMax> buffer_{};
 };
 

@@ -124,6 +124,7 @@ wiper_add_unit_tests(firmware_tests
   SOURCES firmware/stroke_recorder_test.cpp firmware/stored_data_test.cpp
           firmware/console_command_test.cpp
           firmware/stroke_learner_test.cpp firmware/wiped_record_test.cpp
+          firmware/wipe_progress_test.cpp firmware/boot_count_test.cpp
   LIBRARIES wiper_firmware_app)
 
 wiper_add_unit_tests(board_tests
@@ -192,6 +193,14 @@ if(WIPER_RUN_IN_QEMU AND WIPER_BOARD STREQUAL "mps2-an386")
             ${sil_shipped_recording} --tick-budget ${sil_tick_gate} --tool 0.02)
   set_tests_properties(sil.tool_plans_its_sweep_and_rewipes_what_it_missed PROPERTIES
     LABELS "sil;perf" TIMEOUT 600)
+  # Faults end to end (issue 19): a wipe stopped, cut by a bus dropout and its FAULT, and
+  # reset by QEMU's system reset mid-stroke, continued by `resume` each time: every copy wiped
+  # once, the records and the retained progress intact after the reset.
+  add_test(NAME sil.faults_stop_dropout_and_reset_resume
+    COMMAND ${WIPER_HOST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sil/faults_test.py ${sil_arm}
+            $<TARGET_FILE:wiper-firmware> m4 ${sil_shipped_recording})
+  set_tests_properties(sil.faults_stop_dropout_and_reset_resume PROPERTIES
+    LABELS "sil;faults" TIMEOUT 300)
   # A second recording (a robot's circles on a car rim, ~2.6 s a period) on a table with a
   # keep-out, where CI lays the shared recordings beside the clone.
   set(sil_second_recording ${PROJECT_SOURCE_DIR}/../shared/data/robot_wipe_circles.csv)

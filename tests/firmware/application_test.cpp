@@ -47,6 +47,7 @@ struct Bench {
     ports.bus = &frames.first();
     ports.commands = &commands.first();
     ports.storage = &flash;
+    ports.retained = retained;
     return app.init(ports);
   }
 
@@ -56,7 +57,9 @@ struct Bench {
     app.control_tick();
     app.deferred();
     arm.set_external_force(person.force(now_s, arm) + hand);
-    joints.step();
+    if (!bus_silent) {
+      joints.step();
+    }
     now_s += kDt;
     app.background();
     collect();
@@ -106,6 +109,8 @@ struct Bench {
   wiper::hal::mock::FramePipe<8> frames;
   wiper::hal::mock::BytePipe<4096> commands;
   wiper::hal::mock::RamFlash<8, 4096> flash;
+  std::array<std::byte, 64> retained{};  // the board's RAM kept across a warm reset
+  bool bus_silent = false;               // the arm answers nothing (a cable pulled)
   Arm arm;
   wiper::hal::mock::SimulatedJoints joints;
   wiper::sim::BenchPerson person;
@@ -137,6 +142,24 @@ void check_restart_keeps_the_records(Bench& bench) {
   }
   DOUBLES_EQUAL(before->period_s, after->period_s, 0.0);
   UNSIGNED_LONGS_EQUAL(planned->copies.size(), loaded->copies.size());
+}
+
+// The `event ready` line of the board restarted on the same flash, with the RAM it retained
+// (a warm reset) or without (a power cut).
+std::string restart_ready_line(Bench& bench, bool warm) {
+  const auto restarted = std::make_unique<wiper::firmware::Application>();
+  wiper::hal::mock::BytePipe<4096> commands;
+  wiper::hal::mock::FramePipe<8> frames;
+  std::array<std::byte, 64> cold{};  // power-on RAM (QEMU's zeros)
+  wiper::firmware::Application::Ports ports;
+  ports.bus = &frames.first();
+  ports.commands = &commands.first();
+  ports.storage = &bench.flash;
+  ports.retained = warm ? std::span<std::byte>(bench.retained) : std::span<std::byte>(cold);
+  CHECK_EQUAL(Status::ok, restarted->init(ports));
+  std::array<std::byte, 256> chunk{};
+  const std::size_t n = commands.second().read(chunk);
+  return std::string(reinterpret_cast<const char*>(chunk.data()), n);
 }
 
 // TEACH then LEARN: a hand that anticipates the arm's inertia draws an ellipse 20 × 10 cm at
@@ -437,4 +460,110 @@ TEST(Application, AWipeHeldLongerThanTheStallLimitHoldsAndSaysWhichCopy) {
   UNSIGNED_LONGS_EQUAL(0, bench.app.counters().law_errors.load());
   // Under the default limit (10 s), a hold of 3 s only halts the phase: see the test above for
   // a push of 1 s through to the end of the wipe.
+}
+
+TEST(Application, ResumeContinuesFromTheFirstCopyNotWipedAfterAStopAFaultAndAReset) {
+  const auto owned = std::make_unique<Bench>();
+  Bench& bench = *owned;
+  CHECK_EQUAL(Status::ok, bench.start());
+  CHECK(!bench.await("event ready primitive=0 plan=0 next_copy=0 progress=none").empty());
+  for (int k = 0; k < 800; ++k) {
+    bench.tick();
+  }
+  bench.send("resume");
+  CHECK(!bench.await("error resume no_record").empty());
+  CHECK(!teach_ellipse(bench).empty());
+  CHECK(!bench.await("event state idle").empty());
+  bench.send("table -0.2,-0.1 0.2,-0.1 0.2,0.1 -0.2,0.1");
+  CHECK(!bench.await("ok table vertices=4").empty());
+  bench.send("plan 3 100000");
+  const std::string planned = bench.await("event planned", 100);
+  const auto copies = static_cast<int>(Bench::field(planned, "copies"));
+  CHECK(copies >= 4);
+  CHECK(!bench.await("event state idle").empty());
+
+  // The copies each wrap reports, in order, over every start of the plan.
+  std::vector<int> wiped;
+  auto wipe_until = [&](int wraps_wanted) {
+    for (int k = 0; k < 60000 && static_cast<int>(wiped.size()) < wraps_wanted &&
+                    bench.app.state() == AppState::execute;
+         ++k) {
+      bench.tick();
+      for (std::string line; !(line = bench.await("event wrap", 0)).empty();) {
+        wiped.push_back(static_cast<int>(Bench::field(line, "copy")));
+      }
+    }
+  };
+  auto status_field = [&](const std::string& key) {
+    bench.send("status");
+    return Bench::field(bench.await("ok status"), key);
+  };
+  bench.send("wipe");
+  CHECK(!bench.await("event state execute").empty());
+  wipe_until(2);
+  // A stop halfway through copy 2's stroke: copies 0 and 1 are done, one progress record saved.
+  for (int k = 0; k < 700; ++k) {
+    bench.tick();
+  }
+  bench.send("stop");
+  CHECK(!bench.await("event state idle").empty());
+  DOUBLES_EQUAL(2, status_field("next_copy"), 0.0);
+  DOUBLES_EQUAL(1, status_field("progress_writes"), 0.0);
+  CHECK(restart_ready_line(bench, true).find("next_copy=2 progress=ram") != std::string::npos);
+  CHECK(restart_ready_line(bench, false).find("next_copy=2 progress=flash") != std::string::npos);
+
+  bench.send("resume");
+  const std::string resumed = bench.await("ok resume");
+  DOUBLES_EQUAL(2, Bench::field(resumed, "from_copy"), 0.0);
+  DOUBLES_EQUAL(copies, Bench::field(resumed, "copies"), 0.0);
+  CHECK(!bench.await("event state execute").empty());
+  wipe_until(3);
+  // The arm stops answering for 40 cycles mid-stroke: HOLD after 3, FAULT after 20 (the bus's
+  // rules); the progress is saved once more. Then `reset` and the link comes back.
+  for (int k = 0; k < 500; ++k) {
+    bench.tick();
+  }
+  bench.bus_silent = true;
+  for (int k = 0; k < 40; ++k) {
+    bench.tick();
+  }
+  bench.bus_silent = false;
+  CHECK(!bench.await("event state fault").empty());
+  CHECK(bench.app.state() == AppState::fault);
+  bench.send("resume");
+  CHECK(!bench.await("error resume invalid_state").empty());
+  bench.send("reset");
+  CHECK(!bench.await("ok reset").empty());
+  CHECK(!bench.await("event state idle", 2000).empty());
+  for (int k = 0; k < 800; ++k) {
+    bench.tick();  // the link back to ACTIVE
+  }
+  DOUBLES_EQUAL(3, status_field("next_copy"), 0.0);
+  DOUBLES_EQUAL(2, status_field("progress_writes"), 0.0);
+  // A warm reset now would resume from the retained copy 3.
+  CHECK(restart_ready_line(bench, true).find("next_copy=3 progress=ram") != std::string::npos);
+
+  bench.send("resume");
+  CHECK(!bench.await("ok resume from_copy=3").empty());
+  CHECK(!bench.await("event state execute").empty());
+  wipe_until(copies + 1);
+  CHECK_TEXT(bench.app.state() == AppState::done, wiper::firmware::to_string(bench.app.state()));
+  // Every copy wiped exactly once over the three starts, in the plan's order.
+  CHECK_EQUAL(static_cast<std::size_t>(copies), wiped.size());
+  for (int i = 0; i < static_cast<int>(wiped.size()); ++i) {
+    CHECK_EQUAL(i, wiped[static_cast<std::size_t>(i)]);
+  }
+  // Done: nothing to resume, and no flash write for a wipe that ended by itself.
+  bench.send("resume");
+  CHECK(!bench.await("error resume empty_input").empty());
+  DOUBLES_EQUAL(copies, status_field("next_copy"), 0.0);
+  DOUBLES_EQUAL(2, status_field("progress_writes"), 0.0);
+  // `wipe` starts the plan again from copy 0; the flash, still at copy 3, is set back to 0 at
+  // once, so that a power cut never resumes past what was wiped.
+  bench.send("wipe");
+  CHECK(!bench.await("ok wipe").empty());
+  DOUBLES_EQUAL(0, status_field("next_copy"), 0.0);
+  DOUBLES_EQUAL(3, status_field("progress_writes"), 0.0);
+  CHECK(restart_ready_line(bench, false).find("next_copy=0 progress=flash") != std::string::npos);
+  UNSIGNED_LONGS_EQUAL(0, bench.app.counters().law_errors.load());
 }
