@@ -3,10 +3,12 @@
 // the deferred interrupt right after it, the background (commands, learning, planning) in the
 // main loop — until the bench sends `exit`.
 
+#include <algorithm>
 #include <optional>
 
 #include "application.hpp"
 #include "board/board.hpp"
+#include "boot_count.hpp"
 #include "hal/bus/cobs_frame_transport.hpp"
 #include "hal/console_stream.hpp"
 #include "self_check.hpp"
@@ -109,6 +111,11 @@ int main() {
   ports.bus = &bus;
   ports.commands = &board::command_port();
   ports.storage = &board::storage();
+  // The retained RAM: the wipe's progress, then the boot count that numbers the bus session.
+  const std::span<std::byte> retained = board::retained_memory();
+  const std::size_t progress_bytes = std::min(retained.size(), firmware::RetainedProgress::kBytes);
+  ports.retained = retained.first(progress_bytes);
+  ports.bus_session = firmware::count_boot(retained.subspan(progress_bytes));
   ports.clock_ns = &board_time_ns;
   const Status started = g_application.init(ports);
   if (started != Status::ok) {
@@ -119,6 +126,7 @@ int main() {
   if (simulated != nullptr) {
     out << "application: bus to a simulated arm (semihosting FIFOs)\n";
   }
+  out << "application: boot " << ports.bus_session << " since power-on (the bus session)\n";
   out << "application: ready (commands on the command port, docs/commands.md)\n";
   board::console().flush();
 

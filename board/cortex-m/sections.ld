@@ -78,6 +78,13 @@ SECTIONS
     _ebss = .;
   } > RAM
 
+  /* RAM that outlives a warm reset (board::retained_memory()): neither loaded nor zeroed. */
+  .noinit (NOLOAD) : ALIGN(4)
+  {
+    *(.noinit .noinit.*)
+    . = ALIGN(4);
+  } > RAM
+
   /* No heap: nothing may allocate (see the --wrap gate in board/CMakeLists.txt). */
   end = .;
   _end = .;

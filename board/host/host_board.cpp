@@ -131,6 +131,10 @@ hal::ByteTransport& command_port() {
 hal::FlashStorage& storage() {
   return g_storage;
 }
+std::span<std::byte> retained_memory() {
+  static std::array<std::byte, 64> retained{};  // the process's: a host board never resets warm
+  return retained;
+}
 void kick_watchdog() {}
 hal::ByteTransport* simulation_bus() {
   return nullptr;  // the host runs the simulated arm in-process (tests, wipe sim)

@@ -137,6 +137,11 @@ hal::FlashStorage& storage() {
       config::kStorageSectorBytes);
   return flash;
 }
+std::span<std::byte> retained_memory() {
+  // In .noinit (sections.ld): QEMU's system reset reloads the image, not this.
+  alignas(4) static std::byte retained[64] __attribute__((section(".noinit")));
+  return retained;
+}
 void kick_watchdog() {
   g_watchdog.kick(config::kCoreHz / 1000u * kWatchdogTimeoutMs);
 }

@@ -177,6 +177,12 @@ hal::FlashStorage& storage() {
   return g_storage;
 }
 
+std::span<std::byte> retained_memory() {
+  // None yet: how the ECC-protected SRAM answers a read of words not written since power-on
+  // is unchecked on this board (RM0433, RAMECC), so the wipe's progress is kept in flash (on
+  // stop and fault) until a retained region (the backup SRAM) is tried on the bench.
+  return {};
+}
 void kick_watchdog() {
   if (!g_watchdog_started) {
     reg(kDbgmcuApb4fz1) = reg(kDbgmcuApb4fz1) | kApb4fz1WdgLsd1;  // no resets at a breakpoint

@@ -12,8 +12,8 @@ constexpr std::int32_t kTorqueMaxMnm = 200000;
 
 }  // namespace
 
-BoardLink::BoardLink(FrameTransport& transport)
-    : bus_(transport, FramedJointBus::Streams{},
+BoardLink::BoardLink(FrameTransport& transport, std::uint32_t session_id)
+    : bus_(transport, FramedJointBus::Streams{.session_id = session_id},
            JointLimits::uniform(kAnyAngle, kAnyAngle, kTorqueMaxMnm)) {}
 
 bool BoardLink::poll_answer() {

@@ -1,6 +1,8 @@
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <span>
 
 #include "hal/byte_transport.hpp"
 #include "hal/console.hpp"
@@ -81,6 +83,10 @@ hal::ByteTransport& command_port();
 
 /// Non-volatile storage for the application's records (docs/persistence.md).
 hal::FlashStorage& storage();
+/// RAM that keeps its contents across a warm reset (the watchdog's, a system reset) but not a
+/// power cycle: startup neither loads nor zeroes it, so it holds what the last run left or
+/// power-on garbage (its user frames it with a CRC). Empty where the board keeps none.
+std::span<std::byte> retained_memory();
 
 /// Starts the watchdog (first call) and restarts its count: the application calls it once per
 /// control tick; if it stops, the board resets and the arm, no longer commanded, brakes (the
