@@ -36,6 +36,14 @@ std::string BenchScript::command(const std::string& line, const sim::SimulatedAr
     std::snprintf(reply, sizeof reply, "demo started duration_s=%.3f", duration);
     return reply;
   }
+  if (verb == "timer") {
+    std::int64_t at_us = -1;
+    if (!(in >> at_us) || at_us < 0 || at_us > 0xFFFFFFFFLL) {
+      throw InputError("timer needs AT_US, bus microseconds, 0 to 2^32 - 1");
+    }
+    timer_at_us_ = static_cast<std::uint32_t>(at_us);
+    return "timer set at_us=" + std::to_string(at_us);
+  }
   if (verb == "push") {
     std::string offset;
     double seconds = 0.0;
@@ -138,6 +146,10 @@ Eigen::Vector3d BenchScript::force(double time_s, const sim::SimulatedArm& arm) 
 
 void BenchScript::observe(const sim::SimulatedArm& arm, std::uint32_t command_time_us) {
   // Serial order on the 32-bit bus clock: the push is due at its stamp or after.
+  if (timer_at_us_ && static_cast<std::int32_t>(command_time_us - *timer_at_us_) >= 0) {
+    timer_at_us_.reset();
+    timer_reached_ = true;
+  }
   if (pending_push_ && static_cast<std::int32_t>(command_time_us - pending_push_->at_us) >= 0) {
     person_.push(pending_push_->offset_m, now_s_ + pending_push_->seconds, arm.tool_position());
     pending_push_.reset();
@@ -185,6 +197,10 @@ void BenchScript::flush_stroke(std::uint32_t begin_us, std::uint32_t end_us) {
 std::vector<std::string> BenchScript::take_events() {
   const sim::BenchPerson::Events events = person_.take_events();
   std::vector<std::string> lines;
+  if (timer_reached_) {
+    lines.emplace_back("timer reached");
+    timer_reached_ = false;
+  }
   if (push_started_) {
     lines.emplace_back("push started");
     push_started_ = false;

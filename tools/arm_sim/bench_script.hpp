@@ -23,19 +23,19 @@ class BenchScript {
 
   /// One control line: `demo PATH`, `push DX,DY SECONDS [AT_US]`, `measure REGION_JSON BAND_M
   /// FORCE_N [TOOL_RADIUS_M]` (the tool's contact disc, 0.02 m if not given), `stroke-end
-  /// TIME_US [BEGIN_US]`, `report [continue]` (`continue`: the coverage maps go on, so the next
-  /// report's coverage is over a wipe and its re-wipe, and the force figures start again: the
-  /// next report's are the re-wipe's own; else the measure ends). A push with AT_US starts with the
-  /// first step the board stamps AT_US or later (bus microseconds: a moment on the board's and
-  /// the arm's time, not the bench's), and says "push started" then. Returns the reply line (a JSON
-  /// object for report). The swept coverage is the tool's contact disc along its path wherever
-  /// it pressed with a fifth of FORCE_N or more. A stroke is the contact between BEGIN_US
-  /// (default: the previous stroke's end) and TIME_US on the board's bus clock; only strokes
-  /// count toward the hull coverage and the stroke force (force_mean_n, force_rms_err_n), so
-  /// the transits between copies and the rest after the last one are left out; the contact
-  /// force (force_*_contact_n) takes every sample in contact up to the last stroke's end,
-  /// transits included. Throws InputError
-  /// for a line it cannot use.
+  /// TIME_US [BEGIN_US]`, `timer AT_US` (says "timer reached" at the first step the board stamps
+  /// AT_US or later: a moment on the board's time for the bench to act at), `report [continue]`
+  /// (`continue`: the coverage maps go on, so the next report's coverage is over a wipe and its
+  /// re-wipe, and the force figures start again: the next report's are the re-wipe's own; else the
+  /// measure ends). A push with AT_US starts with the first step the board stamps AT_US or later
+  /// (bus microseconds: a moment on the board's and the arm's time, not the bench's), and says
+  /// "push started" then. Returns the reply line (a JSON object for report). The swept coverage is
+  /// the tool's contact disc along its path wherever it pressed with a fifth of FORCE_N or more. A
+  /// stroke is the contact between BEGIN_US (default: the previous stroke's end) and TIME_US on the
+  /// board's bus clock; only strokes count toward the hull coverage and the stroke force
+  /// (force_mean_n, force_rms_err_n), so the transits between copies and the rest after the last
+  /// one are left out; the contact force (force_*_contact_n) takes every sample in contact up to
+  /// the last stroke's end, transits included. Throws InputError for a line it cannot use.
   std::string command(const std::string& line, const sim::SimulatedArm& arm);
 
   /// The person's force on the tool for the step about to be taken at arm time `time_s`.
@@ -67,6 +67,8 @@ class BenchScript {
   sim::BenchPerson person_;
   double now_s_ = 0.0;
   std::optional<PendingPush> pending_push_;
+  std::optional<std::uint32_t> timer_at_us_;  // `timer AT_US`: "timer reached" is due then
+  bool timer_reached_ = false;
   bool push_started_ = false;  // a scheduled push began: "push started" is due
   // Measuring.
   std::optional<SweptCoverage> swept_;  // the tool's disc along its path, pressing
