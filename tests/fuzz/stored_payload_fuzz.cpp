@@ -1,9 +1,11 @@
-// The primitive's and the plan's flash payloads (firmware/stored_data.hpp) from arbitrary bytes,
+// The primitive's, the plan's and the wipe progress's flash payloads (firmware/stored_data.hpp,
+// wipe_progress.hpp), and the progress retained in RAM, from arbitrary bytes,
 // as a record of the right kind and CRC but a wrong or hostile body would bring them: decode
 // refuses with a typed error and leaves its output untouched, and what it accepts is a
 // primitive or plan the board can run (finite, within capacity) that encodes back: a plan to
 // the same bytes, a primitive to its canonical form (kernels sorted, centres within their
 // period), which is a fixed point.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -13,6 +15,7 @@
 
 #include "fuzz_check.hpp"
 #include "stored_data.hpp"
+#include "wipe_progress.hpp"
 
 namespace firmware = wiper::firmware;
 using wiper::Status;
@@ -77,6 +80,34 @@ void plan(std::span<const std::byte> bytes) {
   FUZZ_CHECK(std::memcmp(again.data(), bytes.data(), bytes.size()) == 0);
 }
 
+// A progress is accepted only with a next copy within the plan's copies, which are within the
+// board's, and it encodes back to the same bytes; retained RAM (magic, payload, CRC) reads as a
+// progress only if written whole, and rewriting what it read gives back the same memory.
+void progress(std::span<const std::byte> bytes) {
+  const firmware::WipeProgress kept{7, 7, 7};
+  firmware::WipeProgress decoded = kept;
+  if (firmware::decode(bytes, decoded) != Status::ok) {
+    FUZZ_CHECK(decoded == kept);
+  } else {
+    FUZZ_CHECK(decoded.next_copy <= decoded.copies && decoded.copies <= firmware::kMaxCopies);
+    std::array<std::byte, firmware::kProgressPayloadBytes> again{};
+    FUZZ_CHECK(firmware::encode(decoded, again).ok());
+    FUZZ_CHECK(std::memcmp(again.data(), bytes.data(), again.size()) == 0);
+  }
+  std::array<std::byte, firmware::RetainedProgress::kBytes> memory{};
+  std::memcpy(memory.data(), bytes.data(), std::min(bytes.size(), memory.size()));
+  const std::array<std::byte, firmware::RetainedProgress::kBytes> before = memory;
+  firmware::RetainedProgress retained(memory);
+  firmware::WipeProgress read = kept;
+  if (retained.read(read) != Status::ok) {
+    FUZZ_CHECK(read == kept);
+    return;
+  }
+  FUZZ_CHECK(read.next_copy <= read.copies && read.copies <= firmware::kMaxCopies);
+  retained.write(read);
+  FUZZ_CHECK(memory == before);
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -86,5 +117,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::span<const std::byte> bytes(reinterpret_cast<const std::byte*>(data), size);
   primitive(bytes);
   plan(bytes);
+  progress(bytes);
   return 0;
 }

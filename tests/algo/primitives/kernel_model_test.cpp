@@ -161,3 +161,24 @@ TEST(KernelModel, ACentreJustBelowAWholePeriodStaysInsideItInFloat) {
   CHECK(remade.ok());
   CHECK(remade->kernel(0).center == model->kernel(0).center);
 }
+
+TEST(KernelModel, CentresEqualInFloatKeepTheirGivenOrder) {
+  // c = 7.9560003 and 7.9559999 over h = 15.6: phases 0.51000001 and 0.50999998 in double, the
+  // same float (found by stored_payload_fuzz: sorted by the double phase, a stored model read
+  // back with its two kernels swapped, so it wrote back as another record).
+  using FloatModel = wiper::KernelModel<float, 4>;
+  const float width = 0x1.f33334p+3f;
+  const std::array<wiper::GaussKernel<float>, 2> kernels{
+      {{1.0f, 0x1.fd2f1cp+2f, width}, {2.0f, 0x1.fd2f1ap+2f, width}}};
+  const auto model = FloatModel::create(kernels);
+  CHECK(model.ok());
+  CHECK_EQUAL(1.0f, model->kernel(0).weight);  // the given order, the tie in float
+  CHECK_EQUAL(2.0f, model->kernel(1).weight);
+  const std::array<wiper::GaussKernel<float>, 2> again{{model->kernel(0), model->kernel(1)}};
+  const auto remade = FloatModel::create(again);
+  CHECK(remade.ok());
+  for (std::size_t i = 0; i < 2; ++i) {
+    CHECK_EQUAL(model->kernel(i).weight, remade->kernel(i).weight);
+    CHECK_EQUAL(model->kernel(i).center, remade->kernel(i).center);
+  }
+}

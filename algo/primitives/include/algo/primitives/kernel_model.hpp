@@ -64,12 +64,12 @@ class KernelModel {
       // (found by stored_payload_fuzz).
       double center_phase = static_cast<double>(k.center) / static_cast<double>(k.width);
       center_phase -= std::floor(center_phase);
-      phases[i] = center_phase < 1.0 ? center_phase : 0.0;
+      // Sorted and kept as rounded to Scalar: two centres apart in double but equal in Scalar
+      // keep their given order, so the model writes back as it reads (stored_payload_fuzz).
+      const auto rounded = static_cast<Scalar>(center_phase < 1.0 ? center_phase : 0.0);
       // Just under 1 in double can round to 1 in Scalar: that is phase 0 as well, so that the
-      // stored phase stays in [0, 1) and the model writes back as it reads (stored_payload_fuzz).
-      if (!(static_cast<Scalar>(phases[i]) < Scalar(1))) {
-        phases[i] = 0.0;
-      }
+      // stored phase stays in [0, 1).
+      phases[i] = rounded < Scalar(1) ? static_cast<double>(rounded) : 0.0;
       order[i] = i;
     }
     // Kept sorted by centre, so evaluate() can visit only the kernels near φ.
