@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "algo/geometry/polygon.hpp"
+
 namespace wiper::firmware {
 namespace {
 
@@ -154,12 +156,17 @@ void Application::command_table(const ConsoleCommand& command) {
     reply_error("table", Status::invalid_state) << "not while planning\n";
     return;
   }
-  const Status parsed = parse_polygon(command.args(), table_.outline);
+  TableRequest::Outline outline;
+  Status parsed = parse_polygon(command.args(), outline);
+  if (parsed == Status::ok) {
+    parsed = Polygon<float, kMaxOutlineVertices>::create(outline.span()).status();
+  }
   if (parsed != Status::ok) {
     reply_error("table", parsed) << "needs 3 to " << kMaxOutlineVertices
-                                 << " vertices x,y (metres, table plane)\n";
+                                 << " vertices x,y (metres, table plane) of a simple polygon\n";
     return;
   }
+  table_.outline = outline;
   table_.keep_outs.clear();
   wiped_.invalidate();  // the record is of the table it was planned on
   hal::ConsoleStream(*reply_port_) << "ok table vertices=" << table_.outline.size() << "\n";
@@ -170,14 +177,28 @@ void Application::command_keep_out(const ConsoleCommand& command) {
     reply_error("keepout", Status::invalid_state) << "not while planning\n";
     return;
   }
+  if (table_.outline.size() < 3) {
+    reply_error("keepout", Status::empty_input) << "send the table first (it clears keep-outs)\n";
+    return;
+  }
   TableRequest::Polygon polygon;
   Status status = parse_polygon(command.args(), polygon);
+  if (status == Status::ok) {
+    const auto keep_out = Polygon<float, kMaxKeepOutVertices>::create(polygon.span());
+    const auto outline = Polygon<float, kMaxOutlineVertices>::create(table_.outline.span());
+    status = keep_out.ok() ? outline.status() : keep_out.status();
+    if (status == Status::ok && !outline->touches_polygon(keep_out->vertices())) {
+      status = Status::outside_region;
+    }
+  }
   if (status == Status::ok) {
     status = table_.keep_outs.push_back(polygon);
   }
   if (status != Status::ok) {
     reply_error("keepout", status) << "needs 3 to " << kMaxKeepOutVertices
-                                   << " vertices x,y; at most " << kMaxKeepOuts << " keep-outs\n";
+                                   << " vertices x,y of a simple polygon that touches the table; "
+                                      "at most "
+                                   << kMaxKeepOuts << " keep-outs\n";
     return;
   }
   wiped_.invalidate();

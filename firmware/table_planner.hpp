@@ -14,7 +14,8 @@ namespace wiper::firmware {
 /// A table to plan, as the bench sends it (table-plane metres).
 struct TableRequest {
   using Polygon = StaticVector<Point2<float>, kMaxKeepOutVertices>;
-  StaticVector<Point2<float>, kMaxOutlineVertices> outline;
+  using Outline = StaticVector<Point2<float>, kMaxOutlineVertices>;
+  Outline outline;
   StaticVector<Polygon, kMaxKeepOuts> keep_outs;
   std::uint32_t seed = 1;
   std::uint64_t iterations = kUnboundedIterations;  ///< an upper bound (the search ends itself)

@@ -567,3 +567,314 @@ TEST(Application, ResumeContinuesFromTheFirstCopyNotWipedAfterAStopAFaultAndARes
   CHECK(restart_ready_line(bench, false).find("next_copy=0 progress=flash") != std::string::npos);
   UNSIGNED_LONGS_EQUAL(0, bench.app.counters().law_errors.load());
 }
+
+namespace {
+
+// The command × state table (docs/commands.md, "Commands"): in each state the board can rest
+// in, each command's reply and the state it leaves, and nothing changed by a refusal. LEARN and
+// PLAN are not in it: the background runs each to its end in one turn, so a command sent
+// meanwhile is read in the state they end in.
+struct Expected {
+  std::string reply;  // the reply's start
+  AppState after;
+};
+
+// What `status` shows that a command could change (the counters and the tick's figures move by
+// themselves).
+std::string settled_fields(const std::string& status) {
+  std::string out;
+  for (const char* key : {"state=", "primitive=", "plan=", "tool_m=", "progress_writes="}) {
+    const std::size_t at = status.find(std::string(" ") + key);
+    out += at == std::string::npos ? std::string("?")
+                                   : status.substr(at, status.find(' ', at + 1) - at);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(Application, EveryCommandInEveryStateGivesItsReplyAndStateAndARefusalChangesNothing) {
+  const auto owned = std::make_unique<Bench>();
+  Bench& bench = *owned;
+  CHECK_EQUAL(Status::ok, bench.start());
+  for (int k = 0; k < 800; ++k) {
+    bench.tick();
+  }
+  CHECK(!teach_ellipse(bench).empty());
+  CHECK(!bench.await("event state idle").empty());
+  const std::string table = "table -0.12,-0.06 0.12,-0.06 0.12,0.06 -0.12,0.06";
+  bench.send(table);
+  CHECK(!bench.await("ok table").empty());
+  bench.send("plan 1 20000");
+  CHECK(!bench.await("event planned", 100).empty());
+  CHECK(!bench.await("event state idle").empty());
+
+  auto state_now = [&] { return bench.app.state(); };
+  auto tick_for = [&](int ticks) {
+    for (int k = 0; k < ticks; ++k) {
+      bench.tick();
+    }
+  };
+  auto link_active = [&] {
+    for (int k = 0; k < 3000 && bench.app.link().state() != wiper::hal::bus::LinkState::active;
+         ++k) {
+      bench.tick();
+    }
+    tick_for(200);  // HOLD settles
+  };
+  // Brings the board to `state` from wherever it is.
+  auto enter = [&](AppState state) {
+    if (state_now() == AppState::fault) {
+      bench.send("reset");
+      CHECK(!bench.await("ok reset").empty());
+    } else if (state_now() != AppState::idle) {
+      bench.send("stop");
+      CHECK(!bench.await("ok stop").empty());
+    }
+    tick_for(5);
+    link_active();
+    CHECK(state_now() == AppState::idle);
+    switch (state) {
+      case AppState::teach:
+        bench.send("teach");
+        break;
+      case AppState::execute:
+      case AppState::done:
+        bench.send("wipe");
+        break;
+      case AppState::fault:
+        bench.bus_silent = true;
+        tick_for(40);  // HOLD after 3 missed answers, FAULT after 20
+        bench.bus_silent = false;
+        break;
+      default:
+        break;
+    }
+    for (int k = 0; k < 60000 && state_now() != state; ++k) {
+      bench.tick();
+    }
+    CHECK_TEXT(state_now() == state, wiper::firmware::to_string(state_now()));
+    bench.seen = bench.lines.size();
+  };
+  auto status_now = [&] {
+    bench.send("status");
+    return bench.await("ok status");
+  };
+  // The reply to the last command: its first line starting "ok " or "error ".
+  auto reply = [&] {
+    for (int k = 0; k < 200; ++k) {
+      for (std::size_t i = bench.seen; i < bench.lines.size(); ++i) {
+        const std::string& line = bench.lines[i];
+        if (line.rfind("ok ", 0) == 0 || line.rfind("error ", 0) == 0) {
+          bench.seen = i + 1;
+          return line;
+        }
+      }
+      bench.tick();
+    }
+    return std::string("(none)");
+  };
+
+  using S = AppState;
+  const std::vector<S> states{S::idle, S::teach, S::execute, S::done, S::fault};
+  // One row per command: the expected reply and state after, in the order of `states`.
+  struct Row {
+    std::string command;
+    std::array<Expected, 5> in;
+  };
+  const std::vector<Row> rows{
+      {"status",
+       {{{"ok status", S::idle},
+         {"ok status", S::teach},
+         {"ok status", S::execute},
+         {"ok status", S::done},
+         {"ok status", S::fault}}}},
+      {"teach",
+       {{{"ok teach", S::teach},
+         {"error teach invalid_state", S::teach},
+         {"error teach invalid_state", S::execute},
+         {"ok teach", S::teach},
+         {"error teach invalid_state", S::fault}}}},
+      {"learn 9",
+       {{{"error learn invalid_state", S::idle},
+         {"ok learn", S::idle},  // the recording is too short: `event error learn`, idle
+         {"error learn invalid_state", S::execute},
+         {"error learn invalid_state", S::done},
+         {"error learn invalid_state", S::fault}}}},
+      {table,
+       {{{"ok table", S::idle},
+         {"ok table", S::teach},
+         {"ok table", S::execute},
+         {"ok table", S::done},
+         {"ok table", S::fault}}}},
+      {"keepout 0.08,0.02 0.1,0.02 0.1,0.04",
+       {{{"ok keepout", S::idle},
+         {"ok keepout", S::teach},
+         {"ok keepout", S::execute},
+         {"ok keepout", S::done},
+         {"ok keepout", S::fault}}}},
+      {"tool 0",
+       {{{"ok tool", S::idle},
+         {"ok tool", S::teach},
+         {"ok tool", S::execute},
+         {"ok tool", S::done},
+         {"ok tool", S::fault}}}},
+      {"stall 10",
+       {{{"ok stall", S::idle},
+         {"ok stall", S::teach},
+         {"ok stall", S::execute},
+         {"ok stall", S::done},
+         {"ok stall", S::fault}}}},
+      {"plan 1 20000",
+       {{{"ok plan", S::idle},
+         {"error plan invalid_state", S::teach},
+         {"error plan invalid_state", S::execute},
+         {"ok plan", S::idle},
+         {"error plan invalid_state", S::fault}}}},
+      {"wipe",
+       {{{"ok wipe", S::execute},
+         {"error wipe invalid_state", S::teach},
+         {"error wipe invalid_state", S::execute},
+         {"ok wipe", S::execute},
+         {"error wipe invalid_state", S::fault}}}},
+      {"resume",
+       {{{"error resume empty_input", S::idle},  // entered from done: every copy wiped
+         {"error resume invalid_state", S::teach},
+         {"error resume invalid_state", S::execute},
+         {"error resume empty_input", S::done},
+         {"error resume invalid_state", S::fault}}}},
+      {"rewipe",
+       {{{"error rewipe no_record", S::idle},
+         {"error rewipe invalid_state", S::teach},
+         {"error rewipe invalid_state", S::execute},
+         {"error rewipe no_record", S::done},
+         {"error rewipe invalid_state", S::fault}}}},
+      {"stop",
+       {{{"ok stop", S::idle},
+         {"ok stop", S::idle},
+         {"ok stop", S::idle},
+         {"ok stop", S::idle},
+         {"ok stop", S::fault}}}},
+      {"reset",
+       {{{"error reset invalid_state", S::idle},
+         {"error reset invalid_state", S::teach},
+         {"error reset invalid_state", S::execute},
+         {"error reset invalid_state", S::done},
+         {"ok reset", S::idle}}}},
+      {"save",
+       {{{"ok save", S::idle},
+         {"ok save", S::teach},
+         {"ok save", S::execute},
+         {"ok save", S::done},
+         {"ok save", S::fault}}}},
+      {"erase",
+       {{{"ok erase", S::idle},
+         {"ok erase", S::teach},
+         {"ok erase", S::execute},
+         {"ok erase", S::done},
+         {"ok erase", S::fault}}}},
+      {"pace interrupt",
+       {{{"ok pace interrupt", S::idle},
+         {"ok pace interrupt", S::teach},
+         {"ok pace interrupt", S::execute},
+         {"ok pace interrupt", S::done},
+         {"ok pace interrupt", S::fault}}}},
+      {"polish",
+       {{{"error polish invalid_state", S::idle},
+         {"error polish invalid_state", S::teach},
+         {"error polish invalid_state", S::execute},
+         {"error polish invalid_state", S::done},
+         {"error polish invalid_state", S::fault}}}},
+  };
+  // Run the plan to its end once, so that idle is entered with nothing left to resume.
+  enter(S::done);
+  for (const Row& row : rows) {
+    for (std::size_t s = 0; s < states.size(); ++s) {
+      enter(states[s]);
+      const std::string before = settled_fields(status_now());
+      bench.send(row.command);
+      const std::string answer = reply();
+      const Expected& expected = row.in[s];
+      const std::string where =
+          row.command + " in " + wiper::firmware::to_string(states[s]) + ": " + answer;
+      CHECK_TEXT(answer.rfind(expected.reply, 0) == 0, where.c_str());
+      tick_for(100);
+      CHECK_TEXT(state_now() == expected.after,
+                 (where + " -> " + wiper::firmware::to_string(state_now())).c_str());
+      if (answer.rfind("error ", 0) == 0) {
+        CHECK_TEXT(settled_fields(status_now()) == before, (where + " changed " + before).c_str());
+      }
+      // A keep-out is undone and a plan started runs to its end, so that each cell starts
+      // from the same board: the same table, nothing left to resume.
+      if (row.command.rfind("keepout", 0) == 0) {
+        bench.send(table);
+        CHECK(!bench.await("ok table").empty());
+      }
+      if (answer.rfind("ok plan", 0) == 0 || answer.rfind("ok wipe", 0) == 0) {
+        enter(S::done);
+      }
+    }
+  }
+  UNSIGNED_LONGS_EQUAL(0, bench.app.counters().law_errors.load());
+}
+
+TEST(Application, BadArgumentsAreRefusedWithTheirCauseAndChangeNothing) {
+  const auto owned = std::make_unique<Bench>();
+  Bench& bench = *owned;
+  CHECK_EQUAL(Status::ok, bench.start());
+  for (int k = 0; k < 800; ++k) {
+    bench.tick();
+  }
+  CHECK(!teach_ellipse(bench).empty());
+  CHECK(!bench.await("event state idle").empty());
+  bench.send("keepout 0,0 0.05,0 0.05,0.05");
+  CHECK(!bench.await("error keepout empty_input").empty());  // before any table
+  bench.send("table -0.2,-0.1 0.2,-0.1 0.2,0.1 -0.2,0.1");
+  CHECK(!bench.await("ok table").empty());
+  bench.send("keepout 0.15,0.05 0.2,0.05 0.2,0.1 0.15,0.1");
+  CHECK(!bench.await("ok keepout count=1").empty());
+  bench.send("plan 1 20000");
+  const std::string planned = bench.await("event planned", 100);
+  CHECK(!planned.empty());
+  CHECK(!bench.await("event state idle").empty());
+  bench.send("status");
+  const std::string before = bench.await("ok status");
+  const std::vector<std::pair<std::string, std::string>> refused{
+      {"table nan,0 0.2,0 0.2,0.2", "malformed_input"},
+      {"table inf,0 0.2,0 0.2,0.2", "malformed_input"},
+      {"table 1e39,0 0.2,0 0.2,0.2", "non_finite_input"},
+      {"table 0,0 0.2,0.2 0.2,0 0,0.2", "self_intersecting"},  // a bow tie
+      {"table 0,0 0.1,0 0.2,0", "zero_area"},
+      {"table 0,0 0.2,0", "too_few_vertices"},
+      {"table 0,0 0.2,0 x", "malformed_input"},
+      {"keepout 1,1 1.1,1 1.1,1.1", "outside_region"},  // off the table
+      {"keepout 0,0 0.05,0.05 0.05,0 0,0.05", "self_intersecting"},
+      {"keepout 0,0 0.05,0 -1e40,0.05", "non_finite_input"},
+      {"tool -0.01", "out_of_range"},
+      {"tool 0.5", "out_of_range"},
+      {"tool 1e39", "non_finite_input"},
+      {"tool nan", "malformed_input"},
+      {"stall -1", "out_of_range"},
+      {"stall inf", "malformed_input"},
+      {"plan -1", "malformed_input"},
+      {"plan 1 0", "malformed_input"},
+      {"plan 99999999999", "malformed_input"},
+      {"learn 5", "invalid_state"},  // (learn ends a teach)
+  };
+  for (const auto& [command, cause] : refused) {
+    bench.send(command);
+    const std::string verb = command.substr(0, command.find(' '));
+    const std::string answer = bench.await("error " + verb + " ", 20);
+    CHECK_TEXT(answer.rfind("error " + verb + " " + cause + " ", 0) == 0,
+               (command + ": " + answer).c_str());
+    CHECK_TEXT(answer.find('\n') == std::string::npos, answer.c_str());
+  }
+  bench.send("status");
+  const std::string after = bench.await("ok status");
+  CHECK_EQUAL(settled_fields(before), settled_fields(after));
+  // The table and its keep-out are as they were: the same seed plans the same layout (the path,
+  // from where the tool rests now, may differ by its drift in HOLD).
+  bench.send("plan 1 20000");
+  const std::string again = bench.await("event planned", 100);
+  CHECK_EQUAL(planned.substr(0, planned.find(" path_m=")), again.substr(0, again.find(" path_m=")));
+}

@@ -88,7 +88,7 @@ class Region {
       if (!obstacle.ok()) {
         return obstacle.status();
       }
-      if (!overlap(*table, *obstacle)) {
+      if (!table->touches_polygon(obstacle->vertices())) {
         return Status::outside_region;
       }
       const Box<Scalar> box = obstacle->bounds();
@@ -299,21 +299,6 @@ class Region {
   CellCover cover() const { return cover_; }
 
  private:
-  // Two simple polygons share a point iff a vertex of one lies in the other or edges touch.
-  static bool overlap(const Outline& a, const Outline& b) {
-    if (a.contains(b.vertex(0)) || b.contains(a.vertex(0))) {
-      return true;
-    }
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      for (std::size_t j = 0; j < b.size(); ++j) {
-        if (Outline::segments_touch(a.vertex(i), a.vertex(i + 1), b.vertex(j), b.vertex(j + 1))) {
-          return true;
-        }
-      }
-    }
-    return false;
-  }
-
   GridGeometry<Scalar> grid_{};
   Outline outline_;
   StaticVector<Outline, MaxKeepOuts> keep_outs_;
