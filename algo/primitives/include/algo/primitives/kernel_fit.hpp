@@ -75,6 +75,9 @@ class KernelFit {
       return Status::degenerate_input;
     }
     const Scalar least_squares_error = energy(parameters());
+    const std::array<Scalar, MaxKernels> start_weights = weight_;
+    const std::array<Scalar, MaxKernels> start_centers = center_;
+    const std::array<Scalar, MaxKernels> start_widths = width_;
     const std::size_t iterations = conjugate_gradient(options);
     // Centres back into [0, N) spacings before the model takes them: wild samples can drive
     // one a hundred thousand spacings out, where h·c loses the phase (kernel_fit_fuzz).
@@ -82,7 +85,16 @@ class KernelFit {
     for (std::size_t i = 0; i < count_; ++i) {
       center_[i] = center_[i] - spacings * floor(center_[i] / spacings);
     }
-    const Scalar final_error = energy(parameters());
+    Scalar final_error = energy(parameters());
+    // Never worse than the start: rounding in the wrap (or in a long descent on wild samples)
+    // can leave the error above the least-squares one, which is then the answer
+    // (kernel_fit_fuzz).
+    if (!(final_error <= least_squares_error)) {
+      weight_ = start_weights;
+      center_ = start_centers;
+      width_ = start_widths;
+      final_error = least_squares_error;
+    }
     const Scalar samples = static_cast<Scalar>(phases.size());
     const Scalar rms = sqrt(Scalar(2) * final_error / samples);
     const Scalar least_squares_rms = sqrt(Scalar(2) * least_squares_error / samples);
