@@ -45,8 +45,8 @@ void Application::follow_loop(Request request, const Loop::Tick& tick) {
     counters_.law_errors.fetch_add(1);
   }
   controller_started_.store(loop_.started());
-  if (request == Request::fault_reset && !loop_.faulted()) {
-    hold_requested_ = false;
+  if (state_.load() == AppState::fault && !loop_.faulted()) {
+    hold_requested_ = false;  // reset: at its request, or once the arm cleared its own fault
     consecutive_overruns_ = 0;
     (void)transition(AppState::fault, AppState::idle);
   }

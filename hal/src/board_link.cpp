@@ -35,6 +35,8 @@ void BoardLink::begin_cycle(const Requests& requests) {
   in.fault_reset = requests.fault_reset;
   in.hold_request = requests.hold;
   in.setpoint_synced = requests.setpoint_synced;
+  // The arm's own fault report (docs/bus-protocol.md, "Link states"): torque off until reset.
+  in.fault_condition = answered_ && joints_.fault_code != 0;
   outputs_ = machine_.step(in);
 }
 

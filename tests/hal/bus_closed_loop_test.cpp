@@ -31,10 +31,13 @@ struct Loop {
         link(to_arm),
         joints(to_board, plant, SimulatedJoints::Parameters{}) {}
 
-  LinkOutputs cycle(float torque_nm, bool enable = true, bool reset = false) {
+  // `torque_off`: the board sends torque off whatever the link's mode (as the control loop
+  // does after a fault: the arm clears its own fault only at a reset edge with torque off).
+  LinkOutputs cycle(float torque_nm, bool enable = true, bool reset = false,
+                    bool torque_off = false) {
     std::array<float, kJoints> torque{};
     torque.fill(torque_nm);
-    WIPER_ASSERT(link.send(torque, false) == wiper::Status::ok);  // finite torques go out
+    WIPER_ASSERT(link.send(torque, torque_off) == wiper::Status::ok);  // finite torques go out
     joints.step();
     link.begin_cycle(
         {.enable = enable, .fault_reset = reset, .hold = false, .setpoint_synced = true});
@@ -119,6 +122,47 @@ TEST(BusClosedLoop, LosingTheCommandsDampsTheJointsAtThreeAndBrakesThemAtTwenty)
   loop.cycle(1.0f);
   CHECK(loop.joints.braked());
   CHECK(loop.joints.fault() == JointFault::communication_loss);
+}
+
+TEST(BusClosedLoop, AFaultTheArmReportsFaultsTheBoardAndOneResetClearsBoth) {
+  static Loop loop;
+  for (int k = 0; k < 200; ++k) {
+    loop.cycle(1.0f);
+  }
+  CHECK(loop.link.state() == LinkState::active);
+  loop.joints.inject_fault(JointFault::drive);
+  loop.cycle(1.0f);  // the arm brakes and says why in this cycle's answer
+  CHECK(loop.link.state() == LinkState::fault);
+  for (int k = 0; k < 30; ++k) {
+    CHECK(loop.cycle(1.0f).mode == CommandMode::brake);  // no torque from the next cycle on
+  }
+  CHECK(loop.joints.fault() == JointFault::drive);
+  // One reset edge with torque off: the board's link takes it on the answer that still reports
+  // the fault, its next command carries it to the arm, which clears its fault there, and the
+  // board leaves FAULT on the answer that says so.
+  loop.cycle(0.0f, false, false, true);
+  CHECK(loop.cycle(0.0f, false, true, true).state == LinkState::fault);
+  CHECK(loop.joints.fault() == JointFault::drive);
+  CHECK(loop.cycle(0.0f, false, true, true).state == LinkState::monitoring);
+  CHECK(loop.joints.fault() == JointFault::none);
+  // A fault that outlives the reset's window keeps the board latched: here the arm keeps it
+  // (its reset needs torque off, and the board sends the link's brake), then drops it only
+  // after the 20 cycles; without a new edge the board stays in FAULT.
+  static Loop stuck;
+  for (int k = 0; k < 200; ++k) {
+    stuck.cycle(1.0f);
+  }
+  stuck.joints.inject_fault(JointFault::drive);
+  stuck.cycle(1.0f);
+  stuck.cycle(0.0f, false, false);
+  for (int k = 0; k < 22; ++k) {
+    CHECK(stuck.cycle(0.0f, false, true).state == LinkState::fault);
+  }
+  CHECK(stuck.joints.fault() == JointFault::drive);
+  stuck.joints.inject_fault(JointFault::none);
+  for (int k = 0; k < 10; ++k) {
+    CHECK(stuck.cycle(0.0f, false, true).state == LinkState::fault);
+  }
 }
 
 TEST(BusClosedLoop, ChaosOnBothWaysIsCountedAndNeverCommandsTorqueOutsideActive) {

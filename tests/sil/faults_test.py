@@ -6,12 +6,14 @@ and continued each time with `resume`:
 1. `stop` after the first copy: the board holds; `resume` starts at copy 1;
 2. a bus dropout half a period into copy 2 (`silence 40`: HOLD after 3 missed answers, FAULT after 20, the
    bus's rules), then `reset`: `resume` starts at the copy the dropout cut off;
-3. QEMU's system reset (the monitor's `system_reset`, as the watchdog would) half a period into
-   a stroke: the board boots again, its records load intact (`event ready primitive=1
+3. a joint fault the arm reports (arm_sim's `joint-fault`: a drive's fault, the arm brakes)
+   half a period into copy 3: the link faults, one `reset` clears the board and the arm;
+4. QEMU's system reset (the monitor's `system_reset`, as the watchdog would) half a period into
+   copy 4: the board boots again, its records load intact (`event ready primitive=1
    plan=<copies>`), the progress comes from retained RAM (`progress=ram`), the bus session is a
    new one so the arm takes the board back, and `resume` starts at the copy being wiped.
 
-Checks: every copy of the plan is wiped exactly once over the four starts, in order (each
+Checks: every copy of the plan is wiped exactly once over the five starts, in order (each
 copy's `event wrap`); the progress figures the board reports (`next_copy`, `progress_writes`: one
 flash write per stop or fault, none per copy); the link active again after the fault and after
 the reset; a clean exit.
@@ -103,8 +105,8 @@ def run(arm_sim, image, preset, demo):
         planned = bench.board("event planned", 600)
         bench.board("event state idle", 30)
         copies = int(field(planned, "copies"))
-        if copies < 4:
-            raise Failure(f"the plan needs 4 copies or more for this test, has {copies}")
+        if copies < 6:
+            raise Failure(f"the plan needs 6 copies or more for this test, has {copies}")
         wrapped = []  # the copy of each `event wrap`, over every start of the plan
 
         def next_wrap():
@@ -150,12 +152,30 @@ def run(arm_sim, image, preset, demo):
               "after a fault in copy 2, next_copy=2 (copies 0 and 1 done)")
         check(status_of("progress_writes") == 2, "the fault wrote the progress once more")
 
-        # 3. QEMU's system reset half a period into a stroke.
+        # 3. A joint fault the arm reports half a period into copy 3, then `reset`.
         send("resume")
         resumed = bench.board("ok resume", 10)
         check(field(resumed, "from_copy") == 2, f"resume from copy 2 after the fault ('{resumed}')")
         bench.board("event state execute", 10)
-        cut_copy = 3
+        at_us = int(field(next_wrap(), "time_us")) + period_us // 2
+        bench.ask(f"timer {at_us}", "timer set")
+        bench.wait_for("timer reached", 120)
+        bench.ask("joint-fault", "joint fault")
+        bench.board("event state fault", 10)
+        send("status")
+        check("link=fault" in bench.board("ok status", 10), "the arm's fault faults the link")
+        send("reset")
+        bench.board("ok reset", 10)
+        bench.board("event state idle", 60)
+        after_joint_fault = link_up("after the joint fault's reset")
+        check(field(after_joint_fault, "next_copy") == 3, "after a joint fault in copy 3, next_copy=3")
+
+        # 4. QEMU's system reset half a period into a stroke.
+        send("resume")
+        resumed = bench.board("ok resume", 10)
+        check(field(resumed, "from_copy") == 3, f"resume from copy 3 after the joint fault ('{resumed}')")
+        bench.board("event state execute", 10)
+        cut_copy = 4
         at_us = int(field(next_wrap(), "time_us")) + period_us // 2
         bench.ask(f"timer {at_us}", "timer set")
         bench.wait_for("timer reached", 120)
@@ -180,7 +200,7 @@ def run(arm_sim, image, preset, demo):
             elif line.startswith("event state") and "execute" not in line:
                 raise Failure(f"the resumed wipe ended in '{line}'")
         check(wrapped == list(range(copies)),
-              f"every copy wiped once, in order, over the four starts ({wrapped})")
+              f"every copy wiped once, in order, over the five starts ({wrapped})")
         check(status_of("next_copy") == copies, "done: next_copy is the plan's copies")
         check(status_of("progress_writes") == 0,
               "no flash write since the reset: the wipe ran to its end")

@@ -13,7 +13,8 @@
 // --plant joints (default): seven independent joints. --plant lwr4: the rigid-body KUKA LWR4
 // over the firmware's default table (the one cell, algo/control/lwr4_cell.hpp), the tool
 // hovering 5 cm over the table's origin; a scripted person at the bench takes lines on stdin
-// (BenchScript: demo, push, measure, stroke-end, report; and `silence N`: N commands answered by
+// (BenchScript: demo, push, timer, measure, stroke-end, report; `joint-fault`: a drive's fault
+// the arm reports until the board resets it; and `silence N`: N commands answered by
 // nothing, a bus dropout, the arm standing still meanwhile) and answers on stdout, one line
 // each; the end of stdin ends the session. On the simulation link (--fifo) the board's command
 // port comes through arm_sim too: `say TEXT` types TEXT and a newline to it, and each line the
@@ -196,6 +197,10 @@ int main(int argc, char** argv) {
           throw wiper::tools::InputError("silence needs 1 to 100000 cycles");
         }
         std::cout << "silence " << silent << std::endl;
+      } else if (request == "joint-fault") {
+        // A drive's own fault: the arm brakes and reports it until the board's reset.
+        joints.inject_fault(wiper::hal::mock::JointFault::drive);
+        std::cout << "joint fault drive" << std::endl;
       } else if (person) {
         std::cout << person->command(request, *arm) << std::endl;
       } else {

@@ -60,6 +60,9 @@ class LinkStateMachine {
     return Status::ok;
   }
 
+  /// Cycles after a reset edge within which the fault must be gone (the arm's answer to it).
+  static constexpr std::uint32_t kResetWindowCycles = 20;
+
   LinkOutputs step(const LinkInputs& in) {
     record(in.answered);
     missed_ = in.answered ? 0 : missed_ + 1;
@@ -105,11 +108,20 @@ class LinkStateMachine {
         }
         break;
       case LinkState::fault:
-        // Cleared only by a reset edge with torque off (no enable request), the fault gone and
-        // the arm answering; then back to MONITORING, which must arm again.
-        if (reset_edge && !in.enable_request && !in.fault_condition && in.answered) {
-          state_ = LinkState::monitoring;
-          reset_history();
+        // Cleared only by a reset edge with torque off (no enable request), then the fault gone
+        // and the arm answering within kResetWindowCycles (the arm clears its own fault at the
+        // edge it receives, and says so in its next answer); then back to MONITORING, which
+        // must arm again.
+        if (reset_edge) {
+          reset_cycles_left_ = in.enable_request ? 0 : kResetWindowCycles;
+        }
+        if (reset_cycles_left_ > 0) {
+          --reset_cycles_left_;
+          if (!in.enable_request && !in.fault_condition && in.answered) {
+            state_ = LinkState::monitoring;
+            reset_cycles_left_ = 0;
+            reset_history();
+          }
         }
         break;
     }
@@ -202,6 +214,7 @@ class LinkStateMachine {
   std::int32_t torque_limit_ = 0;
   bool first_active_cycle_ = false;
   bool reset_level_ = false;
+  std::uint32_t reset_cycles_left_ = 0;  // a reset edge's window for the fault to go
 };
 
 }  // namespace wiper::hal::bus

@@ -118,8 +118,17 @@ class ControlLoop {
                       .setpoint_synced = synced_});
     tick_.answered = link.answered();
     watch.lap(LoopProfile::link);
-    if (reset && !link.fault()) {
-      faulted_ = false;
+    // A reset clears the loop's fault once the link has left FAULT: at once, or within the
+    // link's window for the arm to clear its own fault (docs/bus-protocol.md, "Link states").
+    if (reset) {
+      reset_ticks_left_ = kResetWindowTicks;
+    }
+    if (reset_ticks_left_ > 0) {
+      --reset_ticks_left_;
+      if (!link.fault()) {
+        faulted_ = false;
+        reset_ticks_left_ = 0;
+      }
     }
     const Vector q = vector_of(link.position_rad());
     if (!link.active() && (request == LoopRequest::teach || request == LoopRequest::execute)) {
@@ -289,6 +298,10 @@ class ControlLoop {
   bool started_ = false;
   bool synced_ = false;
   bool faulted_ = false;
+  // Ticks a reset request still waits for the link to leave FAULT (its 20-cycle window, and one
+  // more for the answer to come back).
+  static constexpr std::uint32_t kResetWindowTicks = 25;
+  std::uint32_t reset_ticks_left_ = 0;
 };
 
 }  // namespace wiper

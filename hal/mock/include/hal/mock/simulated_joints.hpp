@@ -12,7 +12,9 @@
 namespace wiper::hal::mock {
 
 /// Fault codes the simulated joints report.
-enum class JointFault : std::uint8_t { none = 0, communication_loss = 1 };
+/// The fault the arm reports in its state frames (`fault_code`): its own watchdog's latch, or a
+/// drive's fault (over-current, encoder, … injected by a test or a bench line).
+enum class JointFault : std::uint8_t { none = 0, communication_loss = 1, drive = 2 };
 
 /// The arm's side of the joint-torque bus, for host tests: it receives command frames, drives
 /// a JointPlant (IndependentJoints, or the rigid-body SimulatedArm) and answers each step with
@@ -90,6 +92,9 @@ class SimulatedJoints {
   const std::array<float, bus::kJoints>& position_rad() const { return plant_.position_rad(); }
   const std::array<float, bus::kJoints>& applied_torque_nm() const { return applied_; }
   JointFault fault() const { return fault_; }
+  /// A fault of the arm's own (a drive's): it brakes and reports it until a reset edge with
+  /// torque off clears it, as it clears its communication-loss latch.
+  void inject_fault(JointFault fault) { fault_ = fault; }
   bool braked() const { return braked_; }
   bool damping() const { return damping_; }
   const bus::ReceiveCounters& counters() const { return receiver_.counters(); }
