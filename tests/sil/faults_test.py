@@ -143,7 +143,13 @@ def run(arm_sim, image, preset, demo):
         bench.wait_for("timer reached", 120)
         bench.ask(f"silence {DROPOUT_CYCLES}", "silence ")
         bench.board("event state fault", 60)
-        bench.wait_for("silence done", 60)
+        modes = bench.wait_for("silence done", 60).split("modes=")[1]
+        # The commands the dropout swallowed, one letter each (T torque, H hold_damp, O torque
+        # off): the first is the one the last answer replied to, so the board has missed k
+        # answers when it sends command k. HOLD at exactly 3, FAULT at exactly 20, and no torque
+        # from then on.
+        expected = "T" * 3 + "H" * 17 + "O" * (DROPOUT_CYCLES - 20)
+        check(modes == expected, f"HOLD at 3 missed answers, FAULT at 20, no torque after ({modes})")
         send("reset")
         bench.board("ok reset", 10)
         bench.board("event state idle", 60)

@@ -15,7 +15,8 @@
 // hovering 5 cm over the table's origin; a scripted person at the bench takes lines on stdin
 // (BenchScript: demo, push, timer, measure, stroke-end, report; `joint-fault`: a drive's fault
 // the arm reports until the board resets it; and `silence N`: N commands answered by
-// nothing, a bus dropout, the arm standing still meanwhile) and answers on stdout, one line
+// nothing, a bus dropout, the arm standing still meanwhile; `silence done modes=…` then lists
+// the mode of each command it swallowed) and answers on stdout, one line
 // each; the end of stdin ends the session. On the simulation link (--fifo) the board's command
 // port comes through arm_sim too: `say TEXT` types TEXT and a newline to it, and each line the
 // board writes is printed as `board: LINE`. --bench-clock board (with --fifo; default wall) runs
@@ -174,8 +175,9 @@ int main(int argc, char** argv) {
     }
     StdinLines script;
     long served = 0;
-    long silent = 0;    // `silence N`: cycles still to answer with nothing (a bus dropout)
-    bool said = false;  // this cycle printed a board line or a bench event
+    long silent = 0;           // `silence N`: cycles still to answer with nothing (a bus dropout)
+    std::string silent_modes;  // the mode of each command the silence swallowed, one letter each
+    bool said = false;         // this cycle printed a board line or a bench event
     const auto print = [&](const std::string& text) {
       std::cout << text << std::endl;
       said = true;
@@ -196,6 +198,7 @@ int main(int argc, char** argv) {
         if (end == request.c_str() + 8 || *end != '\0' || silent < 1 || silent > 100000) {
           throw wiper::tools::InputError("silence needs 1 to 100000 cycles");
         }
+        silent_modes.clear();
         std::cout << "silence " << silent << std::endl;
       } else if (request == "joint-fault") {
         // A drive's own fault: the arm brakes and reports it until the board's reset.
@@ -246,15 +249,35 @@ int main(int argc, char** argv) {
         // board's read returns and finds no state (a missed answer); the arm stands still.
         std::array<std::byte, wiper::hal::bus::kMaxFrameBytes> command{};
         bool commanded = false;
-        while (frames.receive(command) > 0) {
+        for (std::size_t n; (n = frames.receive(command)) > 0;) {
           commanded = true;
+          // What the board commanded while it heard nothing: T torque (with any joint's torque
+          // non-zero: t if all are zero), H hold_damp, B brake, O torque off, ? undecodable.
+          wiper::hal::bus::CommandFrame frame;
+          if (wiper::hal::bus::decode(std::span(command).first(n), frame) !=
+              wiper::hal::bus::FrameError::none) {
+            silent_modes += '?';
+            continue;
+          }
+          bool torque = false;
+          for (const std::int32_t t : frame.torque_mnm) {
+            torque = torque || t != 0;
+          }
+          static constexpr char kModes[] = {'O', 'T', 'H', 'B'};
+          const auto mode = static_cast<std::size_t>(frame.mode);
+          silent_modes += mode < 4 ? kModes[mode] : '?';
+          if (frame.mode != wiper::hal::bus::CommandMode::torque && torque) {
+            silent_modes.back() = '!';  // torque in a frame whose mode commands none
+          } else if (frame.mode == wiper::hal::bus::CommandMode::torque && !torque) {
+            silent_modes.back() = 't';
+          }
         }
         if (commanded) {
           const std::byte delimiter{0};
           (void)line->write(std::span<const std::byte>(&delimiter, 1));
           last = std::chrono::steady_clock::now();
           if (--silent == 0) {
-            print("silence done");
+            print("silence done modes=" + silent_modes);
           }
         }
       } else if (joints.step_when_commanded()) {
