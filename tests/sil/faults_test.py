@@ -13,13 +13,20 @@ and continued each time with `resume`:
    plan=<copies>`), the progress comes from retained RAM (`progress=ram`), the bus session is a
    new one so the arm takes the board back, and `resume` starts at the copy being wiped.
 
+5. the whole plan again under arm_sim's seeded chaos both ways (--chaos-seed 1: drops,
+   duplicates, reorders, delays, bit flips, truncations; about 2 % of the answers lost), with
+   `resume` whenever the link holds.
+
 Checks: every copy of the plan is wiped exactly once over the five starts, in order (each
 copy's `event wrap`); the progress figures the board reports (`next_copy`, `progress_writes`: one
 flash write per stop or fault, none per copy); the link active again after the fault and after
-the reset; a clean exit.
+the reset; the dropout's commands as the arm saw them (HOLD at exactly 3 missed answers, FAULT
+at exactly 20, torque off from then on); under chaos every copy once, every command through the
+chaos accepted or refused with a cause and the damaged ones refused; a clean exit.
 
     faults_test.py ARM_SIM IMAGE PRESET DEMO_CSV
 """
+import json
 import os
 import socket
 import subprocess
@@ -33,6 +40,10 @@ from sil_test import Bench, Failure, SimulationSession, field  # noqa: E402
 # A table of a few copies of the shipped stroke (the search's run time under QEMU).
 TABLE = [(-0.2, -0.1), (0.2, -0.1), (0.2, 0.1), (-0.2, 0.1)]
 DROPOUT_CYCLES = 40
+# Seeded chaos (arm_sim's --chaos-seed 1; per mille of frames): about 2 % of the cycles lose
+# their answer, in ones and twos, few enough that the answer rate stays above the link's 95 %.
+CHAOS_TO_ARM = "drop=4,duplicate=5,flip=4,truncate=2"
+CHAOS_TO_BOARD = "drop=4,duplicate=5,reorder=3,delay=2,flip=4,truncate=2"
 
 
 class MonitoredSession(SimulationSession):
@@ -210,10 +221,54 @@ def run(arm_sim, image, preset, demo):
         check(status_of("next_copy") == copies, "done: next_copy is the plan's copies")
         check(status_of("progress_writes") == 0,
               "no flash write since the reset: the wipe ran to its end")
+
+        # 5. The whole plan again under seeded chaos both ways; whenever the link holds (three
+        # answers missed in a row, or the answer rate below 95 % in a window), `resume`.
+        for way, spec in (("to-arm", CHAOS_TO_ARM), ("to-board", CHAOS_TO_BOARD)):
+            bench.ask(f"chaos {way} {spec}", f"chaos {way}")
+        bench.tolerated = (bench.BOARD + "event error invalid_state",
+                           bench.BOARD + "error resume invalid_state")
+        send("wipe")
+        bench.board("ok wipe", 10)
+        chaotic, holds = [], 0
+        while True:
+            line = bench.board("event", 900)
+            if line.startswith("event wrap"):
+                chaotic.append(int(field(line, "copy")))
+            elif line.startswith("event state done"):
+                break
+            elif line.startswith("event state idle"):
+                holds += 1
+                if holds > 20:
+                    raise Failure("the chaos held the wipe more than 20 times")
+                link_up(f"after hold {holds} under chaos")
+                send("resume")
+            elif line.startswith("event state fault"):
+                raise Failure("the chaos faulted the link")
+        for way in ("to-arm", "to-board"):
+            bench.ask(f"chaos {way} off", f"chaos {way}")
+        bench.tolerated = ()
+        under_chaos = link_up("after the chaos")
+        log(f"under chaos: {holds} holds, {int(field(under_chaos, 'missed'))} answers missed")
+        check(chaotic == list(range(copies)),
+              f"under chaos every copy wiped once, in order, over {holds + 1} starts ({chaotic})")
         send("exit")
         bench.board("ok exit", 10)
+        summary = json.loads(bench.wait_for('{"bad_stuffing"', 90))
         status = session.wait(timeout=30)
         arm.stdin.close()
+    # Every command the chaos let through reached the arm and was accepted or refused with a
+    # cause (a frame or two may still be on its way at the exit); the damaged ones were refused
+    # (a CRC, a length: a torque is never taken from a damaged frame).
+    to_arm = summary["chaos_to_arm"]
+    taken = summary["commands_accepted"] + summary["commands_refused"]
+    check(0 <= to_arm["sent"] - taken <= 2,
+          f"every command through the chaos accepted or refused ({taken} of {to_arm['sent']})")
+    damaged = to_arm["flipped"] + to_arm["truncated"]
+    check(damaged > 0 and summary["crc"] + summary["length"] > 0.9 * damaged,
+          f"the damaged commands refused ({summary['crc']} CRC, {summary['length']} length, "
+          f"{damaged} damaged, some of them also dropped)")
+    check(summary["joint_fault"] == 0, "the arm ends without a fault")
     check(status == 0, "the firmware exits cleanly")
     return 1 if any(not ok for ok, _ in checks) else 0
 

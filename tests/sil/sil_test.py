@@ -142,6 +142,7 @@ class Bench:
 
     def __init__(self, arm, log):
         self.arm, self.log, self.buffer, self.queue, self.held = arm, log, b"", [], False
+        self.tolerated = ()  # board error lines that do not fail a wait (a chaos run's refusals)
 
     def _write(self, text):
         self.arm.stdin.write((text + "\n").encode())
@@ -176,8 +177,8 @@ class Bench:
                 if text.startswith(prefix):
                     del self.queue[i]
                     return text
-                if text.startswith(self.BOARD + "error") or text.startswith(
-                        self.BOARD + "event error"):
+                if (text.startswith(self.BOARD + "error") or text.startswith(
+                        self.BOARD + "event error")) and not text.startswith(self.tolerated):
                     raise Failure(f"the board answered '{text}' while waiting for '{prefix}'")
             if self.held and resume:
                 self._write("go")

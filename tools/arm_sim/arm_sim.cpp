@@ -26,7 +26,10 @@
 // acts only on what it read is then the same on every run. --trace (lwr4) writes one row per cycle:
 // t_s (arm time), bus_time_us (the board's stamp on the command), x_m, y_m, height_m (the tool in
 // the table frame), contact_n (the table's normal force on the tool), hand_n (the person's force's
-// size).
+// size). --chaos-to-arm / --chaos-to-board LIST (or the bench line `chaos to-arm|to-board LIST`,
+// `off` to stop): seeded chaos (--chaos-seed, default 1) on the board's commands as they arrive
+// and on the arm's answers as they leave, LIST as `drop=4,duplicate=5,flip=4` (bus_chaos.hpp);
+// the summary counts what it did.
 
 #include <poll.h>
 #include <unistd.h>
@@ -41,11 +44,13 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "algo/control/lwr4_cell.hpp"
 #include "bench_script.hpp"
+#include "bus_chaos.hpp"
 #include "command_line.hpp"
 #include "hal/bus/cobs_frame_transport.hpp"
 #include "hal/mock/simulated_joints.hpp"
@@ -98,9 +103,9 @@ int main(int argc, char** argv) {
   // session still ends with its summary instead of dying by SIGPIPE.
   (void)std::signal(SIGPIPE, SIG_IGN);
   try {
-    const CommandLine options(
-        std::vector<std::string>(argv + 1, argv + argc),
-        {"tty", "fifo", "plant", "cycles", "idle-timeout-ms", "trace", "bench-clock"});
+    const CommandLine options(std::vector<std::string>(argv + 1, argv + argc),
+                              {"tty", "fifo", "plant", "cycles", "idle-timeout-ms", "trace",
+                               "bench-clock", "chaos-seed", "chaos-to-arm", "chaos-to-board"});
     const std::string tty = options.text("tty").value_or("");
     const std::string fifo = options.text("fifo").value_or("");
     if (tty.empty() == fifo.empty()) {
@@ -150,7 +155,17 @@ int main(int argc, char** argv) {
     }
     wiper::hal::mock::JointPlant& plant =
         arm ? static_cast<wiper::hal::mock::JointPlant&>(*arm) : independent;
-    wiper::hal::mock::SimulatedJoints joints(frames, plant,
+    // Seeded chaos both ways (off unless asked, here or by the bench's `chaos` line): on the
+    // board's commands as they arrive, and on the arm's answers as they leave.
+    const auto chaos_seed =
+        static_cast<std::uint32_t>(options.integer("chaos-seed", 1, 1, 4294967295L));
+    wiper::tools::InboundChaos to_arm(
+        frames,
+        wiper::tools::parse_chaos(options.text("chaos-to-arm").value_or("off"), chaos_seed));
+    wiper::hal::mock::ChaosTransport to_board(
+        to_arm,
+        wiper::tools::parse_chaos(options.text("chaos-to-board").value_or("off"), chaos_seed + 1));
+    wiper::hal::mock::SimulatedJoints joints(to_board, plant,
                                              arm_plant
                                                  ? wiper::sim::BenchLoop::arm_joints()
                                                  : wiper::hal::mock::SimulatedJoints::Parameters{});
@@ -200,6 +215,20 @@ int main(int argc, char** argv) {
         }
         silent_modes.clear();
         std::cout << "silence " << silent << std::endl;
+      } else if (request.rfind("chaos ", 0) == 0) {
+        // `chaos to-arm|to-board LIST` (or `off`): from this cycle on, seeded as at the start.
+        std::istringstream words(request.substr(6));
+        std::string way;
+        std::string list;
+        words >> way >> list;
+        if (way == "to-arm") {
+          to_arm.set_options(wiper::tools::parse_chaos(list, chaos_seed));
+        } else if (way == "to-board") {
+          to_board.set_options(wiper::tools::parse_chaos(list, chaos_seed + 1));
+        } else {
+          throw wiper::tools::InputError("chaos needs to-arm or to-board, then a list or off");
+        }
+        std::cout << "chaos " << way << " " << list << std::endl;
       } else if (request == "joint-fault") {
         // A drive's own fault: the arm brakes and reports it until the board's reset.
         joints.inject_fault(wiper::hal::mock::JointFault::drive);
@@ -210,6 +239,17 @@ int main(int argc, char** argv) {
         throw wiper::tools::InputError("bench line '" + request + "' needs --plant lwr4");
       }
       return true;
+    };
+    // One cycle of the arm when the board commanded one; a command the chaos lost on its way in
+    // still makes a cycle: the arm steps on its last command (its own watchdog counts the miss)
+    // and answers, as on the wire.
+    const auto arm_cycle = [&] {
+      const bool commanded = joints.step_when_commanded();
+      const bool arrived = to_arm.take_arrived();
+      if (!commanded && arrived) {
+        joints.step();
+      }
+      return commanded || arrived;
     };
     std::string console;  // the board's command port output, not yet a whole line
     auto last = std::chrono::steady_clock::now();
@@ -280,7 +320,7 @@ int main(int argc, char** argv) {
             print("silence done modes=" + silent_modes);
           }
         }
-      } else if (joints.step_when_commanded()) {
+      } else if (arm_cycle()) {
         ++served;
         last = std::chrono::steady_clock::now();
         if (trace) {
@@ -318,16 +358,24 @@ int main(int argc, char** argv) {
       }
     }
     const auto& c = joints.counters();
-    const nlohmann::json summary = {{"cycles", served},
-                                    {"commands_accepted", c.accepted},
-                                    {"crc", c.crc},
-                                    {"length", c.length},
-                                    {"duplicate_or_old", c.duplicate_or_old},
-                                    {"lost", c.lost},
-                                    {"session", c.session},
-                                    {"bad_stuffing", frames.counters().bad_stuffing},
-                                    {"position_rad_0", joints.position_rad()[0]},
-                                    {"joint_fault", static_cast<int>(joints.fault())}};
+    // Every command frame the arm took is accepted or refused for one counted cause.
+    const std::uint32_t refused = c.length + c.magic + c.version + c.crc + c.type + c.reserved +
+                                  c.value + c.data_id + c.session + c.duplicate_or_old + c.stale +
+                                  c.out_of_range + c.position_jump;
+    const nlohmann::json summary = {
+        {"cycles", served},
+        {"commands_accepted", c.accepted},
+        {"commands_refused", refused},
+        {"crc", c.crc},
+        {"length", c.length},
+        {"duplicate_or_old", c.duplicate_or_old},
+        {"lost", c.lost},
+        {"session", c.session},
+        {"bad_stuffing", frames.counters().bad_stuffing},
+        {"position_rad_0", joints.position_rad()[0]},
+        {"joint_fault", static_cast<int>(joints.fault())},
+        {"chaos_to_arm", wiper::tools::chaos_counters_json(to_arm.counters())},
+        {"chaos_to_board", wiper::tools::chaos_counters_json(to_board.counters())}};
     if (trace) {
       trace->pop_back();  // write_atomically ends the text with the newline
       wiper::tools::write_atomically(trace_path, *trace);
@@ -337,7 +385,8 @@ int main(int argc, char** argv) {
   } catch (const wiper::tools::UsageError& error) {
     std::cerr << "arm_sim: " << error.what()
               << "\nusage: arm_sim (--tty /dev/pts/N | --fifo TO_ARM,FROM_ARM) "
-                 "[--plant joints|lwr4] [--cycles N] [--idle-timeout-ms T] [--trace CSV]\n";
+                 "[--plant joints|lwr4] [--cycles N] [--idle-timeout-ms T] [--trace CSV]\n"
+                 "       [--chaos-seed S] [--chaos-to-arm LIST] [--chaos-to-board LIST]\n";
     return 2;
   } catch (const std::exception& error) {
     std::cerr << "arm_sim: " << error.what() << '\n';
