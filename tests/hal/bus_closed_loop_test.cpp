@@ -165,6 +165,27 @@ TEST(BusClosedLoop, AFaultTheArmReportsFaultsTheBoardAndOneResetClearsBoth) {
   }
 }
 
+TEST(BusClosedLoop, AStalledArmsStaleAnswersHoldTheBoardAtThreeWithoutAFault) {
+  static Loop loop;
+  for (int k = 0; k < 200; ++k) {
+    loop.cycle(1.0f);
+  }
+  CHECK(loop.link.state() == LinkState::active);
+  loop.joints.stall(10);  // frozen sensors: answers go on, their sample counter does not
+  loop.cycle(1.0f);
+  loop.cycle(1.0f);
+  CHECK(loop.link.state() == LinkState::active);
+  CHECK(loop.cycle(1.0f).state == LinkState::hold);
+  for (int k = 3; k < 10; ++k) {
+    CHECK(loop.cycle(1.0f).state == LinkState::hold);
+  }
+  UNSIGNED_LONGS_EQUAL(10, loop.link.bus().counters().stale);
+  for (int k = 0; k < 300; ++k) {
+    loop.cycle(1.0f);
+  }
+  CHECK(loop.link.state() == LinkState::active);  // back after a whole window of answers
+}
+
 TEST(BusClosedLoop, ChaosOnBothWaysIsCountedAndNeverCommandsTorqueOutsideActive) {
   ChaosOptions to_arm;
   to_arm.seed = 11;

@@ -15,7 +15,8 @@ and continued each time with `resume`:
 
 5. the whole plan again under arm_sim's seeded chaos both ways (--chaos-seed 1: drops,
    duplicates, reorders, delays, bit flips, truncations; about 2 % of the answers lost), with
-   `resume` whenever the link holds.
+   `resume` whenever the link holds;
+6. a stalled arm (arm_sim's `stall-arm 10`: frozen sensors, stale answers).
 
 Checks: every copy of the plan is wiped exactly once over the five starts, in order (each
 copy's `event wrap`); the progress figures the board reports (`next_copy`, `progress_writes`: one
@@ -252,6 +253,20 @@ def run(arm_sim, image, preset, demo):
         log(f"under chaos: {holds} holds, {int(field(under_chaos, 'missed'))} answers missed")
         check(chaotic == list(range(copies)),
               f"under chaos every copy wiped once, in order, over {holds + 1} starts ({chaotic})")
+
+        # 6. A stalled arm: its sensors freeze for 10 cycles while it answers; the board counts
+        # the stale states as missed, holds after 3, and takes the link back after the stall
+        # (a whole window of answers), no fault.
+        bench.ask("stall-arm 10", "stall-arm")
+        bench.ask(f"timer {int(field(under_chaos, 'time_us')) + 50000}", "timer set")
+        bench.wait_for("timer reached", 60)  # 50 ms on: the stall is over, the link recovering
+        send("status")
+        during = bench.board("ok status", 10)
+        stalled = link_up("after the stalled arm")
+        check("link=hold" in during, f"the stalled arm holds the link ('{during[:60]}')")
+        check(field(stalled, "missed") - field(under_chaos, "missed") >= 10 and
+              "state=done" in stalled,
+              "a stalled arm's stale answers count as missed; the link comes back, no fault")
         send("exit")
         bench.board("ok exit", 10)
         summary = json.loads(bench.wait_for('{"bad_stuffing"', 90))

@@ -14,7 +14,8 @@
 // over the firmware's default table (the one cell, algo/control/lwr4_cell.hpp), the tool
 // hovering 5 cm over the table's origin; a scripted person at the bench takes lines on stdin
 // (BenchScript: demo, push, timer, measure, stroke-end, report; `joint-fault`: a drive's fault
-// the arm reports until the board resets it; and `silence N`: N commands answered by
+// the arm reports until the board resets it; `stall-arm N`: its sensors freeze for N cycles, its
+// answers go on, stale; and `silence N`: N commands answered by
 // nothing, a bus dropout, the arm standing still meanwhile; `silence done modes=…` then lists
 // the mode of each command it swallowed) and answers on stdout, one line
 // each; the end of stdin ends the session. On the simulation link (--fifo) the board's command
@@ -229,6 +230,15 @@ int main(int argc, char** argv) {
           throw wiper::tools::InputError("chaos needs to-arm or to-board, then a list or off");
         }
         std::cout << "chaos " << way << " " << list << std::endl;
+      } else if (request.rfind("stall-arm ", 0) == 0) {
+        // A stalled arm: its sensors freeze for N cycles while it goes on answering.
+        char* end = nullptr;
+        const long stalled = std::strtol(request.c_str() + 10, &end, 10);
+        if (end == request.c_str() + 10 || *end != '\0' || stalled < 1 || stalled > 100000) {
+          throw wiper::tools::InputError("stall-arm needs 1 to 100000 cycles");
+        }
+        joints.stall(static_cast<std::uint32_t>(stalled));
+        std::cout << "stall-arm " << stalled << std::endl;
       } else if (request == "joint-fault") {
         // A drive's own fault: the arm brakes and reports it until the board's reset.
         joints.inject_fault(wiper::hal::mock::JointFault::drive);

@@ -84,6 +84,11 @@ class SimulatedJoints {
         missed_ == 0) {
       fault_ = JointFault::none;
     }
+    if (stalled_cycles_ > 0) {
+      --stalled_cycles_;
+      send_state(false);
+      return;
+    }
     move();
     send_state();
   }
@@ -95,6 +100,9 @@ class SimulatedJoints {
   /// A fault of the arm's own (a drive's): it brakes and reports it until a reset edge with
   /// torque off clears it, as it clears its communication-loss latch.
   void inject_fault(JointFault fault) { fault_ = fault; }
+  /// A stalled arm for `cycles` cycles: its sensors freeze (the sample counter and the joints
+  /// stand still) while it goes on answering, so the board sees stale states.
+  void stall(std::uint32_t cycles) { stalled_cycles_ = cycles; }
   bool braked() const { return braked_; }
   bool damping() const { return damping_; }
   const bus::ReceiveCounters& counters() const { return receiver_.counters(); }
@@ -155,7 +163,7 @@ class SimulatedJoints {
     }
   }
 
-  void send_state() {
+  void send_state(bool fresh_sample = true) {
     bus::StateFrame frame;
     frame.header = {bus::MessageType::state,
                     parameters_.state_data_id,
@@ -163,7 +171,7 @@ class SimulatedJoints {
                     ++sequence_,
                     last_master_sequence_,
                     cycle_ * 1000u};
-    ++cycle_;
+    cycle_ += fresh_sample ? 1 : 0;
     frame.sample_counter = cycle_;
     frame.fault_code = static_cast<std::uint8_t>(fault_);
     frame.status_flags = static_cast<std::uint16_t>(
@@ -195,6 +203,7 @@ class SimulatedJoints {
   std::uint32_t sequence_ = 0;
   std::uint32_t last_master_sequence_ = 0;
   std::uint32_t cycle_ = 0;
+  std::uint32_t stalled_cycles_ = 0;
   JointFault fault_ = JointFault::none;
   bool reset_level_ = false;
   bool braked_ = false;
