@@ -1,5 +1,7 @@
 #include "stored_data.hpp"
 
+#include <cmath>
+
 #include "algo/core/scalar_math.hpp"
 #include "hal/little_endian.hpp"
 
@@ -36,12 +38,21 @@ bool finite(const Point2<float>& p) {
   return is_finite(p.x()) && is_finite(p.y());
 }
 
+// Each kernel is at most |w| (Eq. (6)), so the weights' absolute sum bounds |f(φ)|: beyond this
+// many metres a payload is no stroke, and its sum could overflow float (stored_payload_fuzz).
+constexpr double kMaxWeightSumM = 1e6;
+
 Status read_model(hal::LittleEndianReader& r, std::size_t count, Model& out) {
   std::array<GaussKernel<float>, kMaxKernels> kernels{};
+  double weight_sum = 0.0;
   for (std::size_t i = 0; i < count; ++i) {
     kernels[i].weight = r.f32();
     kernels[i].center = r.f32();
     kernels[i].width = r.f32();
+    weight_sum += std::fabs(static_cast<double>(kernels[i].weight));
+  }
+  if (std::isfinite(weight_sum) && weight_sum > kMaxWeightSumM) {
+    return Status::out_of_range;  // (a NaN or an infinity is the model's non_finite_input)
   }
   Result<Model> model = Model::create(std::span<const GaussKernel<float>>(kernels.data(), count));
   WIPER_TRY(model.status());

@@ -94,6 +94,11 @@ TEST(StoredData, APrimitiveWithBadFieldsIsRefusedAndTheTargetKept) {
   refused(4, std::bit_cast<std::uint32_t>(0.001f), Status::out_of_range);     // period
   refused(12, 1, Status::corrupt_record);                                     // reserved
   refused(16 + 8, std::bit_cast<std::uint32_t>(2.0f), Status::out_of_range);  // width < 10
+  // A weight no stroke has: the weights' sum bounds |f(φ)| and would overflow float
+  // (stored_payload_fuzz: weights of -2.3e38 evaluated to -inf).
+  refused(16, std::bit_cast<std::uint32_t>(-2.3e38f), Status::out_of_range);
+  refused(16, std::bit_cast<std::uint32_t>(std::numeric_limits<float>::infinity()),
+          Status::non_finite_input);
   refused(n - 4, std::bit_cast<std::uint32_t>(std::numeric_limits<float>::infinity()),
           Status::non_finite_input);  // a hull point
   CHECK_EQUAL(Status::corrupt_record,
