@@ -130,6 +130,13 @@ def run(arm_sim, image, preset, demo):
                 if line.startswith("event state done"):
                     raise Failure("the wipe ended before the fault it was to get")
 
+        def half_a_period_after_the_next_wrap():
+            """Waits, on the board's time, until half a period into the copy after the next
+            wrap (mid-stroke)."""
+            at_us = int(field(next_wrap(), "time_us")) + period_us // 2
+            bench.ask(f"timer {at_us}", "timer set")
+            bench.wait_for("timer reached", 120)
+
         def status_of(key):
             send("status")
             return int(field(bench.board("ok status", 10), key))
@@ -150,9 +157,7 @@ def run(arm_sim, image, preset, demo):
         resumed = bench.board("ok resume", 10)
         check(field(resumed, "from_copy") == 1, f"resume from copy 1 ('{resumed}')")
         bench.board("event state execute", 10)
-        at_us = int(field(next_wrap(), "time_us")) + period_us // 2
-        bench.ask(f"timer {at_us}", "timer set")
-        bench.wait_for("timer reached", 120)
+        half_a_period_after_the_next_wrap()
         bench.ask(f"silence {DROPOUT_CYCLES}", "silence ")
         bench.board("event state fault", 60)
         modes = bench.wait_for("silence done", 60).split("modes=")[1]
@@ -175,9 +180,7 @@ def run(arm_sim, image, preset, demo):
         resumed = bench.board("ok resume", 10)
         check(field(resumed, "from_copy") == 2, f"resume from copy 2 after the fault ('{resumed}')")
         bench.board("event state execute", 10)
-        at_us = int(field(next_wrap(), "time_us")) + period_us // 2
-        bench.ask(f"timer {at_us}", "timer set")
-        bench.wait_for("timer reached", 120)
+        half_a_period_after_the_next_wrap()
         bench.ask("joint-fault", "joint fault")
         bench.board("event state fault", 10)
         send("status")
@@ -194,9 +197,7 @@ def run(arm_sim, image, preset, demo):
         check(field(resumed, "from_copy") == 3, f"resume from copy 3 after the joint fault ('{resumed}')")
         bench.board("event state execute", 10)
         cut_copy = 4
-        at_us = int(field(next_wrap(), "time_us")) + period_us // 2
-        bench.ask(f"timer {at_us}", "timer set")
-        bench.wait_for("timer reached", 120)
+        half_a_period_after_the_next_wrap()
         monitor = session.system_reset()
         log("bench> system_reset (QEMU monitor)")
         ready = bench.board("event ready", 60)

@@ -25,9 +25,9 @@ class BoardLink {
     bool setpoint_synced = false;  ///< the controller's set-point was re-synced to the pose
   };
 
-  /// The JTB v1 bus on `transport` with the board's stream ids, session `session_id` (a new one
-  /// at each boot: the arm takes a new session only from a torque-off frame, and drops frames of
-  /// its session that are not newer than the last) and the wire's range limits, the link with
+  /// The JTB v1 bus on `transport` with the board's stream ids, session `session_id` (another
+  /// one at each boot: the arm opens a session only on a torque-off frame, and drops frames of
+  /// its session that are not later than the last) and the wire's range limits, the link with
   /// its default parameters.
   explicit BoardLink(FrameTransport& transport, std::uint32_t session_id = 1);
 
