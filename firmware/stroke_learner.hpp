@@ -31,10 +31,20 @@ class StrokeLearner {
 
   /// `t`, `x`, `y`: the recording (the recorder's, time-ordered, table plane metres).
   /// `kernels` per axis, 1 … kMaxKernels. The extractor's and the fit's errors pass through
-  /// (too_few_cycles, constant_signal, …); degenerate_input if the stroke encloses no area.
+  /// (too_few_cycles, constant_signal, …); degenerate_input if the stroke encloses no area
+  /// (its footprint narrower than 10⁻⁴ of its length).
   /// `out` is written only on ok.
   Result<LearnReport> learn(std::span<const float> t, std::span<const float> x,
-                            std::span<const float> y, std::size_t kernels, Primitive& out);
+                            std::span<const float> y, std::size_t kernels, Primitive& out) {
+    KernelFitOptions fit;
+    fit.kernels = kernels;
+    return learn(t, x, y, fit, out);
+  }
+
+  /// The same with the fit's options whole: fewer conjugate-gradient iterations run every stage
+  /// at a fraction of the cost (stroke_learn_fuzz); the board uses the defaults.
+  Result<LearnReport> learn(std::span<const float> t, std::span<const float> x,
+                            std::span<const float> y, const KernelFitOptions& fit, Primitive& out);
 
  private:
   using Extractor = PeriodExtractor<float, 2, kMaxGrid, kCyclePoints>;

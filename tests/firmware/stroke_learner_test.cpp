@@ -82,3 +82,27 @@ TEST(StrokeLearner, ARecordingWithoutARhythmIsRefusedAndNothingWritten) {
   CHECK_EQUAL(Status::over_capacity,
               g_learner.learn(g_recorder.t(), g_recorder.x(), g_recorder.y(), 26, p).status());
 }
+
+// A hand going back and forth along one line (stroke_learn_fuzz's finding: a sliver of float
+// rounding came out as a footprint the planner would tile): no area, refused, nothing written.
+// The same motion opened into an ellipse 100 times thinner than long is an area, learnt.
+TEST(StrokeLearner, AStrokeAlongALineIsRefusedAThinEllipseLearnt) {
+  g_recorder.clear();
+  for (int k = 0; k < 6000; ++k) {
+    const double s = 0.15 * std::cos(kTwoPi * 0.001 * k / 1.2);
+    WIPER_ASSERT(g_recorder.add(static_cast<float>(0.3 + 0.77 * s),
+                                static_cast<float>(-0.1 + 0.64 * s)) == Status::ok);
+  }
+  g_recorder.finish();
+  Primitive p;
+  p.period_s = 9.0f;
+  CHECK_EQUAL(Status::degenerate_input,
+              g_learner.learn(g_recorder.t(), g_recorder.x(), g_recorder.y(), 25, p).status());
+  DOUBLES_EQUAL(9.0, p.period_s, 0.0);
+  CHECK(p.hull.empty());
+
+  record_ellipse(0.15, 0.0015, 0.3, -0.1, 1.2, 6.0);
+  CHECK_EQUAL(Status::ok,
+              g_learner.learn(g_recorder.t(), g_recorder.x(), g_recorder.y(), 25, p).status());
+  DOUBLES_EQUAL(1.2, p.period_s, 0.012);
+}

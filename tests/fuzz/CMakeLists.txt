@@ -39,10 +39,13 @@ wiper_fuzzer(period_extraction_fuzz RUNS 8000 LIBRARIES wiper_hal wiper_algo_con
 target_include_directories(period_extraction_fuzz PRIVATE ${firmware_dir})
 wiper_fuzzer(kernel_fit_fuzz RUNS 1500 LIBRARIES wiper_hal wiper_algo_control)
 target_include_directories(kernel_fit_fuzz PRIVATE ${firmware_dir})
-wiper_fuzzer(stroke_learn_fuzz RUNS 20
+wiper_fuzzer(stroke_learn_fuzz RUNS 200
              SOURCES ${firmware_dir}/stroke_learner.cpp ${firmware_dir}/stored_data.cpp
              LIBRARIES wiper_hal wiper_algo_control)
 target_include_directories(stroke_learn_fuzz PRIVATE ${firmware_dir})
+# Half its time went to libFuzzer's comparison tracing in the fit's and Eigen's loops: the
+# edges still guide it (its inputs are numbers, not magic values) at twice the rate.
+target_compile_options(stroke_learn_fuzz PRIVATE -fno-sanitize-coverage=trace-cmp)
 find_package(nlohmann_json 3.10 REQUIRED)
 set(tools_common ${PROJECT_SOURCE_DIR}/tools/common)
 wiper_fuzzer(host_input_fuzz RUNS 100000

@@ -2,8 +2,9 @@
 // learn`'s CSV): the period extraction, the kernel fit and the footprint either refuse with a
 // typed error and leave the primitive untouched, or give a primitive the board can store and
 // run: finite, a period in the record's range, a convex counter-clockwise footprint, the fit
-// close to the averaged cycle it reports. The whole learner is slow to fuzz (a full fit each
-// run); period_extraction_fuzz and kernel_fit_fuzz take its two stages apart, fast.
+// close to the averaged cycle it reports. The input chooses the fit's conjugate-gradient
+// iterations (0 … 3, not the board's 200: a full fit makes a run 50 times slower) so every stage
+// runs at a rate a 10^6 campaign can afford; kernel_fit_fuzz fuzzes the full fit alone.
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -43,11 +44,14 @@ bool convex_counter_clockwise(
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  if (size < 2) {
+  if (size < 3) {
     return 0;
   }
   wiper::fuzz::FuzzInput in{data, size};
-  const std::size_t kernels = in.byte() % 28;  // 0 and beyond kMaxKernels included
+  wiper::KernelFitOptions fit;
+  fit.kernels = in.byte() % 28;  // 0 and beyond kMaxKernels included
+  fit.max_iterations = in.byte() % 4;
+  const std::size_t kernels = fit.kernels;
   static std::array<float, kMaxSamples> t{};
   static std::array<float, kMaxSamples> x{};
   static std::array<float, kMaxSamples> y{};
@@ -57,7 +61,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   primitive = {};
   primitive.period_s = -1.0f;
   const auto learnt = learner.learn(std::span(t).first(n), std::span(x).first(n),
-                                    std::span(y).first(n), kernels, primitive);
+                                    std::span(y).first(n), fit, primitive);
   if (!learnt.ok()) {
     FUZZ_CHECK(primitive.period_s == -1.0f && primitive.hull.empty());
     FUZZ_CHECK(wiper::to_string(learnt.status()) != nullptr);
