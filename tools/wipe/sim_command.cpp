@@ -448,13 +448,12 @@ nlohmann::json plan_and_run_rewipe(const CommandLine& options, const std::string
   const std::string model =
       options.text("rewipe-footprint").value_or(first.value("footprint_model", "hull"));
   std::vector<std::string> arguments = {
-      "--region",    region,
-      "--primitive", primitive_path,
-      "--wiped",     wiped,
-      "--out",       plan,
-      "--footprint", model,
-      "--seed",      std::to_string(first.value("seed", 1)),
-      "--start",     std::to_string(tool_at.x()) + "," + std::to_string(tool_at.y())};
+      "--region", region, "--primitive", primitive_path, "--wiped", wiped, "--out", plan,
+      "--footprint", model, "--seed", std::to_string(first.value("seed", 1)), "--start",
+      std::to_string(tool_at.x()) + "," + std::to_string(tool_at.y()),
+      // The search ends on its own target, not on the wall clock: the same run on a busy
+      // machine re-wipes the same plan.
+      "--budget-ms", "0"};
   if (const double radius = first.value("tool_radius_m", 0.0); radius > 0.0) {
     arguments.insert(arguments.end(), {"--tool-radius", std::to_string(radius)});
   }
