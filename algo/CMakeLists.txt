@@ -6,7 +6,11 @@
 #
 # Each module is a library target with an include root of its own (algo/<module>/include), so
 # `#include "algo/<module>/<file>.hpp"` resolves only in a target that links that module.
-# Everything but core is header-only.
+# Everything but core is header-only; on the host, control also compiles its heavy members (the
+# damping design's eigensolver, IK, the table frame's rotation, the impedance law, the dynamics)
+# once for float and double (algo/control/src/: explicit instances the headers declare extern
+# under WIPER_ALGO_CONTROL_INSTANCES), which every user would otherwise compile again. The
+# board builds keep it header-only: their code is what the size, stack and tick budgets measure.
 
 # Status, Result, StaticVector, the assertion, scalar and fixed-point math, the Eigen settings,
 # the seeded random generator, the 2-D point: the vocabulary hal/ and board/ build on too.
@@ -32,4 +36,14 @@ wiper_algo_module(primitives core)
 wiper_algo_module(planner geometry)
 # The arm: chains, arm models, dynamics, the table frame, IK, reach, the impedance law and its
 # damping, the torque limiter, the plan executor, the wiping controller.
-wiper_algo_module(control geometry primitives)
+if(CMAKE_CROSSCOMPILING)
+  wiper_algo_module(control geometry primitives)
+else()
+  add_library(wiper_algo_control STATIC
+    control/src/arm_dynamics.cpp control/src/cartesian_impedance.cpp
+    control/src/damping_design.cpp control/src/inverse_kinematics.cpp control/src/table_frame.cpp)
+  target_include_directories(wiper_algo_control PUBLIC control/include)
+  target_compile_definitions(wiper_algo_control PUBLIC WIPER_ALGO_CONTROL_INSTANCES)
+  target_link_libraries(wiper_algo_control PUBLIC wiper_algo_geometry wiper_algo_primitives
+                        PRIVATE wiper_warnings)
+endif()

@@ -34,13 +34,21 @@ set(WIPER_EXPECT_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect.cmake)
 
 # wiper_add_unit_tests(<name> SOURCES <files> LIBRARIES <libs>): one test executable (host) or
 # image (target), registered with ctest. On target ctest prepends QEMU (the emulator).
+# SPLIT <name substring>...: on the host, each as a ctest entry of its own (${name}.<substring>)
+# and the rest as ${name}, so a long suite's halves run side by side (ctest -j).
 function(wiper_add_unit_tests name)
-  cmake_parse_arguments(arg "" "" "SOURCES;LIBRARIES" ${ARGN})
+  cmake_parse_arguments(arg "" "" "SOURCES;LIBRARIES;SPLIT" ${ARGN})
   add_executable(${name} ${arg_SOURCES})
   target_link_libraries(${name} PRIVATE ${arg_LIBRARIES} wiper_test_main wiper_warnings)
   wiper_image(${name})
   if(NOT CMAKE_CROSSCOMPILING)
-    add_test(NAME ${name} COMMAND ${name} -v)
+    set(rest)
+    foreach(part IN LISTS arg_SPLIT)
+      add_test(NAME ${name}.${part} COMMAND ${name} -v -n ${part})
+      set_tests_properties(${name}.${part} PROPERTIES TIMEOUT 300 LABELS unit)
+      list(APPEND rest -xn ${part})
+    endforeach()
+    add_test(NAME ${name} COMMAND ${name} -v ${rest})
   elseif(WIPER_RUN_IN_QEMU)
     add_test(NAME ${name} COMMAND ${name})
   else()
@@ -140,10 +148,12 @@ if(NOT CMAKE_CROSSCOMPILING)
   wiper_add_unit_tests(control_loop_tests
     SOURCES algo/control/control_loop_test.cpp
     LIBRARIES wiper_algo_control)
-  # The board application against the simulated arm, over the command protocol.
+  # The board application against the simulated arm, over the command protocol. The command ×
+  # state table is half its time (a teach, a learn and a plan for each state): run beside the rest.
   wiper_add_unit_tests(application_tests
     SOURCES firmware/application_test.cpp
-    LIBRARIES wiper_firmware_app wiper_sim)
+    LIBRARIES wiper_firmware_app wiper_sim
+    SPLIT EveryCommandInEveryState)
   # The rigid-body arm in double with the whole control law: seconds of simulated time.
   wiper_add_unit_tests(simulated_arm_tests
     SOURCES sim/simulated_arm_test.cpp

@@ -123,30 +123,7 @@ class ArmDynamics {
 
   /// g(q): the joint torques that hold the arm still against `gravity_world` (m/s², base frame,
   /// e.g. (0, 0, −9.81)). About 310 flops after the forward kinematics.
-  Vector gravity(const Vector& q, const Vector3& gravity_world) const {
-    typename Chain::Frames frames;
-    chain_.link_frames(q, frames);
-    // Everything outboard of joint i hangs off it as one rigid body, so only its total mass
-    // and first moment (Σ m c, base frame) matter: sum them from the tip inwards.
-    Scalar mass = Scalar(0);
-    Vector3 first_moment = Vector3::Zero();
-    Vector tau;
-    Vector3 axis;
-    Vector3 point;
-    for (int i = Joints - 1; i >= 0; --i) {
-      const auto k = static_cast<std::size_t>(i);
-      const Body& body = bodies_[k];
-      const auto& frame = frames[k];
-      mass += body.mass;
-      first_moment += body.mass * (frame.template topLeftCorner<3, 3>() * body.com +
-                                   frame.template topRightCorner<3, 1>());
-      chain_.joint_axis(frames, i, axis, point);
-      // The weight Σ m g acts at the outboard centre of mass; holding still means cancelling
-      // its moment about the axis: τ_i = z_i · ((Σ m c − Σ m · p_i) × (−g)).
-      tau(i) = axis.dot((first_moment - mass * point).cross(-gravity_world));
-    }
-    return tau;
-  }
+  Vector gravity(const Vector& q, const Vector3& gravity_world) const;
 
   /// τ = M(q) q̈ + C(q, q̇) q̇ + g(q), by recursive Newton-Euler in the base frame.
   Vector inverse_dynamics(const Vector& q, const Vector& qd, const Vector& qdd,
@@ -158,58 +135,7 @@ class ArmDynamics {
 
   /// The same from the link frames at q already computed (KinematicChain::link_frames).
   Vector inverse_dynamics(const typename Chain::Frames& frames, const Vector& qd, const Vector& qdd,
-                          const Vector3& gravity_world) const {
-    // Outward: each link's angular velocity and acceleration and its centre of mass's linear
-    // acceleration give the force and moment its motion needs. The base accelerates at −g,
-    // which puts every weight into those inertial forces (no separate gravity term).
-    std::array<Vector3, kJoints> forces;   // m a_c
-    std::array<Vector3, kJoints> moments;  // I ω̇ + ω × I ω, about the centre of mass
-    std::array<Vector3, kJoints> centres;  // of mass, base frame
-    Vector3 omega = Vector3::Zero();
-    Vector3 alpha = Vector3::Zero();
-    Vector3 accel = -gravity_world;  // of `reference`, a point moving with the previous link
-    Vector3 reference = Vector3::Zero();
-    Vector3 axis;
-    Vector3 point;
-    for (int i = 0; i < Joints; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      const Body& body = bodies_[k];
-      chain_.joint_axis(frames, i, axis, point);
-      // The joint's point lies on its axis, so it moves with the previous link (and with this
-      // one): carry the acceleration to it over the previous link's rigid motion.
-      const Vector3 lever = point - reference;
-      accel += alpha.cross(lever) + omega.cross(omega.cross(lever));
-      reference = point;
-      // The joint adds its rate about its axis; the axis itself turns with the previous link,
-      // hence ω × z q̇ in the angular acceleration.
-      alpha += axis * qdd(i) + omega.cross(axis * qd(i));
-      omega += axis * qd(i);
-      const Matrix3 rotation = frames[k].template topLeftCorner<3, 3>();
-      centres[k] = rotation * body.com + frames[k].template topRightCorner<3, 1>();
-      const Vector3 arm = centres[k] - point;
-      forces[k] = body.mass * (accel + alpha.cross(arm) + omega.cross(omega.cross(arm)));
-      // Euler's equation where the inertia is constant (the link frame), turned back to base.
-      const Vector3 w = rotation.transpose() * omega;
-      const Vector3 dw = rotation.transpose() * alpha;
-      moments[k] = rotation * (body.inertia * dw + w.cross(body.inertia * w));
-    }
-    // Inward: the force and the moment about its joint point that each link needs from its
-    // inboard neighbour = its own inertial force and moment plus what it passes on outboard.
-    Vector tau;
-    Vector3 force = Vector3::Zero();   // from link i onto link i+1
-    Vector3 moment = Vector3::Zero();  // the same, about link i+1's joint point
-    Vector3 outer_point = Vector3::Zero();
-    for (int i = Joints - 1; i >= 0; --i) {
-      const auto k = static_cast<std::size_t>(i);
-      chain_.joint_axis(frames, i, axis, point);
-      moment +=
-          moments[k] + (centres[k] - point).cross(forces[k]) + (outer_point - point).cross(force);
-      force += forces[k];
-      outer_point = point;
-      tau(i) = axis.dot(moment);
-    }
-    return tau + rotor_.cwiseProduct(qdd);
-  }
+                          const Vector3& gravity_world) const;
 
   /// C(q, q̇) q̇ + g(q): what the controller adds so that the arm moves as if free of its own
   /// dynamics (Newton-Euler with q̈ = 0).
@@ -230,45 +156,7 @@ class ArmDynamics {
   /// is joint k's share of the momentum of links j…N−1 moving as one body at unit q̇_j. The
   /// composite is kept about its own centre of mass, so float does not lose the small wrist
   /// entries to metre-sized lever arms.
-  void mass_matrix(const Vector& q, MassMatrix& out) const {
-    typename Chain::Frames frames;
-    chain_.link_frames(q, frames);
-    Vector3 axis;
-    Vector3 point;
-    Scalar mass = Scalar(0);
-    Vector3 com = Vector3::Zero();
-    Matrix3 inertia = Matrix3::Zero();  // about `com`, base axes
-    for (int j = Joints - 1; j >= 0; --j) {
-      const auto k = static_cast<std::size_t>(j);
-      const Body& body = bodies_[k];
-      const Matrix3 rotation = frames[k].template topLeftCorner<3, 3>();
-      const Vector3 link_com = rotation * body.com + frames[k].template topRightCorner<3, 1>();
-      const Matrix3 link_inertia = rotation * body.inertia * rotation.transpose();
-      // Merge the link into the composite: masses add, the centre of mass is their weighted
-      // mean, and each part's inertia moves to it by the parallel-axis theorem.
-      const Scalar merged_mass = mass + body.mass;
-      const Vector3 merged_com = merged_mass > Scalar(0)
-                                     ? Vector3((mass * com + body.mass * link_com) / merged_mass)
-                                     : link_com;
-      inertia +=
-          link_inertia + mass * shift(com - merged_com) + body.mass * shift(link_com - merged_com);
-      mass = merged_mass;
-      com = merged_com;
-      // Unit rate of joint j: the composite turns about z_j through p_j. Its momentum is
-      // m v_c (v_c = z_j × (c − p_j)) and its angular momentum about c is I z_j.
-      chain_.joint_axis(frames, j, axis, point);
-      const Vector3 linear = mass * axis.cross(com - point);
-      const Vector3 angular = inertia * axis;
-      // Joint i <= j feels that momentum's moment about its own axis.
-      for (int i = 0; i <= j; ++i) {
-        chain_.joint_axis(frames, i, axis, point);
-        const Scalar value = axis.dot(angular + (com - point).cross(linear));
-        out(i, j) = value;
-        out(j, i) = value;
-      }
-    }
-    out.diagonal() += rotor_;
-  }
+  void mass_matrix(const Vector& q, MassMatrix& out) const;
 
  private:
   static constexpr std::size_t kJoints = static_cast<std::size_t>(Joints);
@@ -353,5 +241,137 @@ class ArmDynamics {
   Vector3 payload_offset_ = Vector3::Zero();
   Vector rotor_ = Vector::Zero();
 };
+
+template <typename Scalar, int Joints>
+void ArmDynamics<Scalar, Joints>::mass_matrix(const Vector& q, MassMatrix& out) const {
+  typename Chain::Frames frames;
+  chain_.link_frames(q, frames);
+  Vector3 axis;
+  Vector3 point;
+  Scalar mass = Scalar(0);
+  Vector3 com = Vector3::Zero();
+  Matrix3 inertia = Matrix3::Zero();  // about `com`, base axes
+  for (int j = Joints - 1; j >= 0; --j) {
+    const auto k = static_cast<std::size_t>(j);
+    const Body& body = bodies_[k];
+    const Matrix3 rotation = frames[k].template topLeftCorner<3, 3>();
+    const Vector3 link_com = rotation * body.com + frames[k].template topRightCorner<3, 1>();
+    const Matrix3 link_inertia = rotation * body.inertia * rotation.transpose();
+    // Merge the link into the composite: masses add, the centre of mass is their weighted
+    // mean, and each part's inertia moves to it by the parallel-axis theorem.
+    const Scalar merged_mass = mass + body.mass;
+    const Vector3 merged_com = merged_mass > Scalar(0)
+                                   ? Vector3((mass * com + body.mass * link_com) / merged_mass)
+                                   : link_com;
+    inertia +=
+        link_inertia + mass * shift(com - merged_com) + body.mass * shift(link_com - merged_com);
+    mass = merged_mass;
+    com = merged_com;
+    // Unit rate of joint j: the composite turns about z_j through p_j. Its momentum is
+    // m v_c (v_c = z_j × (c − p_j)) and its angular momentum about c is I z_j.
+    chain_.joint_axis(frames, j, axis, point);
+    const Vector3 linear = mass * axis.cross(com - point);
+    const Vector3 angular = inertia * axis;
+    // Joint i <= j feels that momentum's moment about its own axis.
+    for (int i = 0; i <= j; ++i) {
+      chain_.joint_axis(frames, i, axis, point);
+      const Scalar value = axis.dot(angular + (com - point).cross(linear));
+      out(i, j) = value;
+      out(j, i) = value;
+    }
+  }
+  out.diagonal() += rotor_;
+}
+
+template <typename Scalar, int Joints>
+auto ArmDynamics<Scalar, Joints>::inverse_dynamics(const typename Chain::Frames& frames,
+                                                   const Vector& qd, const Vector& qdd,
+                                                   const Vector3& gravity_world) const -> Vector {
+  // Outward: each link's angular velocity and acceleration and its centre of mass's linear
+  // acceleration give the force and moment its motion needs. The base accelerates at −g,
+  // which puts every weight into those inertial forces (no separate gravity term).
+  std::array<Vector3, kJoints> forces;   // m a_c
+  std::array<Vector3, kJoints> moments;  // I ω̇ + ω × I ω, about the centre of mass
+  std::array<Vector3, kJoints> centres;  // of mass, base frame
+  Vector3 omega = Vector3::Zero();
+  Vector3 alpha = Vector3::Zero();
+  Vector3 accel = -gravity_world;  // of `reference`, a point moving with the previous link
+  Vector3 reference = Vector3::Zero();
+  Vector3 axis;
+  Vector3 point;
+  for (int i = 0; i < Joints; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const Body& body = bodies_[k];
+    chain_.joint_axis(frames, i, axis, point);
+    // The joint's point lies on its axis, so it moves with the previous link (and with this
+    // one): carry the acceleration to it over the previous link's rigid motion.
+    const Vector3 lever = point - reference;
+    accel += alpha.cross(lever) + omega.cross(omega.cross(lever));
+    reference = point;
+    // The joint adds its rate about its axis; the axis itself turns with the previous link,
+    // hence ω × z q̇ in the angular acceleration.
+    alpha += axis * qdd(i) + omega.cross(axis * qd(i));
+    omega += axis * qd(i);
+    const Matrix3 rotation = frames[k].template topLeftCorner<3, 3>();
+    centres[k] = rotation * body.com + frames[k].template topRightCorner<3, 1>();
+    const Vector3 arm = centres[k] - point;
+    forces[k] = body.mass * (accel + alpha.cross(arm) + omega.cross(omega.cross(arm)));
+    // Euler's equation where the inertia is constant (the link frame), turned back to base.
+    const Vector3 w = rotation.transpose() * omega;
+    const Vector3 dw = rotation.transpose() * alpha;
+    moments[k] = rotation * (body.inertia * dw + w.cross(body.inertia * w));
+  }
+  // Inward: the force and the moment about its joint point that each link needs from its
+  // inboard neighbour = its own inertial force and moment plus what it passes on outboard.
+  Vector tau;
+  Vector3 force = Vector3::Zero();   // from link i onto link i+1
+  Vector3 moment = Vector3::Zero();  // the same, about link i+1's joint point
+  Vector3 outer_point = Vector3::Zero();
+  for (int i = Joints - 1; i >= 0; --i) {
+    const auto k = static_cast<std::size_t>(i);
+    chain_.joint_axis(frames, i, axis, point);
+    moment +=
+        moments[k] + (centres[k] - point).cross(forces[k]) + (outer_point - point).cross(force);
+    force += forces[k];
+    outer_point = point;
+    tau(i) = axis.dot(moment);
+  }
+  return tau + rotor_.cwiseProduct(qdd);
+}
+
+template <typename Scalar, int Joints>
+auto ArmDynamics<Scalar, Joints>::gravity(const Vector& q, const Vector3& gravity_world) const
+    -> Vector {
+  typename Chain::Frames frames;
+  chain_.link_frames(q, frames);
+  // Everything outboard of joint i hangs off it as one rigid body, so only its total mass
+  // and first moment (Σ m c, base frame) matter: sum them from the tip inwards.
+  Scalar mass = Scalar(0);
+  Vector3 first_moment = Vector3::Zero();
+  Vector tau;
+  Vector3 axis;
+  Vector3 point;
+  for (int i = Joints - 1; i >= 0; --i) {
+    const auto k = static_cast<std::size_t>(i);
+    const Body& body = bodies_[k];
+    const auto& frame = frames[k];
+    mass += body.mass;
+    first_moment += body.mass * (frame.template topLeftCorner<3, 3>() * body.com +
+                                 frame.template topRightCorner<3, 1>());
+    chain_.joint_axis(frames, i, axis, point);
+    // The weight Σ m g acts at the outboard centre of mass; holding still means cancelling
+    // its moment about the axis: τ_i = z_i · ((Σ m c − Σ m · p_i) × (−g)).
+    tau(i) = axis.dot((first_moment - mass * point).cross(-gravity_world));
+  }
+  return tau;
+}
+
+// On the host these compile once, in algo/control/src/ (float and double), and every other
+// translation unit links them: each would otherwise compile the same decompositions again.
+// The board builds instantiate them where used (the code the size and tick budgets measure).
+#ifdef WIPER_ALGO_CONTROL_INSTANCES
+extern template class ArmDynamics<float, 7>;
+extern template class ArmDynamics<double, 7>;
+#endif
 
 }  // namespace wiper

@@ -209,50 +209,7 @@ class CartesianImpedanceController {
   /// the tick changes, so the background may run it while the tick runs. non_finite_input /
   /// degenerate_input (`out` untouched) for a bad M, pose or stiffness.
   Status design_damping(const Vector& q, const MassMatrix& mass, const Matrix6& stiffness,
-                        TaskDamping<Scalar, Joints>& out) const {
-    if (!q.allFinite() || !mass.allFinite() || !stiffness.allFinite()) {
-      return Status::non_finite_input;
-    }
-    const Eigen::LLT<MassMatrix> mass_cholesky(mass);
-    if (mass_cholesky.info() != Eigen::Success) {
-      return Status::degenerate_input;
-    }
-    Jacobian jacobian;
-    Vector3 position;
-    Matrix3 rotation;
-    tool_kinematics(q, jacobian, position, rotation);
-    const Eigen::Matrix<Scalar, Joints, 6> solved = mass_cholesky.solve(jacobian.transpose());
-    Matrix6 inverse_inertia = jacobian * solved;
-    inverse_inertia.diagonal().array() +=
-        parameters_.pseudo_inverse_damping * parameters_.pseudo_inverse_damping;
-    const Eigen::LLT<Matrix6> inertia_cholesky(inverse_inertia);
-    if (inertia_cholesky.info() != Eigen::Success) {
-      return Status::degenerate_input;
-    }
-    const Matrix6 inertia = inertia_cholesky.solve(Matrix6::Identity());
-    Matrix6 designed;
-    WIPER_TRY((
-        DampingDesign<Scalar, 6>::design(stiffness, inertia, parameters_.damping_ratio, designed)));
-    // J·Jᵀ + λ²I is symmetric positive definite: Cholesky, no pivoting.
-    Matrix6 jjt = jacobian * jacobian.transpose();
-    jjt.diagonal().array() +=
-        parameters_.pseudo_inverse_damping * parameters_.pseudo_inverse_damping;
-    const Eigen::LLT<Matrix6> jjt_cholesky(jjt);
-    if (jjt_cholesky.info() != Eigen::Success) {
-      return Status::degenerate_input;
-    }
-    TaskDamping<Scalar, Joints> result;
-    result.damping = designed;
-    result.inertia = inertia.template leftCols<3>();
-    result.projector_weight = jjt_cholesky.solve(Matrix6::Identity());
-    WIPER_TRY(contact_rows(jacobian, mass, result.contact));
-    // Checked here, in the background, so that the tick takes a design as it is (take_damping).
-    if (!finite(result)) {
-      return Status::degenerate_input;
-    }
-    out = result;
-    return Status::ok;
-  }
+                        TaskDamping<Scalar, Joints>& out) const;
 
   /// The law uses `designed` from the next step on (also before start()). non_finite_input
   /// (nothing changes) for NaN/Inf.
@@ -300,91 +257,12 @@ class CartesianImpedanceController {
 
   /// One cycle from the measured q, q̇ and the bias c(q, q̇)·q̇ + g(q). non_finite_input (nothing
   /// changes, the last torque stands) for NaN/Inf; invalid_state before start().
-  Result<Output> step(const Vector& q, const Vector& qd, const Vector& bias) {
-    if (!q.allFinite()) {
-      return Status::non_finite_input;
-    }
-    Jacobian jacobian;
-    Vector3 position;
-    Matrix3 rotation;
-    tool_kinematics(q, jacobian, position, rotation);
-    return step(q, qd, bias, jacobian, position, rotation);
-  }
+  Result<Output> step(const Vector& q, const Vector& qd, const Vector& bias);
 
   /// The same with the tool's kinematics at q already computed (tool_kinematics()), so a
   /// caller that needs them too pays for them once.
   Result<Output> step(const Vector& q, const Vector& qd, const Vector& bias,
-                      const Jacobian& jacobian, const Vector3& position, const Matrix3& rotation) {
-    if (!started_) {
-      return Status::invalid_state;
-    }
-    if (!q.allFinite() || !qd.allFinite() || !bias.allFinite() || !jacobian.allFinite() ||
-        !position.allFinite() || !rotation.allFinite()) {
-      return Status::non_finite_input;
-    }
-    const ImpedanceGains<Scalar> gains_before = gains_;
-    const NormalForceLoop<Scalar> force_loop_before = force_loop_;
-    gains_.approach(parameters_.gains(mode_), parameters_.gain_filter);
-
-    const Vector6 twist = jacobian * qd;
-    Output out{};
-    out.tool_position = position;
-    out.tool_velocity = twist.template head<3>();
-
-    // e: position error and the sign-safe quaternion error, both clipped.
-    Vector6 error;
-    error.template head<3>() = clip(target_.position - position, parameters_.position_error_max_m,
-                                    out.position_error_clipped);
-    const Quaternion current(rotation);
-    Quaternion difference = target_.orientation * current.conjugate();
-    if (difference.w() < Scalar(0)) {
-      difference.coeffs() = -difference.coeffs();
-    }
-    error.template tail<3>() = clip(Scalar(2) * difference.vec(), parameters_.orientation_error_max,
-                                    out.orientation_error_clipped);
-
-    Vector6 velocity_error;
-    velocity_error.template head<3>() = target_.velocity - twist.template head<3>();
-    velocity_error.template tail<3>() = -twist.template tail<3>();
-
-    // K·e + D_floor·ė without forming either 6×6: both are diag(k) in the table frame A = [u v
-    // n] for the translation and isotropic for the rotation.
-    Vector6 wrench = design_.damping * velocity_error + design_.inertia * target_.acceleration;
-    const Vector3 in_table =
-        gains_.stiffness_n_m.cwiseProduct(axes_.transpose() * error.template head<3>()) +
-        gains_.damping_floor_n_s_m.cwiseProduct(axes_.transpose() *
-                                                velocity_error.template head<3>());
-    wrench.template head<3>() += axes_ * in_table;
-    wrench.template tail<3>() +=
-        gains_.rotational_stiffness_nm_rad * error.template tail<3>() +
-        gains_.rotational_damping_floor_nm_s_rad * velocity_error.template tail<3>();
-
-    // τ₀ = K_n(q_n − q) − D_n·q̇, projected: N·τ₀ = τ₀ − Jᵀ(J·Jᵀ + λ²I)⁻¹·J·τ₀, the weight
-    // (J·Jᵀ + λ²I)⁻¹ from the damping's design (a few ms old: J moves little meanwhile, and
-    // forming and factoring J·Jᵀ here was a quarter of the law).
-    const Vector posture = parameters_.nullspace_stiffness_nm_rad * (posture_ - q) -
-                           parameters_.nullspace_damping_nm_s_rad * qd;
-    const Vector6 task_part = design_.projector_weight * (jacobian * posture);
-    Vector nullspace = posture - jacobian.transpose() * task_part;
-    const Scalar nullspace_peak = nullspace.cwiseAbs().maxCoeff();
-    if (nullspace_peak > parameters_.nullspace_torque_max_nm) {
-      nullspace *= parameters_.nullspace_torque_max_nm / nullspace_peak;
-    }
-
-    wrench.template head<3>() += pressing_force(position, twist.template head<3>(), out);
-    const Vector requested = jacobian.transpose() * wrench + nullspace +
-                             joint_limit_torque(q, out.joint_limit_active) + bias;
-    const Status limited = limiter_.limit(requested, out.limits);
-    if (limited != Status::ok) {
-      gains_ = gains_before;  // a NaN from a degenerate pose: nothing changes
-      force_loop_ = force_loop_before;
-      return limited;
-    }
-    last_position_ = position;
-    last_orientation_ = current;
-    out.torque = limiter_.output();
-    return out;
-  }
+                      const Jacobian& jacobian, const Vector3& position, const Matrix3& rotation);
 
   /// The tool pose at q (position and orientation of the controlled point).
   CartesianTarget<Scalar> pose_of(const Vector& q) const {
@@ -542,5 +420,150 @@ class CartesianImpedanceController {
   bool has_damping_ = false;
   bool started_ = false;
 };
+
+template <typename Scalar, int Joints>
+auto CartesianImpedanceController<Scalar, Joints>::step(const Vector& q, const Vector& qd,
+                                                        const Vector& bias,
+                                                        const Jacobian& jacobian,
+                                                        const Vector3& position,
+                                                        const Matrix3& rotation) -> Result<Output> {
+  if (!started_) {
+    return Status::invalid_state;
+  }
+  if (!q.allFinite() || !qd.allFinite() || !bias.allFinite() || !jacobian.allFinite() ||
+      !position.allFinite() || !rotation.allFinite()) {
+    return Status::non_finite_input;
+  }
+  const ImpedanceGains<Scalar> gains_before = gains_;
+  const NormalForceLoop<Scalar> force_loop_before = force_loop_;
+  gains_.approach(parameters_.gains(mode_), parameters_.gain_filter);
+
+  const Vector6 twist = jacobian * qd;
+  Output out{};
+  out.tool_position = position;
+  out.tool_velocity = twist.template head<3>();
+
+  // e: position error and the sign-safe quaternion error, both clipped.
+  Vector6 error;
+  error.template head<3>() = clip(target_.position - position, parameters_.position_error_max_m,
+                                  out.position_error_clipped);
+  const Quaternion current(rotation);
+  Quaternion difference = target_.orientation * current.conjugate();
+  if (difference.w() < Scalar(0)) {
+    difference.coeffs() = -difference.coeffs();
+  }
+  error.template tail<3>() = clip(Scalar(2) * difference.vec(), parameters_.orientation_error_max,
+                                  out.orientation_error_clipped);
+
+  Vector6 velocity_error;
+  velocity_error.template head<3>() = target_.velocity - twist.template head<3>();
+  velocity_error.template tail<3>() = -twist.template tail<3>();
+
+  // K·e + D_floor·ė without forming either 6×6: both are diag(k) in the table frame A = [u v
+  // n] for the translation and isotropic for the rotation.
+  Vector6 wrench = design_.damping * velocity_error + design_.inertia * target_.acceleration;
+  const Vector3 in_table =
+      gains_.stiffness_n_m.cwiseProduct(axes_.transpose() * error.template head<3>()) +
+      gains_.damping_floor_n_s_m.cwiseProduct(axes_.transpose() *
+                                              velocity_error.template head<3>());
+  wrench.template head<3>() += axes_ * in_table;
+  wrench.template tail<3>() +=
+      gains_.rotational_stiffness_nm_rad * error.template tail<3>() +
+      gains_.rotational_damping_floor_nm_s_rad * velocity_error.template tail<3>();
+
+  // τ₀ = K_n(q_n − q) − D_n·q̇, projected: N·τ₀ = τ₀ − Jᵀ(J·Jᵀ + λ²I)⁻¹·J·τ₀, the weight
+  // (J·Jᵀ + λ²I)⁻¹ from the damping's design (a few ms old: J moves little meanwhile, and
+  // forming and factoring J·Jᵀ here was a quarter of the law).
+  const Vector posture = parameters_.nullspace_stiffness_nm_rad * (posture_ - q) -
+                         parameters_.nullspace_damping_nm_s_rad * qd;
+  const Vector6 task_part = design_.projector_weight * (jacobian * posture);
+  Vector nullspace = posture - jacobian.transpose() * task_part;
+  const Scalar nullspace_peak = nullspace.cwiseAbs().maxCoeff();
+  if (nullspace_peak > parameters_.nullspace_torque_max_nm) {
+    nullspace *= parameters_.nullspace_torque_max_nm / nullspace_peak;
+  }
+
+  wrench.template head<3>() += pressing_force(position, twist.template head<3>(), out);
+  const Vector requested = jacobian.transpose() * wrench + nullspace +
+                           joint_limit_torque(q, out.joint_limit_active) + bias;
+  const Status limited = limiter_.limit(requested, out.limits);
+  if (limited != Status::ok) {
+    gains_ = gains_before;  // a NaN from a degenerate pose: nothing changes
+    force_loop_ = force_loop_before;
+    return limited;
+  }
+  last_position_ = position;
+  last_orientation_ = current;
+  out.torque = limiter_.output();
+  return out;
+}
+
+template <typename Scalar, int Joints>
+auto CartesianImpedanceController<Scalar, Joints>::step(const Vector& q, const Vector& qd,
+                                                        const Vector& bias) -> Result<Output> {
+  if (!q.allFinite()) {
+    return Status::non_finite_input;
+  }
+  Jacobian jacobian;
+  Vector3 position;
+  Matrix3 rotation;
+  tool_kinematics(q, jacobian, position, rotation);
+  return step(q, qd, bias, jacobian, position, rotation);
+}
+
+template <typename Scalar, int Joints>
+Status CartesianImpedanceController<Scalar, Joints>::design_damping(
+    const Vector& q, const MassMatrix& mass, const Matrix6& stiffness,
+    TaskDamping<Scalar, Joints>& out) const {
+  if (!q.allFinite() || !mass.allFinite() || !stiffness.allFinite()) {
+    return Status::non_finite_input;
+  }
+  const Eigen::LLT<MassMatrix> mass_cholesky(mass);
+  if (mass_cholesky.info() != Eigen::Success) {
+    return Status::degenerate_input;
+  }
+  Jacobian jacobian;
+  Vector3 position;
+  Matrix3 rotation;
+  tool_kinematics(q, jacobian, position, rotation);
+  const Eigen::Matrix<Scalar, Joints, 6> solved = mass_cholesky.solve(jacobian.transpose());
+  Matrix6 inverse_inertia = jacobian * solved;
+  inverse_inertia.diagonal().array() +=
+      parameters_.pseudo_inverse_damping * parameters_.pseudo_inverse_damping;
+  const Eigen::LLT<Matrix6> inertia_cholesky(inverse_inertia);
+  if (inertia_cholesky.info() != Eigen::Success) {
+    return Status::degenerate_input;
+  }
+  const Matrix6 inertia = inertia_cholesky.solve(Matrix6::Identity());
+  Matrix6 designed;
+  WIPER_TRY(
+      (DampingDesign<Scalar, 6>::design(stiffness, inertia, parameters_.damping_ratio, designed)));
+  // J·Jᵀ + λ²I is symmetric positive definite: Cholesky, no pivoting.
+  Matrix6 jjt = jacobian * jacobian.transpose();
+  jjt.diagonal().array() += parameters_.pseudo_inverse_damping * parameters_.pseudo_inverse_damping;
+  const Eigen::LLT<Matrix6> jjt_cholesky(jjt);
+  if (jjt_cholesky.info() != Eigen::Success) {
+    return Status::degenerate_input;
+  }
+  TaskDamping<Scalar, Joints> result;
+  result.damping = designed;
+  result.inertia = inertia.template leftCols<3>();
+  result.projector_weight = jjt_cholesky.solve(Matrix6::Identity());
+  WIPER_TRY(contact_rows(jacobian, mass, result.contact));
+  // Checked here, in the background, so that the tick takes a design as it is (take_damping).
+  if (!finite(result)) {
+    return Status::degenerate_input;
+  }
+  out = result;
+  return Status::ok;
+}
+
+// On the host these compile once, in algo/control/src/ (float and double), and every other
+// translation unit links them: each would otherwise compile the same decompositions again.
+// The board builds instantiate them where used (the code the size and tick budgets measure).
+#ifdef WIPER_ALGO_CONTROL_INSTANCES
+extern template class CartesianImpedanceController<float, 7>;
+extern template class CartesianImpedanceController<double, 7>;
+#endif
 
 }  // namespace wiper

@@ -65,11 +65,7 @@ class TableFrame {
   /// The pressing orientation (tool z into the table) nearest to `current`: the smallest
   /// rotation that turns current's z axis onto −n, so the turn about the tool's own axis (which
   /// wiping does not care about) stays where the arm has it.
-  Matrix3 tool_rotation_near(const Matrix3& current) const {
-    const Eigen::Quaternion<Scalar> swing =
-        Eigen::Quaternion<Scalar>::FromTwoVectors(current.col(2), Vector3(-n_));
-    return swing.toRotationMatrix() * current;
-  }
+  Matrix3 tool_rotation_near(const Matrix3& current) const;
 
   const Vector3& origin() const { return origin_; }
   const Vector3& normal() const { return n_; }
@@ -84,5 +80,20 @@ class TableFrame {
   Vector3 u_ = Vector3::UnitX();
   Vector3 v_ = Vector3::UnitY();
 };
+
+template <typename Scalar>
+auto TableFrame<Scalar>::tool_rotation_near(const Matrix3& current) const -> Matrix3 {
+  const Eigen::Quaternion<Scalar> swing =
+      Eigen::Quaternion<Scalar>::FromTwoVectors(current.col(2), Vector3(-n_));
+  return swing.toRotationMatrix() * current;
+}
+
+// On the host these compile once, in algo/control/src/ (float and double), and every other
+// translation unit links them: each would otherwise compile the same decompositions again.
+// The board builds instantiate them where used (the code the size and tick budgets measure).
+#ifdef WIPER_ALGO_CONTROL_INSTANCES
+extern template class TableFrame<float>;
+extern template class TableFrame<double>;
+#endif
 
 }  // namespace wiper
