@@ -27,6 +27,12 @@ void record_ellipse(double a, double b, double cx, double cy, double period_s, d
   g_recorder.finish();
 }
 
+// LEARN on what the recorder holds, into a primitive marked so a refusal shows it untouched.
+Status learn_recorded(Primitive& p, std::size_t kernels = 25) {
+  p.period_s = 9.0f;
+  return g_learner.learn(g_recorder.t(), g_recorder.x(), g_recorder.y(), kernels, p).status();
+}
+
 }  // namespace
 
 TEST_GROUP(StrokeLearner){};
@@ -71,16 +77,12 @@ TEST(StrokeLearner, ARecordingWithoutARhythmIsRefusedAndNothingWritten) {
   }
   g_recorder.finish();
   Primitive p;
-  p.period_s = 9.0f;
-  CHECK_EQUAL(Status::constant_signal,
-              g_learner.learn(g_recorder.t(), g_recorder.x(), g_recorder.y(), 25, p).status());
+  CHECK_EQUAL(Status::constant_signal, learn_recorded(p));
   DOUBLES_EQUAL(9.0, p.period_s, 0.0);
   // Less than 1.5 cycles.
   record_ellipse(0.1, 0.05, 0.0, 0.0, 2.0, 2.5);
-  CHECK_EQUAL(Status::too_few_cycles,
-              g_learner.learn(g_recorder.t(), g_recorder.x(), g_recorder.y(), 25, p).status());
-  CHECK_EQUAL(Status::over_capacity,
-              g_learner.learn(g_recorder.t(), g_recorder.x(), g_recorder.y(), 26, p).status());
+  CHECK_EQUAL(Status::too_few_cycles, learn_recorded(p));
+  CHECK_EQUAL(Status::over_capacity, learn_recorded(p, 26));
 }
 
 // A hand going back and forth along one line (stroke_learn_fuzz's finding: a sliver of float
@@ -95,14 +97,11 @@ TEST(StrokeLearner, AStrokeAlongALineIsRefusedAThinEllipseLearnt) {
   }
   g_recorder.finish();
   Primitive p;
-  p.period_s = 9.0f;
-  CHECK_EQUAL(Status::degenerate_input,
-              g_learner.learn(g_recorder.t(), g_recorder.x(), g_recorder.y(), 25, p).status());
+  CHECK_EQUAL(Status::degenerate_input, learn_recorded(p));
   DOUBLES_EQUAL(9.0, p.period_s, 0.0);
   CHECK(p.hull.empty());
 
   record_ellipse(0.15, 0.0015, 0.3, -0.1, 1.2, 6.0);
-  CHECK_EQUAL(Status::ok,
-              g_learner.learn(g_recorder.t(), g_recorder.x(), g_recorder.y(), 25, p).status());
+  CHECK_EQUAL(Status::ok, learn_recorded(p));
   DOUBLES_EQUAL(1.2, p.period_s, 0.012);
 }
