@@ -35,8 +35,9 @@ if(WIPER_SANITIZE)
   if(CMAKE_CROSSCOMPILING)
     message(FATAL_ERROR "WIPER_SANITIZE is a host option")
   endif()
-  # The host-sanitize preset compiles at -O1 -g1 (ASan's advice): a quarter of -O2 -g's
-  # compile time on the Eigen-heavy files, and line tables are what its reports need.
+  # The host-sanitize preset is clang at -O2 -g1 (line tables are what its reports need): gcc
+  # at -O1 took 11 minutes of CI to build it, clang 6; at -O2 its tests run 1.6 times faster
+  # than at -O1 (the planner's searches in the application tests) for the same build time.
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()

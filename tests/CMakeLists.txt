@@ -28,6 +28,12 @@ else()
     PRIVATE wiper_warnings)
   target_compile_options(wiper_test_main PUBLIC
     -include${CMAKE_CURRENT_SOURCE_DIR}/support/cpputest_new_macros.hpp)
+  if(WIPER_SANITIZE)
+    # Under clang's AddressSanitizer CppUTest's header turns its new/delete macros off itself,
+    # with a warning (-Werror): say so up front. The library's leak check still runs (the
+    # platform.host_guards_fail_tests probe), and LeakSanitizer checks at exit.
+    target_compile_definitions(wiper_test_main PUBLIC CPPUTEST_MEM_LEAK_DETECTION_DISABLED)
+  endif()
 endif()
 
 set(WIPER_EXPECT_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect.cmake)

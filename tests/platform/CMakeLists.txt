@@ -48,7 +48,7 @@ if(NOT CMAKE_CROSSCOMPILING)
   wiper_add_expect_test(platform.module_boundary_refuses_an_unlinked_include
     COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target module_boundary_probe
     EXIT nonzero
-    OUTPUT "algo/planner/region.hpp: No such file or directory")
+    OUTPUT "algo/planner/region.hpp('? file not found|: No such file or directory)")
   set_tests_properties(platform.module_boundary_refuses_an_unlinked_include PROPERTIES
     RUN_SERIAL TRUE)
   return()

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -46,7 +47,7 @@ double segment_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
 }
 
 double boundary_distance(const Polygon& polygon, const Eigen::Vector2d& p) {
-  double best = INFINITY;
+  double best = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
     best = std::min(best, segment_distance(p, polygon[j], polygon[i]));
   }

@@ -531,10 +531,11 @@ int run_plan(const std::vector<std::string>& arguments) {
                 *region, [&](const Point& p) { return arm->at(p); }, stride, reach_report),
             "the arm's reach");
       if (region->inside_cells() == 0) {
-        throw InputError(
-            "cannot plan '" + region_path + "': the whole table is beyond the LWR4's reach (at " +
-            ArmReach::where(reach_report.unreachable_at.x(), reach_report.unreachable_at.y()) +
-            "); give --table-origin");
+        throw InputError("cannot plan '" + region_path +
+                         "': the whole table is beyond the LWR4's reach (at " +
+                         ArmReach::where(static_cast<double>(reach_report.unreachable_at.x()),
+                                         static_cast<double>(reach_report.unreachable_at.y())) +
+                         "); give --table-origin");
       }
     } else if (options.text("table-origin")) {
       throw UsageError("--table-origin needs --arm lwr4");
@@ -607,7 +608,7 @@ int run_plan(const std::vector<std::string>& arguments) {
     auto reach = [&](const Point& p) {
       if (arm->at(p) != Status::ok) {
         throw InputError("cannot plan '" + region_path + "': the plan's path at " +
-                         ArmReach::where(p.x(), p.y()) +
+                         ArmReach::where(static_cast<double>(p.x()), static_cast<double>(p.y())) +
                          " is beyond the LWR4's reach (give --table-origin)");
       }
     };

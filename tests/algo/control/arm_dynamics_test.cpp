@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "algo/control/arm_models.hpp"
 #include "arm_postures.hpp"
@@ -22,7 +23,6 @@ using Vector3 = Dyn::Vector3;
 using Matrix3 = Dyn::Matrix3;
 using MassMatrix = Dyn::MassMatrix;
 
-const double kPi = 3.14159265358979323846;
 const Vector3 kGravity(0.0, 0.0, -9.81);
 
 using Table = wiper::ArmInertia<double, 7>;
@@ -501,13 +501,13 @@ TEST(ArmDynamics, BadTablesAreRefusedWithTheirStatus) {
   namespace m = wiper::arm_models;
   const auto model = m::kuka_lwr4<double>();
   auto table = m::kuka_lwr4_inertia<double>();
-  table.links[3].mass_kg = NAN;
+  table.links[3].mass_kg = std::numeric_limits<double>::quiet_NaN();
   CHECK_EQUAL(wiper::Status::non_finite_input, Dyn::create(model, table).status());
   table = m::kuka_lwr4_inertia<double>();
-  table.links[2].com_m[1] = INFINITY;
+  table.links[2].com_m[1] = std::numeric_limits<double>::infinity();
   CHECK_EQUAL(wiper::Status::non_finite_input, Dyn::create(model, table).status());
   table = m::kuka_lwr4_inertia<double>();
-  table.links[6].iyz = NAN;
+  table.links[6].iyz = std::numeric_limits<double>::quiet_NaN();
   CHECK_EQUAL(wiper::Status::non_finite_input, Dyn::create(model, table).status());
   table = m::kuka_lwr4_inertia<double>();
   table.links[1].mass_kg = -0.1;
@@ -531,7 +531,7 @@ TEST(ArmDynamics, BadTablesAreRefusedWithTheirStatus) {
   CHECK_EQUAL(wiper::Status::out_of_range, Dyn::create(model, table).status());
   // The chain's own refusals come through.
   auto bad_model = model;
-  bad_model.rows[0].d = NAN;
+  bad_model.rows[0].d = std::numeric_limits<double>::quiet_NaN();
   CHECK_EQUAL(wiper::Status::non_finite_input,
               Dyn::create(bad_model, m::kuka_lwr4_inertia<double>()).status());
   // The boundary is physical: a point mass and a thin rod (izz = 0, ixx = iyy).
@@ -546,8 +546,10 @@ TEST(ArmDynamics, ABadPayloadIsRefusedAndChangesNothing) {
   const Vector q = qa();
   CHECK_EQUAL(wiper::Status::ok, dyn.set_payload(0.8, Vector3(0.0, 0.0, 0.05)));
   const Vector before = dyn.gravity(q, kGravity);
-  CHECK_EQUAL(wiper::Status::non_finite_input, dyn.set_payload(NAN, Vector3::Zero()));
-  CHECK_EQUAL(wiper::Status::non_finite_input, dyn.set_payload(1.0, Vector3(0.0, INFINITY, 0.0)));
+  CHECK_EQUAL(wiper::Status::non_finite_input,
+              dyn.set_payload(std::numeric_limits<double>::quiet_NaN(), Vector3::Zero()));
+  CHECK_EQUAL(wiper::Status::non_finite_input,
+              dyn.set_payload(1.0, Vector3(0.0, std::numeric_limits<double>::infinity(), 0.0)));
   CHECK_EQUAL(wiper::Status::out_of_range, dyn.set_payload(-1.0, Vector3::Zero()));
   CHECK((dyn.gravity(q, kGravity) - before).cwiseAbs().maxCoeff() == 0.0);
   DOUBLES_EQUAL(0.8, dyn.payload_mass(), 0.0);
@@ -581,7 +583,7 @@ TEST(ArmDynamics, RotorInertiaAddsToTheDiagonalAndToTauByQddOnly) {
   Vector bad = rotor;
   bad(3) = -0.1;
   CHECK_EQUAL(wiper::Status::out_of_range, dyn.set_rotor_inertia(bad));
-  bad(3) = NAN;
+  bad(3) = std::numeric_limits<double>::quiet_NaN();
   CHECK_EQUAL(wiper::Status::non_finite_input, dyn.set_rotor_inertia(bad));
   CHECK(dyn.rotor_inertia() == rotor);
 }

@@ -2,6 +2,7 @@
 
 #include <Eigen/SVD>
 #include <cmath>
+#include <limits>
 
 #include "algo/control/arm_models.hpp"
 #include "unit_test.hpp"
@@ -371,7 +372,10 @@ TEST(CartesianImpedance, InExecuteTheObservedContactForceIsRegulatedToTheSetPoin
   DOUBLES_EQUAL(*felt, pressed->estimated_normal_force_n, 0.0);
   // Non-finite sensors are refused and the estimate stands.
   CHECK_EQUAL(Status::non_finite_input,
-              arm.controller.observe_contact(Vector::Zero(), bias, Vector::Constant(NAN)).status());
+              arm.controller
+                  .observe_contact(Vector::Zero(), bias,
+                                   Vector::Constant(std::numeric_limits<double>::quiet_NaN()))
+                  .status());
   DOUBLES_EQUAL(*felt, arm.controller.step(arm.q, Vector::Zero(), bias)->estimated_normal_force_n,
                 0.0);
 }
@@ -410,7 +414,7 @@ TEST(CartesianImpedance, BadInputIsRefusedAndNothingChanges) {
   target.orientation.coeffs() *= 0.1;
   CHECK_EQUAL(Status::degenerate_input, controller.set_target(target));
   target.orientation.coeffs() *= 10.0;
-  target.velocity.x() = INFINITY;
+  target.velocity.x() = std::numeric_limits<double>::infinity();
   CHECK_EQUAL(Status::non_finite_input, controller.set_target(target));
   Mass singular = Mass::Zero();
   CHECK_EQUAL(Status::degenerate_input, controller.design_damping(q, singular));
@@ -422,7 +426,7 @@ TEST(CartesianImpedance, BadInputIsRefusedAndNothingChanges) {
   p.gain_filter = 0.0;
   CHECK_EQUAL(Status::out_of_range, Controller::create(lwr4(), table(), p).status());
   p = {};
-  p.tool_length_m = NAN;
+  p.tool_length_m = std::numeric_limits<double>::quiet_NaN();
   CHECK_EQUAL(Status::non_finite_input, Controller::create(lwr4(), table(), p).status());
   p = {};
   p.lift_at_end_m = -0.01;  // into the table
@@ -431,6 +435,6 @@ TEST(CartesianImpedance, BadInputIsRefusedAndNothingChanges) {
   p.lift_at_end_m = p.position_error_max_m * 1.5;  // beyond what the error clip would pull
   CHECK_EQUAL(Status::out_of_range, Controller::create(lwr4(), table(), p).status());
   p = {};
-  p.lift_at_end_m = NAN;
+  p.lift_at_end_m = std::numeric_limits<double>::quiet_NaN();
   CHECK_EQUAL(Status::non_finite_input, Controller::create(lwr4(), table(), p).status());
 }

@@ -1,6 +1,7 @@
 #include "algo/control/contact_force_observer.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "algo/control/arm_models.hpp"
 #include "algo/control/cartesian_impedance.hpp"
@@ -43,7 +44,7 @@ TEST(ContactForceObserver, TheDesignsRowsTakeAToolForceBackToItsNormalPart) {
   const auto chain =
       wiper::KinematicChain<double, 7>::create(wiper::arm_models::kuka_lwr4<double>()).value();
   const Controller controller = Controller::create(chain, table(), {}).value();
-  wiper::test::Xorshift32 random(7);
+  wiper::test::Xorshift32 random{7};
   for (int k = 0; k < kPostures; ++k) {
     Vector q;
     q << 0.0, 0.6, 0.0, -1.4, 0.0, 0.9, 0.0;
@@ -110,6 +111,7 @@ TEST(ContactForceObserver, AcceleratingFreeOfContactReadsZeroAndAStepIsFilteredB
 TEST(ContactForceObserver, BadFilterParametersAreRefused) {
   CHECK_EQUAL(Status::out_of_range, Observer::create(0.0005, 0.001).status());  // T < dt
   CHECK_EQUAL(Status::out_of_range, Observer::create(0.005, 0.0).status());
-  CHECK_EQUAL(Status::non_finite_input, Observer::create(NAN, 0.001).status());
+  CHECK_EQUAL(Status::non_finite_input,
+              Observer::create(std::numeric_limits<double>::quiet_NaN(), 0.001).status());
   CHECK(Observer::create(0.001, 0.001).ok());
 }

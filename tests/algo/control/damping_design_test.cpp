@@ -1,6 +1,7 @@
 #include "algo/control/damping_design.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "unit_test.hpp"
 #include "xorshift.hpp"
@@ -63,7 +64,7 @@ TEST(DampingDesign, BadInputIsRefusedAndTheOutputUntouched) {
   M6 k = M6::Identity();
   CHECK_EQUAL(wiper::Status::degenerate_input, Design::design(k, M6::Zero(), 0.7, d));
   CHECK_EQUAL(wiper::Status::out_of_range, Design::design(k, M6::Identity(), -0.1, d));
-  k(2, 3) = NAN;
+  k(2, 3) = std::numeric_limits<double>::quiet_NaN();
   CHECK_EQUAL(wiper::Status::non_finite_input, Design::design(k, M6::Identity(), 0.7, d));
   CHECK(d == M6::Constant(3.0));
   // A slightly indefinite K (interpolation) gives zero damping in that mode, never NaN.

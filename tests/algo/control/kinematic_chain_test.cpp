@@ -1,6 +1,7 @@
 #include "algo/control/kinematic_chain.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "algo/control/arm_models.hpp"
 #include "arm_postures.hpp"
@@ -125,7 +126,7 @@ TEST(KinematicChain, FloatAgreesWithDoubleAndAFullTurnChangesNothing) {
 
 TEST(KinematicChain, BadModelsAreRefused) {
   auto model = wiper::arm_models::kuka_lwr4<double>();
-  model.rows[2].d = NAN;
+  model.rows[2].d = std::numeric_limits<double>::quiet_NaN();
   CHECK_EQUAL(wiper::Status::non_finite_input, Chain::create(model).status());
   model = wiper::arm_models::kuka_lwr4<double>();
   model.position_min_rad[1] = model.position_max_rad[1];

@@ -1,6 +1,7 @@
 #include "algo/control/normal_force_loop.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "unit_test.hpp"
 
@@ -71,7 +72,8 @@ TEST(NormalForceLoop, AConstantDisturbanceIsRemovedByTheIntegral) {
 
 TEST(NormalForceLoop, BadGainsAreRefused) {
   CHECK_EQUAL(Status::out_of_range, Loop::create(gains(-1.0, 0.0), 0.001).status());
-  CHECK_EQUAL(Status::non_finite_input, Loop::create(gains(NAN, 0.0), 0.001).status());
+  CHECK_EQUAL(Status::non_finite_input,
+              Loop::create(gains(std::numeric_limits<double>::quiet_NaN(), 0.0), 0.001).status());
   Gains g = gains(1.0, 1.0);
   g.correction_max = 1.5;
   CHECK_EQUAL(Status::out_of_range, Loop::create(g, 0.001).status());

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "stroke_models.hpp"
 #include "unit_test.hpp"
@@ -314,7 +315,7 @@ TEST(PlanExecutor, AnEntryPhaseOutsideAPeriodOrABadEndIsRefused) {
   copy[0].entry_phase = 1.0;
   CHECK_EQUAL(Status::out_of_range,
               plan.prepare(models(), parameters(), copy, {}, stroke_anchor()));
-  copy[0].entry_phase = NAN;
+  copy[0].entry_phase = std::numeric_limits<double>::quiet_NaN();
   CHECK_EQUAL(Status::non_finite_input,
               plan.prepare(models(), parameters(), copy, {}, stroke_anchor()));
   copy[0].entry_phase = 0.5;

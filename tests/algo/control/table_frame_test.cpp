@@ -1,6 +1,7 @@
 #include "algo/control/table_frame.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "unit_test.hpp"
 
@@ -40,6 +41,8 @@ TEST(TableFrame, DegenerateAndNonFiniteFramesAreRefused) {
               Frame::create(V::Zero(), V::Zero(), V::UnitX()).status());
   CHECK_EQUAL(wiper::Status::degenerate_input,
               Frame::create(V::Zero(), V::UnitZ(), V(0.0, 0.0, 2.0)).status());
-  CHECK_EQUAL(wiper::Status::non_finite_input,
-              Frame::create(V(NAN, 0, 0), V::UnitZ(), V::UnitX()).status());
+  CHECK_EQUAL(
+      wiper::Status::non_finite_input,
+      Frame::create(V(std::numeric_limits<double>::quiet_NaN(), 0, 0), V::UnitZ(), V::UnitX())
+          .status());
 }

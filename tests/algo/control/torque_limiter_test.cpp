@@ -1,6 +1,7 @@
 #include "algo/control/torque_limiter.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "unit_test.hpp"
 
@@ -33,10 +34,13 @@ TEST(TorqueLimiter, RestartsFromTheAppliedTorqueAndRefusesNonFinite) {
   CHECK_EQUAL(wiper::Status::ok, limiter.restart_from(V(4.0, -4.0, 0.0)));
   CHECK_EQUAL(wiper::Status::ok, limiter.limit(V(4.2, -6.0, 0.0), report));
   CHECK(limiter.output().isApprox(V(4.2, -4.5, 0.0)));
-  CHECK_EQUAL(wiper::Status::non_finite_input, limiter.limit(V(NAN, 0.0, 0.0), report));
+  CHECK_EQUAL(wiper::Status::non_finite_input,
+              limiter.limit(V(std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0), report));
   CHECK(limiter.output().isApprox(V(4.2, -4.5, 0.0)));
-  CHECK_EQUAL(wiper::Status::non_finite_input, limiter.restart_from(V(0.0, INFINITY, 0.0)));
+  CHECK_EQUAL(wiper::Status::non_finite_input,
+              limiter.restart_from(V(0.0, std::numeric_limits<double>::infinity(), 0.0)));
   CHECK_EQUAL(wiper::Status::out_of_range, Limiter::create(V(1.0, 0.0, 1.0), 1.0).status());
   CHECK_EQUAL(wiper::Status::out_of_range, Limiter::create(V(1.0, 1.0, 1.0), 0.0).status());
-  CHECK_EQUAL(wiper::Status::non_finite_input, Limiter::create(V(1.0, 1.0, 1.0), NAN).status());
+  CHECK_EQUAL(wiper::Status::non_finite_input,
+              Limiter::create(V(1.0, 1.0, 1.0), std::numeric_limits<double>::quiet_NaN()).status());
 }

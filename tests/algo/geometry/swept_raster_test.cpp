@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "planner_shapes.hpp"
 #include "unit_test.hpp"
@@ -18,7 +19,7 @@ std::array<Point, 64> g_path;
 
 // Independent oracle: the distance from p to the closed polyline, segment by segment.
 double path_distance(std::span<const Point> path, const Point& p) {
-  double best = INFINITY;
+  double best = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < path.size(); ++i) {
     const Point a = path[i];
     const Point b = path[(i + 1) % path.size()];
@@ -104,6 +105,8 @@ void check_random_paths(wiper::CellCover cover) {
   }
 }
 
+}  // namespace
+
 TEST_GROUP(SweptRaster){};
 
 TEST(SweptRaster, ByCentreACellIsWipedIffItsCentreIsWithinTheRadius) {
@@ -147,8 +150,9 @@ TEST(SweptRaster, BadInputIsRefused) {
   const std::span<const Point> one(g_path.data(), 1);
   CHECK_EQUAL(wiper::Status::out_of_range,
               wiper::rasterize_swept<double>(one, 0.0, grid, g_raster));
-  CHECK_EQUAL(wiper::Status::non_finite_input,
-              wiper::rasterize_swept<double>(one, INFINITY, grid, g_raster));
+  CHECK_EQUAL(
+      wiper::Status::non_finite_input,
+      wiper::rasterize_swept<double>(one, std::numeric_limits<double>::infinity(), grid, g_raster));
   // One point: a disc.
   CHECK_EQUAL(wiper::Status::ok,
               wiper::rasterize_swept<double>(one, 0.02, grid, g_raster, wiper::CellCover::centre));
@@ -202,5 +206,3 @@ TEST(SweptRaster, SpanDifferenceMatchesSets) {
     }
   }
 }
-
-}  // namespace

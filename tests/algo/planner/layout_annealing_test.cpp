@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "algo/planner/footprint_sprites.hpp"
 #include "algo/planner/region.hpp"
@@ -336,7 +337,7 @@ TEST(LayoutAnnealing, BadOptionsAreRefusedAndTheLayoutIsUntouched) {
   CHECK_EQUAL(wiper::Status::out_of_range, g_annealer.run(g_layout, options, report));
   options.coverage_target = 1.5;
   CHECK_EQUAL(wiper::Status::out_of_range, g_annealer.run(g_layout, options, report));
-  options.coverage_target = NAN;
+  options.coverage_target = std::numeric_limits<double>::quiet_NaN();
   CHECK_EQUAL(wiper::Status::non_finite_input, g_annealer.run(g_layout, options, report));
   options = wiper::LayoutSearchOptions{};
   options.iterations = 0;
@@ -347,7 +348,7 @@ TEST(LayoutAnnealing, BadOptionsAreRefusedAndTheLayoutIsUntouched) {
   options = wiper::LayoutSearchOptions{};
   options.spill_limit = -0.1;
   CHECK_EQUAL(wiper::Status::out_of_range, g_annealer.run(g_layout, options, report));
-  options.spill_limit = NAN;
+  options.spill_limit = std::numeric_limits<double>::quiet_NaN();
   CHECK_EQUAL(wiper::Status::non_finite_input, g_annealer.run(g_layout, options, report));
   options = wiper::LayoutSearchOptions{};
   options.fixed_copies = 65;

@@ -1,5 +1,6 @@
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "algo/planner/coverage_layout.hpp"
 #include "algo/planner/footprint_sprites.hpp"
@@ -18,7 +19,6 @@ using Layout = wiper::CoverageLayout<Sprites, Region, 1024, 12, 32>;
 Region g_region;
 Sprites g_sprites;
 Layout g_layout;
-Layout::Raster g_raster;
 
 // A loop of 0.12 m × 0.08 m anchored at its phase-0 point, swept by a 1.5 cm disc: an elliptic
 // ring, its middle unwiped.
@@ -27,7 +27,7 @@ constexpr float kRadius = 0.015f;
 constexpr double kRadiusD = 0.015;  // the same, for the oracle in double
 
 double distance_to_path(const Point& p, float scale, float cosine, float sine) {
-  double best = INFINITY;
+  double best = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < g_path.size(); ++i) {
     auto turned = [&](const Point& q) {
       return Eigen::Vector2d(scale * (cosine * q.x() - sine * q.y()),
@@ -58,6 +58,8 @@ void build(wiper::CellCover cover) {
                wiper::Status::ok);
   WIPER_ASSERT(g_layout.reset(g_region, g_sprites) == wiper::Status::ok);
 }
+
+}  // namespace
 
 TEST_GROUP(SweptSprites){};
 
@@ -145,6 +147,8 @@ TEST(SweptSprites, MovesOfNonConvexCopiesKeepTheMapExact) {
   LONGS_EQUAL(g_layout.map().counts().inside, g_layout.map().counts().uncovered);
 }
 
+namespace {
+
 Sprites g_path_sprites;
 
 // The path sprites of the ring (its centre line) on the layout, `overhang` cells allowed off
@@ -171,6 +175,8 @@ void build_with_path(int overhang, float reach, bool keep_out, double x = 0.0, d
   WIPER_ASSERT(g_layout.reset(g_region, g_sprites) == wiper::Status::ok);
   g_layout.set_path_sprites(&g_path_sprites, overhang, reach);
 }
+
+}  // namespace
 
 // The tool's path stays on the table (but for the overhang allowed): the table's edge bounds
 // what a swept copy spills.
@@ -231,5 +237,3 @@ TEST(SweptSprites, BadInputIsRefused) {
               small.build_swept(g_path, kRadius, outline, 0.01f, few));
   UNSIGNED_LONGS_EQUAL(0, small.size());
 }
-
-}  // namespace

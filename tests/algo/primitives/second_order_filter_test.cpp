@@ -88,7 +88,7 @@ TEST(SecondOrderFilter, AccelerationLimitBoundsEveryStepAndTheJumpIsStillReached
   // A bad limit is refused.
   p.max_acceleration = 0.0;
   CHECK_EQUAL(wiper::Status::out_of_range, Filter2::create(p, jump).status());
-  p.max_acceleration = NAN;
+  p.max_acceleration = std::numeric_limits<double>::quiet_NaN();
   CHECK_EQUAL(wiper::Status::non_finite_input, Filter2::create(p, jump).status());
 }
 

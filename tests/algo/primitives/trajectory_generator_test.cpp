@@ -258,6 +258,8 @@ TEST(TrajectoryGenerator, AnEntryRunsTheModelsFromItsPhaseForwardOrBackwardAndSw
   CHECK_EQUAL(wiper::Status::out_of_range,
               generator.restart(h, Vector(0.0, 0.0), 0.0, wiper::StrokeEntry<double>{1.0, false}));
   CHECK_EQUAL(wiper::Status::non_finite_input,
-              generator.restart(h, Vector(0.0, 0.0), 0.0, wiper::StrokeEntry<double>{NAN, false}));
+              generator.restart(
+                  h, Vector(0.0, 0.0), 0.0,
+                  wiper::StrokeEntry<double>{std::numeric_limits<double>::quiet_NaN(), false}));
   CHECK(generator.entry().phase == 0.3);  // nothing changed by a refusal
 }
