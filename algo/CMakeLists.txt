@@ -11,6 +11,8 @@
 # once for float and double (algo/control/src/: explicit instances the headers declare extern
 # under WIPER_ALGO_CONTROL_INSTANCES), which every user would otherwise compile again. The
 # board builds keep it header-only: their code is what the size, stack and tick budgets measure.
+# So do the fuzzers: the little of it they use compiles in their own sources (their whole
+# build 40 s, against 2.4 min with the instances).
 
 # Status, Result, StaticVector, the assertion, scalar and fixed-point math, the Eigen settings,
 # the seeded random generator, the 2-D point: the vocabulary hal/ and board/ build on too.
@@ -36,7 +38,7 @@ wiper_algo_module(primitives core)
 wiper_algo_module(planner geometry)
 # The arm: chains, arm models, dynamics, the table frame, IK, reach, the impedance law and its
 # damping, the torque limiter, the plan executor, the wiping controller.
-if(CMAKE_CROSSCOMPILING)
+if(CMAKE_CROSSCOMPILING OR WIPER_FUZZ)
   wiper_algo_module(control geometry primitives)
 else()
   add_library(wiper_algo_control STATIC

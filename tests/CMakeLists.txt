@@ -118,14 +118,22 @@ wiper_add_unit_tests(wiping_planner_tests
 wiper_add_unit_tests(ordering_tests
   SOURCES algo/planner/ordering_test.cpp algo/planner/stroke_entries_test.cpp
   LIBRARIES wiper_algo_planner)
+# The arm's rigid-body model and the impedance law's design in double (their analytic checks;
+# the firmware runs them in float): on the host and on the double-precision target, the m7. The
+# m4 and m3 (double in software) leave them out: half of their test images' compile time.
+set(double_model_tests)
+if(NOT CMAKE_CROSSCOMPILING OR WIPER_BOARD STREQUAL "mps2-an500")
+  set(double_model_tests algo/control/arm_dynamics_test.cpp
+      algo/control/cartesian_impedance_test.cpp algo/control/damping_design_test.cpp
+      algo/control/contact_force_observer_test.cpp)
+endif()
 wiper_add_unit_tests(arm_tests
   SOURCES algo/control/kinematic_chain_test.cpp algo/control/table_frame_test.cpp
-          algo/control/arm_dynamics_test.cpp algo/control/reach_check_test.cpp
+          algo/control/reach_check_test.cpp
   LIBRARIES wiper_algo_control)
 wiper_add_unit_tests(control_tests
-  SOURCES algo/control/cartesian_impedance_test.cpp algo/control/damping_design_test.cpp
-          algo/control/torque_limiter_test.cpp algo/control/plan_executor_test.cpp
-          algo/control/contact_force_observer_test.cpp algo/control/normal_force_loop_test.cpp
+  SOURCES ${double_model_tests} algo/control/torque_limiter_test.cpp
+          algo/control/plan_executor_test.cpp algo/control/normal_force_loop_test.cpp
   LIBRARIES wiper_algo_control)
 
 wiper_add_unit_tests(hal_tests

@@ -1,7 +1,9 @@
 # Included by tests/CMakeLists.txt (its paths are relative to tests/).
 # Benchmarks: run by scripts/bench, never by ctest. Not in the sanitizer build; on the host and
 # the main target (m4) they build with everything, so they keep compiling; on the other boards
-# only when scripts/bench asks for them (CI time: the same sources again).
+# only when scripts/bench asks for them (CI time: the same sources again). control_bench (the
+# whole control law once more, a minute of the m4's build, alone at its end) builds with
+# everything on the host only.
 set(bench_build)
 set(bench_image)
 if(CMAKE_CROSSCOMPILING AND NOT WIPER_BOARD STREQUAL "mps2-an386")
@@ -39,10 +41,16 @@ target_link_libraries(planner_bench PRIVATE wiper_algo_planner wiper_hal wiper_w
 target_include_directories(planner_bench PRIVATE support)
 wiper_image(planner_bench ${planner_image})
 
-add_executable(control_bench ${bench_build} bench/control_bench.cpp)
+set(control_bench_build ${bench_build})
+set(control_bench_image ${bench_image})
+if(CMAKE_CROSSCOMPILING)
+  set(control_bench_build EXCLUDE_FROM_ALL)
+  set(control_bench_image NO_BUDGET)
+endif()
+add_executable(control_bench ${control_bench_build} bench/control_bench.cpp)
 target_link_libraries(control_bench PRIVATE wiper_algo_control wiper_hal_mock wiper_warnings)
 target_include_directories(control_bench PRIVATE support)
-wiper_image(control_bench ${bench_image})
+wiper_image(control_bench ${control_bench_image})
 
 add_executable(bus_bench ${bench_build} bench/bus_bench.cpp)
 target_link_libraries(bus_bench PRIVATE wiper_hal_mock wiper_warnings)

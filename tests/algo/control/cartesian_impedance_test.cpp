@@ -19,7 +19,7 @@ using wiper::ImpedanceMode;
 using wiper::Status;
 
 #if defined(WIPER_TARGET_TESTS)
-constexpr int kRandomStates = 2000;  // soft double on the M3/M4: the host runs 10⁵
+constexpr int kRandomStates = 2000;  // the m7 (in QEMU): the host runs 10⁵
 #else
 constexpr int kRandomStates = 100000;
 #endif

@@ -29,7 +29,7 @@ Controller::MassMatrix test_mass() {
 }
 
 #if defined(WIPER_TARGET_TESTS)
-constexpr int kPostures = 10;  // soft double on the M3/M4: the host takes 50
+constexpr int kPostures = 10;  // the m7 (in QEMU): the host takes 50
 #else
 constexpr int kPostures = 50;
 #endif
