@@ -189,6 +189,42 @@ std::string teach_ellipse(Bench& bench) {
   return bench.await("event learned", 100);
 }
 
+// One stroke as the paper teaches it (§II): `teach`, the hand brings the tool to the stroke's
+// start and `stop` holds it there; `teach` again, a still moment, one turn of the 20 × 10 cm
+// ellipse in 1.5 s, still again, `learn`. Returns the `event learned` line ("" if none).
+std::string teach_one_stroke(Bench& bench) {
+  wiper::sim::GuidingHand hand;
+  hand.felt_mass_kg = 4.0;
+  const wiper::TableFrame<double> frame = table();
+  const double w = 2 * kPi / 1.5;
+  auto on_ellipse = [&](double t) {
+    const double turned = std::fmin(std::fmax(t, 0.0), 1.5);
+    return frame.to_world(0.10 * std::sin(w * turned), 0.05 * (1 - std::cos(w * turned)), 0.02);
+  };
+  bench.send("teach");
+  CHECK(!bench.await("event state teach").empty());
+  const V3 hover = bench.arm.tool_position();
+  for (int k = 0; k < 1500; ++k) {  // the approach, then still at the start
+    const double blend = std::fmin(1.0, 0.001 * k);
+    const V3 target = (1 - blend) * hover + blend * on_ellipse(0.0);
+    bench.tick(
+        hand.force(target, V3::Zero(), bench.arm.tool_position(), bench.arm.tool_velocity()));
+  }
+  bench.send("stop");
+  CHECK(!bench.await("event state idle").empty());
+  bench.send("teach");
+  CHECK(!bench.await("event state teach").empty());
+  for (int k = 0; k < 2500; ++k) {  // 0.5 s still, the turn, 0.5 s still
+    const double t = 0.001 * k - 0.5;
+    const V3 velocity = (on_ellipse(t + 0.001) - on_ellipse(t)) / 0.001;
+    bench.tick(
+        hand.force(on_ellipse(t), velocity, bench.arm.tool_position(), bench.arm.tool_velocity()));
+  }
+  bench.send("learn 25");
+  CHECK(!bench.await("ok learn").empty());
+  return bench.await("event learned", 100);
+}
+
 // The bench's own measure of the wiped area, independent of the board's: a disc of `radius`
 // about the simulated arm's true tool point wherever the table pushed back with 2 N or more
 // (a fifth of the set-point), on 2 mm samples of the w × h table centred on the frame's origin.
@@ -410,6 +446,22 @@ TEST(Application, ToolPlansTheSweptFootprintAndRewipeWipesWhatItsRecordShowsMiss
   // far edge, narrower than the record's samples (0.69 cm here).
   CHECK(area.coverage() >= 0.999);
   CHECK(area.coverage() > one_pass);
+}
+
+TEST(Application, OneDemonstratedStrokeIsLearntAsItsPeriod) {
+  const auto owned = std::make_unique<Bench>();
+  Bench& bench = *owned;
+  CHECK_EQUAL(Status::ok, bench.start());
+  for (int k = 0; k < 800; ++k) {
+    bench.tick();
+  }
+  const std::string learned = teach_one_stroke(bench);
+  CHECK_TEXT(!learned.empty(), bench.lines.back().c_str());
+  DOUBLES_EQUAL(1.0, Bench::field(learned, "cycles"), 0.0);
+  // The hand's 1.5 s turn as the arm followed it (the rests trimmed, a percent or two).
+  DOUBLES_EQUAL(1.5, Bench::field(learned, "period_s"), 0.04);
+  CHECK(Bench::field(learned, "nrms") < 0.05);
+  CHECK(!bench.await("event state idle").empty());
 }
 
 TEST(Application, AWipeHeldLongerThanTheStallLimitHoldsAndSaysWhichCopy) {

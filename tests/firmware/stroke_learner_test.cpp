@@ -79,9 +79,9 @@ TEST(StrokeLearner, ARecordingWithoutARhythmIsRefusedAndNothingWritten) {
   Primitive p;
   CHECK_EQUAL(Status::constant_signal, learn_recorded(p));
   DOUBLES_EQUAL(9.0, p.period_s, 0.0);
-  // Less than 1.5 cycles.
+  // Between one and 1.5 cycles.
   record_ellipse(0.1, 0.05, 0.0, 0.0, 2.0, 2.5);
-  CHECK_EQUAL(Status::too_few_cycles, learn_recorded(p));
+  CHECK_EQUAL(Status::partial_cycle, learn_recorded(p));
   CHECK_EQUAL(Status::over_capacity, learn_recorded(p, 26));
 }
 

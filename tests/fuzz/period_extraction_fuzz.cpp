@@ -79,16 +79,25 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const double rate = std::fmin(static_cast<double>(n - 1) / duration, options.max_grid_rate_hz);
   const double step = 1.0 / rate;
   const wiper::PeriodReport& r = *report;
-  FUZZ_CHECK(std::isfinite(r.period_s) && r.period_s >= options.min_period_s - 0.5 * step &&
-             r.period_s >= 1.5 * step && 1.5 * r.period_s <= duration + step);
-  // Cycles are cut at one-period steps, each re-aligned by at most an eighth of a period.
-  FUZZ_CHECK(r.cycles >= 1 &&
-             static_cast<double>(r.cycles) * 0.875 * r.period_s <= duration + step);
-  FUZZ_CHECK(r.periodicity > 0.0 && r.periodicity <= 1.0 + 1e-6);
+  const std::array<double, 2> ranges{range_of(xs), range_of(ys)};
   FUZZ_CHECK(std::isfinite(r.variability) && r.variability >= 0.0);
   FUZZ_CHECK(std::isfinite(r.drift_m) && r.drift_m >= 0.0);
   FUZZ_CHECK(std::isfinite(r.closure_gap_m) && r.closure_gap_m >= 0.0);
-  const std::array<double, 2> ranges{range_of(xs), range_of(ys)};
+  if (r.one_stroke) {
+    // One period: the recording's moving part, which ends near where it began.
+    FUZZ_CHECK(r.cycles == 1 && r.periodicity == 0.0 && r.drift_m == 0.0);
+    FUZZ_CHECK(std::isfinite(r.period_s) && r.period_s >= options.min_period_s - 0.5 * step &&
+               r.period_s <= duration + step);
+    FUZZ_CHECK(r.closure_gap_m <=
+               Extractor::kNearFraction * std::fmax(ranges[0], ranges[1]) * (1.0 + 1e-9));
+  } else {
+    FUZZ_CHECK(std::isfinite(r.period_s) && r.period_s >= options.min_period_s - 0.5 * step &&
+               r.period_s >= 1.5 * step && 1.5 * r.period_s <= duration + step);
+    // Cycles are cut at one-period steps, each re-aligned by at most an eighth of a period.
+    FUZZ_CHECK(r.cycles >= 1 &&
+               static_cast<double>(r.cycles) * 0.875 * r.period_s <= duration + step);
+    FUZZ_CHECK(r.periodicity > 0.0 && r.periodicity <= 1.0 + 1e-6);
+  }
   for (int axis = 0; axis < 2; ++axis) {
     // Drift removed, the rhythm stays within the recording's span (Catmull-Rom overshoots
     // by at most an eighth of it).

@@ -87,6 +87,25 @@ class LearnContract(unittest.TestCase):
                                                     for t in range(1000))
         self.assertAlmostEqual(max(xs) - min(xs), expected, delta=0.002)
 
+    def test_one_demonstrated_stroke(self):
+        # The paper's teaching (§II): the arm guided once round a 24 cm x 10 cm ellipse in
+        # 1.4 s, still 0.3 s before and after, ending 6 mm off its start. That period, closed.
+        summary, primitive = self.learn(DATA / "one_stroke.csv")
+        self.check_primitive(primitive, 25)
+        self.assertEqual(summary["cycles_found"], 1)
+        self.assertTrue(primitive["one_stroke"])
+        # Within the trim (the hand moves 2.4 mm in its rests' tolerance) and a 100 Hz grid step either end.
+        self.assertAlmostEqual(summary["period_s"], 1.4, delta=0.03)
+        self.assertAlmostEqual(primitive["closure_gap_m"], 0.006, delta=0.002)
+        self.assertEqual(primitive["periodicity"], 0.0)
+        xs = [row[1] for row in primitive["cycle"]]
+        ys = [row[2] for row in primitive["cycle"]]
+        self.assertAlmostEqual(max(xs) - min(xs), 0.24, delta=0.005)
+        self.assertAlmostEqual(max(ys) - min(ys), 0.10, delta=0.005)
+        # A demonstration of several cycles says it was not one stroke.
+        _, several = self.learn(DATA / "synthetic_stroke.csv")
+        self.assertFalse(several["one_stroke"])
+
     def test_robot_recording(self):
         demo = pathlib.Path(SHARED) / "robot_wipe_circles.csv"
         if not demo.exists():
@@ -119,7 +138,8 @@ class LearnRefusals(unittest.TestCase):
 
     def test_bad_recordings(self):
         cases = {
-            "one_cycle.csv": "too_few_cycles",
+            "one_cycle.csv": "partial_cycle",  # 1.19 periods of a circle
+            "open_stroke.csv": "open_stroke",  # half a circle
             "nan_value.csv": "non_finite_input",
             "repeated_time.csv": "non_increasing_time",
             "constant.csv": "constant_signal",

@@ -31,7 +31,11 @@ std::string describe(Status status) {
     case Status::too_few_samples:
       return "fewer than 16 samples";
     case Status::too_few_cycles:
-      return "less than 1.5 cycles of a repeating movement";
+      return "it repeats, but no period stands out";
+    case Status::open_stroke:
+      return "one stroke whose end is not near its start (or less than 1.5 cycles)";
+    case Status::partial_cycle:
+      return "more than one period but less than 1.5: demonstrate one stroke or several";
     case Status::constant_signal:
       return "the hand does not move";
     case Status::non_increasing_time:
@@ -126,6 +130,7 @@ nlohmann::json learn_primitive(const std::vector<double>& t, const std::vector<d
   primitive["drift_m"] = period->drift_m;
   primitive["closure_gap_m"] = period->closure_gap_m;
   primitive["periodicity"] = period->periodicity;
+  primitive["one_stroke"] = period->one_stroke;
   for (const auto& [axis, fitted] : {std::pair{"x", &fit_x}, std::pair{"y", &fit_y}}) {
     primitive["fit"][axis] = {{"rms_m", fitted->report.rms},
                               {"least_squares_rms_m", fitted->report.least_squares_rms},

@@ -5,7 +5,7 @@
 namespace wiper {
 namespace {
 
-constexpr std::array<const char*, 24> kNames{"ok",
+constexpr std::array<const char*, 26> kNames{"ok",
                                              "non_finite_input",
                                              "empty_input",
                                              "out_of_range",
@@ -28,8 +28,10 @@ constexpr std::array<const char*, 24> kNames{"ok",
                                              "malformed_input",
                                              "bad_encoding",
                                              "corrupt_record",
-                                             "not_erased"};
-static_assert(kNames.size() == static_cast<std::size_t>(Status::not_erased) + 1,
+                                             "not_erased",
+                                             "open_stroke",
+                                             "partial_cycle"};
+static_assert(kNames.size() == static_cast<std::size_t>(Status::partial_cycle) + 1,
               "a name for every Status, in declaration order");
 
 }  // namespace

@@ -37,6 +37,8 @@ constexpr NamedStatus kAllStatuses[] = {
     {wiper::Status::bad_encoding, "bad_encoding"},
     {wiper::Status::corrupt_record, "corrupt_record"},
     {wiper::Status::not_erased, "not_erased"},
+    {wiper::Status::open_stroke, "open_stroke"},
+    {wiper::Status::partial_cycle, "partial_cycle"},
 };
 
 wiper::Status fails_with(wiper::Status status) {

@@ -122,9 +122,82 @@ TEST(PeriodExtraction, NeverReportsAPeriodBelowTheShortestSearched) {
   DOUBLES_EQUAL(2.0, report->period_s, 0.02);
 }
 
-TEST(PeriodExtraction, RefusesLessThanOneAndAHalfCycles) {
-  record({300, 250.0, 1.0, 0.05});  // 1.2 s of a 1 s rhythm
-  CHECK_EQUAL(wiper::Status::too_few_cycles, extract(300).status());
+TEST(PeriodExtraction, RefusesBetweenOneAndOneAndAHalfCycles) {
+  record({300, 250.0, 1.0, 0.05});  // 1.2 s of a 1 s rhythm: past its start, not yet 1.5
+  CHECK_EQUAL(wiper::Status::partial_cycle, extract(300).status());
+}
+
+namespace {
+
+// One stroke as a hand guides it (§II): still at the start for `rest_s`, `turns` of a circle
+// of radius r and period T whose end is pulled `end_offset_m` off its start along x (a
+// linear ramp over the stroke), then still again for `rest_s`. 250 Hz. Returns the samples.
+std::size_t record_stroke(double turns, double end_offset_m, double rest_s = 0.4) {
+  constexpr double kRate = 250.0;
+  constexpr double kRadius = 0.08;
+  constexpr double kPeriod = 1.6;
+  const double moving_s = turns * kPeriod;
+  const auto samples = static_cast<std::size_t>((2.0 * rest_s + moving_s) * kRate);
+  for (std::size_t j = 0; j < samples; ++j) {
+    const double t = static_cast<double>(j) / kRate;
+    const double s = std::fmin(std::fmax(t - rest_s, 0.0), moving_s);  // time into the stroke
+    const double angle = 2.0 * kPi * s / kPeriod;
+    g_t[j] = t;
+    g_x[j] = 0.3 + kRadius * std::cos(angle) + end_offset_m * s / moving_s;
+    g_y[j] = -0.1 + kRadius * std::sin(angle);
+  }
+  return samples;
+}
+
+}  // namespace
+
+TEST(PeriodExtraction, OneStrokeWhoseEndReturnsNearItsStartIsThatPeriod) {
+  // 1 cm off on a 16 cm stroke (6 % of its extent): the rests trimmed, the period is the
+  // stroke's 1.6 s within 1 % (the trim takes the 1.6 mm either end the hand moved within its
+  // rest's tolerance), the gap closed (the ramp taken out again), the cycle centred on its
+  // mean (the circle's centre less half the ramp) and on the circle.
+  const std::size_t n = record_stroke(1.0, 0.01);
+  const auto report = extract(n);
+  CHECK_EQUAL(wiper::Status::ok, report.status());
+  CHECK(report->one_stroke);
+  CHECK_EQUAL(1U, report->cycles);
+  DOUBLES_EQUAL(1.6, report->period_s, 0.016);
+  DOUBLES_EQUAL(0.01, report->closure_gap_m, 0.001);
+  DOUBLES_EQUAL(0.0, report->periodicity, 0.0);
+  const std::span<const double> x = g_extractor.cycle(0);
+  const std::span<const double> y = g_extractor.cycle(1);
+  double worst = 0.0;
+  for (std::size_t j = 0; j < x.size(); ++j) {
+    worst = std::fmax(worst, std::fabs(std::hypot(x[j] + 0.005, y[j]) - 0.08));
+  }
+  CHECK(worst < 0.0025);  // 1.9 mm: the trimmed arc either end is closed over the cycle too
+  // Closed: the circle starts at angle 0, so the phases either side of the start mirror each
+  // other (the 1 cm gap left open would put them 1 cm apart).
+  DOUBLES_EQUAL(x[1], x[x.size() - 1], 0.0005);
+}
+
+TEST(PeriodExtraction, AFigureEightStartedAtItsCrossingIsOneStroke) {
+  // It passes its start half-way, heading the other way: not a second period.
+  constexpr std::size_t n = 700;
+  for (std::size_t j = 0; j < n; ++j) {
+    const double t = static_cast<double>(j) / 250.0;
+    const double angle = 2.0 * kPi * t / (static_cast<double>(n - 1) / 250.0);
+    g_t[j] = t;
+    g_x[j] = 0.1 * std::sin(angle);
+    g_y[j] = 0.05 * std::sin(2.0 * angle);
+  }
+  const auto report = extract(n);
+  CHECK_EQUAL(wiper::Status::ok, report.status());
+  CHECK(report->one_stroke);
+  DOUBLES_EQUAL(static_cast<double>(n - 1) / 250.0, report->period_s, 0.028);  // 1 %
+}
+
+TEST(PeriodExtraction, AStrokeThatDoesNotCloseOrGoesPastItsStartIsRefused) {
+  CHECK_EQUAL(wiper::Status::open_stroke, extract(record_stroke(0.6, 0.0)).status());
+  CHECK_EQUAL(wiper::Status::open_stroke, extract(record_stroke(1.0, 0.04)).status());  // 25 %
+  CHECK_EQUAL(wiper::Status::partial_cycle, extract(record_stroke(1.3, 0.0)).status());
+  // A twitch: under 16 grid samples of motion.
+  CHECK_EQUAL(wiper::Status::too_few_samples, extract(record_stroke(0.02, 0.0, 0.5)).status());
 }
 
 TEST(PeriodExtraction, RefusesEveryKindOfBadRecording) {

@@ -16,7 +16,7 @@ enum class [[nodiscard]] Status : std::uint8_t{
     invalid_state,         ///< the call is not allowed in the object's current state
     timeout,               ///< something did not happen in time
     too_few_samples,       ///< fewer samples than the method needs
-    too_few_cycles,        ///< a rhythmic recording holds less than 1.5 cycles (or none is found)
+    too_few_cycles,        ///< a rhythmic recording repeats, but no period is found in it
     constant_signal,       ///< a recording that does not move
     non_increasing_time,   ///< time stamps that do not strictly increase
     too_few_vertices,      ///< a polygon with fewer than 3 vertices
@@ -34,6 +34,9 @@ enum class [[nodiscard]] Status : std::uint8_t{
     corrupt_record,        ///< a stored payload whose lengths and counts disagree
     not_erased,            ///< flash that would need a cleared bit set, or a unit programmed
                            ///< twice between erases
+    open_stroke,           ///< a demonstration of one stroke whose end is not near its start
+    partial_cycle,         ///< a demonstration of more than one period but under 1.5: neither
+                           ///< one stroke nor enough cycles to average
 };
 
 /// A stable, human-readable name (the enumerator's name), for logs and the console.

@@ -24,7 +24,8 @@ struct PeriodReport {
   double variability;    ///< RMS of (cycle − mean cycle) over the mean's peak-to-peak, worse axis
   double drift_m;        ///< how far the slow drift (removed) moved from start to end
   double closure_gap_m;  ///< the mean cycle's end-to-start mismatch before it was closed
-  double periodicity;    ///< normalised autocorrelation at the period, in (0, 1]
+  double periodicity;    ///< normalised autocorrelation at the period, in (0, 1]; 0 for one stroke
+  bool one_stroke = false;  ///< learnt from a single demonstrated period (cycles = 1)
 };
 
 /// Extracts one closed period of a rhythmic movement from a continuous demonstration of
@@ -42,6 +43,15 @@ struct PeriodReport {
 /// 5. Resample every cycle on CyclePoints phases (Catmull-Rom), average, close the mean cycle
 ///    (remove the end-to-start mismatch linearly over the phase) and report the spread.
 ///
+/// A recording in which no period repeats may be one stroke, as the paper teaches (§II: the
+/// arm guided through one period): its rests at either end trimmed (the hand within
+/// kRestFraction of the extent of where it was), it is that period if it ends within
+/// kNearFraction of the extent from where it began, the gap closed as in 5. It is refused
+/// as open_stroke if it does not, and as partial_cycle if, having come back past its start
+/// heading as it began, it leaves the start's neighbourhood again for less than half a period
+/// more (the period ends at the closest approach to the start; a hand settling there after it
+/// is no second lap).
+///
 /// MaxGrid bounds the resampled recording; all buffers are members (no heap): with double,
 /// about (8·Dofs + 16)·MaxGrid bytes, so give it static storage.
 template <typename Scalar, int Dofs, std::size_t MaxGrid, std::size_t CyclePoints>
@@ -50,14 +60,18 @@ class PeriodExtractor {
 
  public:
   static constexpr std::size_t kMinimumSamples = 16;
+  static constexpr double kRestFraction = 0.01;  ///< a still hand, of the stroke's extent
+  static constexpr double kNearFraction = 0.15;  ///< a stroke's end near its start, of its extent
 
   using Channels = std::array<std::span<const Scalar>, static_cast<std::size_t>(Dofs)>;
 
   /// time: seconds, strictly increasing; channels: one position series per axis (metres), each
   /// as long as `time`. Errors (and the previous result kept): too_few_samples (< 16 samples),
   /// degenerate_input (lengths differ), non_finite_input, non_increasing_time,
-  /// constant_signal, over_capacity (the grid would exceed MaxGrid), too_few_cycles (under
-  /// 1.5 cycles, or no periodicity found).
+  /// constant_signal, over_capacity (the grid would exceed MaxGrid); when no period repeats and
+  /// the recording is not one stroke: open_stroke (its end far from its start), partial_cycle
+  /// (one period and less than half another), too_few_cycles (it repeats sooner, but no period
+  /// stands out), too_few_samples (a stroke of under 16 grid samples or min_period_s).
   Result<PeriodReport> extract(std::span<const Scalar> time, const Channels& channels,
                                const PeriodExtractionOptions& options = {}) {
     WIPER_TRY(validate(time, channels, options));
@@ -69,6 +83,7 @@ class PeriodExtractor {
       return Status::over_capacity;
     }
     resample(time, channels, rate, grid_size);
+    find_motion();
 
     // Period from the autocorrelation of the linearly detrended signal.
     for (std::size_t axis = 0; axis < kAxes; ++axis) {
@@ -77,7 +92,7 @@ class PeriodExtractor {
     const double min_lag = std::fmax(2.0, options.min_period_s * rate);
     const double max_lag = static_cast<double>(grid_size - 1) / 1.5;
     if (!(min_lag < max_lag)) {
-      return Status::too_few_cycles;
+      return extract_one_stroke(time, channels, rate, grid_size, options);
     }
     prepare_correlation();
     for (std::size_t lag = 0; lag <= static_cast<std::size_t>(max_lag) + 1; ++lag) {
@@ -88,8 +103,9 @@ class PeriodExtractor {
     // period is at most half a grid step short of it (period_extraction_fuzz).
     const double period = find_period(static_cast<std::size_t>(std::ceil(min_lag)),
                                       static_cast<std::size_t>(max_lag), periodicity);
-    if (!(period > 0.0)) {
-      return Status::too_few_cycles;
+    // The hand's rests do not count toward the 1.5 cycles.
+    if (!(period > 0.0) || 1.5 * period > static_cast<double>(motion_end_ - motion_first_)) {
+      return extract_one_stroke(time, channels, rate, grid_size, options);
     }
 
     // Drift: the one-period moving average of the raw grid; the rhythm is what is left.
@@ -122,6 +138,120 @@ class PeriodExtractor {
   static constexpr std::size_t kAxes = static_cast<std::size_t>(Dofs);
   // The shortest lag searched is 2 grid samples, so a grid holds at most MaxGrid/2 cycles.
   static constexpr std::size_t kMaxBoundaries = MaxGrid / 2 + 2;
+
+  // The recording as one stroke (the class comment): rests trimmed, checked for an earlier
+  // pass through its start and for its end near its start, then closed and centred.
+  Result<PeriodReport> extract_one_stroke(std::span<const Scalar> time, const Channels& channels,
+                                          double rate, std::size_t grid_size,
+                                          const PeriodExtractionOptions& options) {
+    resample(time, channels, rate, grid_size);  // the periodic search detrended the grid
+    const double extent = extent_;
+    const std::size_t first = motion_first_;
+    const std::size_t end = motion_end_;
+    const std::size_t length = end - first;
+    if (length + 1 < kMinimumSamples || static_cast<double>(length) / rate < options.min_period_s) {
+      return Status::too_few_samples;
+    }
+    const double near = kNearFraction * extent;
+    // Where the stroke closes: its closest approach to the start once it comes back near it,
+    // heading as it began, after going 0.4 of its extent away (a closed stroke goes at least
+    // half). What follows is the hand settling, unless it leaves the start's neighbourhood again:
+    // a second lap, begun and not finished.
+    std::size_t closes = end;
+    const std::size_t ahead = std::max<std::size_t>(1, length / 20);
+    bool away = false;
+    for (std::size_t g = first + 1; g + ahead <= end; ++g) {
+      const double from_start = distance(g, first);
+      if (from_start > 0.4 * extent) {
+        away = true;
+      } else if (away && from_start <= near && same_heading(g, first, ahead)) {
+        closes = g;
+        while (closes < end && distance(closes + 1, first) < distance(closes, first)) {
+          ++closes;
+        }
+        for (std::size_t h = closes; h <= end; ++h) {
+          if (distance(h, first) > near) {
+            return static_cast<double>(length) <= 1.5 * static_cast<double>(closes - first)
+                       ? Status::partial_cycle
+                       : Status::too_few_cycles;
+          }
+        }
+        break;
+      }
+    }
+    const double gap = distance(closes, first);
+    if (gap > near) {
+      return Status::open_stroke;
+    }
+    const std::size_t period = closes - first;
+    if (period + 1 < kMinimumSamples || static_cast<double>(period) / rate < options.min_period_s) {
+      return Status::too_few_samples;
+    }
+    for (std::size_t axis = 0; axis < kAxes; ++axis) {
+      double mean = 0.0;
+      for (std::size_t g = first; g < closes; ++g) {
+        mean += grid_[axis][g];
+      }
+      mean /= static_cast<double>(period);
+      for (std::size_t g = 0; g < grid_size_; ++g) {
+        grid_[axis][g] -= mean;
+      }
+    }
+    boundaries_[0] = static_cast<double>(first);
+    boundaries_[1] = static_cast<double>(closes);
+    double closure_squared = 0.0;
+    const double variability = average_cycles(1, closure_squared);
+    PeriodReport report{static_cast<double>(period) / rate, 1,  variability, 0.0,
+                        std::sqrt(closure_squared),         0.0};
+    report.one_stroke = true;
+    return report;
+  }
+
+  // The grid's extent and the span [motion_first_, motion_end_] between the hand's rests: the
+  // samples at either end within kRestFraction of the extent of the first (last) sample.
+  void find_motion() {
+    extent_ = 0.0;
+    for (std::size_t axis = 0; axis < kAxes; ++axis) {
+      const auto [low, high] =
+          std::minmax_element(grid_[axis].begin(), grid_[axis].begin() + grid_size_);
+      extent_ = std::fmax(extent_, *high - *low);
+    }
+    const std::size_t last = grid_size_ - 1;
+    motion_first_ = 0;
+    while (motion_first_ < last && distance(motion_first_ + 1, 0) <= kRestFraction * extent_) {
+      ++motion_first_;
+    }
+    motion_end_ = last;
+    while (motion_end_ > motion_first_ &&
+           distance(motion_end_ - 1, last) <= kRestFraction * extent_) {
+      --motion_end_;
+    }
+  }
+
+  double distance(std::size_t a, std::size_t b) const {
+    double squared = 0.0;
+    for (std::size_t axis = 0; axis < kAxes; ++axis) {
+      const double d = grid_[axis][a] - grid_[axis][b];
+      squared += d * d;
+    }
+    return std::sqrt(squared);
+  }
+
+  // Whether the motion over the next `ahead` samples from a and from b points the same way
+  // (within 60°).
+  bool same_heading(std::size_t a, std::size_t b, std::size_t ahead) const {
+    double dot = 0.0;
+    double norm_a = 0.0;
+    double norm_b = 0.0;
+    for (std::size_t axis = 0; axis < kAxes; ++axis) {
+      const double da = grid_[axis][a + ahead] - grid_[axis][a];
+      const double db = grid_[axis][b + ahead] - grid_[axis][b];
+      dot += da * db;
+      norm_a += da * da;
+      norm_b += db * db;
+    }
+    return norm_a > 0.0 && norm_b > 0.0 && dot > 0.5 * std::sqrt(norm_a * norm_b);
+  }
 
   Status validate(std::span<const Scalar> time, const Channels& channels,
                   const PeriodExtractionOptions& options) const {
@@ -403,6 +533,9 @@ class PeriodExtractor {
   std::array<double, MaxGrid + 2> correlation_{};
   std::array<double, MaxGrid + 1> energy_prefix_{};
   std::size_t grid_size_ = 0;
+  double extent_ = 0.0;
+  std::size_t motion_first_ = 0;
+  std::size_t motion_end_ = 0;
 };
 
 }  // namespace wiper
