@@ -91,19 +91,19 @@ class PeriodExtractor {
     }
     const double min_lag = std::fmax(2.0, options.min_period_s * rate);
     const double max_lag = static_cast<double>(grid_size - 1) / 1.5;
-    if (!(min_lag < max_lag)) {
-      return extract_one_stroke(time, channels, rate, grid_size, options);
-    }
-    prepare_correlation();
-    for (std::size_t lag = 0; lag <= static_cast<std::size_t>(max_lag) + 1; ++lag) {
-      correlation_[lag] = autocorrelation(lag);
-    }
     double periodicity = 0.0;
-    // The search starts at the first whole lag at or past the shortest period, so the refined
-    // period is at most half a grid step short of it (period_extraction_fuzz).
-    const double period = find_period(static_cast<std::size_t>(std::ceil(min_lag)),
-                                      static_cast<std::size_t>(max_lag), periodicity);
-    // The hand's rests do not count toward the 1.5 cycles.
+    double period = 0.0;
+    if (min_lag < max_lag) {
+      prepare_correlation();
+      for (std::size_t lag = 0; lag <= static_cast<std::size_t>(max_lag) + 1; ++lag) {
+        correlation_[lag] = autocorrelation(lag);
+      }
+      // The search starts at the first whole lag at or past the shortest period, so the
+      // refined period is at most half a grid step short of it (period_extraction_fuzz).
+      period = find_period(static_cast<std::size_t>(std::ceil(min_lag)),
+                           static_cast<std::size_t>(max_lag), periodicity);
+    }
+    // No repeat over 1.5 cycles of the motion (the hand's rests do not count): one stroke?
     if (!(period > 0.0) || 1.5 * period > static_cast<double>(motion_end_ - motion_first_)) {
       return extract_one_stroke(time, channels, rate, grid_size, options);
     }
