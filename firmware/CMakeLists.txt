@@ -13,6 +13,12 @@ add_library(wiper_firmware_app STATIC
   control_tick.cpp
   application.cpp)
 target_include_directories(wiper_firmware_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# Learning runs once a teach, in the main loop beside the tick, which it does not delay: its
+# code is built for size (-Os: 25.7 kB on the m4 against 37.4 kB at -O3, the period extraction's
+# double arithmetic soft-float on the M4F's single-precision FPU).
+if(CMAKE_CROSSCOMPILING)
+  set_source_files_properties(stroke_learner.cpp PROPERTIES COMPILE_OPTIONS -Os)
+endif()
 target_link_libraries(wiper_firmware_app PUBLIC wiper_algo_planner wiper_algo_control wiper_hal wiper_board_interface
   PRIVATE wiper_warnings)
 

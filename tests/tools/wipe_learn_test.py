@@ -94,8 +94,8 @@ class LearnContract(unittest.TestCase):
         self.check_primitive(primitive, 25)
         self.assertEqual(summary["cycles_found"], 1)
         self.assertTrue(primitive["one_stroke"])
-        # Within the trim (the hand moves 2.4 mm in its rests' tolerance) and a 100 Hz grid step either end.
-        self.assertAlmostEqual(summary["period_s"], 1.4, delta=0.03)
+        # The rests trimmed where the hand starts and stops: within a 100 Hz grid step either end.
+        self.assertAlmostEqual(summary["period_s"], 1.4, delta=0.02)
         self.assertAlmostEqual(primitive["closure_gap_m"], 0.006, delta=0.002)
         self.assertEqual(primitive["periodicity"], 0.0)
         xs = [row[1] for row in primitive["cycle"]]

@@ -338,6 +338,33 @@ class SimTeach(unittest.TestCase):
                                        delta=0.1 * extent(b, axis))
 
 
+    def test_one_stroke_guided_by_hand_is_learnt_as_that_period(self):
+        # The paper's teaching (§II) on the simulated arm: the hand guides it once round a
+        # 24 cm x 10 cm ellipse in 1.4 s. The board learns what the arm did: the arm lags the
+        # hand (teach_rms_error_m) and comes to rest up to 0.1 s after it, so the period lies
+        # between the hand's and that (7 %); the shape is the ellipse's within 1 cm.
+        with tempfile.TemporaryDirectory() as directory:
+            taught = os.path.join(directory, "taught.json")
+            result = run("sim", "--teach", str(DATA / "one_stroke.csv"), "--out-primitive", taught)
+            self.assertEqual(result.returncode, 0, result.stderr)
+            summary = last_json(result)
+            self.assertEqual(summary["cycles_found"], 1)
+            self.assertGreaterEqual(summary["period_s"], 1.4)
+            self.assertLessEqual(summary["period_s"], 1.4 * 1.07)
+            with open(taught) as file:
+                primitive = json.load(file)
+            self.assertTrue(primitive["one_stroke"])
+            self.assertLess(primitive["closure_gap_m"], 0.015)
+            for axis, size in ((1, 0.24), (2, 0.10)):
+                values = [row[axis] for row in primitive["cycle"]]
+                self.assertAlmostEqual(max(values) - min(values), size, delta=0.01)
+            # Refused as the host refuses it: half a circle does not return to its start.
+            result = run("sim", "--teach", str(DATA / "open_stroke.csv"), "--out-primitive",
+                         os.path.join(directory, "open.json"))
+            self.assertNotEqual(result.returncode, 0)
+            self.assertIn("open_stroke", result.stderr)
+
+
 class SimErrors(unittest.TestCase):
     def test_bad_input_gives_one_line_a_non_zero_exit_and_no_file(self):
         with tempfile.TemporaryDirectory() as directory:

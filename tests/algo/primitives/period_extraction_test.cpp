@@ -131,8 +131,11 @@ namespace {
 
 // One stroke as a hand guides it (§II): still at the start for `rest_s`, `turns` of a circle
 // of radius r and period T whose end is pulled `end_offset_m` off its start along x (a
-// linear ramp over the stroke), then still again for `rest_s`. 250 Hz. Returns the samples.
-std::size_t record_stroke(double turns, double end_offset_m, double rest_s = 0.4) {
+// linear ramp over the stroke), then still again for `rest_s`; `settle_m`: the first rest
+// begins that far off along x and decays to it (50 ms), an arm still settling as the
+// recording starts. 250 Hz. Returns the samples.
+std::size_t record_stroke(double turns, double end_offset_m, double rest_s = 0.4,
+                          double settle_m = 0.0) {
   constexpr double kRate = 250.0;
   constexpr double kRadius = 0.08;
   constexpr double kPeriod = 1.6;
@@ -143,7 +146,8 @@ std::size_t record_stroke(double turns, double end_offset_m, double rest_s = 0.4
     const double s = std::fmin(std::fmax(t - rest_s, 0.0), moving_s);  // time into the stroke
     const double angle = 2.0 * kPi * s / kPeriod;
     g_t[j] = t;
-    g_x[j] = 0.3 + kRadius * std::cos(angle) + end_offset_m * s / moving_s;
+    g_x[j] = 0.3 + kRadius * std::cos(angle) + end_offset_m * s / moving_s +
+             (t < rest_s ? settle_m * std::exp(-t / 0.05) : 0.0);
     g_y[j] = -0.1 + kRadius * std::sin(angle);
   }
   return samples;
@@ -174,6 +178,17 @@ TEST(PeriodExtraction, OneStrokeWhoseEndReturnsNearItsStartIsThatPeriod) {
   // Closed: the circle starts at angle 0, so the phases either side of the start mirror each
   // other (the 1 cm gap left open would put them 1 cm apart).
   DOUBLES_EQUAL(x[1], x[x.size() - 1], 0.0005);
+}
+
+TEST(PeriodExtraction, AnArmSettlingAsTheRecordingStartsIsNoPartOfTheStroke) {
+  // 5 mm decaying at the start (3 % of the extent, at a third of the stroke's speed): were its
+  // first sample the stroke's start, the stroke would close at its closest approach to it,
+  // 5 mm off, and the period would take in the 0.4 s rest.
+  const auto report = extract(record_stroke(1.0, 0.0, 0.4, 0.005));
+  CHECK_EQUAL(wiper::Status::ok, report.status());
+  CHECK(report->one_stroke);
+  DOUBLES_EQUAL(1.6, report->period_s, 0.016);
+  CHECK(report->closure_gap_m < 0.001);
 }
 
 TEST(PeriodExtraction, AFigureEightStartedAtItsCrossingIsOneStroke) {

@@ -44,8 +44,8 @@ struct PeriodReport {
 ///    (remove the end-to-start mismatch linearly over the phase) and report the spread.
 ///
 /// A recording in which no period repeats may be one stroke, as the paper teaches (§II: the
-/// arm guided through one period): its rests at either end trimmed (the hand within
-/// kRestFraction of the extent of where it was), it is that period if it ends within
+/// arm guided through one period): its rests at either end trimmed (the hand slower than
+/// kRestSpeedFraction of its peak speed; find_motion), it is that period if it ends within
 /// kNearFraction of the extent from where it began, the gap closed as in 5. It is refused
 /// as open_stroke if it does not, and as partial_cycle if, having come back past its start
 /// heading as it began, it leaves the start's neighbourhood again for less than half a period
@@ -60,7 +60,8 @@ class PeriodExtractor {
 
  public:
   static constexpr std::size_t kMinimumSamples = 16;
-  static constexpr double kRestFraction = 0.01;  ///< a still hand, of the stroke's extent
+  static constexpr double kRestSpeedFraction = 0.05;  ///< a still hand, of its peak speed
+  static constexpr double kSpeedWindowS = 0.02;       ///< the hand's speed is taken over 20 ms
   static constexpr double kNearFraction = 0.15;  ///< a stroke's end near its start, of its extent
 
   using Channels = std::array<std::span<const Scalar>, static_cast<std::size_t>(Dofs)>;
@@ -83,7 +84,7 @@ class PeriodExtractor {
       return Status::over_capacity;
     }
     resample(time, channels, rate, grid_size);
-    find_motion();
+    find_motion(rate);
 
     // Period from the autocorrelation of the linearly detrended signal.
     for (std::size_t axis = 0; axis < kAxes; ++axis) {
@@ -207,9 +208,12 @@ class PeriodExtractor {
     return report;
   }
 
-  // The grid's extent and the span [motion_first_, motion_end_] between the hand's rests: the
-  // samples at either end within kRestFraction of the extent of the first (last) sample.
-  void find_motion() {
+  // The grid's extent and the span [motion_first_, motion_end_] between the hand's rests. The
+  // motion starts where the hand, before it first goes kNearFraction of the extent from where
+  // the recording began, was last slower than kRestSpeedFraction of its peak speed (so an arm
+  // still settling as the recording starts, within that radius, is no part of the stroke); it
+  // ends as it starts, the recording read backwards.
+  void find_motion(double rate) {
     extent_ = 0.0;
     for (std::size_t axis = 0; axis < kAxes; ++axis) {
       const auto [low, high] =
@@ -217,14 +221,32 @@ class PeriodExtractor {
       extent_ = std::fmax(extent_, *high - *low);
     }
     const std::size_t last = grid_size_ - 1;
-    motion_first_ = 0;
-    while (motion_first_ < last && distance(motion_first_ + 1, 0) <= kRestFraction * extent_) {
-      ++motion_first_;
+    const auto window = static_cast<std::size_t>(std::fmax(1.0, std::round(kSpeedWindowS * rate)));
+    double peak = 0.0;
+    for (std::size_t g = window; g <= last; ++g) {
+      peak = std::fmax(peak, distance(g, g - window));
     }
-    motion_end_ = last;
-    while (motion_end_ > motion_first_ &&
-           distance(motion_end_ - 1, last) <= kRestFraction * extent_) {
-      --motion_end_;
+    const double rest = kRestSpeedFraction * peak;  // over `window` grid steps
+    const double radius = kNearFraction * extent_;
+    // The speed over the window behind the start and ahead of the end, so that neither takes
+    // in rest.
+    std::size_t leaves = 0;
+    while (leaves < last && distance(leaves, 0) <= radius) {
+      ++leaves;
+    }
+    motion_first_ = leaves;
+    while (motion_first_ > 0 &&
+           distance(motion_first_, motion_first_ - std::min(window, motion_first_)) > rest) {
+      --motion_first_;
+    }
+    std::size_t arrives = last;
+    while (arrives > motion_first_ && distance(arrives, last) <= radius) {
+      --arrives;
+    }
+    motion_end_ = arrives;
+    while (motion_end_ < last &&
+           distance(std::min(motion_end_ + window, last), motion_end_) > rest) {
+      ++motion_end_;
     }
   }
 
