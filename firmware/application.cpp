@@ -274,6 +274,10 @@ void Application::run_planning() {
         << " iterations=" << static_cast<std::uint32_t>(m.iterations)
         << " search_stopped=" << (m.search_stopped ? 1 : 0)
         << " tool_m=" << hal::Decimal{table_.tool_radius_m, 4};
+    // How long the wipe takes from here (`wipe`: docs/commands.md); a plan the estimate
+    // refuses (it cannot, once planned) says -1.
+    const Result<double> duration_s = plan_duration_s(start);
+    out << " duration_s=" << hal::Decimal{duration_s.ok() ? *duration_s : -1.0, 4};
     if (rewipe) {
       out << " rewipe_cells=" << workspace_.planner.rewipe_cells() << "\n";
     } else {

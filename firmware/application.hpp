@@ -184,6 +184,10 @@ class Application {
   /// Prepares the plan's execution and asks the tick to start it from `first_copy`; the period
   /// it runs at.
   Result<float> start_wipe(std::uint16_t first_copy = 0);
+  /// The period the plan's strokes run at: the taught one or longer, within the speed limit.
+  float running_period_s() const;
+  /// How long the plan takes from the tool at `from` (PlanDurationEstimator), in seconds.
+  Result<double> plan_duration_s(const Point2<float>& from) const;
   /// The plan changed (planned, learnt, loaded): its fingerprint, and nothing of it wiped yet.
   void plan_changed();
   WipeProgress progress() const;

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "algo/control/plan_duration.hpp"
 #include "algo/geometry/polygon.hpp"
 
 namespace wiper::firmware {
@@ -305,16 +306,36 @@ void Application::command_resume() {
       << " period_s=" << hal::Decimal{*period_s, 5} << "\n";
 }
 
-Result<float> Application::start_wipe(std::uint16_t first_copy) {
+float Application::running_period_s() const {
   float scale_max = 0.0f;
   for (const ExecutionCopy<float>& copy : plan_.copies) {
     scale_max = std::fmax(scale_max, copy.scale);
   }
+  return Controller::Executor::period_within_limits(primitive_.models, primitive_.period_s,
+                                                    scale_max,
+                                                    TrajectoryGeneratorParameters<float>{}.filter);
+}
+
+Result<double> Application::plan_duration_s(const Point2<float>& from) const {
+  Result<PlanDurationEstimator<float>> estimator =
+      PlanDurationEstimator<float>::create(running_period_s(), {});
+  WIPER_TRY(estimator.status());
+  WIPER_TRY(estimator->begin(from));
+  for (const ExecutionCopy<float>& copy : plan_.copies) {
+    const Result<Point2<float>> entry =
+        Loop::Plan::entry_point_of(primitive_.models, copy, primitive_.anchor());
+    WIPER_TRY(entry.status());
+    WIPER_TRY(
+        estimator->add_copy(plan_.via.span().subspan(copy.first_via, copy.via_count), *entry));
+  }
+  return estimator->duration().total_s();
+}
+
+Result<float> Application::start_wipe(std::uint16_t first_copy) {
   // Prepared here, in the background, so the tick only starts it; the tick reads it only once
   // the request is in (and not again before another wipe).
   TrajectoryGeneratorParameters<float> generator;
-  const float period_s = Controller::Executor::period_within_limits(
-      primitive_.models, primitive_.period_s, scale_max, generator.filter);
+  const float period_s = running_period_s();
   generator.oscillator.step = 0.001f / period_s;
   WIPER_TRY(execution_plan_.prepare(primitive_.models, generator, plan_.copies.span(),
                                     plan_.via.span(), primitive_.anchor()));

@@ -133,7 +133,8 @@ wiper_add_unit_tests(arm_tests
   LIBRARIES wiper_algo_control)
 wiper_add_unit_tests(control_tests
   SOURCES ${double_model_tests} algo/control/torque_limiter_test.cpp
-          algo/control/plan_executor_test.cpp algo/control/normal_force_loop_test.cpp
+          algo/control/plan_executor_test.cpp algo/control/plan_duration_test.cpp
+          algo/control/normal_force_loop_test.cpp
   LIBRARIES wiper_algo_control)
 
 wiper_add_unit_tests(hal_tests

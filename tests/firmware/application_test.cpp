@@ -273,13 +273,16 @@ struct WipedArea {
 };
 
 // Ticks until the board leaves EXECUTE (at most 200 s), measuring what it wipes.
-void wipe_to_the_end(Bench& bench, WipedArea& area) {
+// Executes to the end; the seconds it took from the execute request on.
+double wipe_to_the_end(Bench& bench, WipedArea& area) {
+  const double asked_s = bench.now_s;
   CHECK(!bench.await("event state execute").empty());
   for (int k = 0; k < 200000 && bench.app.state() == AppState::execute; ++k) {
     bench.tick();
     area.add(bench.arm);
   }
   CHECK_TEXT(bench.app.state() == AppState::done, wiper::firmware::to_string(bench.app.state()));
+  return bench.now_s - asked_s;
 }
 
 }  // namespace
@@ -424,9 +427,13 @@ TEST(Application, ToolPlansTheSweptFootprintAndRewipeWipesWhatItsRecordShowsMiss
   WipedArea area(0.4, 0.2, 0.02);
   bench.send("wipe");
   CHECK(!bench.await("ok wipe").empty());
-  wipe_to_the_end(bench, area);
+  const double took_s = wipe_to_the_end(bench, area);
+  // The plan's duration as the board estimated it, against what the simulated arm took
+  // (issue 20: within 5 %).
+  DOUBLES_EQUAL(took_s, Bench::field(planned, "duration_s"), 0.05 * took_s);
   const double one_pass = area.coverage();
-  std::printf("\n  swept coverage after one pass %.4f (%s)\n", one_pass, planned.c_str());
+  std::printf("\n  swept coverage after one pass %.4f in %.3f s (%s)\n", one_pass, took_s,
+              planned.c_str());
   CHECK_TEXT(one_pass >= 0.99, planned.c_str());  // issue 18's bound for one pass
 
   // REWIPE: the board's record agrees with the bench's measure; what it shows missed is planned
@@ -440,8 +447,10 @@ TEST(Application, ToolPlansTheSweptFootprintAndRewipeWipesWhatItsRecordShowsMiss
   CHECK_TEXT(Bench::field(replanned, "rewipe_cells") >= 1, replanned.c_str());
   const std::string started = bench.await("event rewipe", 100);
   CHECK_TEXT(!started.empty(), bench.lines.back().c_str());
-  wipe_to_the_end(bench, area);
-  std::printf("  swept coverage over both passes %.4f (%s)\n", area.coverage(), started.c_str());
+  const double rewipe_s = wipe_to_the_end(bench, area);
+  DOUBLES_EQUAL(rewipe_s, Bench::field(replanned, "duration_s"), 0.05 * rewipe_s);
+  std::printf("  swept coverage over both passes %.4f, the re-wipe in %.3f s (%s; %s)\n",
+              area.coverage(), rewipe_s, started.c_str(), replanned.c_str());
   // Issue 18's bound after one re-wipe. What stays are slivers a few millimetres wide along the
   // far edge, narrower than the record's samples (0.69 cm here).
   CHECK(area.coverage() >= 0.999);

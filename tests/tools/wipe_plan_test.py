@@ -32,6 +32,8 @@ class PlanContract(unittest.TestCase):
         cls.primitive = os.path.join(cls.directory.name, "primitive.json")
         learned = run("learn", "--demo", str(DATA / "elliptic_stroke.csv"), "--out", cls.primitive)
         assert learned.returncode == 0, learned.stderr
+        with open(cls.primitive) as file:
+            cls.taught_period_s = json.load(file)["period_s"]
 
     @classmethod
     def tearDownClass(cls):
@@ -89,6 +91,18 @@ class PlanContract(unittest.TestCase):
         self.assertAlmostEqual(length, plan["metrics"]["path_length_m"], places=4)
         self.assertLess(plan["metrics"]["path_length_m"], plan["metrics"]["anchor_path_length_m"])
         self.assertEqual(verdict["entries_off_hull"], 0)
+        # The duration: its parts add up; no waypoints and no --start, so no transits; each
+        # copy one period, the crossings between them each at least nothing and at most the
+        # jump at the filter's 0.5 m/s plus its 6 m/s² ramp (their lengths sum to path_length_m).
+        m = plan["metrics"]
+        self.assertAlmostEqual(m["duration_s"], m["duration_strokes_s"] + m["duration_transits_s"]
+                               + m["duration_crossings_s"], places=9)
+        self.assertEqual(m["duration_transits_s"], 0.0)
+        period = m["duration_strokes_s"] / m["copies"]
+        self.assertGreaterEqual(period, self.taught_period_s - 1e-9)
+        self.assertGreater(m["duration_crossings_s"], 0.0)
+        self.assertLess(m["duration_crossings_s"],
+                        m["path_length_m"] / 0.5 + (m["copies"] - 1) * 0.5 / 6.0)
 
     def test_keep_outs_are_never_touched_and_the_start_is_honoured(self):
         summary, plan, path = self.plan(VASE_LAPTOP, "--start", "0.05,0.75", "--end", "1.1,0.05",

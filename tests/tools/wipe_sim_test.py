@@ -311,6 +311,30 @@ class SimClosedLoop(unittest.TestCase):
                 self.assertIn("--resume-from", result.stderr.strip().splitlines()[0])
 
 
+class SimDuration(unittest.TestCase):
+    def test_the_plans_duration_is_what_the_wipe_takes(self):
+        # metrics.duration_s of wipe plan (the periods, the transits at their speed, the
+        # filter's crossings) against the time the simulated arm takes to wipe the plan, from
+        # the plan's start, on the shipped tables: within 2 % (0.4 % measured; issue 20 asks 5).
+        with tempfile.TemporaryDirectory() as directory:
+            primitive = os.path.join(directory, "primitive.json")
+            self.assertEqual(run("learn", "--demo", str(DEMO), "--out", primitive).returncode, 0)
+            for table in (TABLE, TABLE_CUP):
+                with self.subTest(table=table.name):
+                    plan = os.path.join(directory, "plan.json")
+                    planned = run("plan", "--region", str(table), "--primitive", primitive,
+                                  "--out", plan, "--seed", "1", "--budget-ms", "0", "--start",
+                                  "0.05,0.05")
+                    self.assertEqual(planned.returncode, 0, planned.stderr)
+                    estimate = last_json(planned)["duration_s"]
+                    wiped = run("sim", "--primitive", primitive, "--plan", plan)
+                    self.assertEqual(wiped.returncode, 0, wiped.stderr)
+                    summary = last_json(wiped)
+                    self.assertTrue(summary["completed"])
+                    self.assertAlmostEqual(estimate, summary["duration_s"],
+                                           delta=0.02 * summary["duration_s"])
+
+
 class SimTeach(unittest.TestCase):
     def test_teaching_by_hand_learns_what_the_demonstration_shows(self):
         with tempfile.TemporaryDirectory() as directory:

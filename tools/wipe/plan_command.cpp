@@ -12,6 +12,8 @@
 #include <optional>
 #include <sstream>
 
+#include "algo/control/plan_duration.hpp"
+#include "algo/control/plan_executor.hpp"
 #include "algo/geometry/footprint.hpp"
 #include "algo/geometry/hull_simplification.hpp"
 #include "algo/planner/raster_resolution.hpp"
@@ -628,6 +630,48 @@ int run_plan(const std::vector<std::string>& arguments) {
       reach(planner_options.end);
     }
   }
+  // How long the wipe will take (issue 20), as `wipe sim` and the board execute the plan: at
+  // the period the speed limit allows its largest copy, from --start (without one, from the
+  // first copy's start: where the tool will be is not known here).
+  if (!primitive.contains("period_s") || !primitive["period_s"].is_number()) {
+    throw InputError("'" + primitive_path + "' is not a primitive (no period_s)");
+  }
+  const double period_taught_s = primitive["period_s"].get<double>();
+  const PlanDuration duration = [&] {
+    const StrokeModels models = stroke_models_from(primitive, primitive_path);
+    float scale_max = 0.0f;
+    for (const auto& copy : plan->copies) {
+      scale_max = std::fmax(scale_max, copy.scale);
+    }
+    const TrajectoryGeneratorParameters<double> generator;
+    const double period_s = PlanExecutor<double, kMaxKernels, 1, 1>::period_within_limits(
+        models, period_taught_s, scale_max, generator.filter);
+    Result<PlanDurationEstimator<double>> estimator =
+        PlanDurationEstimator<double>::create(period_s, generator);
+    check(estimator.status(), "'" + primitive_path + "' period");
+    auto point = [](const Point& p) { return Point2<double>(p.x(), p.y()); };
+    auto via = [&](std::size_t first, std::size_t count) {
+      std::vector<Point2<double>> points;
+      for (std::size_t k = first; k < first + count; ++k) {
+        points.push_back(point(plan->via[k]));
+      }
+      return points;
+    };
+    const Point from = planner_options.has_start ? planner_options.start
+                       : plan->copies.empty()    ? Point(0.0f, 0.0f)
+                                                 : plan->copies[0].entry;
+    check(estimator->begin(point(from)), "the plan's duration");
+    for (const auto& copy : plan->copies) {
+      check(estimator->add_copy(via(copy.first_via, copy.via_count), point(copy.entry)),
+            "the plan's duration");
+    }
+    if (planner_options.has_end) {
+      check(estimator->add_end(via(plan->end_first_via, plan->end_via_count),
+                               point(planner_options.end)),
+            "the plan's duration");
+    }
+    return estimator->duration();
+  }();
   const PlanMetrics& m = plan->metrics;
   const nlohmann::json metrics = {{"coverage", m.coverage},
                                   {"required_coverage", m.required_coverage},
@@ -635,6 +679,10 @@ int run_plan(const std::vector<std::string>& arguments) {
                                   {"spill", m.spill},
                                   {"err", m.err},
                                   {"path_length_m", m.path_length_m},
+                                  {"duration_s", duration.total_s()},
+                                  {"duration_strokes_s", duration.strokes_s},
+                                  {"duration_transits_s", duration.transits_s},
+                                  {"duration_crossings_s", duration.crossings_s},
                                   {"anchor_path_length_m", m.anchor_path_length_m},
                                   {"iterations", m.iterations},
                                   {"time_ms", time_ms},

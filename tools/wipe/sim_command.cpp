@@ -114,6 +114,7 @@ struct LoadedPlan {
   std::vector<Eigen::Vector2d> path;
   std::optional<Eigen::Vector3d> arm_origin;  ///< the table origin `wipe plan --arm` planned at
   ExecutionEnd<double> end;                   ///< `wipe plan --end`: where the tool goes last
+  std::optional<Eigen::Vector2d> start;       ///< `wipe plan --start`: where the tool starts
 };
 
 // A placement's entry (plan.json "entry_phase", "reversed"; absent in plans before them: the
@@ -182,6 +183,10 @@ LoadedPlan load_plan(const std::string& path) {
         plan.path.push_back(v.cast<double>());
       }
     }
+  }
+  if (json.contains("start") && !json["start"].is_null()) {
+    plan.start =
+        points_from_json(nlohmann::json::array({json["start"]}), "start")[0].cast<double>();
   }
   if (json.contains("end") && !json["end"].is_null()) {
     const std::vector<Point2<float>> end =
@@ -508,8 +513,10 @@ int run_wipe(const CommandLine& options, bool terminal) {
   // A plan made for the arm: its whole path, as the board checks it (what wipe plan --arm
   // accepted, this accepts). A plan made without: the table's corners.
   const bool for_the_arm = plan.arm_origin.has_value() && !plan.path.empty();
-  const Setup setup =
-      make_setup(origin, plan.centre, for_the_arm ? plan.path : plan.outline, for_the_arm);
+  // The tool starts where the plan was made to start from (wipe plan --start), else over the
+  // region's middle.
+  const Setup setup = make_setup(origin, plan.start.value_or(plan.centre),
+                                 for_the_arm ? plan.path : plan.outline, for_the_arm);
   auto cell = make_cell(setup, force_n);
   settle(*cell, 1000);
   std::ostringstream log;

@@ -119,9 +119,7 @@ class ExecutionPlan {
     via_lengths_.clear();
     for (const ExecutionCopy<Scalar>& c : copies) {
       (void)transforms_.push_back(transform_of(c, stroke_anchor).value());
-      const Scalar psi = c.entry_phase;
-      (void)entry_points_.push_back(
-          transforms_.back().apply(Point(models[0].evaluate(psi), models[1].evaluate(psi))));
+      (void)entry_points_.push_back(entry_point_of(models, transforms_.back(), c));
       (void)via_lengths_.push_back(
           path_length(via, c.first_via, c.via_count, entry_points_.back()));
     }
@@ -154,6 +152,15 @@ class ExecutionPlan {
                                            static_cast<double>(copy.scale));
   }
 
+  /// Where `copy`'s stroke begins and ends: the model at its entry phase, placed by H.
+  static Result<Point> entry_point_of(const typename Generator::Models& models,
+                                      const ExecutionCopy<Scalar>& copy,
+                                      const Point& stroke_anchor) {
+    const Result<PlanarTransform<Scalar>> h = transform_of(copy, stroke_anchor);
+    WIPER_TRY(h.status());
+    return entry_point_of(models, *h, copy);
+  }
+
   /// No copies: not prepared (or prepared and cleared).
   bool empty() const { return copies_.empty(); }
   void clear() { copies_.clear(); }
@@ -170,6 +177,10 @@ class ExecutionPlan {
   /// The end transition's length from its first waypoint to the end point.
   Scalar end_via_length() const { return end_via_length_; }
   const Point& via(std::size_t k) const { return via_[k]; }
+  /// Waypoints via[first … first + count): a copy's or the end's (ranges prepare() checked).
+  std::span<const Point> via(std::size_t first, std::size_t count) const {
+    return via_.span().subspan(first, count);
+  }
   /// The stroke's generator, ready to restart (TrajectoryGenerator::restart) at each stroke.
   const Generator& generator() const { return *generator_; }
   const TrajectoryGeneratorParameters<Scalar>& parameters() const { return parameters_; }
@@ -178,6 +189,12 @@ class ExecutionPlan {
   const Point& stroke_anchor() const { return stroke_anchor_; }
 
  private:
+  static Point entry_point_of(const typename Generator::Models& models,
+                              const PlanarTransform<Scalar>& h, const ExecutionCopy<Scalar>& copy) {
+    const Scalar psi = copy.entry_phase;
+    return h.apply(Point(models[0].evaluate(psi), models[1].evaluate(psi)));
+  }
+
   // From the first of `count` waypoints through the rest to `to`; the leg from where the
   // transit starts is added when it starts.
   static Scalar path_length(std::span<const Point> via, std::size_t first, std::size_t count,
