@@ -10,14 +10,16 @@ add_library(wiper_firmware_app STATIC
   boot_count.cpp
   records.cpp
   command_interpreter.cpp
+  plan_timing.cpp
   control_tick.cpp
   application.cpp)
 target_include_directories(wiper_firmware_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# Learning runs once a teach, in the main loop beside the tick, which it does not delay: its
-# code is built for size (-Os: 25.7 kB on the m4 against 37.4 kB at -O3, the period extraction's
-# double arithmetic soft-float on the M4F's single-precision FPU).
+# Learning runs once a teach, and the plan's timing once a plan or a wipe, in the main loop
+# beside the tick, which they do not delay: their code is built for size (-Os: the learner 25.7
+# kB on the m4 against 37.4 kB at -O3, the period extraction's double arithmetic soft-float on
+# the M4F's single-precision FPU).
 if(CMAKE_CROSSCOMPILING)
-  set_source_files_properties(stroke_learner.cpp PROPERTIES COMPILE_OPTIONS -Os)
+  set_source_files_properties(stroke_learner.cpp plan_timing.cpp PROPERTIES COMPILE_OPTIONS -Os)
 endif()
 target_link_libraries(wiper_firmware_app PUBLIC wiper_algo_planner wiper_algo_control wiper_hal wiper_board_interface
   PRIVATE wiper_warnings)

@@ -5,7 +5,6 @@
 
 #include <cmath>
 
-#include "algo/control/plan_duration.hpp"
 #include "algo/geometry/polygon.hpp"
 
 namespace wiper::firmware {
@@ -304,31 +303,6 @@ void Application::command_resume() {
   hal::ConsoleStream(*reply_port_)
       << "ok resume from_copy=" << first << " copies=" << plan_.copies.size()
       << " period_s=" << hal::Decimal{*period_s, 5} << "\n";
-}
-
-float Application::running_period_s() const {
-  float scale_max = 0.0f;
-  for (const ExecutionCopy<float>& copy : plan_.copies) {
-    scale_max = std::fmax(scale_max, copy.scale);
-  }
-  return Controller::Executor::period_within_limits(primitive_.models, primitive_.period_s,
-                                                    scale_max,
-                                                    TrajectoryGeneratorParameters<float>{}.filter);
-}
-
-Result<double> Application::plan_duration_s(const Point2<float>& from) const {
-  Result<PlanDurationEstimator<float>> estimator =
-      PlanDurationEstimator<float>::create(running_period_s(), {});
-  WIPER_TRY(estimator.status());
-  WIPER_TRY(estimator->begin(from));
-  for (const ExecutionCopy<float>& copy : plan_.copies) {
-    const Result<Point2<float>> entry =
-        Loop::Plan::entry_point_of(primitive_.models, copy, primitive_.anchor());
-    WIPER_TRY(entry.status());
-    WIPER_TRY(
-        estimator->add_copy(plan_.via.span().subspan(copy.first_via, copy.via_count), *entry));
-  }
-  return estimator->duration().total_s();
 }
 
 Result<float> Application::start_wipe(std::uint16_t first_copy) {

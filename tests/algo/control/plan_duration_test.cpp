@@ -37,31 +37,38 @@ Point stroke_anchor() {
 }
 
 // The reference: the executor itself over `plan` from `from`, the arm following the set-point
-// exactly (measured = desired, with its velocity). Seconds until it is done.
+// exactly (measured = desired, with its velocity). Seconds until it is done; -1 if it refused a
+// step or was not done within 200 s. (The target harness's checks return from the function
+// they fail in: the helpers here report, the tests check.)
 double executed_s(const Plan& plan, const Point& from) {
   static Executor executor;  // large: off the target stack
-  CHECK_EQUAL(Status::ok, executor.start(plan, from));
+  if (executor.start(plan, from) != Status::ok) {
+    return -1.0;
+  }
   Point measured = from;
   Point velocity = Point::Zero();
   long steps = 0;
   for (; executor.state() != ExecutionState::done && steps < 200000; ++steps) {
     const auto s = executor.step(measured, velocity);
-    CHECK_EQUAL(Status::ok, s.status());
+    if (!s.ok()) {
+      return -1.0;
+    }
     measured = s->desired;
     velocity = s->velocity;
   }
-  CHECK(executor.state() == ExecutionState::done);
-  return static_cast<double>(steps) * 0.001;
+  return executor.state() == ExecutionState::done ? static_cast<double>(steps) * 0.001 : -1.0;
 }
 
-// What the crossing from one copy's start to the next's, `d` metres away, adds.
+// What the crossing from one copy's start to the next's, `d` metres away, adds; -1 if the
+// estimator refused, or counted a transit.
 double crossing_s(double d) {
   auto estimator = Estimator::create(kPeriod, parameters());
-  CHECK_EQUAL(Status::ok, estimator.status());
-  CHECK_EQUAL(Status::ok, estimator->begin(Point(0.0, 0.0)));
-  CHECK_EQUAL(Status::ok, estimator->add_copy({}, Point(0.0, 0.0)));  // entered where it starts
-  CHECK_EQUAL(Status::ok, estimator->add_copy({}, Point(0.0, d)));
-  DOUBLES_EQUAL(0.0, estimator->duration().transits_s, 0.0);
+  if (!estimator.ok() || estimator->begin(Point(0.0, 0.0)) != Status::ok ||
+      estimator->add_copy({}, Point(0.0, 0.0)) != Status::ok ||  // entered where it starts
+      estimator->add_copy({}, Point(0.0, d)) != Status::ok ||
+      estimator->duration().transits_s != 0.0) {
+    return -1.0;
+  }
   return estimator->duration().crossings_s;
 }
 
@@ -94,7 +101,7 @@ TEST(PlanDuration, ACrossingCostsItsTravelAtTheFiltersSpeedLimit) {
   const double metre = crossing_s(1.0);
   DOUBLES_EQUAL(2.0, (metre - crossing_s(0.6)) / 0.4, 1e-3);
   DOUBLES_EQUAL(1.0 / 0.5, metre, 0.05);
-  CHECK(crossing_s(0.005) < 0.001);
+  CHECK(crossing_s(0.005) >= 0.0 && crossing_s(0.005) < 0.001);
   double previous = 0.0;
   for (const double d : {0.02, 0.05, 0.1, 0.3, 0.6}) {
     const double cost = crossing_s(d);
@@ -150,6 +157,7 @@ TEST(PlanDuration, MatchesTheExecutorOnPlansWithCrossingsTransitsAndAnEnd) {
     const auto estimate = wiper::estimate_plan_duration(plan, from);
     CHECK_EQUAL(Status::ok, estimate.status());
     const double executed = executed_s(plan, from);
+    CHECK(executed > 0.0);
     // What it leaves out (the stroke's speed at the wrap, the braking as a stroke starts from
     // rest) is a few hundredths of a second a copy.
     DOUBLES_EQUAL(executed, estimate->total_s(), 0.01 * executed);
