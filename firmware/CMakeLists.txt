@@ -3,6 +3,7 @@
 add_library(wiper_firmware_app STATIC
   self_check.cpp
   stored_data.cpp
+  board_settings.cpp
   stroke_learner.cpp
   table_planner.cpp
   console_command.cpp
@@ -10,6 +11,7 @@ add_library(wiper_firmware_app STATIC
   boot_count.cpp
   records.cpp
   command_interpreter.cpp
+  settings_commands.cpp
   plan_timing.cpp
   control_tick.cpp
   application.cpp)

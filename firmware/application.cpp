@@ -23,24 +23,34 @@ Status Application::init(const Ports& ports) {
   if (ports.bus == nullptr || ports.commands == nullptr) {
     return Status::invalid_state;
   }
-  // The cell (algo/control/lwr4_cell.hpp) and its default table until the bench sets another.
+  // The cell (algo/control/lwr4_cell.hpp) on the bench's frame, with its force and tool, as
+  // stored (the defaults: the cell's table, 10 N, no tool).
+  if (ports.storage != nullptr) {
+    WIPER_TRY(records_.open(*ports.storage));
+    BoardSettings stored;
+    if (records_.load(stored) == Status::ok) {
+      settings_ = stored;
+    }
+  }
   const Result<Cell::Dynamics> dynamics = Cell::dynamics();
   WIPER_TRY(dynamics.status());
-  const TableFrame<float> table = Cell::default_table();
+  const Result<TableFrame<float>> table = settings_.table();
+  WIPER_TRY(table.status());  // (decode validated it)
   ImpedanceParameters<float> parameters;
-  parameters.execute.normal_force_n = force_n_;
-  WIPER_TRY(loop_.configure(dynamics.value(), table, parameters));
+  parameters.execute.normal_force_n = settings_.force_n;
+  force_n_.store(settings_.force_n);
+  table_.tool_radius_m = settings_.tool_m;
+  WIPER_TRY(loop_.configure(dynamics.value(), *table, parameters));
   loop_.profile_with(ports.clock_ns);
   table_.clock_ns = ports.clock_ns;  // the planner's time budget
-  const Result<TablePlanner::Reach> reach = Cell::reach_check(*dynamics, table);
+  const Result<TablePlanner::Reach> reach = Cell::reach_check(*dynamics, *table);
   WIPER_TRY(reach.status());
   reach_.emplace(reach.value());
   link_.emplace(*ports.bus, ports.bus_session);
   reader_.emplace(*ports.commands);
   reply_port_.emplace(*ports.commands);
   retained_ = RetainedProgress(ports.retained);
-  if (ports.storage != nullptr) {
-    WIPER_TRY(records_.open(*ports.storage));
+  if (records_.available()) {
     const Records::Loaded loaded = records_.load(primitive_, plan_);
     has_primitive_ = loaded.primitive;
     has_plan_ = loaded.plan;
@@ -196,6 +206,7 @@ void Application::report_changes() {
 
 void Application::background() {
   report_changes();
+  report_reconfiguration();
   const AppState now = state_.load();
   if (now == AppState::learn && workspace_use_ == WorkspaceUse::teaching) {
     run_learning();

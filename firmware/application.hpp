@@ -20,6 +20,9 @@
 
 namespace wiper::firmware {
 
+/// `frame=OX,OY,OZ/NX,NY,NZ/AX,AY,AZ force_n= speed=` (status, ok frame).
+void print_settings(hal::ConsoleStream& out, const BoardSettings& settings);
+
 /// The application's states (docs/commands.md, "States").
 enum class AppState : std::uint8_t {
   idle,     ///< HOLD at the measured pose; waiting for a command
@@ -168,6 +171,20 @@ class Application {
   void command_keep_out(const ConsoleCommand& command);
   void command_tool(const ConsoleCommand& command);
   void command_stall(const ConsoleCommand& command);
+  void command_frame(const ConsoleCommand& command);
+  void command_force(const ConsoleCommand& command);
+  void command_speed(const ConsoleCommand& command);
+  /// Whether `verb` may change what the law runs with now (idle, done or fault, no request
+  /// pending; the error is replied otherwise).
+  bool may_reconfigure(std::string_view verb);
+  /// Saves `next` and makes it the board's: the law's frame and force (handed to the tick), the
+  /// reach a plan keeps within. The store's error is replied and nothing changes on one.
+  Status adopt_settings(std::string_view verb, const BoardSettings& next,
+                        const TablePlanner::Reach& reach);
+  /// The reach check for `table` (the cell's arm), or the error replied for `verb`.
+  Result<TablePlanner::Reach> reach_for(std::string_view verb, const TableFrame<float>& table);
+  /// A reconfiguration the tick refused: `event error configure CAUSE`.
+  void report_reconfiguration();
   void command_plan(const ConsoleCommand& command);
   void command_rewipe();
   void command_wipe(const ConsoleCommand& command);
@@ -254,7 +271,10 @@ class Application {
   Plan plan_;
   bool has_plan_ = false;
   TableRequest table_;
-  float force_n_ = 10.0f;
+  BoardSettings settings_;  // the bench's, loaded at boot (table_.tool_radius_m is its tool_m)
+  std::atomic<float> force_n_{BoardSettings{}.force_n};  // the tick's copy of settings_.force_n
+  std::uint32_t reconfigurations_asked_ = 0;
+  std::uint32_t reconfigurations_reported_ = 0;
   // What the tool wiped since the plan (tool R > 0), for `rewipe`: the tick hands each tool
   // point at which it pressed with a fifth of the force set-point or more (the bench's
   // measure) to the deferred work, which marks it; a sequence number tells it one is waiting.

@@ -62,6 +62,12 @@ void Application::handle(const ConsoleCommand& command) {
     command_tool(command);
   } else if (verb == "stall") {
     command_stall(command);
+  } else if (verb == "frame") {
+    command_frame(command);
+  } else if (verb == "force") {
+    command_force(command);
+  } else if (verb == "speed") {
+    command_speed(command);
   } else if (verb == "plan") {
     command_plan(command);
   } else if (verb == "wipe") {
@@ -103,8 +109,9 @@ void Application::command_status() {
       << " primitive=" << (has_primitive_ ? 1 : 0) << " plan=" << plan_.copies.size()
       << " periods=" << periods_.load() << " phase=" << hal::Decimal{phase_.load(), 4}
       << " tool=" << hal::Decimal{tool_x_.load(), 5} << "," << hal::Decimal{tool_y_.load(), 5}
-      << " tool_m=" << hal::Decimal{table_.tool_radius_m, 4} << " time_us=" << time_us_.load()
-      << " tick_max_ns=" << counters_.tick_max_ns.load()
+      << " tool_m=" << hal::Decimal{table_.tool_radius_m, 4} << " ";
+  print_settings(out, settings_);
+  out << " time_us=" << time_us_.load() << " tick_max_ns=" << counters_.tick_max_ns.load()
       << " tick_max_execute_ns=" << counters_.tick_max_execute_ns.load()
       << " tick_max_at_us=" << counters_.tick_max_at_us.load()
       << " tick_max_cycles=" << counters_.tick_max_cycles.load() << " tick_parts_ns=";
@@ -217,9 +224,13 @@ void Application::command_tool(const ConsoleCommand& command) {
                                 << hal::Decimal{kMaxToolRadiusM, 2} << " m\n";
     return;
   }
-  // The next plan's footprint: what the tool's disc sweeps (0: the tool point's hull). The
-  // record of the last wipe was made with the old one.
-  table_.tool_radius_m = radius;
+  // The next plan's footprint: what the tool's disc sweeps (0: the tool point's hull), kept
+  // with the settings. The record of the last wipe was made with the old one.
+  BoardSettings next = settings_;
+  next.tool_m = radius;
+  if (adopt_settings("tool", next, *reach_) != Status::ok) {
+    return;
+  }
   wiped_.invalidate();
   hal::ConsoleStream(*reply_port_) << "ok tool tool_m=" << hal::Decimal{radius, 4} << "\n";
 }

@@ -186,6 +186,20 @@ Status parse_point(std::string_view text, Point2<float>& out) {
   return Status::ok;
 }
 
+Status parse_vector3(std::string_view text, Eigen::Vector3f& out) {
+  const std::size_t first = text.find(',');
+  const std::size_t second = first == std::string_view::npos ? first : text.find(',', first + 1);
+  if (second == std::string_view::npos) {
+    return Status::malformed_input;
+  }
+  Point2<float> xy;
+  WIPER_TRY(parse_point(text.substr(0, second), xy));
+  float z = 0.0f;
+  WIPER_TRY(parse_number(text.substr(second + 1), z));
+  out = Eigen::Vector3f(xy.x(), xy.y(), z);
+  return Status::ok;
+}
+
 void PortConsole::do_write(const char* text, std::size_t length) {
   const auto* bytes = reinterpret_cast<const std::byte*>(text);
   const std::size_t written = port_.write(std::span<const std::byte>(bytes, length));

@@ -55,6 +55,8 @@ Status parse_number(std::string_view text, float& out);
 Status parse_unsigned(std::string_view text, std::uint32_t& out);
 /// "x,y" in metres.
 Status parse_point(std::string_view text, Point2<float>& out);
+/// "x,y,z": a point or a direction in the arm's base frame.
+Status parse_vector3(std::string_view text, Eigen::Vector3f& out);
 
 /// Replies and events to the command port as text (hal::ConsoleStream formats onto it). A
 /// port that cannot take a byte now drops it: the control loop never waits on the bench.

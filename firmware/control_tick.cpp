@@ -115,7 +115,7 @@ void Application::follow_loop(Request request, const Loop::Tick& tick) {
     }
     // Pressing (the bench's measure: a fifth of the set-point or more, from the joint torques):
     // the deferred work marks it on the record of what was wiped.
-    if (last_tick_.impedance.estimated_normal_force_n >= kPressingFraction * force_n_) {
+    if (last_tick_.impedance.estimated_normal_force_n >= kPressingFraction * force_n_.load()) {
       pressed_x_.store(last_tick_.tool_plane.x());
       pressed_y_.store(last_tick_.tool_plane.y());
       pressed_sequence_.fetch_add(1);

@@ -12,9 +12,10 @@ float Application::running_period_s() const {
   for (const ExecutionCopy<float>& copy : plan_.copies) {
     scale_max = std::fmax(scale_max, copy.scale);
   }
-  return Controller::Executor::period_within_limits(primitive_.models, primitive_.period_s,
-                                                    scale_max,
-                                                    TrajectoryGeneratorParameters<float>{}.filter);
+  // The bench's speed: the fraction of the filter's speed limit the strokes keep within.
+  return Controller::Executor::period_within_limits(
+      primitive_.models, primitive_.period_s, scale_max,
+      TrajectoryGeneratorParameters<float>{}.filter, settings_.speed);
 }
 
 Result<double> Application::plan_duration_s(const Point2<float>& from) const {

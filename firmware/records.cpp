@@ -39,12 +39,19 @@ Status Records::open(hal::FlashStorage& storage) {
       hal::RecordStore::create(storage, 2 * (primitive_slot + plan_slot),
                                slot_bytes(kProgressPayloadBytes, storage.sector_bytes()),
                                kProgressRecordKind, kProgressRecordVersion);
+  const std::size_t progress_slot = slot_bytes(kProgressPayloadBytes, storage.sector_bytes());
+  Result<hal::RecordStore> settings =
+      hal::RecordStore::create(storage, 2 * (primitive_slot + plan_slot + progress_slot),
+                               slot_bytes(kSettingsPayloadBytes, storage.sector_bytes()),
+                               kSettingsRecordKind, kSettingsRecordVersion);
   WIPER_TRY(primitive.status());
   WIPER_TRY(plan.status());
   WIPER_TRY(progress.status());
+  WIPER_TRY(settings.status());
   primitive_store_.emplace(primitive.value());
   plan_store_.emplace(plan.value());
   progress_store_.emplace(progress.value());
+  settings_store_.emplace(settings.value());
   return Status::ok;
 }
 
@@ -67,6 +74,15 @@ Status Records::load(WipeProgress& progress) {
   return decode(std::span(buffer_).first(stored->payload_bytes), progress);
 }
 
+Status Records::load(BoardSettings& settings) {
+  if (!available()) {
+    return Status::invalid_state;
+  }
+  const Result<hal::StoredRecord> stored = settings_store_->load(buffer_);
+  WIPER_TRY(stored.status());
+  return decode(std::span(buffer_).first(stored->payload_bytes), settings);
+}
+
 Status Records::save(const Primitive& primitive) {
   return available() ? save_into(*primitive_store_, primitive, buffer_) : Status::invalid_state;
 }
@@ -79,14 +95,27 @@ Status Records::save(const WipeProgress& progress) {
   return available() ? save_into(*progress_store_, progress, buffer_) : Status::invalid_state;
 }
 
+Status Records::save(const BoardSettings& settings) {
+  return available() ? save_into(*settings_store_, settings, buffer_) : Status::invalid_state;
+}
+
+Status Records::erase_plan() {
+  if (!available()) {
+    return Status::invalid_state;
+  }
+  const Status plan = plan_store_->erase();
+  const Status progress = progress_store_->erase();
+  return plan != Status::ok ? plan : progress;
+}
+
 Status Records::erase() {
   if (!available()) {
     return Status::invalid_state;
   }
   const Status primitive = primitive_store_->erase();
-  const Status plan = plan_store_->erase();
-  const Status progress = progress_store_->erase();
-  return primitive != Status::ok ? primitive : (plan != Status::ok ? plan : progress);
+  const Status plan = erase_plan();
+  const Status settings = settings_store_->erase();
+  return primitive != Status::ok ? primitive : (plan != Status::ok ? plan : settings);
 }
 
 }  // namespace wiper::firmware

@@ -162,6 +162,31 @@ std::string restart_ready_line(Bench& bench, bool warm) {
   return std::string(reinterpret_cast<const char*>(chunk.data()), n);
 }
 
+// The `ok status` line of the board restarted on the same flash ("" if it does not answer).
+std::string restart_status_line(Bench& bench) {
+  const auto restarted = std::make_unique<wiper::firmware::Application>();
+  wiper::hal::mock::BytePipe<4096> commands;
+  wiper::hal::mock::FramePipe<8> frames;
+  wiper::firmware::Application::Ports ports;
+  ports.bus = &frames.first();
+  ports.commands = &commands.first();
+  ports.storage = &bench.flash;
+  CHECK_EQUAL(Status::ok, restarted->init(ports));
+  const std::string ask = "status\n";
+  (void)commands.second().write(
+      std::span(reinterpret_cast<const std::byte*>(ask.data()), ask.size()));
+  std::string text;
+  std::array<std::byte, 512> chunk{};
+  for (int k = 0; k < 10; ++k) {
+    restarted->background();
+    for (std::size_t n; (n = commands.second().read(chunk)) > 0;) {
+      text.append(reinterpret_cast<const char*>(chunk.data()), n);
+    }
+  }
+  const std::size_t at = text.find("ok status");
+  return at == std::string::npos ? "" : text.substr(at, text.find('\n', at) - at);
+}
+
 // TEACH then LEARN: a hand that anticipates the arm's inertia draws an ellipse 20 × 10 cm at
 // 1.5 s a turn, 2 cm over the table, for 7 s after a second's approach from where the tool
 // hovers. Returns the `event learned` line ("" if none).
@@ -786,6 +811,24 @@ TEST(Application, EveryCommandInEveryStateGivesItsReplyAndStateAndARefusalChange
          {"ok stall", S::execute},
          {"ok stall", S::done},
          {"ok stall", S::fault}}}},
+      {"force 10",
+       {{{"ok force", S::idle},
+         {"error force invalid_state", S::teach},
+         {"error force invalid_state", S::execute},
+         {"ok force", S::done},
+         {"ok force", S::fault}}}},
+      {"speed 0.8",
+       {{{"ok speed", S::idle},
+         {"ok speed", S::teach},
+         {"ok speed", S::execute},
+         {"ok speed", S::done},
+         {"ok speed", S::fault}}}},
+      {"frame 0.58,0,0.25 0,0,1 0,-1,0",  // the frame it has: the plan stays
+       {{{"ok frame", S::idle},
+         {"error frame invalid_state", S::teach},
+         {"error frame invalid_state", S::execute},
+         {"ok frame", S::done},
+         {"ok frame", S::fault}}}},
       {"plan 1 20000",
        {{{"ok plan", S::idle},
          {"error plan invalid_state", S::teach},
@@ -938,4 +981,118 @@ TEST(Application, BadArgumentsAreRefusedWithTheirCauseAndChangeNothing) {
   bench.send("plan 1 20000");
   const std::string again = bench.await("event planned", 100);
   CHECK_EQUAL(planned.substr(0, planned.find(" path_m=")), again.substr(0, again.find(" path_m=")));
+}
+
+TEST(Application, TheSettingsAreValidatedStoredLoadedAtBootAndShapeThePlanAndTheWipe) {
+  const auto owned = std::make_unique<Bench>();
+  Bench& bench = *owned;
+  CHECK_EQUAL(Status::ok, bench.start());
+  for (int k = 0; k < 800; ++k) {
+    bench.tick();
+  }
+  const std::string defaults = "frame=0.58,0,0.25/0,0,1/0,-1,0 force_n=10 speed=0.8";
+  bench.send("status");
+  const std::string before = bench.await("ok status");
+  CHECK_TEXT(before.find(defaults) != std::string::npos, before.c_str());
+  // Refused with their cause, and nothing changes.
+  for (const auto& [bad, cause] : std::vector<std::pair<std::string, std::string>>{
+           {"force 1.9", "out_of_range"},
+           {"force 30.5", "out_of_range"},
+           {"force nan", "malformed_input"},
+           {"force", "malformed_input"},
+           {"force 10 12", "malformed_input"},
+           {"speed 0.05", "out_of_range"},
+           {"speed 1.01", "out_of_range"},
+           {"speed 1e39", "non_finite_input"},
+           {"frame 0.58,0 0,0,1 0,-1,0", "malformed_input"},
+           {"frame 0.58,0,0.25 0,0,1", "malformed_input"},
+           {"frame 0.58,0,0.25 0,0,0 0,-1,0", "degenerate_input"},     // no normal
+           {"frame 0.58,0,0.25 0,0,1 0,0,2", "degenerate_input"},      // the x axis along it
+           {"frame 0.58,0,0.25 0,0,1 0,-1,0.05", "degenerate_input"},  // 2.9° out of the plane
+           {"frame 2,0,0.25 0,0,1 0,-1,0", "unreachable"},             // beyond the arm
+       }) {
+    bench.send(bad);
+    const std::string verb = bad.substr(0, bad.find(' '));
+    const std::string refused = bench.await("error " + verb + " " + cause);
+    CHECK_TEXT(!refused.empty(), (bad + " -> " + bench.lines.back()).c_str());
+  }
+  bench.send("status");
+  const std::string unchanged = bench.await("ok status");
+  CHECK_TEXT(unchanged.find(defaults) != std::string::npos, unchanged.c_str());
+
+  // The same table surface, its origin 5 cm further along the base's x (the plane's y): the law
+  // takes the frame at the next tick and holds the arm where it is, which the board now sees
+  // 5 cm lower in plane y.
+  bench.send("frame 0.63,0,0.25 0,0,1 0,-1,0");
+  const std::string framed = bench.await("ok frame");
+  CHECK_TEXT(framed.find("frame=0.63,0,0.25/0,0,1/0,-1,0") != std::string::npos, framed.c_str());
+  for (int k = 0; k < 50; ++k) {
+    bench.tick();
+  }
+  bench.send("status");
+  const std::string moved = bench.await("ok status");
+  const auto tool_y = [](const std::string& line) {
+    const std::size_t at = line.find(" tool=");
+    return std::stod(line.substr(line.find(',', at) + 1));
+  };
+  DOUBLES_EQUAL(tool_y(before) - 0.05, tool_y(moved), 0.002);
+  CHECK_TEXT(moved.find("state=idle link=active") != std::string::npos, moved.c_str());
+  bench.send("force 15");
+  CHECK(!bench.await("ok force force_n=15").empty());
+  bench.send("speed 0.2");
+  CHECK(!bench.await("ok speed speed=0.2").empty());
+  bench.send("tool 0.01");
+  CHECK(!bench.await("ok tool tool_m=0.01").empty());
+  const std::string stored = "frame=0.63,0,0.25/0,0,1/0,-1,0 force_n=15 speed=0.2";
+  const std::string restarted = restart_status_line(bench);
+  CHECK_TEXT(restarted.find(stored) != std::string::npos, restarted.c_str());
+  CHECK_TEXT(restarted.find(" tool_m=0.01 ") != std::string::npos, restarted.c_str());
+
+  // They shape the plan and the wipe: the table in the new frame's plane (its origin 5 cm on),
+  // the strokes at the speed (a tenth of the filter's limit takes twice a fifth's period: the
+  // speed limit binds), the force held.
+  CHECK(!teach_ellipse(bench).empty());
+  CHECK(!bench.await("event state idle").empty());
+  bench.send("table -0.2,-0.15 0.2,-0.15 0.2,0.05 -0.2,0.05");
+  CHECK(!bench.await("ok table vertices=4").empty());
+  bench.send("plan 3");
+  const std::string planned = bench.await("event planned", 100);
+  CHECK_TEXT(!planned.empty(), bench.lines.back().c_str());
+  DOUBLES_EQUAL(0.0, Bench::field(planned, "unreachable"), 1e-9);
+  CHECK(!bench.await("event state idle").empty());
+  bench.send("wipe");
+  const std::string fifth = bench.await("ok wipe");
+  CHECK(!bench.await("event state execute").empty());
+  double force_sum = 0.0;
+  int pressed = 0;
+  for (int k = 0; k < 6000 && bench.app.state() == AppState::execute; ++k) {
+    bench.tick();
+    const auto& t = bench.app.last_tick();
+    if (k > 2000 && t.execution == wiper::ExecutionState::stroke &&
+        bench.arm.contact_normal_force() > 0.0) {
+      force_sum += bench.arm.contact_normal_force();
+      ++pressed;
+    }
+  }
+  CHECK(pressed > 1000);
+  DOUBLES_EQUAL(15.0, force_sum / pressed, 1.0);
+  bench.send("stop");
+  CHECK(!bench.await("event state idle").empty());
+  bench.send("speed 0.1");
+  CHECK(!bench.await("ok speed").empty());
+  bench.send("wipe");
+  const std::string tenth = bench.await("ok wipe");
+  std::printf("\n  force %.3f N pressed; period %.4f s at speed 0.2, %.4f s at 0.1 (%s)\n",
+              force_sum / pressed, Bench::field(fifth, "period_s"), Bench::field(tenth, "period_s"),
+              planned.c_str());
+  DOUBLES_EQUAL(2.0 * Bench::field(fifth, "period_s"), Bench::field(tenth, "period_s"),
+                1e-3 * Bench::field(tenth, "period_s"));
+  bench.send("stop");
+  CHECK(!bench.await("event state idle").empty());
+  // A new frame drops the plan (it was made in the old one's plane, checked against its reach).
+  bench.send("frame 0.58,0,0.25 0,0,1 0,-1,0");
+  const std::string back = bench.await("ok frame");
+  CHECK_TEXT(back.find("plan_dropped=1") != std::string::npos, back.c_str());
+  bench.send("wipe");
+  CHECK(!bench.await("error wipe no_record").empty());
 }

@@ -1,5 +1,6 @@
-// The primitive's, the plan's and the wipe progress's flash payloads (firmware/stored_data.hpp,
-// wipe_progress.hpp), and the progress retained in RAM, from arbitrary bytes,
+// The primitive's, the plan's, the wipe progress's and the settings' flash payloads
+// (firmware/stored_data.hpp, wipe_progress.hpp, board_settings.hpp), and the progress retained
+// in RAM, from arbitrary bytes,
 // as a record of the right kind and CRC but a wrong or hostile body would bring them: decode
 // refuses with a typed error and leaves its output untouched, and what it accepts is a
 // primitive or plan the board can run (finite, within capacity) that encodes back: a plan to
@@ -13,6 +14,7 @@
 #include <cstring>
 #include <span>
 
+#include "board_settings.hpp"
 #include "fuzz_check.hpp"
 #include "stored_data.hpp"
 #include "wipe_progress.hpp"
@@ -108,6 +110,22 @@ void progress(std::span<const std::byte> bytes) {
   FUZZ_CHECK(memory == before);
 }
 
+// Settings that decode are ones the board accepts from the bench, and encode to the same bytes.
+void settings(std::span<const std::byte> bytes) {
+  firmware::BoardSettings kept;
+  kept.force_n = 7.0f;
+  firmware::BoardSettings decoded = kept;
+  if (firmware::decode(bytes, decoded) != Status::ok) {
+    FUZZ_CHECK(decoded.force_n == kept.force_n && decoded.origin == kept.origin);
+    return;
+  }
+  FUZZ_CHECK(decoded.validate() == Status::ok);
+  FUZZ_CHECK(decoded.table().ok());
+  std::array<std::byte, firmware::kSettingsPayloadBytes> again{};
+  FUZZ_CHECK(firmware::encode(decoded, again).ok());
+  FUZZ_CHECK(std::memcmp(again.data(), bytes.data(), again.size()) == 0);
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -118,5 +136,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   primitive(bytes);
   plan(bytes);
   progress(bytes);
+  settings(bytes);
   return 0;
 }

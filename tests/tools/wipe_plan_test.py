@@ -200,7 +200,11 @@ class PlanContract(unittest.TestCase):
                       "--out", os.path.join(self.directory.name, "blind.csv"))
         self.assertEqual(refused.returncode, 1, refused.stderr)
         self.assertIn("beyond the LWR4's reach", refused.stderr)
-        summary, plan, path = self.plan(desk, "--arm", "lwr4", name="reach.json")
+        # No time budget: the search ends on its own target, so the plan is the seed's however
+        # busy the machine (one stopped early by the wall clock under load left a copy's hull
+        # corner beyond reach, which wipe plan --arm then refused).
+        summary, plan, path = self.plan(desk, "--arm", "lwr4", "--budget-ms", "0",
+                                        name="reach.json")
         self.assertEqual(plan["arm"]["model"], "lwr4")
         self.assertEqual(len(plan["arm"]["table_origin"]), 3)
         self.assertGreater(summary["unreachable"], 0.05)

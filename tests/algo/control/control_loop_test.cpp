@@ -277,3 +277,43 @@ TEST(ControlLoop, TheDampingIsDesignedInTheBackgroundAtItsOwnRate) {
   CHECK(g_loop.controller().impedance().damping().isApprox(expected.damping, 1e-6f));
   CHECK(!(g_loop.controller().impedance().damping() == before));
 }
+
+TEST(ControlLoop, ANewTableFrameAndForceAreTakenAtTheNextTickWhileTheLawHolds) {
+  configure();
+  ScriptedLink link;
+  link.applied = gravity_at(link);
+  power_up(link);
+  for (int k = 0; k < 20; ++k) {
+    (void)cycle(link);
+  }
+  const Eigen::Vector3f before = g_loop.last_tick().law.tool_plane;
+  const Joints held = link.sent;
+  // The default table moved 0.1 m along the base's x (its plane y axis) and pressing 15 N.
+  Loop::Reconfiguration change;
+  change.origin = wiper::Lwr4Cell<float>::default_table_origin() + Eigen::Vector3f(0.1f, 0, 0);
+  change.normal = Eigen::Vector3f::UnitZ();
+  change.x_axis = Eigen::Vector3f(0.0f, -1.0f, 0.0f);
+  change.parameters.execute.normal_force_n = 15.0f;
+  g_loop.reconfigure(change);
+  CHECK_EQUAL(0U, g_loop.reconfiguration().taken);  // not before the tick
+  const Loop::Tick& tick = cycle(link);
+  CHECK_EQUAL(1U, g_loop.reconfiguration().taken);
+  CHECK_EQUAL(Status::ok, g_loop.reconfiguration().status);
+  CHECK(tick.law_ran && !g_loop.faulted());
+  // The same pose seen from the new frame; the law still holds it (the torque as before).
+  DOUBLES_EQUAL(before.x(), tick.law.tool_plane.x(), 1e-4);
+  DOUBLES_EQUAL(before.y() - 0.1f, tick.law.tool_plane.y(), 1e-4);
+  DOUBLES_EQUAL(before.z(), tick.law.tool_plane.z(), 1e-4);
+  for (std::size_t j = 0; j < held.size(); ++j) {
+    DOUBLES_EQUAL(held[j], link.sent[j], 1e-2);
+  }
+  DOUBLES_EQUAL(15.0f, g_loop.controller().impedance().parameters().execute.normal_force_n, 0.0f);
+  // A frame that is none (its x axis along its normal) is refused; the law runs on as it was.
+  change.x_axis = change.normal;
+  g_loop.reconfigure(change);
+  const Loop::Tick& refused = cycle(link);
+  CHECK_EQUAL(2U, g_loop.reconfiguration().taken);
+  CHECK_EQUAL(Status::degenerate_input, g_loop.reconfiguration().status);
+  CHECK(refused.law_ran && !g_loop.faulted());
+  DOUBLES_EQUAL(before.y() - 0.1f, refused.law.tool_plane.y(), 1e-4);
+}

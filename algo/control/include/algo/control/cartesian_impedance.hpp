@@ -239,6 +239,8 @@ class CartesianImpedanceController {
   }
 
   bool has_damping() const { return has_damping_; }
+  /// The damping design in use (meaningful once has_damping()).
+  const TaskDamping<Scalar, Joints>& damping_design() const { return design_; }
 
   /// The contact force observer's tick, before step(): the measured q̇, the bias c(q, q̇)·q̇ +
   /// g(q) at this q and the link-side torque sensors. Returns the estimate F̂_n, which the next

@@ -3,11 +3,13 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
 #include <span>
 
+#include "algo/control/table_frame.hpp"
 #include "algo/control/wiping_controller.hpp"
 #include "algo/core/double_buffer.hpp"
 #include "algo/core/status.hpp"
@@ -97,6 +99,28 @@ class ControlLoop {
     return Status::ok;
   }
 
+  /// A table frame (origin, normal, the plane's x axis in the base frame) and parameters for
+  /// the law, handed to the tick (WipingController::reconfigure), which takes them at its next
+  /// cycle. Call it from the context the tick preempts. reconfiguration() says how it went.
+  struct Reconfiguration {
+    Eigen::Matrix<Scalar, 3, 1> origin = Eigen::Matrix<Scalar, 3, 1>::Zero();
+    Eigen::Matrix<Scalar, 3, 1> normal = Eigen::Matrix<Scalar, 3, 1>::UnitZ();
+    Eigen::Matrix<Scalar, 3, 1> x_axis = Eigen::Matrix<Scalar, 3, 1>::UnitX();
+    ImpedanceParameters<Scalar> parameters{};
+  };
+  void reconfigure(const Reconfiguration& change) { reconfigurations_.publish(change); }
+  /// The reconfigurations the tick has taken (one per reconfigure(), newest first: two in one
+  /// tick count as the newer), and the outcome of the last: ok, or TableFrame::create's and
+  /// WipingController::reconfigure's errors (the law then runs as before).
+  struct ReconfigurationOutcome {
+    std::uint32_t taken = 0;
+    Status status = Status::ok;
+  };
+  ReconfigurationOutcome reconfiguration() const {
+    const std::uint32_t taken = reconfiguration_taken_.load(std::memory_order_acquire);
+    return {taken, reconfiguration_status_.load(std::memory_order_relaxed)};
+  }
+
   /// One cycle. `hold`: the application asks the link for HOLD (the tick overran). `plan`: what
   /// an execute request starts (prepared, and unchanged while it executes), from `first_copy`
   /// on (a resume; 0 for the whole plan). Bounded time, never waits.
@@ -131,6 +155,17 @@ class ControlLoop {
       }
     }
     const Vector q = vector_of(link.position_rad());
+    Reconfiguration change;
+    if (reconfigurations_.take(change, reconfiguration_seen_)) {
+      const Result<TableFrame<Scalar>> table =
+          TableFrame<Scalar>::create(change.origin, change.normal, change.x_axis);
+      reconfiguration_status_.store(
+          table.ok() ? controller_.reconfigure(*table, change.parameters, q,
+                                               vector_of(link.applied_torque_nm()))
+                     : table.status(),
+          std::memory_order_relaxed);
+      reconfiguration_taken_.store(reconfiguration_seen_, std::memory_order_release);
+    }
     if (!link.active() && (request == LoopRequest::teach || request == LoopRequest::execute)) {
       tick_.request = Status::invalid_state;  // they need torque; a hold is the link's own now
     }
@@ -292,6 +327,10 @@ class ControlLoop {
   std::uint32_t request_seen_ = 0;                                      // the background's
   std::uint32_t design_seen_ = 0;                                       // the tick's
   std::uint32_t since_damping_request_ = kDampingPeriodTicks;
+  DoubleBuffer<Reconfiguration> reconfigurations_;  // background → tick
+  std::uint32_t reconfiguration_seen_ = 0;          // the tick's
+  std::atomic<std::uint32_t> reconfiguration_taken_{0};
+  std::atomic<Status> reconfiguration_status_{Status::ok};
   std::uint64_t (*clock_)() = nullptr;
   LoopProfile profile_{};
   Tick tick_{};
