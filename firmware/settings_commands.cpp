@@ -74,7 +74,7 @@ Status Application::adopt_settings(std::string_view verb, const BoardSettings& n
     change.origin = next.origin;
     change.normal = next.normal;
     change.x_axis = next.x_axis;
-    change.parameters.execute.normal_force_n = next.force_n;
+    change.normal_force_n = next.force_n;
     loop_.reconfigure(change);  // the tick takes it at its next cycle
     ++reconfigurations_asked_;
     force_n_.store(next.force_n);

@@ -639,9 +639,9 @@ int run_plan(const std::vector<std::string>& arguments) {
   const double period_taught_s = primitive["period_s"].get<double>();
   const PlanDuration duration = [&] {
     const StrokeModels models = stroke_models_from(primitive, primitive_path);
-    float scale_max = 0.0f;
+    double scale_max = 0.0;
     for (const auto& copy : plan->copies) {
-      scale_max = std::fmax(scale_max, copy.scale);
+      scale_max = std::fmax(scale_max, static_cast<double>(copy.scale));
     }
     const TrajectoryGeneratorParameters<double> generator;
     const double period_s = PlanExecutor<double, kMaxKernels, 1, 1>::period_within_limits(
@@ -649,7 +649,7 @@ int run_plan(const std::vector<std::string>& arguments) {
     Result<PlanDurationEstimator<double>> estimator =
         PlanDurationEstimator<double>::create(period_s, generator);
     check(estimator.status(), "'" + primitive_path + "' period");
-    auto point = [](const Point& p) { return Point2<double>(p.x(), p.y()); };
+    auto point = [](const Point& p) { return Point2<double>(p.cast<double>()); };
     auto via = [&](std::size_t first, std::size_t count) {
       std::vector<Point2<double>> points;
       for (std::size_t k = first; k < first + count; ++k) {

@@ -293,7 +293,7 @@ TEST(ControlLoop, ANewTableFrameAndForceAreTakenAtTheNextTickWhileTheLawHolds) {
   change.origin = wiper::Lwr4Cell<float>::default_table_origin() + Eigen::Vector3f(0.1f, 0, 0);
   change.normal = Eigen::Vector3f::UnitZ();
   change.x_axis = Eigen::Vector3f(0.0f, -1.0f, 0.0f);
-  change.parameters.execute.normal_force_n = 15.0f;
+  change.normal_force_n = 15.0f;
   g_loop.reconfigure(change);
   CHECK_EQUAL(0U, g_loop.reconfiguration().taken);  // not before the tick
   const Loop::Tick& tick = cycle(link);

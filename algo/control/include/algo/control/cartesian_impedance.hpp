@@ -239,6 +239,25 @@ class CartesianImpedanceController {
   }
 
   bool has_damping() const { return has_damping_; }
+  /// A new table and EXECUTE's normal force set-point, outside EXECUTE (the bench's `frame`,
+  /// `force`): the target pose stays where it is in the base frame, the pressing direction and
+  /// the force follow from the next step. invalid_state in EXECUTE; non_finite_input, and
+  /// out_of_range for a negative force; nothing changes on an error.
+  Status retable(const TableFrame<Scalar>& table, Scalar normal_force_n) {
+    if (started_ && mode_ == ImpedanceMode::execute) {
+      return Status::invalid_state;
+    }
+    if (!is_finite(normal_force_n)) {
+      return Status::non_finite_input;
+    }
+    if (normal_force_n < Scalar(0)) {
+      return Status::out_of_range;
+    }
+    table_ = table;
+    parameters_.execute.normal_force_n = normal_force_n;
+    return Status::ok;
+  }
+
   /// The damping design in use (meaningful once has_damping()).
   const TaskDamping<Scalar, Joints>& damping_design() const { return design_; }
 

@@ -99,14 +99,15 @@ class ControlLoop {
     return Status::ok;
   }
 
-  /// A table frame (origin, normal, the plane's x axis in the base frame) and parameters for
-  /// the law, handed to the tick (WipingController::reconfigure), which takes them at its next
-  /// cycle. Call it from the context the tick preempts. reconfiguration() says how it went.
+  /// A table frame (origin, normal, the plane's x axis in the base frame) and EXECUTE's normal
+  /// force for the law, handed to the tick (WipingController::reconfigure), which takes them at
+  /// its next cycle. Call it from the context the tick preempts. reconfiguration() says how it
+  /// went.
   struct Reconfiguration {
     Eigen::Matrix<Scalar, 3, 1> origin = Eigen::Matrix<Scalar, 3, 1>::Zero();
     Eigen::Matrix<Scalar, 3, 1> normal = Eigen::Matrix<Scalar, 3, 1>::UnitZ();
     Eigen::Matrix<Scalar, 3, 1> x_axis = Eigen::Matrix<Scalar, 3, 1>::UnitX();
-    ImpedanceParameters<Scalar> parameters{};
+    Scalar normal_force_n = ImpedanceParameters<Scalar>{}.execute.normal_force_n;
   };
   void reconfigure(const Reconfiguration& change) { reconfigurations_.publish(change); }
   /// The reconfigurations the tick has taken (one per reconfigure(), newest first: two in one
@@ -160,9 +161,7 @@ class ControlLoop {
       const Result<TableFrame<Scalar>> table =
           TableFrame<Scalar>::create(change.origin, change.normal, change.x_axis);
       reconfiguration_status_.store(
-          table.ok() ? controller_.reconfigure(*table, change.parameters, q,
-                                               vector_of(link.applied_torque_nm()))
-                     : table.status(),
+          table.ok() ? controller_.reconfigure(*table, change.normal_force_n) : table.status(),
           std::memory_order_relaxed);
       reconfiguration_taken_.store(reconfiguration_seen_, std::memory_order_release);
     }

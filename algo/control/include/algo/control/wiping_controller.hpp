@@ -93,35 +93,17 @@ class WipingController {
     return Status::ok;
   }
 
-  /// A new table and parameters (the bench's `frame`, `force`) while the law is not executing:
-  /// the law goes on from this tick in HOLD at the measured state on `table`, the damping in use
-  /// kept (it depends on M(q) and HOLD's gains, and the next design follows within the loop's
-  /// design period); before start() it is only configured. invalid_state before configure() or
-  /// while executing; Impedance::create's and start()'s errors, and nothing changes on one.
-  Status reconfigure(const TableFrame<Scalar>& table, const ImpedanceParameters<Scalar>& parameters,
-                     const Vector& q, const Vector& applied) {
+  /// A new table and EXECUTE's normal force (the bench's `frame`, `force`) while the law is not
+  /// executing: it holds on where it is (CartesianImpedanceController::retable), the plane
+  /// coordinates from the new table. invalid_state before configure() or while executing; the
+  /// impedance controller's errors, and nothing changes on one.
+  Status reconfigure(const TableFrame<Scalar>& table, Scalar normal_force_n) {
     if (!impedance_ || executing_) {
       return Status::invalid_state;
     }
-    Result<Impedance> impedance = Impedance::create(dynamics_->chain(), table, parameters);
-    WIPER_TRY(impedance.status());
-    if (impedance_->has_damping()) {
-      WIPER_TRY(impedance->use_damping(impedance_->damping_design()));
-    }
-    if (started_) {
-      if (!q.allFinite()) {
-        return Status::non_finite_input;
-      }
-      WIPER_TRY(impedance->start(q, applied, ImpedanceMode::hold));
-    }
-    impedance_ = impedance.value();
+    WIPER_TRY(impedance_->retable(table, normal_force_n));
     table_ = table;
-    if (started_) {
-      const CartesianTarget<Scalar> pose = impedance_->target();
-      last_q_ = q;
-      last_plane_ = table_->to_plane(pose.position);
-      last_orientation_ = pose.orientation;
-    }
+    last_plane_ = table_->to_plane(impedance_->target().position);
     return Status::ok;
   }
 
