@@ -11,6 +11,18 @@ void print_vector(hal::ConsoleStream& out, const Eigen::Vector3f& v) {
   out << hal::Decimal{v.x(), 5} << "," << hal::Decimal{v.y(), 5} << "," << hal::Decimal{v.z(), 5};
 }
 
+// A setting's one numeric argument into `field` of a copy of `settings`, the copy validated:
+// malformed_input for none or more, the number's errors, validate()'s.
+Status parse_setting(const ConsoleCommand& command, const BoardSettings& settings,
+                     float BoardSettings::*field, BoardSettings& next) {
+  next = settings;
+  float value = 0.0f;
+  WIPER_TRY(command.count == 1 ? parse_number(command.arguments[0], value)
+                               : Status::malformed_input);
+  next.*field = value;
+  return next.validate();
+}
+
 }  // namespace
 
 void print_settings(hal::ConsoleStream& out, const BoardSettings& settings) {
@@ -143,22 +155,18 @@ void Application::command_force(const ConsoleCommand& command) {
   if (!may_reconfigure("force")) {
     return;
   }
-  BoardSettings next = settings_;
-  float force = 0.0f;
-  const Status parsed =
-      command.count == 1 ? parse_number(command.arguments[0], force) : Status::malformed_input;
-  next.force_n = force;
-  const Status valid = parsed != Status::ok ? parsed : next.validate();
-  if (valid != Status::ok) {
+  BoardSettings next;
+  if (const Status valid = parse_setting(command, settings_, &BoardSettings::force_n, next);
+      valid != Status::ok) {
     reply_error("force", valid) << "force N: the normal force set-point, "
                                 << hal::Decimal{BoardSettings::kForceMinN, 2} << " to "
                                 << hal::Decimal{BoardSettings::kForceMaxN, 2} << " N\n";
     return;
   }
-  if (adopt_settings("force", next, *reach_) != Status::ok) {
-    return;
+  if (adopt_settings("force", next, *reach_) == Status::ok) {
+    hal::ConsoleStream(*reply_port_)
+        << "ok force force_n=" << hal::Decimal{next.force_n, 4} << "\n";
   }
-  hal::ConsoleStream(*reply_port_) << "ok force force_n=" << hal::Decimal{force, 4} << "\n";
 }
 
 void Application::command_speed(const ConsoleCommand& command) {
@@ -166,23 +174,18 @@ void Application::command_speed(const ConsoleCommand& command) {
     reply_error("speed", Status::invalid_state) << "not while planning\n";
     return;
   }
-  BoardSettings next = settings_;
-  float speed = 0.0f;
-  const Status parsed =
-      command.count == 1 ? parse_number(command.arguments[0], speed) : Status::malformed_input;
-  next.speed = speed;
-  const Status valid = parsed != Status::ok ? parsed : next.validate();
-  if (valid != Status::ok) {
+  BoardSettings next;
+  if (const Status valid = parse_setting(command, settings_, &BoardSettings::speed, next);
+      valid != Status::ok) {
     reply_error("speed", valid) << "speed F: the strokes' speed, a fraction "
                                 << hal::Decimal{BoardSettings::kSpeedMin, 2} << " to "
                                 << hal::Decimal{BoardSettings::kSpeedMax, 2}
                                 << " of the set-point speed limit\n";
     return;
   }
-  if (adopt_settings("speed", next, *reach_) != Status::ok) {
-    return;
+  if (adopt_settings("speed", next, *reach_) == Status::ok) {
+    hal::ConsoleStream(*reply_port_) << "ok speed speed=" << hal::Decimal{next.speed, 4} << "\n";
   }
-  hal::ConsoleStream(*reply_port_) << "ok speed speed=" << hal::Decimal{speed, 4} << "\n";
 }
 
 }  // namespace wiper::firmware

@@ -100,6 +100,12 @@ struct Bench {
     return "";
   }
 
+  // Sends `command`; the first line after it that starts with `reply` ("" if none).
+  std::string ask(const std::string& command, const std::string& reply) {
+    send(command);
+    return await(reply);
+  }
+
   // The number after `key=` in a reply line.
   static double field(const std::string& line, const std::string& key) {
     const std::size_t at = line.find(" " + key + "=");
@@ -121,21 +127,41 @@ struct Bench {
   std::size_t seen = 0;
 };
 
-// The board restarted on the same flash: its stroke and plan load.
-void check_restart_keeps_the_records(Bench& bench) {
-  const auto restarted_owned = std::make_unique<wiper::firmware::Application>();
-  wiper::firmware::Application& restarted = *restarted_owned;
+// The board restarted on the same flash, with `retained` as the RAM it kept (none: a power
+// cut), on pipes of its own; `status` says whether its init succeeded.
+struct RestartedBoard {
+  RestartedBoard(Bench& bench, std::span<std::byte> retained) {
+    wiper::firmware::Application::Ports ports;
+    ports.bus = &frames.first();
+    ports.commands = &commands.first();
+    ports.storage = &bench.flash;
+    ports.retained = retained;
+    status = app.init(ports);
+  }
+  // What it wrote to the command port so far.
+  std::string said() {
+    std::string text;
+    std::array<std::byte, 512> chunk{};
+    for (std::size_t n; (n = commands.second().read(chunk)) > 0;) {
+      text.append(reinterpret_cast<const char*>(chunk.data()), n);
+    }
+    return text;
+  }
+
+  wiper::firmware::Application app;
   wiper::hal::mock::BytePipe<4096> commands;
   wiper::hal::mock::FramePipe<8> frames;
-  wiper::firmware::Application::Ports ports;
-  ports.bus = &frames.first();
-  ports.commands = &commands.first();
-  ports.storage = &bench.flash;
-  CHECK_EQUAL(Status::ok, restarted.init(ports));
+  Status status = Status::ok;
+};
+
+// The board restarted on the same flash: its stroke and plan load.
+void check_restart_keeps_the_records(Bench& bench) {
+  const auto restarted = std::make_unique<RestartedBoard>(bench, std::span<std::byte>{});
+  CHECK_EQUAL(Status::ok, restarted->status);
   const wiper::firmware::Primitive* before = bench.app.primitive();
-  const wiper::firmware::Primitive* after = restarted.primitive();
+  const wiper::firmware::Primitive* after = restarted->app.primitive();
   const wiper::firmware::Plan* planned = bench.app.plan();
-  const wiper::firmware::Plan* loaded = restarted.plan();
+  const wiper::firmware::Plan* loaded = restarted->app.plan();
   if (before == nullptr || after == nullptr || planned == nullptr || loaded == nullptr) {
     FAIL("the stroke and the plan are stored and load after a restart");
     return;
@@ -147,41 +173,24 @@ void check_restart_keeps_the_records(Bench& bench) {
 // The `event ready` line of the board restarted on the same flash, with the RAM it retained
 // (a warm reset) or without (a power cut).
 std::string restart_ready_line(Bench& bench, bool warm) {
-  const auto restarted = std::make_unique<wiper::firmware::Application>();
-  wiper::hal::mock::BytePipe<4096> commands;
-  wiper::hal::mock::FramePipe<8> frames;
   std::array<std::byte, 64> cold{};  // power-on RAM (QEMU's zeros)
-  wiper::firmware::Application::Ports ports;
-  ports.bus = &frames.first();
-  ports.commands = &commands.first();
-  ports.storage = &bench.flash;
-  ports.retained = warm ? std::span<std::byte>(bench.retained) : std::span<std::byte>(cold);
-  CHECK_EQUAL(Status::ok, restarted->init(ports));
-  std::array<std::byte, 256> chunk{};
-  const std::size_t n = commands.second().read(chunk);
-  return std::string(reinterpret_cast<const char*>(chunk.data()), n);
+  const auto restarted = std::make_unique<RestartedBoard>(
+      bench, warm ? std::span<std::byte>(bench.retained) : std::span<std::byte>(cold));
+  CHECK_EQUAL(Status::ok, restarted->status);
+  return restarted->said();
 }
 
 // The `ok status` line of the board restarted on the same flash ("" if it does not answer).
 std::string restart_status_line(Bench& bench) {
-  const auto restarted = std::make_unique<wiper::firmware::Application>();
-  wiper::hal::mock::BytePipe<4096> commands;
-  wiper::hal::mock::FramePipe<8> frames;
-  wiper::firmware::Application::Ports ports;
-  ports.bus = &frames.first();
-  ports.commands = &commands.first();
-  ports.storage = &bench.flash;
-  CHECK_EQUAL(Status::ok, restarted->init(ports));
+  const auto restarted = std::make_unique<RestartedBoard>(bench, std::span<std::byte>{});
+  CHECK_EQUAL(Status::ok, restarted->status);
   const std::string ask = "status\n";
-  (void)commands.second().write(
+  (void)restarted->commands.second().write(
       std::span(reinterpret_cast<const std::byte*>(ask.data()), ask.size()));
   std::string text;
-  std::array<std::byte, 512> chunk{};
   for (int k = 0; k < 10; ++k) {
-    restarted->background();
-    for (std::size_t n; (n = commands.second().read(chunk)) > 0;) {
-      text.append(reinterpret_cast<const char*>(chunk.data()), n);
-    }
+    restarted->app.background();
+    text += restarted->said();
   }
   const std::size_t at = text.find("ok status");
   return at == std::string::npos ? "" : text.substr(at, text.find('\n', at) - at);
@@ -991,8 +1000,7 @@ TEST(Application, TheSettingsAreValidatedStoredLoadedAtBootAndShapeThePlanAndThe
     bench.tick();
   }
   const std::string defaults = "frame=0.58,0,0.25/0,0,1/0,-1,0 force_n=10 speed=0.8";
-  bench.send("status");
-  const std::string before = bench.await("ok status");
+  const std::string before = bench.ask("status", "ok status");
   CHECK_TEXT(before.find(defaults) != std::string::npos, before.c_str());
   // Refused with their cause, and nothing changes.
   for (const auto& [bad, cause] : std::vector<std::pair<std::string, std::string>>{
@@ -1016,33 +1024,27 @@ TEST(Application, TheSettingsAreValidatedStoredLoadedAtBootAndShapeThePlanAndThe
     const std::string refused = bench.await("error " + verb + " " + cause);
     CHECK_TEXT(!refused.empty(), (bad + " -> " + bench.lines.back()).c_str());
   }
-  bench.send("status");
-  const std::string unchanged = bench.await("ok status");
+  const std::string unchanged = bench.ask("status", "ok status");
   CHECK_TEXT(unchanged.find(defaults) != std::string::npos, unchanged.c_str());
 
   // The same table surface, its origin 5 cm further along the base's x (the plane's y): the law
   // takes the frame at the next tick and holds the arm where it is, which the board now sees
   // 5 cm lower in plane y.
-  bench.send("frame 0.63,0,0.25 0,0,1 0,-1,0");
-  const std::string framed = bench.await("ok frame");
+  const std::string framed = bench.ask("frame 0.63,0,0.25 0,0,1 0,-1,0", "ok frame");
   CHECK_TEXT(framed.find("frame=0.63,0,0.25/0,0,1/0,-1,0") != std::string::npos, framed.c_str());
   for (int k = 0; k < 50; ++k) {
     bench.tick();
   }
-  bench.send("status");
-  const std::string moved = bench.await("ok status");
+  const std::string moved = bench.ask("status", "ok status");
   const auto tool_y = [](const std::string& line) {
     const std::size_t at = line.find(" tool=");
     return std::stod(line.substr(line.find(',', at) + 1));
   };
   DOUBLES_EQUAL(tool_y(before) - 0.05, tool_y(moved), 0.002);
   CHECK_TEXT(moved.find("state=idle link=active") != std::string::npos, moved.c_str());
-  bench.send("force 15");
-  CHECK(!bench.await("ok force force_n=15").empty());
-  bench.send("speed 0.2");
-  CHECK(!bench.await("ok speed speed=0.2").empty());
-  bench.send("tool 0.01");
-  CHECK(!bench.await("ok tool tool_m=0.01").empty());
+  CHECK(!bench.ask("force 15", "ok force force_n=15").empty());
+  CHECK(!bench.ask("speed 0.2", "ok speed speed=0.2").empty());
+  CHECK(!bench.ask("tool 0.01", "ok tool tool_m=0.01").empty());
   const std::string stored = "frame=0.63,0,0.25/0,0,1/0,-1,0 force_n=15 speed=0.2";
   const std::string restarted = restart_status_line(bench);
   CHECK_TEXT(restarted.find(stored) != std::string::npos, restarted.c_str());
@@ -1053,15 +1055,13 @@ TEST(Application, TheSettingsAreValidatedStoredLoadedAtBootAndShapeThePlanAndThe
   // speed limit binds), the force held.
   CHECK(!teach_ellipse(bench).empty());
   CHECK(!bench.await("event state idle").empty());
-  bench.send("table -0.2,-0.15 0.2,-0.15 0.2,0.05 -0.2,0.05");
-  CHECK(!bench.await("ok table vertices=4").empty());
+  CHECK(!bench.ask("table -0.2,-0.15 0.2,-0.15 0.2,0.05 -0.2,0.05", "ok table vertices=4").empty());
   bench.send("plan 3");
   const std::string planned = bench.await("event planned", 100);
   CHECK_TEXT(!planned.empty(), bench.lines.back().c_str());
   DOUBLES_EQUAL(0.0, Bench::field(planned, "unreachable"), 1e-9);
   CHECK(!bench.await("event state idle").empty());
-  bench.send("wipe");
-  const std::string fifth = bench.await("ok wipe");
+  const std::string fifth = bench.ask("wipe", "ok wipe");
   CHECK(!bench.await("event state execute").empty());
   double force_sum = 0.0;
   int pressed = 0;
@@ -1076,23 +1076,17 @@ TEST(Application, TheSettingsAreValidatedStoredLoadedAtBootAndShapeThePlanAndThe
   }
   CHECK(pressed > 1000);
   DOUBLES_EQUAL(15.0, force_sum / pressed, 1.0);
-  bench.send("stop");
-  CHECK(!bench.await("event state idle").empty());
-  bench.send("speed 0.1");
-  CHECK(!bench.await("ok speed").empty());
-  bench.send("wipe");
-  const std::string tenth = bench.await("ok wipe");
+  CHECK(!bench.ask("stop", "event state idle").empty());
+  CHECK(!bench.ask("speed 0.1", "ok speed").empty());
+  const std::string tenth = bench.ask("wipe", "ok wipe");
   std::printf("\n  force %.3f N pressed; period %.4f s at speed 0.2, %.4f s at 0.1 (%s)\n",
               force_sum / pressed, Bench::field(fifth, "period_s"), Bench::field(tenth, "period_s"),
               planned.c_str());
   DOUBLES_EQUAL(2.0 * Bench::field(fifth, "period_s"), Bench::field(tenth, "period_s"),
                 1e-3 * Bench::field(tenth, "period_s"));
-  bench.send("stop");
-  CHECK(!bench.await("event state idle").empty());
+  CHECK(!bench.ask("stop", "event state idle").empty());
   // A new frame drops the plan (it was made in the old one's plane, checked against its reach).
-  bench.send("frame 0.58,0,0.25 0,0,1 0,-1,0");
-  const std::string back = bench.await("ok frame");
+  const std::string back = bench.ask("frame 0.58,0,0.25 0,0,1 0,-1,0", "ok frame");
   CHECK_TEXT(back.find("plan_dropped=1") != std::string::npos, back.c_str());
-  bench.send("wipe");
-  CHECK(!bench.await("error wipe no_record").empty());
+  CHECK(!bench.ask("wipe", "error wipe no_record").empty());
 }

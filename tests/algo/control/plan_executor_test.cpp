@@ -4,35 +4,20 @@
 #include <cmath>
 #include <limits>
 
-#include "stroke_models.hpp"
+#include "executor_fixture.hpp"
 #include "unit_test.hpp"
 
 namespace {
 
-constexpr std::size_t kKernels = 16;
-using Executor = wiper::PlanExecutor<double, kKernels, 8, 8>;
-using Plan = Executor::Plan;
-using Point = Executor::Point;
-using Copy = wiper::ExecutionCopy<double>;
 using wiper::ExecutionState;
 using wiper::Status;
-
-constexpr double kPeriod = 4.0;  // slow enough for the filter's 0.5 m/s on this stroke
-
-wiper::TrajectoryGeneratorParameters<double> parameters() {
-  wiper::TrajectoryGeneratorParameters<double> p;
-  p.oscillator.step = 0.001 / kPeriod;
-  return p;
-}
-
-Executor::Generator::Models models() {
-  return wiper::test::synthetic_stroke_models<double, kKernels>();
-}
-
-Point stroke_anchor() {
-  const auto m = models();
-  return Point(m[0].evaluate(0.0), m[1].evaluate(0.0));
-}
+using wiper::test::executor::Copy;
+using wiper::test::executor::Executor;
+using wiper::test::executor::models;
+using wiper::test::executor::parameters;
+using wiper::test::executor::Plan;
+using wiper::test::executor::Point;
+using wiper::test::executor::stroke_anchor;
 
 // Prepares `copies` and `via` into a static plan (large: off the target stack) and starts it.
 Status start(Executor& executor, std::span<const Copy> copies, std::span<const Point> via,
