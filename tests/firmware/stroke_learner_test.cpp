@@ -27,6 +27,20 @@ void record_ellipse(double a, double b, double cx, double cy, double period_s, d
   g_recorder.finish();
 }
 
+// One turn of the same ellipse as the paper teaches it (§II): the hand still at the turn's start
+// for `rest_s`, round once in `period_s`, still again at its start for `rest_s`.
+void record_one_turn(double a, double b, double period_s, double rest_s) {
+  g_recorder.clear();
+  const auto ticks = static_cast<int>((2.0 * rest_s + period_s) * 1000.0);
+  for (int k = 0; k < ticks; ++k) {
+    const double into = std::fmin(std::fmax(0.001 * k - rest_s, 0.0), period_s);
+    const double angle = kTwoPi * into / period_s;
+    WIPER_ASSERT(g_recorder.add(static_cast<float>(a * std::cos(angle)),
+                                static_cast<float>(b * std::sin(angle))) == Status::ok);
+  }
+  g_recorder.finish();
+}
+
 // LEARN on what the recorder holds, into a primitive marked so a refusal shows it untouched.
 Status learn_recorded(Primitive& p, std::size_t kernels = 25) {
   p.period_s = 9.0f;
@@ -104,4 +118,32 @@ TEST(StrokeLearner, AStrokeAlongALineIsRefusedAThinEllipseLearnt) {
   record_ellipse(0.15, 0.0015, 0.3, -0.1, 1.2, 6.0);
   CHECK_EQUAL(Status::ok, learn_recorded(p));
   DOUBLES_EQUAL(1.2, p.period_s, 0.012);
+}
+
+TEST(StrokeLearner, OneDemonstratedTurnIsLearntAsThatPeriod) {
+  // On the target, as the board learns it: 0.4 s still, one turn in 1.3 s, 0.4 s still.
+  record_one_turn(0.12, 0.05, 1.3, 0.4);
+  Primitive p;
+  const wiper::Result<wiper::firmware::LearnReport> report =
+      g_learner.learn(g_recorder.t(), g_recorder.x(), g_recorder.y(), 25, p);
+  CHECK_EQUAL(Status::ok, report.status());
+  CHECK(report->period.one_stroke);
+  CHECK_EQUAL(1U, report->period.cycles);
+  DOUBLES_EQUAL(1.3, p.period_s, 0.026);  // within 2 % (the rests trimmed on a 10 ms grid)
+  for (int k = 0; k < 40; ++k) {          // on the ellipse, centred on the turn's mean
+    const float phase = static_cast<float>(k) / 40.0f;
+    const double u = static_cast<double>(p.models[0].evaluate(phase)) / 0.12;
+    const double v = static_cast<double>(p.models[1].evaluate(phase)) / 0.05;
+    DOUBLES_EQUAL(1.0, std::sqrt(u * u + v * v), 0.05);
+  }
+  // Half a turn does not come back: refused, the primitive untouched.
+  g_recorder.clear();
+  for (int k = 0; k < 1500; ++k) {
+    const double angle = kTwoPi * 0.5 * std::fmin(0.001 * k, 0.65) / 0.65;
+    WIPER_ASSERT(g_recorder.add(static_cast<float>(0.12 * std::cos(angle)),
+                                static_cast<float>(0.05 * std::sin(angle))) == Status::ok);
+  }
+  g_recorder.finish();
+  CHECK_EQUAL(Status::open_stroke, learn_recorded(p));
+  DOUBLES_EQUAL(9.0f, p.period_s, 0.0f);
 }
