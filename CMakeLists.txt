@@ -11,6 +11,10 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(WIPER_BOARD "host" CACHE STRING "Board folder under board/ to build for")
 option(WIPER_SANITIZE "Host build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(WIPER_FUZZ "Host build of the libFuzzer fuzzers alone (clang; tests/fuzz)" OFF)
+# scripts/test builds the host preset without them: host-sanitize runs every one (clang, ASan and
+# UBSan) and the boards compile them with gcc, so the host's second build of them bought CI
+# nothing but about three of its minutes.
+option(WIPER_UNIT_TESTS "Build and register the CppUTest unit tests" ON)
 
 # Nothing reads errno after a math call: let sqrt and friends compile to the instruction alone
 # (no error-path call), on host and target alike.

@@ -62,6 +62,27 @@ Status Application::init(const Ports& ports) {
   return Status::ok;
 }
 
+// Here, beside init's, rather than with the settings commands: the reach check's code is built
+// once (its arm model, kinematics and inverse kinematics are most of a unit's compile time).
+Result<TablePlanner::Reach> Application::reach_for(std::string_view verb,
+                                                   const TableFrame<float>& table) {
+  const Result<Lwr4Cell<float>::Dynamics> dynamics = Lwr4Cell<float>::dynamics();
+  Result<TablePlanner::Reach> reach = dynamics.ok()
+                                          ? Lwr4Cell<float>::reach_check(*dynamics, table)
+                                          : Result<TablePlanner::Reach>(dynamics.status());
+  if (!reach.ok()) {
+    reply_error(verb, reach.status()) << "the arm model on this frame\n";
+    return reach.status();
+  }
+  // The arm presses at the frame's origin, as a plan's copies must (ReachLimits).
+  TablePlanner::Reach::Reach found;
+  if (const Status at = reach->at(Point2<float>(0.0f, 0.0f), found); at != Status::ok) {
+    reply_error(verb, at) << "the LWR4 cannot press on the surface at its origin\n";
+    return at;
+  }
+  return reach;
+}
+
 void Application::plan_changed() {
   plan_fingerprint_ = fingerprint(plan_);
   next_copy_.store(0);

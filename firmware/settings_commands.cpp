@@ -1,7 +1,6 @@
 // The bench's settings (docs/commands.md, "Configuration"): `frame`, `force`, `speed` (and
 // `tool`, beside the table commands), each validated with nothing changed on a refusal, saved to
 // flash before it takes effect, and loaded at boot.
-#include "algo/control/lwr4_cell.hpp"
 #include "application.hpp"
 
 namespace wiper::firmware {
@@ -47,25 +46,6 @@ bool Application::may_reconfigure(std::string_view verb) {
     return false;
   }
   return true;
-}
-
-Result<TablePlanner::Reach> Application::reach_for(std::string_view verb,
-                                                   const TableFrame<float>& table) {
-  const Result<Lwr4Cell<float>::Dynamics> dynamics = Lwr4Cell<float>::dynamics();
-  Result<TablePlanner::Reach> reach = dynamics.ok()
-                                          ? Lwr4Cell<float>::reach_check(*dynamics, table)
-                                          : Result<TablePlanner::Reach>(dynamics.status());
-  if (!reach.ok()) {
-    reply_error(verb, reach.status()) << "the arm model on this frame\n";
-    return reach.status();
-  }
-  // The arm presses at the frame's origin, as a plan's copies must (ReachLimits).
-  TablePlanner::Reach::Reach found;
-  if (const Status at = reach->at(Point2<float>(0.0f, 0.0f), found); at != Status::ok) {
-    reply_error(verb, at) << "the LWR4 cannot press on the surface at its origin\n";
-    return at;
-  }
-  return reach;
 }
 
 Status Application::adopt_settings(std::string_view verb, const BoardSettings& next,

@@ -43,6 +43,9 @@ set(WIPER_EXPECT_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect.cmake)
 # SPLIT <name substring>...: on the host, each as a ctest entry of its own (${name}.<substring>)
 # and the rest as ${name}, so a long suite's halves run side by side (ctest -j).
 function(wiper_add_unit_tests name)
+  if(NOT WIPER_UNIT_TESTS)
+    return()
+  endif()
   cmake_parse_arguments(arg "" "" "SOURCES;LIBRARIES;SPLIT" ${ARGN})
   add_executable(${name} ${arg_SOURCES})
   target_link_libraries(${name} PRIVATE ${arg_LIBRARIES} wiper_test_main wiper_warnings)
@@ -154,7 +157,9 @@ wiper_add_unit_tests(firmware_tests
 wiper_add_unit_tests(board_tests
   SOURCES board/board_test.cpp board/byte_ring_test.cpp
   LIBRARIES wiper_board_interface)
-target_include_directories(board_tests PRIVATE ${PROJECT_SOURCE_DIR}/board/cortex-m)
+if(TARGET board_tests)
+  target_include_directories(board_tests PRIVATE ${PROJECT_SOURCE_DIR}/board/cortex-m)
+endif()
 if(NOT CMAKE_CROSSCOMPILING)
   wiper_add_unit_tests(pty_tests
     SOURCES board/pty_transport_test.cpp
