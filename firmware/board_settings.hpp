@@ -35,6 +35,10 @@ struct BoardSettings {
   Result<TableFrame<float>> table() const;
   /// Every value: the frame's errors, out_of_range for a force, speed or tool beyond its range.
   Status validate() const;
+  /// The same surface frame as `other` (origin, normal and x axis as given).
+  bool same_frame(const BoardSettings& other) const {
+    return origin == other.origin && normal == other.normal && x_axis == other.x_axis;
+  }
 };
 
 /// The record (kind 4, version 1; docs/persistence.md): nine f32 of the frame (origin, normal,

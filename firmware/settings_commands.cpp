@@ -56,8 +56,7 @@ Status Application::adopt_settings(std::string_view verb, const BoardSettings& n
       return saved;
     }
   }
-  const bool law_changes = next.origin != settings_.origin || next.normal != settings_.normal ||
-                           next.x_axis != settings_.x_axis || next.force_n != settings_.force_n;
+  const bool law_changes = !next.same_frame(settings_) || next.force_n != settings_.force_n;
   settings_ = next;
   reach_.emplace(reach);
   table_.tool_radius_m = next.tool_m;
@@ -108,8 +107,7 @@ void Application::command_frame(const ConsoleCommand& command) {
     return;
   }
   const Result<TablePlanner::Reach> reach = reach_for("frame", *table);
-  const bool moved = next.origin != settings_.origin || next.normal != settings_.normal ||
-                     next.x_axis != settings_.x_axis;
+  const bool moved = !next.same_frame(settings_);
   if (!reach.ok() || adopt_settings("frame", next, *reach) != Status::ok) {
     return;
   }

@@ -239,7 +239,7 @@ class CartesianImpedanceController {
   }
 
   bool has_damping() const { return has_damping_; }
-  /// A new table and EXECUTE's normal force set-point, outside EXECUTE (the bench's `frame`,
+  /// Another table and EXECUTE's normal force set-point, outside EXECUTE (the bench's `frame`,
   /// `force`): the target pose stays where it is in the base frame, the pressing direction and
   /// the force follow from the next step. invalid_state in EXECUTE; non_finite_input, and
   /// out_of_range for a negative force; nothing changes on an error.
@@ -257,9 +257,6 @@ class CartesianImpedanceController {
     parameters_.execute.normal_force_n = normal_force_n;
     return Status::ok;
   }
-
-  /// The damping design in use (meaningful once has_damping()).
-  const TaskDamping<Scalar, Joints>& damping_design() const { return design_; }
 
   /// The contact force observer's tick, before step(): the measured q̇, the bias c(q, q̇)·q̇ +
   /// g(q) at this q and the link-side torque sensors. Returns the estimate F̂_n, which the next

@@ -93,9 +93,9 @@ class WipingController {
     return Status::ok;
   }
 
-  /// A new table and EXECUTE's normal force (the bench's `frame`, `force`) while the law is not
-  /// executing: it holds on where it is (CartesianImpedanceController::retable), the plane
-  /// coordinates from the new table. invalid_state before configure() or while executing; the
+  /// Another table and EXECUTE's normal force (the bench's `frame`, `force`) while the law is
+  /// not executing: it holds on where it is (CartesianImpedanceController::retable), the plane
+  /// coordinates from that table. invalid_state before configure() or while executing; the
   /// impedance controller's errors, and nothing changes on one.
   Status reconfigure(const TableFrame<Scalar>& table, Scalar normal_force_n) {
     if (!impedance_ || executing_) {
