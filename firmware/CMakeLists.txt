@@ -3,6 +3,7 @@
 add_library(wiper_firmware_app STATIC
   self_check.cpp
   stored_data.cpp
+  stroke_library.cpp
   board_settings.cpp
   stroke_learner.cpp
   table_planner.cpp
@@ -23,7 +24,7 @@ target_include_directories(wiper_firmware_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 # single-precision FPU). The tick, the deferred damping design and the planner stay at -O3.
 if(CMAKE_CROSSCOMPILING)
   set_source_files_properties(command_interpreter.cpp stroke_learner.cpp plan_timing.cpp
-                              settings_commands.cpp board_settings.cpp
+                              settings_commands.cpp board_settings.cpp stroke_library.cpp
                               PROPERTIES COMPILE_OPTIONS -Os)
 endif()
 target_link_libraries(wiper_firmware_app PUBLIC wiper_algo_planner wiper_algo_control wiper_hal wiper_board_interface

@@ -12,6 +12,11 @@ namespace wiper::firmware {
 inline constexpr std::size_t kMaxKernels = 25;
 /// Vertices of the stroke's simplified footprint.
 inline constexpr std::size_t kMaxHullVertices = 48;
+/// Learnt strokes the board keeps by name (`learn NAME`, `use NAME`): one flash record holds
+/// them all (the STM32H743's bank 2 has no sector for another store), 4.1 kB at full capacity.
+inline constexpr std::size_t kMaxStrokes = 4;
+/// Characters of a stroke's name.
+inline constexpr std::size_t kMaxStrokeNameChars = 15;
 /// Wiped spans a raster row of a swept footprint, on average over a sprite's rows (a ring has
 /// two; a footprint of more spans than rows × this is refused over_capacity: plan it with
 /// `tool 0`, its hull).

@@ -62,9 +62,23 @@ Status read_model(hal::LittleEndianReader& r, std::size_t count, Model& out) {
 
 }  // namespace
 
+std::size_t encoded_bytes(const Primitive& primitive) {
+  return primitive_bytes(primitive.models[0].size() + primitive.models[1].size(),
+                         primitive.hull.size());
+}
+
+Result<std::size_t> stored_primitive_bytes(std::span<const std::byte> bytes) {
+  if (bytes.size() < kPrimitiveHeaderBytes) {
+    return Status::corrupt_record;
+  }
+  hal::LittleEndianReader r(bytes);
+  const std::size_t kernels_x = r.u8();
+  const std::size_t kernels_y = r.u8();
+  return primitive_bytes(kernels_x + kernels_y, r.u16());
+}
+
 Result<std::size_t> encode(const Primitive& primitive, std::span<std::byte> out) {
-  const std::size_t kernels = primitive.models[0].size() + primitive.models[1].size();
-  const std::size_t bytes = primitive_bytes(kernels, primitive.hull.size());
+  const std::size_t bytes = encoded_bytes(primitive);
   if (bytes > out.size()) {
     return Status::over_capacity;
   }

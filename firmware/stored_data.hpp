@@ -46,6 +46,12 @@ inline constexpr std::size_t kPlanPayloadMax = 4 + kMaxCopies * 20 + kMaxVia * 8
 
 /// The payload's length; over_capacity if `out` is too small (the max constants above fit).
 Result<std::size_t> encode(const Primitive& primitive, std::span<std::byte> out);
+/// What encode() writes for `primitive`, in bytes.
+std::size_t encoded_bytes(const Primitive& primitive);
+/// The length of the primitive payload that `bytes` begin with, as its counts give it (the
+/// stroke library lists primitives back to back): corrupt_record if `bytes` are shorter than
+/// its header.
+Result<std::size_t> stored_primitive_bytes(std::span<const std::byte> bytes);
 /// The board plans every copy from its anchor, forward, and version 1 of the record has no
 /// field for another entry: out_of_range for a copy entered elsewhere (nothing is written).
 Result<std::size_t> encode(const Plan& plan, std::span<std::byte> out);

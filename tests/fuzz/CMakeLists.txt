@@ -31,7 +31,8 @@ wiper_fuzzer(command_line_fuzz RUNS 40000 SOURCES ${firmware_dir}/console_comman
 target_include_directories(command_line_fuzz PRIVATE ${firmware_dir})
 wiper_fuzzer(record_store_fuzz RUNS 100000 LIBRARIES wiper_hal_mock)
 wiper_fuzzer(stored_payload_fuzz RUNS 1000000 SOURCES ${firmware_dir}/stored_data.cpp
-             ${firmware_dir}/wipe_progress.cpp ${firmware_dir}/board_settings.cpp
+             ${firmware_dir}/stroke_library.cpp ${firmware_dir}/wipe_progress.cpp
+             ${firmware_dir}/board_settings.cpp
              LIBRARIES wiper_hal wiper_algo_control)
 target_include_directories(stored_payload_fuzz PRIVATE ${firmware_dir})
 wiper_fuzzer(region_fuzz RUNS 50000 LIBRARIES wiper_algo_planner)

@@ -1,6 +1,6 @@
-// The primitive's, the plan's, the wipe progress's and the settings' flash payloads
-// (firmware/stored_data.hpp, wipe_progress.hpp, board_settings.hpp), and the progress retained
-// in RAM, from arbitrary bytes,
+// The primitive's, the stroke library's, the plan's, the wipe progress's and the settings' flash
+// payloads (firmware/stored_data.hpp, stroke_library.hpp, wipe_progress.hpp, board_settings.hpp),
+// and the progress retained in RAM, from arbitrary bytes,
 // as a record of the right kind and CRC but a wrong or hostile body would bring them: decode
 // refuses with a typed error and leaves its output untouched, and what it accepts is a
 // primitive or plan the board can run (finite, within capacity) that encodes back: a plan to
@@ -17,6 +17,7 @@
 #include "board_settings.hpp"
 #include "fuzz_check.hpp"
 #include "stored_data.hpp"
+#include "stroke_library.hpp"
 #include "wipe_progress.hpp"
 
 namespace firmware = wiper::firmware;
@@ -57,6 +58,31 @@ void primitive(std::span<const std::byte> bytes) {
   const auto relength = firmware::encode(redecoded, once_more);
   FUZZ_CHECK(relength.ok() && *relength == *length);
   FUZZ_CHECK(std::memcmp(once_more.data(), again.data(), *length) == 0);
+}
+
+// A library that opens holds at most four strokes, the one in use among them, each of which
+// decodes, and its payload is the bytes as they came; one that does not is left empty.
+void library(std::span<const std::byte> bytes) {
+  static std::array<std::byte, firmware::kLibraryPayloadMax> buffer{};
+  static firmware::StrokeLibrary opened(buffer);
+  if (bytes.size() > buffer.size()) {
+    return;
+  }
+  std::memcpy(buffer.data(), bytes.data(), bytes.size());
+  if (opened.open(bytes.size()) != Status::ok) {
+    FUZZ_CHECK(opened.directory().strokes.empty() && opened.directory().used() == nullptr);
+    return;
+  }
+  const firmware::StrokeDirectory& d = opened.directory();
+  FUZZ_CHECK(d.strokes.size() <= firmware::kMaxStrokes);
+  FUZZ_CHECK(d.in_use == firmware::StrokeDirectory::kNoneInUse || d.used() != nullptr);
+  static firmware::Primitive decoded;
+  for (std::size_t i = 0; i < d.strokes.size(); ++i) {
+    FUZZ_CHECK(opened.stroke(i, decoded) == Status::ok);
+    FUZZ_CHECK(decoded.period_s == d.strokes[i].period_s);
+  }
+  FUZZ_CHECK(opened.payload().size() == bytes.size());
+  FUZZ_CHECK(std::memcmp(opened.payload().data(), bytes.data(), bytes.size()) == 0);
 }
 
 void plan(std::span<const std::byte> bytes) {
@@ -129,11 +155,12 @@ void settings(std::span<const std::byte> bytes) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  if (size > firmware::kPlanPayloadMax + 16) {
+  if (size > firmware::kLibraryPayloadMax + 16) {
     return 0;
   }
   const std::span<const std::byte> bytes(reinterpret_cast<const std::byte*>(data), size);
   primitive(bytes);
+  library(bytes);
   plan(bytes);
   progress(bytes);
   settings(bytes);
