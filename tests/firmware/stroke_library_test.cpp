@@ -7,7 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
-#include <string>
+#include <string_view>
 
 #include "hal/little_endian.hpp"
 #include "sample_stroke.hpp"
@@ -32,6 +32,12 @@ std::array<std::byte, kLibraryPayloadMax> g_buffer;
 std::array<std::byte, kLibraryPayloadMax> g_copy;
 Primitive g_back;
 
+// The name of the stroke in use, "-" for none.
+std::string_view in_use(const StrokeLibrary& library) {
+  const wiper::firmware::StrokeSummary* used = library.directory().used();
+  return used != nullptr ? used->name.view() : "-";
+}
+
 // The library `library` holds in a second buffer, opened there.
 Status reopen(const StrokeLibrary& library, StrokeLibrary& copy) {
   std::memcpy(g_copy.data(), library.payload().data(), library.payload().size());
@@ -46,12 +52,12 @@ TEST(StrokeLibrary, NamesAreShortLowerCaseWordsThatStartWithALetter) {
   for (const char* good : {"a", "wide", "circle_2", "left-edge", "abcdefghijklmno"}) {
     const auto parsed = StrokeName::parse(good);
     CHECK_TEXT(parsed.ok(), good);
-    STRCMP_EQUAL(good, std::string(parsed->view()).c_str());
+    CHECK_TEXT(parsed->view() == std::string_view(good), good);
   }
   for (const char* bad : {"", "25", "2nd", "_x", "-", "Wide", "a b", "abcdefghijklmnop", "é"}) {
     CHECK_TEXT(StrokeName::parse(bad).status() == Status::malformed_input, bad);
   }
-  STRCMP_EQUAL("stroke", std::string(StrokeName::fallback().view()).c_str());
+  CHECK_TEXT(StrokeName::fallback().view() == "stroke", "stroke");
 }
 
 TEST(StrokeLibrary, FourFullStrokesFitTheDocumentedLayoutAndRoundTrip) {
@@ -83,7 +89,7 @@ TEST(StrokeLibrary, FourFullStrokesFitTheDocumentedLayoutAndRoundTrip) {
   UNSIGNED_LONGS_EQUAL(3, d.in_use);
   for (std::size_t i = 0; i < 4; ++i) {
     const int seed = static_cast<int>(i);
-    STRCMP_EQUAL(names[i], std::string(d.strokes[i].name.view()).c_str());
+    CHECK_TEXT(d.strokes[i].name.view() == std::string_view(names[i]), names[i]);
     DOUBLES_EQUAL(1.0 + 0.25 * seed, d.strokes[i].period_s, 0.0);
     UNSIGNED_LONGS_EQUAL(25, d.strokes[i].kernels);
     UNSIGNED_LONGS_EQUAL(48, d.strokes[i].hull);
@@ -140,9 +146,9 @@ TEST(StrokeLibrary, ReplacingUsingAndForgettingKeepTheOtherStrokes) {
   CHECK_EQUAL(Status::ok, library.forget(0));
   UNSIGNED_LONGS_EQUAL(2, library.directory().strokes.size());
   UNSIGNED_LONGS_EQUAL(1, library.directory().in_use);
-  STRCMP_EQUAL("last", std::string(library.directory().used()->name.view()).c_str());
+  CHECK_TEXT(in_use(library) == "last", "last");
   CHECK_EQUAL(Status::ok, library.forget(1));
-  CHECK(library.directory().used() == nullptr);
+  CHECK_TEXT(in_use(library) == "-", "-");
   CHECK_EQUAL(Status::ok, library.stroke(0, g_back));
   CHECK(same_stroke(stroke(1, 5, 6), g_back));
   CHECK_EQUAL(Status::out_of_range, library.use(1));
@@ -188,6 +194,6 @@ TEST(StrokeLibrary, APayloadThatIsNotTheBoardsIsRefusedWithItsCause) {
   // The payload as it was opens, and gives the same directory.
   StrokeLibrary copy(g_copy);
   CHECK_EQUAL(Status::ok, reopen(library, copy));
-  STRCMP_EQUAL("tall", std::string(copy.directory().strokes[1].name.view()).c_str());
+  CHECK_TEXT(copy.directory().strokes[1].name.view() == "tall", "tall");
   UNSIGNED_LONGS_EQUAL(1, copy.directory().in_use);
 }
