@@ -50,15 +50,22 @@ Status Application::init(const Ports& ports) {
   reader_.emplace(*ports.commands);
   reply_port_.emplace(*ports.commands);
   retained_ = RetainedProgress(ports.retained);
+  hal::ConsoleStream out(*reply_port_);
   if (records_.available()) {
     const Records::Loaded loaded = records_.load(primitive_, plan_);
     has_primitive_ = loaded.primitive;
     has_plan_ = loaded.plan;
+    if (const StrokeSummary* used = records_.strokes().used(); used != nullptr) {
+      primitive_name_ = used->name;
+    }
+    if (loaded.library != Status::ok) {  // (learning stays refused to save until `erase`)
+      out << "event error load-library " << wiper::to_string(loaded.library) << "\n";
+    }
   }
   restore_progress();
-  hal::ConsoleStream(*reply_port_)
-      << "event ready primitive=" << (has_primitive_ ? 1 : 0) << " plan=" << plan_.copies.size()
-      << " next_copy=" << next_copy_.load() << " progress=" << progress_source_ << "\n";
+  out << "event ready primitive=" << (has_primitive_ ? 1 : 0) << " plan=" << plan_.copies.size()
+      << " next_copy=" << next_copy_.load() << " progress=" << progress_source_
+      << " stroke=" << stroke_in_use() << " strokes=" << records_.strokes().strokes.size() << "\n";
   return Status::ok;
 }
 
@@ -257,15 +264,13 @@ void Application::run_learning() {
   if (report.ok()) {
     primitive_ = learnt;
     has_primitive_ = true;
-    has_plan_ = false;  // a plan is for the stroke it was made with
-    plan_.copies.clear();
-    plan_.via.clear();
-    plan_changed();
+    primitive_name_ = learn_name_;
+    (void)drop_plan();  // a plan is for the stroke it was made with
     out << "event learned period_s=" << hal::Decimal{primitive_.period_s, 5}
         << " nrms=" << hal::Decimal{primitive_.nrms, 4} << " cycles=" << report->period.cycles
         << " kernels=" << report->kernels << " hull=" << primitive_.hull.size()
-        << " samples=" << rec.size() << "\n";
-    save_records();
+        << " samples=" << rec.size() << " stroke=" << primitive_name_.view() << "\n";
+    save_primitive();
   } else {
     out << "event error learn " << wiper::to_string(report.status()) << "\n";
   }
@@ -314,7 +319,7 @@ void Application::run_planning() {
       out << " rewipe_cells=" << workspace_.planner.rewipe_cells() << "\n";
     } else {
       out << "\n";
-      save_records();  // (a re-wipe's plan is not the table's: the stored plan stays)
+      save_plan();  // (a re-wipe's plan is not the table's: the stored plan stays)
     }
   } else if (report.status() == Status::unreachable) {
     // Beyond the arm, or too near a joint limit or a singularity (ReachLimits).
@@ -342,23 +347,38 @@ void Application::run_planning() {
   }
 }
 
-void Application::save_records() {
-  if (!records_.available()) {
+void Application::save_primitive() {
+  // Without storage too: the library is then the one in RAM.
+  if (!has_primitive_) {
     return;
   }
-  hal::ConsoleStream out(*reply_port_);
-  if (has_primitive_) {
-    const Status saved = records_.save(primitive_);
-    if (saved != Status::ok) {
-      out << "event error save-primitive " << wiper::to_string(saved) << "\n";
-    }
+  const Status saved = records_.put_stroke(primitive_name_, primitive_);
+  if (saved != Status::ok) {
+    hal::ConsoleStream(*reply_port_)
+        << "event error save-primitive " << wiper::to_string(saved) << "\n";
   }
-  if (has_plan_) {
-    const Status saved = records_.save(plan_);
-    if (saved != Status::ok) {
-      out << "event error save-plan " << wiper::to_string(saved) << "\n";
-    }
+}
+
+void Application::save_plan() {
+  if (!records_.available() || !has_plan_) {
+    return;
   }
+  const Status saved = records_.save(plan_);
+  if (saved != Status::ok) {
+    hal::ConsoleStream(*reply_port_) << "event error save-plan " << wiper::to_string(saved) << "\n";
+  }
+}
+
+bool Application::drop_plan() {
+  if (!has_plan_) {
+    return false;
+  }
+  has_plan_ = false;
+  plan_.copies.clear();
+  plan_.via.clear();
+  plan_changed();
+  (void)records_.erase_plan();
+  return true;
 }
 
 }  // namespace wiper::firmware

@@ -96,7 +96,8 @@ class Application {
   static constexpr float kMaxStallS = 3600.0f;
 
   /// Sets up the arm model (KUKA LWR4), the default table frame and the bus; loads the stored
-  /// primitive and plan if there are valid ones. invalid_state without a bus or command port.
+  /// strokes, the one in use and its plan if there are valid ones. invalid_state without a bus
+  /// or command port.
   Status init(const Ports& ports);
 
   /// One 1 ms control tick. `previous_overran`: the caller saw the last tick miss its deadline.
@@ -122,6 +123,9 @@ class Application {
   /// The worst cost of each part of the tick so far (Ports::clock_ns's nanoseconds).
   const LoopProfile& tick_profile() const { return loop_.profile(); }
   const Primitive* primitive() const { return has_primitive_ ? &primitive_ : nullptr; }
+  /// The strokes the board keeps (`list`) and the name of the one in use ("-" for none).
+  const StrokeDirectory& strokes() const { return records_.strokes(); }
+  std::string_view stroke_in_use() const { return has_primitive_ ? primitive_name_.view() : "-"; }
   const Plan* plan() const { return has_plan_ ? &plan_ : nullptr; }
   /// The last tick's result (EXECUTE's set-point, phase, braking; the measured tool point).
   const Controller::Tick& last_tick() const { return last_tick_; }
@@ -167,6 +171,12 @@ class Application {
   void command_status();
   void command_teach();
   void command_learn(const ConsoleCommand& command);
+  void command_use(const ConsoleCommand& command);
+  void command_forget(const ConsoleCommand& command);
+  void command_list();
+  /// `use NAME`'s and `forget NAME`'s name of a stored stroke, when `verb` may change the stroke
+  /// (may_reconfigure), or none with the error replied.
+  std::optional<StrokeName> stroke_argument(std::string_view verb, const ConsoleCommand& command);
   void command_table(const ConsoleCommand& command);
   void command_keep_out(const ConsoleCommand& command);
   void command_tool(const ConsoleCommand& command);
@@ -183,6 +193,9 @@ class Application {
                         const TablePlanner::Reach& reach);
   /// The reach check for `table` (the cell's arm), or the error replied for `verb`.
   Result<TablePlanner::Reach> reach_for(std::string_view verb, const TableFrame<float>& table);
+  /// The plan goes (made in another frame or with another stroke), its record erased: whether
+  /// there was one.
+  bool drop_plan();
   /// A reconfiguration the tick refused: `event error configure CAUSE`.
   void report_reconfiguration();
   void command_plan(const ConsoleCommand& command);
@@ -216,7 +229,10 @@ class Application {
   void save_progress();
   void mark_pressed();
   void use_workspace(WorkspaceUse use);
-  void save_records();
+  /// The primitive in use into the library under its name, the plan: `event error save-… CAUSE`
+  /// if the flash refuses.
+  void save_primitive();
+  void save_plan();
   bool transition(AppState from, AppState to) { return state_.compare_exchange_strong(from, to); }
   static LoopRequest to_loop(Request request);
   void watch_for_a_stall();
@@ -266,8 +282,10 @@ class Application {
   Workspace workspace_;
   WorkspaceUse workspace_use_ = WorkspaceUse::none;
   std::size_t kernels_ = 25;
-  Primitive primitive_;
+  StrokeName learn_name_ = StrokeName::fallback();  // what the LEARN in progress is stored as
+  Primitive primitive_;                             // the stroke in use
   bool has_primitive_ = false;
+  StrokeName primitive_name_ = StrokeName::fallback();
   Plan plan_;
   bool has_plan_ = false;
   TableRequest table_;

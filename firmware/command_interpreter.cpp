@@ -54,6 +54,12 @@ void Application::handle(const ConsoleCommand& command) {
     command_teach();
   } else if (verb == "learn") {
     command_learn(command);
+  } else if (verb == "use") {
+    command_use(command);
+  } else if (verb == "forget") {
+    command_forget(command);
+  } else if (verb == "list") {
+    command_list();
   } else if (verb == "table") {
     command_table(command);
   } else if (verb == "keepout") {
@@ -124,7 +130,8 @@ void Application::command_status() {
   for (std::size_t p = 0; p < parts.of_worst_tick.size(); ++p) {
     out << (p > 0 ? "," : "") << parts.of_worst_tick[p];
   }
-  out << " next_copy=" << next_copy_.load() << " progress_writes=" << progress_writes_ << "\n";
+  out << " next_copy=" << next_copy_.load() << " progress_writes=" << progress_writes_
+      << " stroke=" << stroke_in_use() << " strokes=" << records_.strokes().strokes.size() << "\n";
 }
 
 void Application::command_teach() {
@@ -137,25 +144,6 @@ void Application::command_teach() {
   recorder().clear();
   request_.store(Request::teach);
   hal::ConsoleStream(*reply_port_) << "ok teach\n";
-}
-
-void Application::command_learn(const ConsoleCommand& command) {
-  if (state_.load() != AppState::teach) {
-    reply_error("learn", Status::invalid_state) << "learn ends a teach\n";
-    return;
-  }
-  std::uint32_t kernels = 25;
-  if (command.count > 0) {
-    const Status parsed = parse_unsigned(command.arguments[0], kernels);
-    if (parsed != Status::ok || kernels < 1 || kernels > kMaxKernels) {
-      reply_error("learn", parsed != Status::ok ? parsed : Status::out_of_range)
-          << "kernels must be 1 to " << kMaxKernels << "\n";
-      return;
-    }
-  }
-  kernels_ = kernels;
-  request_.store(Request::stop_teaching);
-  hal::ConsoleStream(*reply_port_) << "ok learn\n";
 }
 
 void Application::command_table(const ConsoleCommand& command) {
@@ -242,7 +230,8 @@ void Application::command_plan(const ConsoleCommand& command) {
     return;
   }
   if (!has_primitive_) {
-    reply_error("plan", Status::no_record) << "teach and learn a stroke first\n";
+    reply_error("plan", Status::no_record)
+        << "no stroke in use: teach and learn one, or use NAME (list)\n";
     return;
   }
   if (table_.outline.size() < 3) {
@@ -399,7 +388,8 @@ void Application::command_save() {
     reply_error("save", Status::invalid_state) << "this board has no storage\n";
     return;
   }
-  save_records();
+  save_primitive();
+  save_plan();
   hal::ConsoleStream(*reply_port_) << "ok save\n";
 }
 

@@ -112,14 +112,7 @@ void Application::command_frame(const ConsoleCommand& command) {
     return;
   }
   // A plan is in the old frame's plane and was checked against its reach: it goes.
-  const bool dropped = moved && has_plan_;
-  if (dropped) {
-    has_plan_ = false;
-    plan_.copies.clear();
-    plan_.via.clear();
-    plan_changed();
-    (void)records_.erase_plan();
-  }
+  const bool dropped = moved && drop_plan();
   if (moved) {
     wiped_.invalidate();
   }

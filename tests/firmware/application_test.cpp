@@ -114,7 +114,9 @@ struct Bench {
 
   wiper::hal::mock::FramePipe<8> frames;
   wiper::hal::mock::BytePipe<4096> commands;
-  wiper::hal::mock::RamFlash<8, 4096> flash;
+  // The records' layout on 4 KiB sectors: the stroke library's slots two sectors each, the
+  // plan's, the progress's and the settings' one.
+  wiper::hal::mock::RamFlash<10, 4096> flash;
   std::array<std::byte, 64> retained{};  // the board's RAM kept across a warm reset
   bool bus_silent = false;               // the arm answers nothing (a cable pulled)
   Arm arm;
@@ -197,9 +199,10 @@ std::string restart_status_line(Bench& bench) {
 }
 
 // TEACH then LEARN: a hand that anticipates the arm's inertia draws an ellipse 20 × 10 cm at
-// 1.5 s a turn, 2 cm over the table, for 7 s after a second's approach from where the tool
-// hovers. Returns the `event learned` line ("" if none).
-std::string teach_ellipse(Bench& bench) {
+// 1.5 s a turn (or `period_s`), 2 cm over the table, for 7 s after a second's approach from
+// where the tool hovers; `learn` ends it. Returns the `event learned` line ("" if none).
+std::string teach_ellipse(Bench& bench, double period_s = 1.5,
+                          const std::string& learn = "learn 25") {
   bench.send("teach");
   CHECK(!bench.await("ok teach").empty());
   CHECK(!bench.await("event state teach").empty());
@@ -207,7 +210,7 @@ std::string teach_ellipse(Bench& bench) {
   hand.felt_mass_kg = 4.0;
   const V3 hover = bench.arm.tool_position();
   const wiper::TableFrame<double> frame = table();
-  const double w = 2 * kPi / 1.5;
+  const double w = 2 * kPi / period_s;
   auto on_ellipse = [&](double t) {
     return frame.to_world(0.10 * std::sin(w * t), 0.05 * (1 - std::cos(w * t)), 0.02);
   };
@@ -218,15 +221,16 @@ std::string teach_ellipse(Bench& bench) {
     const V3 velocity = (((1 - blend) * hover + blend * on_ellipse(t + 0.001)) - target) / 0.001;
     bench.tick(hand.force(target, velocity, bench.arm.tool_position(), bench.arm.tool_velocity()));
   }
-  bench.send("learn 25");
+  bench.send(learn);
   CHECK(!bench.await("ok learn").empty());
   return bench.await("event learned", 100);
 }
 
 // One stroke as the paper teaches it (§II): `teach`, the hand brings the tool to the stroke's
 // start and `stop` holds it there; `teach` again, a still moment, one turn of the 20 × 10 cm
-// ellipse in 1.5 s, still again, `learn`. Returns the `event learned` line ("" if none).
-std::string teach_one_stroke(Bench& bench) {
+// ellipse in 1.5 s, still again, `learn` (or the command given). Returns the `event learned`
+// line ("" if none).
+std::string teach_one_stroke(Bench& bench, const std::string& learn = "learn 25") {
   wiper::sim::GuidingHand hand;
   hand.felt_mass_kg = 4.0;
   const wiper::TableFrame<double> frame = table();
@@ -254,7 +258,7 @@ std::string teach_one_stroke(Bench& bench) {
     bench.tick(
         hand.force(on_ellipse(t), velocity, bench.arm.tool_position(), bench.arm.tool_velocity()));
   }
-  bench.send("learn 25");
+  bench.send(learn);
   CHECK(!bench.await("ok learn").empty());
   return bench.await("event learned", 100);
 }
@@ -678,7 +682,8 @@ struct Expected {
 // themselves).
 std::string settled_fields(const std::string& status) {
   std::string out;
-  for (const char* key : {"state=", "primitive=", "plan=", "tool_m=", "progress_writes="}) {
+  for (const char* key :
+       {"state=", "primitive=", "plan=", "tool_m=", "progress_writes=", "stroke=", "strokes="}) {
     const std::size_t at = status.find(std::string(" ") + key);
     out += at == std::string::npos ? std::string("?")
                                    : status.substr(at, status.find(' ', at + 1) - at);
@@ -874,6 +879,24 @@ TEST(Application, EveryCommandInEveryStateGivesItsReplyAndStateAndARefusalChange
          {"error reset invalid_state", S::execute},
          {"error reset invalid_state", S::done},
          {"ok reset", S::idle}}}},
+      {"list",
+       {{{"ok list stroke=stroke strokes=1", S::idle},
+         {"ok list stroke=stroke strokes=1", S::teach},
+         {"ok list stroke=stroke strokes=1", S::execute},
+         {"ok list stroke=stroke strokes=1", S::done},
+         {"ok list stroke=stroke strokes=1", S::fault}}}},
+      {"use stroke",  // the one in use: the plan stays
+       {{{"ok use stroke=stroke", S::idle},
+         {"error use invalid_state", S::teach},
+         {"error use invalid_state", S::execute},
+         {"ok use stroke=stroke", S::done},
+         {"ok use stroke=stroke", S::fault}}}},
+      {"forget circle",
+       {{{"error forget no_record", S::idle},
+         {"error forget invalid_state", S::teach},
+         {"error forget invalid_state", S::execute},
+         {"error forget no_record", S::done},
+         {"error forget no_record", S::fault}}}},
       {"save",
        {{{"ok save", S::idle},
          {"ok save", S::teach},
@@ -973,6 +996,13 @@ TEST(Application, BadArgumentsAreRefusedWithTheirCauseAndChangeNothing) {
       {"plan 1 0", "malformed_input"},
       {"plan 99999999999", "malformed_input"},
       {"learn 5", "invalid_state"},  // (learn ends a teach)
+      {"use", "malformed_input"},
+      {"use Stroke", "malformed_input"},
+      {"use 2nd", "malformed_input"},
+      {"use circle", "no_record"},
+      {"forget", "malformed_input"},
+      {"forget stroke circle", "malformed_input"},
+      {"forget circle", "no_record"},
   };
   for (const auto& [command, cause] : refused) {
     bench.send(command);
@@ -1089,4 +1119,107 @@ TEST(Application, TheSettingsAreValidatedStoredLoadedAtBootAndShapeThePlanAndThe
   const std::string back = bench.ask("frame 0.58,0,0.25 0,0,1 0,-1,0", "ok frame");
   CHECK_TEXT(back.find("plan_dropped=1") != std::string::npos, back.c_str());
   CHECK(!bench.ask("wipe", "error wipe no_record").empty());
+}
+
+TEST(Application, NamedStrokesAreLearntListedUsedAndForgottenAndSurviveARestart) {
+  const auto owned = std::make_unique<Bench>();
+  Bench& bench = *owned;
+  CHECK_EQUAL(Status::ok, bench.start());
+  CHECK(!bench.await("event ready primitive=0 plan=0 next_copy=0 progress=none stroke=- strokes=0")
+             .empty());
+  for (int k = 0; k < 800; ++k) {
+    bench.tick();
+  }
+  // Two strokes by name: the ellipse at 1.5 s a turn and at 2.2 s.
+  const std::string wide = teach_ellipse(bench, 1.5, "learn wide 25");
+  CHECK_TEXT(wide.find(" stroke=wide") != std::string::npos, wide.c_str());
+  CHECK(!bench.await("event state idle").empty());
+  const std::string slow = teach_ellipse(bench, 2.2, "learn slow");
+  CHECK_TEXT(slow.find(" stroke=slow") != std::string::npos, slow.c_str());
+  DOUBLES_EQUAL(2.2, Bench::field(slow, "period_s"), 0.05);
+  CHECK(!bench.await("event state idle").empty());
+  // `list`: its reply, then one line per stroke in the order learnt, the last one learnt in use.
+  CHECK(!bench.ask("list", "ok list stroke=slow strokes=2").empty());
+  const std::string first = bench.await("stroke name=");
+  const std::string second = bench.await("stroke name=");
+  CHECK_TEXT(first.rfind("stroke name=wide in_use=0 period_s=", 0) == 0, first.c_str());
+  CHECK_TEXT(second.rfind("stroke name=slow in_use=1 period_s=", 0) == 0, second.c_str());
+  DOUBLES_EQUAL(Bench::field(wide, "period_s"), Bench::field(first, "period_s"), 1e-4);
+  DOUBLES_EQUAL(Bench::field(slow, "period_s"), Bench::field(second, "period_s"), 1e-4);
+  DOUBLES_EQUAL(25.0, Bench::field(second, "kernels"), 0.0);
+  DOUBLES_EQUAL(Bench::field(slow, "hull"), Bench::field(second, "hull"), 0.0);
+
+  // `plan` uses the stroke in use; `use` puts the other in use and drops the plan made with it.
+  CHECK(!bench.ask("table -0.2,-0.1 0.2,-0.1 0.2,0.1 -0.2,0.1", "ok table").empty());
+  CHECK(!bench.ask("plan 1 20000", "event planned").empty());
+  CHECK(!bench.await("event state idle").empty());
+  const std::string used = bench.ask("use wide", "ok use");
+  CHECK_TEXT(used.rfind("ok use stroke=wide period_s=", 0) == 0, used.c_str());
+  CHECK_TEXT(used.find(" kernels=25 ") != std::string::npos, used.c_str());
+  CHECK_TEXT(used.find(" plan_dropped=1") != std::string::npos, used.c_str());
+  DOUBLES_EQUAL(Bench::field(wide, "period_s"), Bench::field(used, "period_s"), 1e-4);
+  DOUBLES_EQUAL(Bench::field(wide, "period_s"), bench.app.primitive()->period_s, 1e-4);
+  const std::string status = bench.ask("status", "ok status");
+  CHECK_TEXT(status.find(" plan=0 ") != std::string::npos, status.c_str());
+  CHECK_TEXT(status.find(" stroke=wide strokes=2") != std::string::npos, status.c_str());
+  CHECK(!bench.ask("wipe", "error wipe no_record").empty());
+  const std::string planned = bench.ask("plan 1 20000", "event planned");
+  CHECK(!planned.empty());
+  CHECK(!bench.await("event state idle").empty());
+  const std::string again = bench.ask("use wide", "ok use");  // in use already: the plan stays
+  CHECK_TEXT(again.find(" plan_dropped=0") != std::string::npos, again.c_str());
+  std::printf("\n  %s\n  %s\n  %s\n", first.c_str(), second.c_str(), used.c_str());
+
+  // The board restarted on its flash has both strokes, the one in use and its plan.
+  {
+    const auto restarted = std::make_unique<RestartedBoard>(bench, std::span<std::byte>{});
+    CHECK_EQUAL(Status::ok, restarted->status);
+    const std::string ready = restarted->said();
+    const std::string expected =
+        "primitive=1 plan=" + std::to_string(static_cast<int>(Bench::field(planned, "copies"))) +
+        " next_copy=0 progress=none stroke=wide strokes=2";
+    CHECK_TEXT(ready.find(expected) != std::string::npos, ready.c_str());
+    const wiper::firmware::StrokeDirectory& strokes = restarted->app.strokes();
+    UNSIGNED_LONGS_EQUAL(2, strokes.strokes.size());
+    CHECK(strokes.strokes[0].name.view() == "wide" && strokes.strokes[1].name.view() == "slow");
+    DOUBLES_EQUAL(bench.app.primitive()->period_s, restarted->app.primitive()->period_s, 0.0);
+    CHECK(restarted->app.plan() != nullptr);
+  }
+
+  // `forget`: another stroke goes alone; the one in use takes its plan with it, and then
+  // nothing is in use: `plan` asks for a stroke.
+  const std::string forgot = bench.ask("forget slow", "ok forget");
+  STRCMP_EQUAL("ok forget forgotten=slow stroke=wide strokes=1 plan_dropped=0", forgot.c_str());
+  const std::string last = bench.ask("forget wide", "ok forget");
+  STRCMP_EQUAL("ok forget forgotten=wide stroke=- strokes=0 plan_dropped=1", last.c_str());
+  CHECK(!bench.ask("plan 1 20000", "error plan no_record").empty());
+  CHECK(!bench.ask("use wide", "error use no_record").empty());
+  CHECK(!bench.ask("list", "ok list stroke=- strokes=0").empty());
+  CHECK(restart_ready_line(bench, false).find("primitive=0 plan=0") != std::string::npos);
+
+  // Plain `learn` with nothing in use learns "stroke" (the bench scripts' learn); three more
+  // fill the library, a fifth name is refused while the teach goes on, and a name it holds is
+  // learnt again in its place.
+  const std::string plain = teach_one_stroke(bench, "learn");
+  CHECK_TEXT(plain.find(" stroke=stroke") != std::string::npos, plain.c_str());
+  CHECK(!bench.await("event state idle").empty());
+  for (const char* name : {"b", "c", "d"}) {
+    CHECK(!teach_one_stroke(bench, std::string("learn ") + name).empty());
+    CHECK(!bench.await("event state idle").empty());
+  }
+  CHECK(!bench.ask("teach", "event state teach").empty());
+  CHECK(!bench.ask("learn e", "error learn over_capacity").empty());
+  CHECK(!bench.ask("learn Wide", "error learn malformed_input").empty());
+  CHECK(!bench.ask("learn d 25 9", "error learn malformed_input").empty());
+  CHECK(bench.app.state() == AppState::teach);
+  CHECK(!bench.ask("stop", "event state idle").empty());
+  const std::string replaced = teach_one_stroke(bench, "learn b");
+  CHECK_TEXT(replaced.find(" stroke=b") != std::string::npos, replaced.c_str());
+  CHECK(!bench.await("event state idle").empty());
+  CHECK(!bench.ask("list", "ok list stroke=b strokes=4").empty());
+  for (const char* name : {"stroke", "b", "c", "d"}) {
+    const std::string line = bench.await("stroke name=");
+    CHECK_TEXT(line.rfind(std::string("stroke name=") + name + " ", 0) == 0, line.c_str());
+  }
+  CHECK(restart_status_line(bench).find(" stroke=b strokes=4") != std::string::npos);
 }
