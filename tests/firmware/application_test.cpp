@@ -1182,7 +1182,12 @@ TEST(Application, NamedStrokesAreLearntListedUsedAndForgottenAndSurviveARestart)
     const wiper::firmware::StrokeDirectory& strokes = restarted->app.strokes();
     UNSIGNED_LONGS_EQUAL(2, strokes.strokes.size());
     CHECK(strokes.strokes[0].name.view() == "wide" && strokes.strokes[1].name.view() == "slow");
-    DOUBLES_EQUAL(bench.app.primitive()->period_s, restarted->app.primitive()->period_s, 0.0);
+    const auto* before = bench.app.primitive();
+    const auto* after = restarted->app.primitive();
+    CHECK(before != nullptr && after != nullptr);
+    if (before != nullptr && after != nullptr) {
+      DOUBLES_EQUAL(before->period_s, after->period_s, 0.0);
+    }
     CHECK(restarted->app.plan() != nullptr);
   }
 

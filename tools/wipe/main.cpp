@@ -37,15 +37,16 @@ constexpr Subcommand kSubcommands[] = {
      "          [--optimizer sa|ga] [--scale-range LO,HI] [--weights D1,D2,D3]\n"
      "          [--start-layout lattice|gaps] [--footprint hull|swept]\n"
      "          [--tracking-margin M] [--keep-out-clearance C] [--wiped MAP.json]\n"
-     "          [--arm lwr4 [--table-origin X,Y,Z]]\n",
+     "          [--arm lwr4 [--table-origin X,Y,Z] [--table-normal NX,NY,NZ]]\n",
      "copies of the stroke covering a table, ordered into a path"},
     {"sim",
      "wipe sim --primitive primitive.json --plan plan.json [--push T0,T1,DX,DY]\n"
-     "         [--out log.csv] [--force N] [--table-origin X,Y,Z] [--resolution M]\n"
+     "         [--out log.csv] [--force N] [--table-origin X,Y,Z] [--table-normal NX,NY,NZ] "
+     "[--resolution M]\n"
      "         [--braking-gain A] [--tool-radius R] [--out-map MAP.json]\n"
      "         [--rewipe [--rewipe-footprint hull|swept]]\n"
      "wipe sim --teach DEMO.csv --out-primitive primitive.json [--kernels N]\n"
-     "         [--table-origin X,Y,Z]\n",
+     "         [--table-origin X,Y,Z] [--table-normal NX,NY,NZ]\n",
      "a plan wiped on the simulated LWR4, or a demonstration taught to it"},
     {"oscillator", "wipe oscillator --out DIR [--period S] [--stop T0,T1]\n",
      "the paper's two oscillators: limit cycle and full stop (Figs. 1 and 2)"},

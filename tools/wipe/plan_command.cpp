@@ -291,18 +291,13 @@ nlohmann::json points_json(std::span<const Point> points) {
 }  // namespace
 
 int run_plan(const std::vector<std::string>& arguments) {
-  const CommandLine options(arguments, {"region",       "primitive",
-                                        "raster",       "seed",
-                                        "budget-ms",    "start",
-                                        "out",          "tool-radius",
-                                        "coverage",     "iterations",
-                                        "copies",       "optimizer",
-                                        "scale-range",  "weights",
-                                        "start-layout", "arm",
-                                        "table-origin", "end",
-                                        "entries",      "spill-limit",
-                                        "footprint",    "tracking-margin",
-                                        "wiped",        "keep-out-clearance"});
+  const CommandLine options(
+      arguments,
+      {"region",      "primitive",    "raster",          "seed",     "budget-ms",
+       "start",       "out",          "tool-radius",     "coverage", "iterations",
+       "copies",      "optimizer",    "scale-range",     "weights",  "start-layout",
+       "arm",         "table-origin", "table-normal",    "end",      "entries",
+       "spill-limit", "footprint",    "tracking-margin", "wiped",    "keep-out-clearance"});
   const std::string region_path = options.required_text("region");
   const std::string primitive_path = options.required_text("primitive");
   // 0: auto, from the footprint (raster_resolution.hpp).
@@ -524,9 +519,14 @@ int run_plan(const std::vector<std::string>& arguments) {
       const double cell = static_cast<double>(grid.cell_m);
       const Eigen::Vector2d centre(static_cast<double>(grid.origin_x) + 0.5 * cell * grid.columns,
                                    static_cast<double>(grid.origin_y) + 0.5 * cell * grid.rows);
+      const Eigen::Vector3d normal =
+          options.text("table-normal")
+              ? ArmReach::parse_normal(*options.text("table-normal"), "table-normal")
+              : Eigen::Vector3d::UnitZ();
       arm.emplace(options.text("table-origin")
                       ? ArmReach::parse_origin(*options.text("table-origin"), "table-origin")
-                      : ArmReach::centring(centre));
+                      : ArmReach::centring(centre, normal),
+                  normal);
       const int stride = std::max(
           1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(grid.cells()) / 1000.0))));
       check(block_unreachable_cells<kMaxCells + 2>(
@@ -539,8 +539,10 @@ int run_plan(const std::vector<std::string>& arguments) {
                                          static_cast<double>(reach_report.unreachable_at.y())) +
                          "); give --table-origin");
       }
-    } else if (options.text("table-origin")) {
-      throw UsageError("--table-origin needs --arm lwr4");
+    } else if (options.text("table-origin") || options.text("table-normal")) {
+      throw UsageError(
+          std::string(options.text("table-origin") ? "--table-origin" : "--table-normal") +
+          " needs --arm lwr4");
     }
 
     // Each range's search has the whole --budget-ms.
@@ -729,7 +731,8 @@ int run_plan(const std::vector<std::string>& arguments) {
   document["arm"] =
       arm ? nlohmann::json(
                 {{"model", "lwr4"},
-                 {"table_origin", {arm->origin().x(), arm->origin().y(), arm->origin().z()}}})
+                 {"table_origin", {arm->origin().x(), arm->origin().y(), arm->origin().z()}},
+                 {"table_normal", {arm->normal().x(), arm->normal().y(), arm->normal().z()}}})
           : nlohmann::json(nullptr);
   document["seed"] = seed;
   document["start"] = planner_options.has_start

@@ -113,6 +113,7 @@ struct LoadedPlan {
   /// footprint vertex.
   std::vector<Eigen::Vector2d> path;
   std::optional<Eigen::Vector3d> arm_origin;  ///< the table origin `wipe plan --arm` planned at
+  std::optional<Eigen::Vector3d> arm_normal;  ///< and its normal (absent before inclined tables)
   ExecutionEnd<double> end;                   ///< `wipe plan --end`: where the tool goes last
   std::optional<Eigen::Vector2d> start;       ///< `wipe plan --start`: where the tool starts
 };
@@ -150,6 +151,17 @@ LoadedPlan load_plan(const std::string& path) {
       throw InputError("'" + path + "': arm.table_origin must be [x, y, z]");
     }
     plan.arm_origin = Eigen::Vector3d(o[0].get<double>(), o[1].get<double>(), o[2].get<double>());
+    if (json["arm"].contains("table_normal")) {
+      const nlohmann::json& n = json["arm"]["table_normal"];
+      if (!n.is_array() || n.size() != 3 || !n[0].is_number() || !n[1].is_number() ||
+          !n[2].is_number() ||
+          !(Eigen::Vector3d(n[0].get<double>(), n[1].get<double>(), n[2].get<double>()).norm() >
+            1e-9)) {
+        throw InputError("'" + path + "': arm.table_normal must be [nx, ny, nz], not zero");
+      }
+      plan.arm_normal =
+          Eigen::Vector3d(n[0].get<double>(), n[1].get<double>(), n[2].get<double>()).normalized();
+    }
   }
   plan.cell_m = json["raster"].value("cell_m", 0.0);
   plan.keep_out_clearance_m = json.value("keep_out_clearance_m", 0.0);
@@ -229,31 +241,31 @@ LoadedPlan load_plan(const std::string& path) {
   return plan;
 }
 
-// The cell's arm, its table and where the tool starts: over plane point `over`, pointing down.
+// The cell's arm, its table and where the tool starts: over plane point `over`, normal to it.
 struct Setup {
   Arm::Dynamics dynamics;
   TableFrame<double> table;
   Vector start;
 };
 
-Setup make_setup(const V3& table_origin, const Eigen::Vector2d& over,
+Setup make_setup(const V3& table_origin, const V3& table_normal, const Eigen::Vector2d& over,
                  const std::vector<Eigen::Vector2d>& must_reach, bool as_the_board = false) {
   const Result<Arm::Dynamics> dynamics = LwrCell::dynamics();
   check(dynamics.status(), "the arm model");
-  const Result<TableFrame<double>> table = LwrCell::table_at(table_origin);
+  const Result<TableFrame<double>> table = LwrCell::table_at(table_origin, table_normal);
   check(table.status(), "the table frame");
   const Result<Vector> start =
-      LwrCell::tool_down(*dynamics, *table, over.x(), over.y(), LwrCell::kStartHeightM);
+      LwrCell::tool_normal(*dynamics, *table, over.x(), over.y(), LwrCell::kStartHeightM);
   if (!start.ok()) {
-    throw InputError("the table is beyond the arm's reach (give --table-origin)");
+    throw InputError(
+        "the table is beyond the arm's reach (give --table-origin, or another --table-normal)");
   }
   // Every point the arm must follow: as the board checks a plan (ArmReach: the pose, the joint
   // margins, the conditioning) for a plan made for the arm; else reachable at all by inverse
-  // kinematics with the tool down.
-  const ArmReach reach(table_origin);
+  // kinematics with the tool normal to the table.
+  const ArmReach reach(table_origin, table_normal);
   const InverseKinematics<double, 7> ik = LwrCell::inverse_kinematics();
-  const Eigen::Matrix3d seed_rotation =
-      dynamics->chain().forward(arm_models::kuka_lwr4_tool_down<double>()).topLeftCorner<3, 3>();
+  const Eigen::Matrix3d seed_rotation = dynamics->chain().forward(*start).topLeftCorner<3, 3>();
   for (const Eigen::Vector2d& p : must_reach) {
     Vector q;
     const bool reached =
@@ -262,9 +274,9 @@ Setup make_setup(const V3& table_origin, const Eigen::Vector2d& over,
                                 table->tool_rotation_near(seed_rotation), *start, q) == Status::ok;
     if (!reached) {
       throw InputError("the table point " + ArmReach::where(p.x(), p.y()) +
-                       " is beyond the LWR4's reach with the tool down (a band about 0.35 m "
-                       "deep in front of the arm; give --table-origin, a smaller region, or plan "
-                       "with wipe plan --arm lwr4)");
+                       " is beyond the LWR4's reach with the tool normal to the table (on a "
+                       "horizontal table a band about 0.35 m deep in front of the arm; give "
+                       "--table-origin, a smaller region, or plan with wipe plan --arm lwr4)");
     }
   }
   return {dynamics.value(), table.value(), start.value()};
@@ -340,11 +352,14 @@ int run_teach(const CommandLine& options, bool terminal) {
     low = low.cwiseMin(p);
     high = high.cwiseMax(p);
   }
+  const V3 normal = options.has("table-normal")
+                        ? ArmReach::parse_normal(*options.text("table-normal"), "table-normal")
+                        : V3::UnitZ();
   const V3 origin = options.has("table-origin")
                         ? ArmReach::parse_origin(*options.text("table-origin"), "table-origin")
-                        : ArmReach::centring(centre);
+                        : ArmReach::centring(centre, normal);
   const Setup setup =
-      make_setup(origin, centre, {low, high, {low.x(), high.y()}, {high.x(), low.y()}});
+      make_setup(origin, normal, centre, {low, high, {low.x(), high.y()}, {high.x(), low.y()}});
   auto cell = make_cell(setup, 0.0);
   settle(*cell, 500);
   // The person guides the tool from where it hovers through the demonstration; TEACH starts
@@ -466,6 +481,11 @@ nlohmann::json plan_and_run_rewipe(const CommandLine& options, const std::string
     const nlohmann::json& o = first["arm"]["table_origin"];
     arguments.insert(arguments.end(), {"--arm", "lwr4", "--table-origin",
                                        o[0].dump() + "," + o[1].dump() + "," + o[2].dump()});
+    if (first["arm"].contains("table_normal")) {
+      const nlohmann::json& n = first["arm"]["table_normal"];
+      arguments.insert(arguments.end(),
+                       {"--table-normal", n[0].dump() + "," + n[1].dump() + "," + n[2].dump()});
+    }
   }
   nlohmann::json planned;
   {
@@ -507,15 +527,18 @@ int run_wipe(const CommandLine& options, bool terminal) {
       plan.tool_radius_m > 0.0 ? plan.tool_radius_m : SweptCoverage::kDefaultToolRadiusM, 0.0, 0.5);
 
   // The table where it was planned for the arm (wipe plan --arm), else centred in its band.
+  const V3 normal = options.has("table-normal")
+                        ? ArmReach::parse_normal(*options.text("table-normal"), "table-normal")
+                        : plan.arm_normal.value_or(V3::UnitZ());
   const V3 origin = options.has("table-origin")
                         ? ArmReach::parse_origin(*options.text("table-origin"), "table-origin")
-                        : plan.arm_origin.value_or(ArmReach::centring(plan.centre));
+                        : plan.arm_origin.value_or(ArmReach::centring(plan.centre, normal));
   // A plan made for the arm: its whole path, as the board checks it (what wipe plan --arm
   // accepted, this accepts). A plan made without: the table's corners.
   const bool for_the_arm = plan.arm_origin.has_value() && !plan.path.empty();
   // The tool starts where the plan was made to start from (wipe plan --start), else over the
   // region's middle.
-  const Setup setup = make_setup(origin, plan.start.value_or(plan.centre),
+  const Setup setup = make_setup(origin, normal, plan.start.value_or(plan.centre),
                                  for_the_arm ? plan.path : plan.outline, for_the_arm);
   auto cell = make_cell(setup, force_n);
   settle(*cell, 1000);
@@ -711,11 +734,12 @@ int run_wipe(const CommandLine& options, bool terminal) {
 }  // namespace
 
 int run_sim(const std::vector<std::string>& arguments) {
-  const CommandLine options(arguments,
-                            {"primitive", "plan", "push", "out", "teach", "out-primitive",
-                             "kernels", "table-origin", "force", "resolution", "braking-gain",
-                             "tool-radius", "out-map", "rewipe-footprint", "resume-from"},
-                            {"rewipe"});
+  const CommandLine options(
+      arguments,
+      {"primitive", "plan", "push", "out", "teach", "out-primitive", "kernels", "table-origin",
+       "table-normal", "force", "resolution", "braking-gain", "tool-radius", "out-map",
+       "rewipe-footprint", "resume-from"},
+      {"rewipe"});
   const bool terminal = isatty(STDERR_FILENO) != 0;
   if (options.has("teach")) {
     return run_teach(options, terminal);
