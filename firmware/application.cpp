@@ -43,7 +43,7 @@ Status Application::init(const Ports& ports) {
   WIPER_TRY(loop_.configure(dynamics.value(), *table, parameters));
   loop_.profile_with(ports.clock_ns);
   table_.clock_ns = ports.clock_ns;  // the planner's time budget
-  const Result<TablePlanner::Reach> reach = Cell::reach_check(*dynamics, *table);
+  const Result<TablePlanner::Reach> reach = cell_reach(*table);
   WIPER_TRY(reach.status());
   reach_.emplace(reach.value());
   link_.emplace(*ports.bus, ports.bus_session);
@@ -73,10 +73,7 @@ Status Application::init(const Ports& ports) {
 // once (its arm model, kinematics and inverse kinematics are most of a unit's compile time).
 Result<TablePlanner::Reach> Application::reach_for(std::string_view verb,
                                                    const TableFrame<float>& table) {
-  const Result<Lwr4Cell<float>::Dynamics> dynamics = Lwr4Cell<float>::dynamics();
-  Result<TablePlanner::Reach> reach = dynamics.ok()
-                                          ? Lwr4Cell<float>::reach_check(*dynamics, table)
-                                          : Result<TablePlanner::Reach>(dynamics.status());
+  Result<TablePlanner::Reach> reach = cell_reach(table);
   if (!reach.ok()) {
     reply_error(verb, reach.status()) << "the arm model on this frame\n";
     return reach.status();

@@ -193,6 +193,9 @@ class Application {
                         const TablePlanner::Reach& reach);
   /// The reach check for `table` (the cell's arm), or the error replied for `verb`.
   Result<TablePlanner::Reach> reach_for(std::string_view verb, const TableFrame<float>& table);
+  /// The cell's reach check on `table` (Lwr4Cell::reach_check: its seed's inverse kinematics),
+  /// in a frame of its own, not inlined into init()'s.
+  [[gnu::noinline]] static Result<TablePlanner::Reach> cell_reach(const TableFrame<float>& table);
   /// The plan goes (made in another frame or with another stroke), its record erased: whether
   /// there was one.
   bool drop_plan();

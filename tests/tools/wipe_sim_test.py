@@ -311,6 +311,102 @@ class SimClosedLoop(unittest.TestCase):
                 self.assertIn("--resume-from", result.stderr.strip().splitlines()[0])
 
 
+class SimSurfaces(unittest.TestCase):
+    """Issue 20: a table inclined by 30 degrees wiped with the force and coverage bounds of the
+    horizontal table (SimClosedLoop's), the arm's weight along the surface compensated so the
+    tool neither slides down it nor presses harder going up. (A vertical surface does not hold
+    the force bounds yet: 0.97-1.46 N RMS, docs/arm-control.md.)"""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.directory = tempfile.TemporaryDirectory()
+        cls.primitive = os.path.join(cls.directory.name, "primitive.json")
+        assert run("learn", "--demo", str(DEMO), "--out", cls.primitive).returncode == 0
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.directory.cleanup()
+
+    def plan(self, name, *arguments):
+        out = os.path.join(self.directory.name, name)
+        planned = run("plan", "--region", str(TABLE), "--primitive", self.primitive, "--seed",
+                      "1", "--out", out, "--footprint", "swept", "--budget-ms", "0", *arguments)
+        self.assertEqual(planned.returncode, 0, planned.stderr)
+        return out
+
+    def wipe(self, plan, *arguments):
+        log = os.path.join(self.directory.name, "log.csv")
+        result = run("sim", "--primitive", self.primitive, "--plan", plan, "--out", log,
+                     *arguments)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        return last_json(result), read_log(log)
+
+    def assert_wiped_as_a_horizontal_table(self, summary, log):
+        self.assertTrue(summary["completed"])
+        self.assertGreaterEqual(summary["swept_coverage"], 0.99)
+        self.assertGreaterEqual(summary["hull_coverage"], 0.98)
+        SimClosedLoop.assert_force_held(self, summary)
+        # Along the surface the arm's weight is the law's to carry (g(q) of the model): over
+        # the strokes in contact the tool lags its set-point by the stroke's speed, not by a
+        # sag down the slope: the mean lag in plane y (up the slope) within 2 mm.
+        pressing = [r for r in log if r["force_n"] > 2.0 and r["state"] == 1]
+        lag_y = sum(r["y_des"] - r["y_meas"] for r in pressing) / len(pressing)
+        self.assertLess(abs(lag_y), 0.002)
+
+    def test_a_table_inclined_by_30_degrees(self):
+        # Rising away from the arm; the plan made for a horizontal table, centred in the arm's
+        # band (wipe sim --table-normal).
+        plan = self.plan("plain.json")
+        flat, flat_log = self.wipe(plan)
+        self.assert_wiped_as_a_horizontal_table(flat, flat_log)
+        tilt = math.radians(30.0)
+        summary, log = self.wipe(plan, "--table-normal",
+                                 f"{-math.sin(tilt)},0,{math.cos(tilt)}")
+        self.assert_wiped_as_a_horizontal_table(summary, log)
+        self.assertEqual(summary["copies"], flat["copies"])
+        # The same plan, the same set-points in the plane: tilting the table changes the arm's
+        # motion, not the stroke.
+        self.assertAlmostEqual(summary["duration_s"], flat["duration_s"], delta=0.05)
+
+    def test_a_vertical_surface_planned_for_the_arm_is_wiped_where_it_was_planned(self):
+        # A window 0.7 m in front of the base, facing it, 0.25 m to 0.51 m up: planned with the
+        # arm's reach on it (wipe plan --arm lwr4 --table-normal), wiped there (plan.json's
+        # arm.table_normal), covered as a horizontal table is, the tool pressing on the window
+        # (height_m is along the normal, base -x, within 5 mm). The force's mean holds; its RMS
+        # error does not yet (1.2 N: the crossings lift the tool, docs/arm-control.md).
+        plan = self.plan("window.json", "--arm", "lwr4", "--table-origin", "0.7,0.25,0.25",
+                         "--table-normal", "-1,0,0")
+        with open(plan) as file:
+            arm = json.load(file)["arm"]
+        self.assertEqual(arm["table_origin"], [0.7, 0.25, 0.25])
+        self.assertEqual(arm["table_normal"], [-1.0, 0.0, 0.0])
+        summary, log = self.wipe(plan)
+        self.assertTrue(summary["completed"])
+        self.assertGreaterEqual(summary["swept_coverage"], 0.99)
+        self.assertGreaterEqual(summary["hull_coverage"], 0.98)
+        self.assertAlmostEqual(summary["force_mean_contact_n"], 10.0, delta=0.2)
+        pressing = [r for r in log if r["force_n"] > 2.0]
+        self.assertLess(max(abs(r["height_m"]) for r in pressing), 0.005)
+
+    def test_a_surface_beyond_the_arm_is_refused(self):
+        plan = self.plan("plain.json")
+        for normal, status, words in (("0,0,0", 2, "--table-normal"),
+                                      ("1,0,x", 2, "--table-normal"),
+                                      ("1,0,0", 1, "reach")):  # facing away from the arm
+            with self.subTest(normal=normal):
+                result = run("sim", "--primitive", self.primitive, "--plan", plan,
+                             "--table-normal", normal)
+                self.assertEqual(result.returncode, status, result.stderr)
+                lines = result.stderr.strip().splitlines()
+                self.assertEqual(len(lines), 1, result.stderr)
+                self.assertIn(words, lines[0])
+        refused = run("plan", "--region", str(TABLE), "--primitive", self.primitive, "--out",
+                      os.path.join(self.directory.name, "never.json"), "--table-normal",
+                      "0,0,1")
+        self.assertEqual(refused.returncode, 2)
+        self.assertIn("--table-normal needs --arm lwr4", refused.stderr)
+
+
 class SimDuration(unittest.TestCase):
     def test_the_plans_duration_is_what_the_wipe_takes(self):
         # metrics.duration_s of wipe plan (the periods, the transits at their speed, the
