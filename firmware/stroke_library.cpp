@@ -139,7 +139,7 @@ Status StrokeLibrary::put(const StrokeName& name, const Primitive& primitive) {
   if (!index && directory_.strokes.full()) {
     return Status::over_capacity;
   }
-  std::array<std::byte, kPrimitivePayloadMax> encoded;
+  std::array<std::byte, kPrimitivePayloadMax> encoded{};
   const Result<std::size_t> n = encode(primitive, encoded);
   WIPER_TRY(n.status());
   {

@@ -172,11 +172,12 @@ if(NOT CMAKE_CROSSCOMPILING)
     LIBRARIES wiper_algo_control)
   # The board application against the simulated arm, over the command protocol. The command ×
   # state table is half its time (a teach, a learn and a plan for each state), the named strokes'
-  # seven teaches a sixth: each runs beside the rest.
+  # seven teaches a sixth; the resume's and the settings' wipes are long too. Each runs beside
+  # the rest (the rest alone took 300 s under the sanitizers in a clean CI run).
   wiper_add_unit_tests(application_tests
     SOURCES firmware/application_test.cpp
     LIBRARIES wiper_firmware_app wiper_sim
-    SPLIT EveryCommandInEveryState NamedStrokes)
+    SPLIT EveryCommandInEveryState NamedStrokes ResumeContinues TheSettingsAreValidated)
   # The rigid-body arm in double with the whole control law: seconds of simulated time.
   wiper_add_unit_tests(simulated_arm_tests
     SOURCES sim/simulated_arm_test.cpp

@@ -79,7 +79,7 @@ struct Lwr4Cell {
   /// as the arm allows (from the tool-down posture in one step the solver finds a vertical
   /// surface's pose rarely, and then with the wrist turned over). unreachable if a step fails.
   static Result<Vector> seed(const Dynamics& dynamics, const TableFrame<Scalar>& table) {
-    const Vector tool_down = arm_models::kuka_lwr4_tool_down<Scalar>();
+    Vector tool_down = arm_models::kuka_lwr4_tool_down<Scalar>();
     const Vector3 up = Vector3::UnitZ();
     const Scalar cosine = table.normal().dot(up);
     if (cosine >= Scalar(1) - Scalar(1e-6)) {
