@@ -20,11 +20,11 @@ add_library(wiper_firmware_app STATIC
   application.cpp)
 target_include_directories(wiper_firmware_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # The bench's commands (a wipe's preparation included), learning once a teach, the plan's
-# timing once a plan or a wipe, the settings, the stroke library, the records and the cell's reach
-# on a new frame once a command
-# run in the main loop beside the tick, which they do not delay: their code is built for size (-Os: the
-# learner 25.7 kB on the m4 against 37.4 kB at -O3, the period extraction's double arithmetic
-# soft-float on the M4F's single-precision FPU). The tick, the deferred damping design and the planner stay at -O3.
+# timing once a plan or a wipe, the settings, the stroke library, the records and the cell's
+# reach on another frame once a command run in the main loop beside the tick, which they do not
+# delay: their code is built for size (-Os: the learner 25.7 kB on the m4 against 37.4 kB at
+# -O3, the period extraction's double arithmetic soft-float on the M4F's single-precision FPU).
+# The tick, the deferred damping design and the planner stay at -O3.
 if(CMAKE_CROSSCOMPILING)
   set_source_files_properties(command_interpreter.cpp stroke_learner.cpp plan_timing.cpp
                               settings_commands.cpp board_settings.cpp stroke_commands.cpp

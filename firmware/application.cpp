@@ -69,8 +69,9 @@ Status Application::init(const Ports& ports) {
   return Status::ok;
 }
 
-// Here, beside init's, rather than with the settings commands: the reach check's code is built
-// once (its arm model, kinematics and inverse kinematics are most of a unit's compile time).
+// The reach check itself is cell_reach (firmware/cell_reach.cpp), built once for init and for
+// the settings commands (its arm model, kinematics and inverse kinematics are most of a unit's
+// compile time).
 Result<TablePlanner::Reach> Application::reach_for(std::string_view verb,
                                                    const TableFrame<float>& table) {
   Result<TablePlanner::Reach> reach = cell_reach(table);
