@@ -86,13 +86,11 @@ add_subdirectory(firmware)
 if(NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(sim)
 endif()
-# The host tools in the host and the sanitizer presets (there only `wipe`, whose input paths
-# its tests run), the examples in the host preset.
+# The host tools and the examples in the host preset only (the tools' readers of outside input
+# run under the sanitizers in the fuzz preset).
 include(CTest)
-if(NOT CMAKE_CROSSCOMPILING)
-  add_subdirectory(tools)
-endif()
 if(NOT CMAKE_CROSSCOMPILING AND NOT WIPER_SANITIZE)
+  add_subdirectory(tools)
   add_subdirectory(examples)
 endif()
 

@@ -55,7 +55,7 @@ function(wiper_add_unit_tests name)
     foreach(part IN LISTS arg_SPLIT)
       add_test(NAME ${name}.${part} COMMAND ${name} -v -n ${part})
       set_tests_properties(${name}.${part} PROPERTIES TIMEOUT 300 LABELS unit)
-      list(APPEND rest -xn ${part})
+      list(APPEND rest --except ${part})
     endforeach()
     add_test(NAME ${name} COMMAND ${name} -v ${rest})
   elseif(WIPER_RUN_IN_QEMU)
@@ -101,31 +101,36 @@ wiper_add_unit_tests(algo_tests
           algo/primitives/planar_transform_test.cpp algo/primitives/second_order_filter_test.cpp
           algo/primitives/trajectory_generator_test.cpp algo/primitives/period_extraction_test.cpp
   LIBRARIES wiper_algo_primitives)
-wiper_add_unit_tests(planner_tests
-  SOURCES algo/geometry/convex_hull_test.cpp algo/geometry/polygon_test.cpp
-          algo/geometry/convex_raster_test.cpp algo/geometry/swept_raster_test.cpp
-          algo/planner/region_test.cpp
-          algo/planner/coverage_map_test.cpp algo/planner/raster_resolution_test.cpp
-  LIBRARIES wiper_algo_planner)
-wiper_add_unit_tests(layout_tests
-  SOURCES algo/geometry/hull_simplification_test.cpp algo/planner/footprint_sprites_test.cpp
-          algo/planner/layout_annealing_test.cpp algo/planner/swept_sprites_test.cpp
-  LIBRARIES wiper_algo_planner)
+# The planner's suites, not on the m3: the planner is the same single-precision code the m4 and
+# the m7 run with an FPU (software float is IEEE single too), and on the M3 these three suites
+# were two of its run's three minutes.
+if(NOT WIPER_BOARD STREQUAL "mps2-an385")
+  wiper_add_unit_tests(planner_tests
+    SOURCES algo/geometry/convex_hull_test.cpp algo/geometry/polygon_test.cpp
+            algo/geometry/convex_raster_test.cpp algo/geometry/swept_raster_test.cpp
+            algo/planner/region_test.cpp
+            algo/planner/coverage_map_test.cpp algo/planner/raster_resolution_test.cpp
+    LIBRARIES wiper_algo_planner)
+  wiper_add_unit_tests(layout_tests
+    SOURCES algo/geometry/hull_simplification_test.cpp algo/planner/footprint_sprites_test.cpp
+            algo/planner/layout_annealing_test.cpp algo/planner/swept_sprites_test.cpp
+    LIBRARIES wiper_algo_planner)
+  wiper_add_unit_tests(wiping_planner_tests
+    SOURCES algo/planner/wiping_planner_test.cpp
+    LIBRARIES wiper_algo_planner)
+endif()
 # (The lattice start's tests live here for the target's RAM: layout_tests is near its budget.)
 wiper_add_unit_tests(route_tests
   SOURCES algo/planner/transition_routes_test.cpp algo/planner/lattice_start_test.cpp
-  LIBRARIES wiper_algo_planner)
-wiper_add_unit_tests(wiping_planner_tests
-  SOURCES algo/planner/wiping_planner_test.cpp
   LIBRARIES wiper_algo_planner)
 wiper_add_unit_tests(ordering_tests
   SOURCES algo/planner/ordering_test.cpp algo/planner/stroke_entries_test.cpp
   LIBRARIES wiper_algo_planner)
 # The arm's rigid-body model and the impedance law's design in double (their analytic checks;
-# the firmware runs them in float): on the host and on the double-precision target, the m7. The
-# m4 and m3 (double in software) leave them out: half of their test images' compile time.
+# the firmware runs them in float): on the host only. On a board they are half of the test
+# images' compile time (two minutes of the m7's) and check code no firmware runs.
 set(double_model_tests)
-if(NOT CMAKE_CROSSCOMPILING OR WIPER_BOARD STREQUAL "mps2-an500")
+if(NOT CMAKE_CROSSCOMPILING)
   set(double_model_tests algo/control/arm_dynamics_test.cpp
       algo/control/cartesian_impedance_test.cpp algo/control/damping_design_test.cpp
       algo/control/contact_force_observer_test.cpp)
@@ -263,13 +268,20 @@ if(NOT WIPER_SANITIZE)
   include(bench/benchmarks.cmake)
 endif()
 
-# The `wipe` command line (host only): its contracts, on the shared recordings where present
-# (CI lays shared/ beside the clone) and on the fixtures in tools/data. Under the sanitizers
-# only the tests of what reads outside input (the recordings, frames and the command line): the
-# closed-loop and planning tests plan with a wall-clock budget (a build several times slower
-# plans differently) and would take ten minutes there.
+# docs/architecture.md's module graph is the one CMake builds, and every link keeps the rules.
 if(NOT CMAKE_CROSSCOMPILING)
   find_program(WIPER_PYTHON python3 REQUIRED)
+  add_test(NAME docs.module_graph
+    COMMAND ${WIPER_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/module_graph
+            --check ${PROJECT_SOURCE_DIR}/docs/architecture.md)
+  set_tests_properties(docs.module_graph PROPERTIES LABELS docs TIMEOUT 120)
+endif()
+
+# The `wipe` command line (the host preset): its contracts, on the shared recordings where
+# present (CI lays shared/ beside the clone) and on the fixtures in tools/data. Not under the
+# sanitizers: the tools' readers of outside input run under ASan and UBSan in the fuzz preset
+# (host_input_fuzz), and `wipe` was a fifth of the sanitizer build's compile time.
+if(NOT CMAKE_CROSSCOMPILING AND NOT WIPER_SANITIZE)
   add_test(NAME tools.wipe_learn
     COMMAND ${WIPER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/wipe_learn_test.py
             $<TARGET_FILE:wipe> ${PROJECT_SOURCE_DIR}/../shared/data)
@@ -281,13 +293,6 @@ if(NOT CMAKE_CROSSCOMPILING)
   add_test(NAME tools.wipe_cli
     COMMAND ${WIPER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/wipe_cli_test.py $<TARGET_FILE:wipe>)
   set_tests_properties(tools.wipe_cli PROPERTIES LABELS tools TIMEOUT 300)
-  # docs/architecture.md's module graph is the one CMake builds, and every link keeps the rules.
-  add_test(NAME docs.module_graph
-    COMMAND ${WIPER_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/module_graph
-            --check ${PROJECT_SOURCE_DIR}/docs/architecture.md)
-  set_tests_properties(docs.module_graph PROPERTIES LABELS docs TIMEOUT 120)
-endif()
-if(NOT CMAKE_CROSSCOMPILING AND NOT WIPER_SANITIZE)
   add_test(NAME tools.wipe_plan
     COMMAND ${WIPER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/wipe_plan_test.py
             $<TARGET_FILE:wipe> $<TARGET_FILE:plan_judge>)

@@ -14,9 +14,6 @@ target_link_libraries(wiper_tool_support PUBLIC wiper_algo_geometry nlohmann_jso
   PRIVATE wiper_hal wiper_warnings)
 
 add_subdirectory(wipe)
-# The sanitizer build runs the tests of `wipe`'s input paths only: the rest is CI time there.
-if(NOT WIPER_SANITIZE)
-  add_subdirectory(plan_judge)
-  add_subdirectory(arm_sim)
-  add_subdirectory(bench)
-endif()
+add_subdirectory(plan_judge)
+add_subdirectory(arm_sim)
+add_subdirectory(bench)
