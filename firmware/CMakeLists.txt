@@ -1,6 +1,12 @@
 # The application that runs on a board: self-check, then teach → learn → plan → wipe driven by
 # the bench's commands (docs/commands.md).
-add_library(wiper_firmware_app STATIC
+# The host build without its unit tests (scripts/test's host preset: host-sanitize builds and
+# runs the host firmware and its tests) builds the firmware only when asked (scripts/run host).
+set(firmware_build)
+if(NOT CMAKE_CROSSCOMPILING AND NOT WIPER_UNIT_TESTS)
+  set(firmware_build EXCLUDE_FROM_ALL)
+endif()
+add_library(wiper_firmware_app STATIC ${firmware_build}
   self_check.cpp
   stored_data.cpp
   stroke_library.cpp
@@ -34,7 +40,7 @@ endif()
 target_link_libraries(wiper_firmware_app PUBLIC wiper_algo_planner wiper_algo_control wiper_hal wiper_board_interface
   PRIVATE wiper_warnings)
 
-add_executable(wiper-firmware main.cpp)
+add_executable(wiper-firmware ${firmware_build} main.cpp)
 target_compile_definitions(wiper-firmware PRIVATE WIPER_VERSION="${PROJECT_VERSION}")
 target_link_libraries(wiper-firmware PRIVATE wiper_firmware_app wiper_warnings)
 if(CMAKE_CROSSCOMPILING)

@@ -38,12 +38,27 @@ endif()
 
 set(WIPER_EXPECT_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect.cmake)
 
+# The suites a board other than the m4 builds and runs (every suite with -DWIPER_ALL_SUITES=ON):
+# on the m7 (double-precision FPU) and the m3 (no FPU: software float and the Q7.24 generator)
+# the primitives' numerics and the board's own code; the control law, planner and firmware
+# suites run on the m4 and the host, and the m7's law runs in its firmware in the loop.
+option(WIPER_ALL_SUITES "Every unit-test suite on every board" OFF)
+if(WIPER_BOARD STREQUAL "mps2-an500" OR WIPER_BOARD STREQUAL "mps2-an385")
+  set(WIPER_BOARD_SUITES algo_tests hal_tests board_tests)
+endif()
+
 # wiper_add_unit_tests(<name> SOURCES <files> LIBRARIES <libs>): one test executable (host) or
 # image (target), registered with ctest. On target ctest prepends QEMU (the emulator).
 # SPLIT <name substring>...: on the host, each as a ctest entry of its own (${name}.<substring>)
 # and the rest as ${name}, so a long suite's halves run side by side (ctest -j).
+# On the m7 and the m3 only the suites whose code runs differently there (WIPER_BOARD_SUITES):
+# the rest is the same code the m4 runs, bit for bit (-ffp-contract=off; software float is IEEE
+# single too), and compiling and running it again was a sixth of CI's time.
 function(wiper_add_unit_tests name)
   if(NOT WIPER_UNIT_TESTS)
+    return()
+  endif()
+  if(DEFINED WIPER_BOARD_SUITES AND NOT WIPER_ALL_SUITES AND NOT name IN_LIST WIPER_BOARD_SUITES)
     return()
   endif()
   cmake_parse_arguments(arg "" "" "SOURCES;LIBRARIES;SPLIT" ${ARGN})
@@ -54,10 +69,14 @@ function(wiper_add_unit_tests name)
     set(rest)
     foreach(part IN LISTS arg_SPLIT)
       add_test(NAME ${name}.${part} COMMAND ${name} -v -n ${part})
-      set_tests_properties(${name}.${part} PROPERTIES TIMEOUT 300 LABELS unit)
+      # COST: the long parts start first (a fresh clone has no timings for ctest to go by).
+      set_tests_properties(${name}.${part} PROPERTIES TIMEOUT 300 LABELS unit COST 100)
       list(APPEND rest --except ${part})
     endforeach()
     add_test(NAME ${name} COMMAND ${name} -v ${rest})
+    if(arg_SPLIT)
+      set_tests_properties(${name} PROPERTIES COST 100)
+    endif()
   elseif(WIPER_RUN_IN_QEMU)
     add_test(NAME ${name} COMMAND ${name})
   else()
@@ -101,24 +120,19 @@ wiper_add_unit_tests(algo_tests
           algo/primitives/planar_transform_test.cpp algo/primitives/second_order_filter_test.cpp
           algo/primitives/trajectory_generator_test.cpp algo/primitives/period_extraction_test.cpp
   LIBRARIES wiper_algo_primitives)
-# The planner's suites, not on the m3: the planner is the same single-precision code the m4 and
-# the m7 run with an FPU (software float is IEEE single too), and on the M3 these three suites
-# were two of its run's three minutes.
-if(NOT WIPER_BOARD STREQUAL "mps2-an385")
-  wiper_add_unit_tests(planner_tests
-    SOURCES algo/geometry/convex_hull_test.cpp algo/geometry/polygon_test.cpp
-            algo/geometry/convex_raster_test.cpp algo/geometry/swept_raster_test.cpp
-            algo/planner/region_test.cpp
-            algo/planner/coverage_map_test.cpp algo/planner/raster_resolution_test.cpp
-    LIBRARIES wiper_algo_planner)
-  wiper_add_unit_tests(layout_tests
-    SOURCES algo/geometry/hull_simplification_test.cpp algo/planner/footprint_sprites_test.cpp
-            algo/planner/layout_annealing_test.cpp algo/planner/swept_sprites_test.cpp
-    LIBRARIES wiper_algo_planner)
-  wiper_add_unit_tests(wiping_planner_tests
-    SOURCES algo/planner/wiping_planner_test.cpp
-    LIBRARIES wiper_algo_planner)
-endif()
+wiper_add_unit_tests(planner_tests
+  SOURCES algo/geometry/convex_hull_test.cpp algo/geometry/polygon_test.cpp
+          algo/geometry/convex_raster_test.cpp algo/geometry/swept_raster_test.cpp
+          algo/planner/region_test.cpp
+          algo/planner/coverage_map_test.cpp algo/planner/raster_resolution_test.cpp
+  LIBRARIES wiper_algo_planner)
+wiper_add_unit_tests(layout_tests
+  SOURCES algo/geometry/hull_simplification_test.cpp algo/planner/footprint_sprites_test.cpp
+          algo/planner/layout_annealing_test.cpp algo/planner/swept_sprites_test.cpp
+  LIBRARIES wiper_algo_planner)
+wiper_add_unit_tests(wiping_planner_tests
+  SOURCES algo/planner/wiping_planner_test.cpp
+  LIBRARIES wiper_algo_planner)
 # (The lattice start's tests live here for the target's RAM: layout_tests is near its budget.)
 wiper_add_unit_tests(route_tests
   SOURCES algo/planner/transition_routes_test.cpp algo/planner/lattice_start_test.cpp
@@ -127,10 +141,11 @@ wiper_add_unit_tests(ordering_tests
   SOURCES algo/planner/ordering_test.cpp algo/planner/stroke_entries_test.cpp
   LIBRARIES wiper_algo_planner)
 # The arm's rigid-body model and the impedance law's design in double (their analytic checks;
-# the firmware runs them in float): on the host only. On a board they are half of the test
-# images' compile time (two minutes of the m7's) and check code no firmware runs.
+# the firmware runs them in float): on the host and on the double-precision target, the m7 (with
+# WIPER_ALL_SUITES). The m4 and m3 (double in software) leave them out: half of their test
+# images' compile time.
 set(double_model_tests)
-if(NOT CMAKE_CROSSCOMPILING)
+if(NOT CMAKE_CROSSCOMPILING OR WIPER_BOARD STREQUAL "mps2-an500")
   set(double_model_tests algo/control/arm_dynamics_test.cpp
       algo/control/cartesian_impedance_test.cpp algo/control/damping_design_test.cpp
       algo/control/contact_force_observer_test.cpp)

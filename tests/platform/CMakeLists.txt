@@ -16,7 +16,7 @@ if(WIPER_RUN_IN_QEMU)
     COMMAND ${qemu} -serial file:/dev/stdout -serial stdio -kernel ${firmware}
             INPUT ${exit_commands}
     EXIT 0 OUTPUT "wiper: serial port up")
-elseif(NOT CMAKE_CROSSCOMPILING)
+elseif(NOT CMAKE_CROSSCOMPILING AND WIPER_UNIT_TESTS)
   wiper_add_expect_test(firmware.self_check
     COMMAND ${firmware} INPUT ${exit_commands}
     EXIT 0 OUTPUT "on host" "self-check passed" "ok status state=idle" "ok exit")
