@@ -24,6 +24,13 @@ class CmsdkWatchdog {
     reg(kLock) = 0u;
   }
 
+  /// Restarts the count if kick() has started the watchdog; nothing otherwise.
+  void reload_if_started() {
+    if (started_) {
+      kick(0u);
+    }
+  }
+
  private:
   static constexpr std::uintptr_t kLoad = 0x000;
   static constexpr std::uintptr_t kControl = 0x008;

@@ -47,6 +47,7 @@ using namespace wiper::board;
 extern "C" [[noreturn]] __attribute__((used)) void wiper_report_hard_fault(
     const std::uint32_t* frame) {
   using namespace cortex_m;
+  begin_fatal_report();
   console().flush();
   wiper::hal::ConsoleStream out(console());
   out << "\n*** HardFault\n";
@@ -77,6 +78,7 @@ extern "C" __attribute__((naked)) void HardFault_Handler() {
 extern "C" void Default_Handler() {
   std::uint32_t ipsr;
   asm volatile("mrs %0, ipsr" : "=r"(ipsr));
+  cortex_m::begin_fatal_report();
   console().flush();
   wiper::hal::ConsoleStream(console()) << "\n*** unexpected exception " << ipsr << '\n';
   cortex_m::fatal_exit(ExitCode::unexpected_interrupt);

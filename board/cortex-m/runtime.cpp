@@ -8,11 +8,13 @@
 using wiper::board::ExitCode;
 
 extern "C" [[noreturn]] void abort() {
+  wiper::board::cortex_m::begin_fatal_report();
   wiper::hal::ConsoleStream(wiper::board::console()) << "\n*** abort\n";
   wiper::board::cortex_m::fatal_exit(ExitCode::aborted);
 }
 
 extern "C" [[noreturn]] void __cxa_pure_virtual() {
+  wiper::board::cortex_m::begin_fatal_report();
   wiper::hal::ConsoleStream(wiper::board::console()) << "\n*** pure virtual call\n";
   wiper::board::cortex_m::fatal_exit(ExitCode::aborted);
 }
@@ -20,6 +22,7 @@ extern "C" [[noreturn]] void __cxa_pure_virtual() {
 namespace wiper {
 
 void assertion_failed(const char* expression, const char* file, int line) {
+  board::cortex_m::begin_fatal_report();
   hal::ConsoleStream(board::console())
       << "\n*** assertion failed: " << expression << "\n    at " << file << ':' << line << '\n';
   board::cortex_m::fatal_exit(ExitCode::assertion_failed);

@@ -20,6 +20,9 @@ void SemihostingConsole::do_flush() {
   line_[length_] = '\0';
   semihosting::write0(line_);
   length_ = 0;
+  if (feed_ != nullptr) {
+    feed_();
+  }
 }
 
 }  // namespace wiper::board

@@ -20,6 +20,13 @@ StackUsage stack_usage();
 /// True if the lowest stack word no longer holds the paint: the stack has overflowed.
 bool stack_overflowed();
 
+/// Called first by every fatal path (fault handlers, assert, abort): from here on the console
+/// keeps a started watchdog from firing while the report drains, however long the report (a
+/// 50 ms watchdog cut a console of 115 200 baud after ~570 bytes, and a repeatable fault
+/// became a silent reboot loop). Its feeding stops with fatal_exit(), so the watchdog then
+/// resets the board on hardware as it would have.
+void begin_fatal_report();
+
 /// Flushes the console and ends the program with `code`: through semihosting on the QEMU
 /// boards, as the board documents on hardware.
 [[noreturn]] void fatal_exit(ExitCode code);

@@ -145,6 +145,14 @@ std::span<std::byte> retained_memory() {
 void kick_watchdog() {
   g_watchdog.kick(config::kCoreHz / 1000u * kWatchdogTimeoutMs);
 }
+
+namespace cortex_m {
+
+void begin_fatal_report() {
+  g_console.keep_alive_with([] { g_watchdog.reload_if_started(); });
+}
+
+}  // namespace cortex_m
 void wait_for_interrupt() {
   asm volatile("wfi");
 }
@@ -186,6 +194,7 @@ std::uint64_t now_ns() {
 
 void exit(int status) {
   if (cortex_m::stack_overflowed()) {
+    cortex_m::begin_fatal_report();
     hal::ConsoleStream(g_console) << "\n*** stack overflow (the guard paint is gone)\n";
     cortex_m::fatal_exit(ExitCode::stack_overflow);
   }

@@ -7,9 +7,11 @@ namespace {
 
 constexpr std::uint32_t kHsiHz = 64'000'000;
 constexpr std::uint32_t kHseHz = 8'000'000;
-// Polls for a ready flag before giving up. Each poll is a few cycles at 64 MHz, so this waits
-// tens of milliseconds; the oscillators and the regulator need well under 5 ms.
-constexpr std::uint32_t kReadyPolls = 1'000'000;
+// How long a ready flag is waited for, on the DWT cycle counter (sys_ck): 10 ms at the HSI's
+// 64 MHz, where every wait but the switch's runs; the oscillators and the regulator need well
+// under 5 ms (a count of polls instead waited about half a second: its cycles per poll depend on
+// the flash's reset wait states).
+constexpr std::uint32_t kReadyTimeoutCycles = 640'000;
 
 // PLL1 takes an 8 MHz reference (HSE / 1 or HSI / 8) into its wide-range VCO (960 or 800 MHz),
 // which P halves to sys_ck. Q and R (VCO / 4, VCO / 2) are for peripherals' kernel clocks.
@@ -29,13 +31,20 @@ constexpr Plan kRevisionV{480'000'000, true, 4};
 constexpr Plan kOlderRevisions{400'000'000, false, 2};
 constexpr std::uint32_t kWrHighFreq = 2;
 
-bool wait_for(std::uintptr_t address, std::uint32_t mask, std::uint32_t value) {
-  for (std::uint32_t poll = 0; poll < kReadyPolls; ++poll) {
+void start_cycle_count() {
+  reg(kDemcr) = reg(kDemcr) | kDemcrTrcena;
+  reg(kDwtLar) = kDwtLarKey;
+  reg(kDwtCtrl) = reg(kDwtCtrl) | kDwtCtrlCyccntena;
+}
+
+[[nodiscard]] bool wait_for(std::uintptr_t address, std::uint32_t mask, std::uint32_t value) {
+  const std::uint32_t start = reg(kDwtCyccnt);
+  while (reg(kDwtCyccnt) - start < kReadyTimeoutCycles) {
     if ((reg(address) & mask) == value) {
       return true;
     }
   }
-  return false;
+  return (reg(address) & mask) == value;
 }
 
 void modify(std::uintptr_t address, std::uint32_t clear, std::uint32_t set) {
@@ -43,22 +52,44 @@ void modify(std::uintptr_t address, std::uint32_t clear, std::uint32_t set) {
 }
 
 // The supply configuration can be written once per power-up: LDO on, bypass off, then lock.
-void select_ldo_supply() {
+bool select_ldo_supply() {
   if ((reg(kPwrCr3) & kCr3Scuen) != 0) {
     modify(kPwrCr3, kCr3Scuen | kCr3Ldoen | kCr3Bypass, kCr3Ldoen);
+    read_back(kPwrCr3);
   }
-  wait_for(kPwrCsr1, kCsr1Actvosrdy, kCsr1Actvosrdy);
+  return wait_for(kPwrCsr1, kCsr1Actvosrdy, kCsr1Actvosrdy);
 }
 
-void raise_core_voltage(bool overdrive) {
+// Each write is read back before VOSRDY is polled: until the write has reached the PWR block,
+// VOSRDY still reads the old scale's 1 (RM0433, PWR_D3CR; ST's HAL reads it back the same way).
+bool raise_core_voltage(bool overdrive) {
   modify(kPwrD3cr, kD3crVosMask, kD3crVosScale1);
-  wait_for(kPwrD3cr, kD3crVosrdy, kD3crVosrdy);
+  read_back(kPwrD3cr);
+  if (!wait_for(kPwrD3cr, kD3crVosrdy, kD3crVosrdy)) {
+    return false;
+  }
   if (overdrive) {
     reg(kRccApb4enr) = reg(kRccApb4enr) | kApb4enrSyscfgen;
     read_back(kRccApb4enr);
     reg(kSyscfgPwrcr) = reg(kSyscfgPwrcr) | kPwrcrOden;
-    wait_for(kPwrD3cr, kD3crVosrdy, kD3crVosrdy);
+    read_back(kSyscfgPwrcr);
+    return wait_for(kPwrD3cr, kD3crVosrdy, kD3crVosrdy);
   }
+  return true;
+}
+
+// Back to the reset state's clocks: the HSI as sys_ck, every divider 1, PLL1 off. The flash
+// keeps its wait states (more than 64 MHz needs).
+Clocks on_hsi(const char* fault) {
+  modify(kRccCfgr, kCfgrSwMask, kCfgrSwHsi);
+  const bool switched = wait_for(kRccCfgr, kCfgrSwsMask, kCfgrSwsHsi);
+  modify(kRccD1cfgr, kD1cfgrD1cpreMask | kD1cfgrHpreMask | kD1cfgrD1ppreMask, 0);
+  modify(kRccD2cfgr, kD2cfgrD2ppre1Mask | kD2cfgrD2ppre2Mask, 0);
+  modify(kRccD3cfgr, kD3cfgrD3ppreMask, 0);
+  if (switched) {
+    modify(kRccCr, kCrPll1on, 0);  // PLL1 cannot be turned off while it is sys_ck
+  }
+  return {ClockSource::hsi, kHsiHz, kHsiHz, kHsiHz, fault};
 }
 
 bool start_hse_bypass() {
@@ -89,15 +120,21 @@ bool start_pll1(bool from_hse, std::uint32_t core_hz) {
 }  // namespace
 
 Clocks start_clocks() {
-  const bool revision_v = (reg(kDbgmcuIdc) >> kIdcRevIdShift) == kRevIdV;
+  start_cycle_count();  // the ready flags' timeout
+  // Revision V (0x2003) and any later one run VOS0: ES0392 lists no revision after V that
+  // lacks it, and an unknown later one at 400 MHz would lose a sixth of the tick's headroom.
+  const bool revision_v = (reg(kDbgmcuIdc) >> kIdcRevIdShift) >= kRevIdV;
   const Plan& plan = revision_v ? kRevisionV : kOlderRevisions;
 
-  select_ldo_supply();
-  raise_core_voltage(plan.overdrive);
+  if (!select_ldo_supply()) {
+    return on_hsi("the LDO supply (PWR_CSR1.ACTVOSRDY)");
+  }
+  if (!raise_core_voltage(plan.overdrive)) {
+    return on_hsi(plan.overdrive ? "VOS0 (PWR_D3CR.VOSRDY)" : "VOS1 (PWR_D3CR.VOSRDY)");
+  }
   const bool hse = start_hse_bypass();
   if (!start_pll1(hse, plan.core_hz)) {
-    modify(kRccCr, kCrPll1on, 0);
-    return {ClockSource::hsi, kHsiHz, kHsiHz, kHsiHz};
+    return on_hsi("PLL1's lock (RCC_CR.PLL1RDY)");
   }
 
   // Dividers first (while still on the HSI), then the wait states, then the switch: the flash
@@ -109,10 +146,12 @@ Clocks start_clocks() {
   modify(kRccD3cfgr, kD3cfgrD3ppreMask, kD3cfgrD3ppreDiv2);
   const std::uint32_t acr = plan.latency | (kWrHighFreq << kAcrWrhighfreqShift);
   modify(kFlashAcr, kAcrLatencyMask | kAcrWrhighfreqMask, acr);
-  wait_for(kFlashAcr, kAcrLatencyMask | kAcrWrhighfreqMask, acr);
+  if (!wait_for(kFlashAcr, kAcrLatencyMask | kAcrWrhighfreqMask, acr)) {
+    return on_hsi("the flash wait states (FLASH_ACR)");
+  }
   modify(kRccCfgr, kCfgrSwMask, kCfgrSwPll1);
   if (!wait_for(kRccCfgr, kCfgrSwsMask, kCfgrSwsPll1)) {
-    return {ClockSource::hsi, kHsiHz, kHsiHz / 4u, kHsiHz / 4u};  // the dividers are set
+    return on_hsi("the switch to PLL1 (RCC_CFGR.SWS)");
   }
 
   const std::uint32_t apb_hz = plan.core_hz / 4u;

@@ -64,14 +64,16 @@ void enable_clock(std::uintptr_t enable_register, std::uint32_t bits) {
 }
 
 // One pin to an alternate function, high speed, with a pull-up (a receive line idles high).
+// The function, speed and pull first, the mode last: set the other way round, the pin ran the
+// alternate function its AFR held at reset (AF0) for a moment after MODER switched it.
 void route_pin(std::uintptr_t port, std::uint32_t pin, std::uint32_t function) {
-  const std::uint32_t two_bits = pin * 2u;
-  reg(port + kGpioModer) = (reg(port + kGpioModer) & ~(0x3u << two_bits)) | (0x2u << two_bits);
-  reg(port + kGpioOspeedr) = (reg(port + kGpioOspeedr) & ~(0x3u << two_bits)) | (0x2u << two_bits);
-  reg(port + kGpioPupdr) = (reg(port + kGpioPupdr) & ~(0x3u << two_bits)) | (0x1u << two_bits);
   const std::uintptr_t afr = port + (pin < 8 ? kGpioAfrl : kGpioAfrh);
   const std::uint32_t four_bits = (pin % 8u) * 4u;
   reg(afr) = (reg(afr) & ~(0xFu << four_bits)) | (function << four_bits);
+  const std::uint32_t two_bits = pin * 2u;
+  reg(port + kGpioOspeedr) = (reg(port + kGpioOspeedr) & ~(0x3u << two_bits)) | (0x2u << two_bits);
+  reg(port + kGpioPupdr) = (reg(port + kGpioPupdr) & ~(0x3u << two_bits)) | (0x1u << two_bits);
+  reg(port + kGpioModer) = (reg(port + kGpioModer) & ~(0x3u << two_bits)) | (0x2u << two_bits);
 }
 
 void start_cycle_counter() {
@@ -111,34 +113,37 @@ void init() {
   g_ns_denominator = clocks.core_hz / common;
   g_cycles_per_tick = clocks.core_hz / kControlRateHz;
 
-  // The cycle counter first, SysTick right after: now_ns() relies on them starting together.
-  start_cycle_counter();
-  // These only fail for constants chosen wrongly above: an invariant, not an input.
-  const bool ticks_started = g_ticks.start(clocks.core_hz, kControlRateHz);
-  WIPER_ASSERT(ticks_started);
-  *reinterpret_cast<volatile std::uint8_t*>(kScbShprSysTick) = kSysTickPriority;
-
+  // The console first (USART3 on the ST-LINK's port), so that whatever fails after it is
+  // reported: the clocks' fault, SysTick's and the bus's start.
   enable_clock(kRccAhb4enr, kAhb4enrGpioben | kAhb4enrGpioden);
   enable_clock(kRccApb2enr, kApb2enrUsart1en);
   enable_clock(kRccApb1lenr, kApb1lenrUsart3en);
   // Kernel clocks: USART1 from PCLK2, USART3 from PCLK1 (the reset choice, made explicit).
   reg(kRccD2ccip2r) = reg(kRccD2ccip2r) & ~(kD2ccip2rUsart16selMask | kD2ccip2rUsart234578selMask);
-  route_pin(kGpioB, 6, kAlternateFunctionUsart);  // USART1_TX
-  route_pin(kGpioB, 7, kAlternateFunctionUsart);  // USART1_RX
   route_pin(kGpioD, 8, kAlternateFunctionUsart);  // USART3_TX
   route_pin(kGpioD, 9, kAlternateFunctionUsart);  // USART3_RX
-  const bool bus_started = g_bus.start(clocks.pclk2_hz, kBusBaud, kBusPriority);
-  WIPER_ASSERT(bus_started);
+  // These only fail for constants chosen wrongly above: an invariant, not an input.
   const bool command_started = g_command.start(clocks.pclk1_hz, kCommandBaud, kCommandPriority);
   WIPER_ASSERT(command_started);
+  if (clocks.fault != nullptr) {
+    hal::ConsoleStream(g_console) << "stm32h743: " << clocks.fault
+                                  << " never ready: running on the 64 MHz HSI\n";
+  } else if (clocks.source == ClockSource::pll_from_hsi) {
+    hal::ConsoleStream(g_console) << "stm32h743: no HSE, PLL1 runs from the HSI\n";
+  }
+
+  // The cycle counter first, SysTick right after: now_ns() relies on them starting together.
+  start_cycle_counter();
+  const bool ticks_started = g_ticks.start(clocks.core_hz, kControlRateHz);
+  WIPER_ASSERT(ticks_started);
+  *reinterpret_cast<volatile std::uint8_t*>(kScbShprSysTick) = kSysTickPriority;
+
+  route_pin(kGpioB, 6, kAlternateFunctionUsart);  // USART1_TX
+  route_pin(kGpioB, 7, kAlternateFunctionUsart);  // USART1_RX
+  const bool bus_started = g_bus.start(clocks.pclk2_hz, kBusBaud, kBusPriority);
+  WIPER_ASSERT(bus_started);
 
   g_storage.start(clocks.core_hz, reload_watchdog_if_started);
-
-  if (clocks.source != ClockSource::pll_from_hse) {
-    hal::ConsoleStream(g_console) << (clocks.source == ClockSource::hsi
-                                          ? "stm32h743: PLL1 did not lock, running on the HSI\n"
-                                          : "stm32h743: no HSE, PLL1 runs from the HSI\n");
-  }
 }
 
 const BoardInfo& info() {
@@ -225,6 +230,7 @@ StackUsage stack_usage() {
 
 void exit(int status) {
   if (cortex_m::stack_overflowed()) {
+    cortex_m::begin_fatal_report();
     hal::ConsoleStream(g_console) << "\n*** stack overflow (the guard paint is gone)\n";
     cortex_m::fatal_exit(ExitCode::stack_overflow);
   }
@@ -234,6 +240,10 @@ void exit(int status) {
 }
 
 namespace cortex_m {
+
+void begin_fatal_report() {
+  g_command.keep_alive_with(&reload_watchdog_if_started);
+}
 
 // On hardware there is no host to take an exit status: print it and halt (see halt()).
 void fatal_exit(ExitCode code) {

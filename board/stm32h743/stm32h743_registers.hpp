@@ -69,8 +69,10 @@ constexpr std::uint32_t kCrPll1rdy = 1u << 25;
 constexpr std::uintptr_t kRccCfgr = kRcc + 0x010;
 constexpr std::uint32_t kCfgrSwMask = 0x7u << 0;
 constexpr std::uint32_t kCfgrSwPll1 = 0x3u << 0;
+constexpr std::uint32_t kCfgrSwHsi = 0x0u << 0;
 constexpr std::uint32_t kCfgrSwsMask = 0x7u << 3;
 constexpr std::uint32_t kCfgrSwsPll1 = 0x3u << 3;
+constexpr std::uint32_t kCfgrSwsHsi = 0x0u << 3;
 constexpr std::uintptr_t kRccD1cfgr = kRcc + 0x018;
 constexpr std::uint32_t kD1cfgrHpreMask = 0xFu << 0;
 constexpr std::uint32_t kD1cfgrHpreDiv2 = 0x8u << 0;  // AHB (HCLK) = sys_ck / 2

@@ -90,6 +90,12 @@ void Usart::service() {
   }
 }
 
+void Usart::keep_alive() const {
+  if (feed_ != nullptr) {
+    feed_();
+  }
+}
+
 void Usart::enable_tx_interrupt() {
   // The handler clears TXFNFIE when the ring runs dry; set it again without racing that.
   const InterruptsMasked masked;
@@ -128,6 +134,7 @@ void Usart::write_all(std::span<const std::byte> bytes) {
     bytes = bytes.subspan(queued);
     if (queued == 0) {
       transmit_one();
+      keep_alive();
     }
   }
 }
@@ -138,8 +145,10 @@ void Usart::drain() {
   }
   while (!tx_.empty()) {
     transmit_one();
+    keep_alive();
   }
   while ((reg(kUsartIsr) & kIsrTc) == 0) {
+    keep_alive();
   }
 }
 

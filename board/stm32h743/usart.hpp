@@ -36,6 +36,9 @@ class Usart final : public hal::ByteTransport {
   /// Returns once every queued byte has left the wire (same polling as write_all).
   void drain();
 
+  /// `feed` runs in write_all's and drain's waits from now on (a fatal report's watchdog feed).
+  void keep_alive_with(void (*feed)()) { feed_ = feed; }
+
   /// Bytes lost because the receive ring was full, or the FIFO overran before the handler ran.
   std::uint32_t rx_lost() const { return rx_lost_; }
   /// Bytes received with a framing, noise or parity error (kept: the protocol's CRC decides).
@@ -47,6 +50,7 @@ class Usart final : public hal::ByteTransport {
 
   void enable_tx_interrupt();
   void transmit_one();
+  void keep_alive() const;
 
   volatile std::uint32_t& reg(std::uintptr_t offset) const {
     return *reinterpret_cast<volatile std::uint32_t*>(base_ + offset);
@@ -57,6 +61,7 @@ class Usart final : public hal::ByteTransport {
   ByteRing rx_;  // producer: service(); consumer: read()
   ByteRing tx_;  // producer: write(); consumer: service(), or the poller with interrupts masked
   bool started_ = false;
+  void (*feed_)() = nullptr;
   volatile std::uint32_t rx_lost_ = 0;
   volatile std::uint32_t rx_errors_ = 0;
 };

@@ -63,6 +63,12 @@ wiper_image(hard_fault_probe)
 add_executable(assert_probe assert_probe.cpp)
 target_link_libraries(assert_probe PRIVATE wiper_algo_core wiper_warnings)
 wiper_image(assert_probe)
+if(WIPER_BOARD MATCHES "^mps2-")
+  # The CMSDK watchdog's registers: the MPS2 boards only.
+  add_executable(watchdog_report_probe watchdog_report_probe.cpp)
+  target_link_libraries(watchdog_report_probe PRIVATE wiper_algo_core wiper_warnings)
+  wiper_image(watchdog_report_probe)
+endif()
 # On a board QEMU cannot run, the probes are built (and budget-checked) but not run.
 if(WIPER_RUN_IN_QEMU)
   wiper_add_expect_test(platform.harness_reports_failures
@@ -80,6 +86,14 @@ if(WIPER_RUN_IN_QEMU)
   wiper_add_expect_test(platform.assertion_is_reported
     COMMAND ${qemu} -serial none -kernel $<TARGET_FILE:assert_probe>
     EXIT 100 OUTPUT "assertion failed: two == 3" "assert_probe.cpp:[0-9]+")
+  # Issue 21: a fatal report longer than the watchdog's timeout arrives whole (the console
+  # feeds the watchdog while it drains), on the emulated core's exact time.
+  wiper_add_expect_test(board.fatal_report_outlasts_the_watchdog
+    COMMAND ${qemu} -icount shift=0 -serial none -kernel $<TARGET_FILE:watchdog_report_probe>
+    EXIT 100 OUTPUT "assertion failed: report line 01 of 48"
+                    "report line 48 of 48: the watchdog must not cut this report short\n"
+                    "watchdog_report_probe.cpp:[0-9]+")
+  set_tests_properties(board.fatal_report_outlasts_the_watchdog PROPERTIES LABELS board)
 endif()
 
 # The no-heap gate must refuse an image that allocates. EXCLUDE_FROM_ALL: only this test
