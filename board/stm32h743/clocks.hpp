@@ -13,10 +13,10 @@ enum class ClockSource : std::uint8_t {
 
 /// The clock tree as it runs: the core, and the APB clocks that feed the USARTs' kernels.
 struct Clocks {
-  ClockSource source;
-  std::uint32_t core_hz;   ///< sys_ck = CPU clock = SysTick and DWT clock
-  std::uint32_t pclk1_hz;  ///< APB1 (USART2/3, UART4/5/7/8)
-  std::uint32_t pclk2_hz;  ///< APB2 (USART1/6)
+  ClockSource source = ClockSource::hsi;
+  std::uint32_t core_hz = 0;   ///< sys_ck = CPU clock = SysTick and DWT clock
+  std::uint32_t pclk1_hz = 0;  ///< APB1 (USART2/3, UART4/5/7/8)
+  std::uint32_t pclk2_hz = 0;  ///< APB2 (USART1/6)
   /// The step whose ready flag never came, for the console to report once it runs (init()
   /// starts the clocks before any UART); nullptr when every step completed.
   const char* fault = nullptr;
