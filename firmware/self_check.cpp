@@ -57,13 +57,16 @@ bool check_linear_algebra(hal::ConsoleStream& out) {
   return report(out, "linear algebra", std::isfinite(error) && error < 1e-5f);
 }
 
+// The serial port is the joint bus: it gets the line's idle fill, frame delimiters alone, which
+// every receiver of the bus drops (docs/bus-protocol.md). A line of text there, as before, was
+// a run of bytes the joints had to decode and refuse at every boot.
 bool check_serial(hal::ConsoleStream& out, hal::ByteTransport& serial) {
-  static constexpr std::string_view kLine = "wiper: serial port up\r\n";
+  static constexpr std::array<std::byte, 8> kIdleFill{};
   std::size_t sent = 0;
-  for (std::uint32_t attempt = 0; attempt < 1'000'000 && sent < kLine.size(); ++attempt) {
-    sent += serial.write(std::as_bytes(std::span(kLine.substr(sent))));
+  for (std::uint32_t attempt = 0; attempt < 1'000'000 && sent < kIdleFill.size(); ++attempt) {
+    sent += serial.write(std::span(kIdleFill).subspan(sent));
   }
-  return report(out, "serial port", sent == kLine.size());
+  return report(out, "serial port", sent == kIdleFill.size());
 }
 
 }  // namespace

@@ -121,8 +121,8 @@ bool start_pll1(bool from_hse, std::uint32_t core_hz) {
 
 Clocks start_clocks() {
   start_cycle_count();  // the ready flags' timeout
-  // Revision V (0x2003) and any later one run VOS0: ES0392 lists no revision after V that
-  // lacks it, and an unknown later one at 400 MHz would lose a sixth of the tick's headroom.
+  // Revision V (REV_ID 0x2003) brought VOS0 and 480 MHz; a later REV_ID is taken to keep them
+  // (matched with ==, later silicon ran at 400 MHz, a sixth of the tick's headroom lost).
   const bool revision_v = (reg(kDbgmcuIdc) >> kIdcRevIdShift) >= kRevIdV;
   const Plan& plan = revision_v ? kRevisionV : kOlderRevisions;
 

@@ -11,11 +11,12 @@ if(WIPER_RUN_IN_QEMU)
     COMMAND ${qemu} -serial none -serial stdio -kernel ${firmware} INPUT ${exit_commands}
     EXIT 0 OUTPUT "on ${WIPER_BOARD}" "self-check passed" "application: ready"
                   "ok status state=idle" "ok exit" "stack: [0-9]+ of [0-9]+ bytes used")
-  # The UART driver, seen from outside: QEMU's UART0 is wired to stdout here.
-  wiper_add_expect_test(firmware.uart_output
-    COMMAND ${qemu} -serial file:/dev/stdout -serial stdio -kernel ${firmware}
-            INPUT ${exit_commands}
-    EXIT 0 OUTPUT "wiper: serial port up")
+  # The UART driver, seen from outside: QEMU's UART0 (the joint bus) to a file, which must hold
+  # the self-check's idle fill and nothing else (issue 21: it was a line of text).
+  find_program(WIPER_PYTHON python3 REQUIRED)
+  add_test(NAME firmware.uart_output
+    COMMAND ${WIPER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/uart_idle_fill_test.py ${qemu}
+            -- ${firmware} ${exit_commands})
 elseif(NOT CMAKE_CROSSCOMPILING AND WIPER_UNIT_TESTS)
   wiper_add_expect_test(firmware.self_check
     COMMAND ${firmware} INPUT ${exit_commands}
