@@ -43,6 +43,7 @@ Status Application::init(const Ports& ports) {
   WIPER_TRY(loop_.configure(dynamics.value(), *table, parameters));
   loop_.profile_with(ports.clock_ns);
   table_.clock_ns = ports.clock_ns;  // the planner's time budget
+  table_.alive = ports.alive;
   const Result<TablePlanner::Reach> reach = cell_reach(*table);
   WIPER_TRY(reach.status());
   reach_.emplace(reach.value());

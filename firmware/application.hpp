@@ -62,6 +62,9 @@ class Application {
     std::span<std::byte> retained{};
     /// The joint bus's session this boot opens (boot_count.hpp; 1 by default).
     std::uint32_t bus_session = 1;
+    /// The main loop's sign of life from inside a long job (a plan's search; optional):
+    /// main.cpp's MainLoopWatch.
+    void (*alive)() = nullptr;
   };
 
   /// Counters for the console (written by the tick, read anywhere).

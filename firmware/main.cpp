@@ -11,12 +11,28 @@
 #include "boot_count.hpp"
 #include "hal/bus/cobs_frame_transport.hpp"
 #include "hal/console_stream.hpp"
+#include "main_loop_watch.hpp"
 #include "self_check.hpp"
 #include "timed_transport.hpp"
 
 namespace {
 
 wiper::firmware::Application g_application;
+// The tick feeds the watchdog while the main loop beats (issue 21): 10 s of ticks without a
+// beat is a stuck main loop. The longest work in one background() call is a plan, which beats
+// from its search; learning, a frame's reach check and a record's write take well under that.
+constexpr std::uint32_t kMainLoopStallTicks = 10'000;
+constinit wiper::firmware::MainLoopWatch g_main_loop(kMainLoopStallTicks);
+
+void main_loop_alive() {
+  g_main_loop.beat();
+}
+
+void feed_watchdog_if_alive() {
+  if (g_main_loop.feed_due()) {
+    wiper::board::kick_watchdog();
+  }
+}
 // Set when the bus is the emulator's simulation bus: its host I/O is left out of the tick's cost.
 const wiper::firmware::TimedTransport* g_host_io = nullptr;
 
@@ -51,7 +67,7 @@ void deferred() {
 
 void control_tick(bool previous_overran) {
   timed_tick(previous_overran);
-  wiper::board::kick_watchdog();
+  feed_watchdog_if_alive();
   if (g_deferred_interrupt && g_application.deferred_due()) {
     wiper::board::request_deferred();
   }
@@ -59,7 +75,7 @@ void control_tick(bool previous_overran) {
 
 // Under lock-step pacing the tick interrupt only keeps the watchdog fed: the main loop ticks.
 void watchdog_only(bool /*previous_overran*/) {
-  wiper::board::kick_watchdog();
+  feed_watchdog_if_alive();
 }
 
 // Lock-step: a tick once the arm has answered the last command (or after 20 ms of silence, so
@@ -69,6 +85,7 @@ void run_lockstep() {
   constexpr std::uint64_t kSilenceNs = 20'000'000;
   std::uint64_t last_tick_ns = wiper::board::now_ns();
   while (g_application.lockstep() && !g_application.exit_requested()) {
+    main_loop_alive();
     const bool answered = g_application.poll_answer();
     if (answered || wiper::board::now_ns() - last_tick_ns > kSilenceNs) {
       timed_tick(false);
@@ -117,6 +134,7 @@ int main() {
   ports.retained = retained.first(progress_bytes);
   ports.bus_session = firmware::count_boot(retained.subspan(progress_bytes));
   ports.clock_ns = &board_time_ns;
+  ports.alive = &main_loop_alive;
   const Status started = g_application.init(ports);
   if (started != Status::ok) {
     out << "application: " << to_string(started) << "\n";
@@ -138,6 +156,7 @@ int main() {
         run_lockstep();
         continue;
       }
+      main_loop_alive();
       g_application.background();
       if (!g_application.background_pending()) {
         board::wait_for_interrupt();  // the tick (or a received byte) wakes it
@@ -152,6 +171,7 @@ int main() {
       const std::uint32_t now = board::ticks().wait_next();
       overran = now - last > 1;
       last = now;
+      main_loop_alive();
       control_tick(overran);
       g_application.deferred();
       g_application.background();

@@ -185,11 +185,16 @@ Result<TablePlanReport> TablePlanner::plan(const TableRequest& table, const Prim
   }
   options.search.seed = table.seed;
   options.search.iterations = table.iterations;
-  if (table.clock_ns != nullptr) {  // the time budget, on the board's clock (set per range)
+  // The time budget, on the board's clock (set per range), and the main loop's sign of life.
+  if (table.clock_ns != nullptr || table.alive != nullptr) {
     deadline_.clock_ns = table.clock_ns;
+    deadline_.alive = table.alive;
     options.search.progress = [](void* context, const SearchProgress& /*progress*/) {
       const auto* deadline = static_cast<const PlanDeadline*>(context);
-      return deadline->clock_ns() < deadline->deadline_ns;
+      if (deadline->alive != nullptr) {
+        deadline->alive();
+      }
+      return deadline->clock_ns == nullptr || deadline->clock_ns() < deadline->deadline_ns;
     };
     options.search.progress_context = &deadline_;
   }

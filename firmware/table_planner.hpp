@@ -27,6 +27,9 @@ struct TableRequest {
   /// by it: then the best plan so far stands (metrics.search_stopped).
   std::uint64_t (*clock_ns)() = nullptr;
   std::uint32_t budget_ms = 60000;
+  /// Called as the search progresses (every few thousand moves; optional): the main loop's
+  /// sign of life for the watchdog (MainLoopWatch) through a plan's seconds.
+  void (*alive)() = nullptr;
   /// A re-wipe: the record of what the last wipe of this table wiped (made over this table's
   /// raster, WipedRecord::begin on region()); only the cells it shows missed, or beside a missed
   /// sample, are to be wiped, with copies of 0.3 to 1.3 (spots of a few cells).
@@ -116,6 +119,7 @@ class TablePlanner {
   struct PlanDeadline {
     std::uint64_t (*clock_ns)() = nullptr;
     std::uint64_t deadline_ns = 0;
+    void (*alive)() = nullptr;
   };
 
   Planner::RegionType region_;

@@ -172,7 +172,7 @@ wiper_add_unit_tests(firmware_tests
           firmware/stroke_learner_test.cpp firmware/wiped_record_test.cpp
           firmware/wipe_progress_test.cpp firmware/boot_count_test.cpp
           firmware/board_settings_test.cpp firmware/stroke_library_test.cpp
-          firmware/records_test.cpp
+          firmware/records_test.cpp firmware/main_loop_watch_test.cpp
   LIBRARIES wiper_firmware_app wiper_hal_mock)
 
 wiper_add_unit_tests(board_tests

@@ -70,6 +70,10 @@ if(WIPER_BOARD MATCHES "^mps2-")
   target_link_libraries(watchdog_report_probe PRIVATE wiper_algo_core wiper_warnings)
   wiper_image(watchdog_report_probe)
 endif()
+add_executable(main_loop_stall_probe main_loop_stall_probe.cpp)
+target_include_directories(main_loop_stall_probe PRIVATE ${PROJECT_SOURCE_DIR}/firmware)
+target_link_libraries(main_loop_stall_probe PRIVATE wiper_hal wiper_warnings)
+wiper_image(main_loop_stall_probe)
 # On a board QEMU cannot run, the probes are built (and budget-checked) but not run.
 if(WIPER_RUN_IN_QEMU)
   wiper_add_expect_test(platform.harness_reports_failures
@@ -95,6 +99,13 @@ if(WIPER_RUN_IN_QEMU)
                     "report line 48 of 48: the watchdog must not cut this report short\n"
                     "watchdog_report_probe.cpp:[0-9]+")
   set_tests_properties(board.fatal_report_outlasts_the_watchdog PROPERTIES LABELS board)
+  # Issue 21: the watchdog needs the main loop alive too; a stalled one ends in its interrupt.
+  # sleep=off: the waits in WFI cost no host time.
+  wiper_add_expect_test(board.main_loop_stall_ends_in_the_watchdog
+    COMMAND ${qemu} -icount shift=0,sleep=off -serial none
+            -kernel $<TARGET_FILE:main_loop_stall_probe>
+    EXIT 103 OUTPUT "main loop alive for 2000 ticks, now stalled\n+\\*\\*\\* unexpected exception 2\n")
+  set_tests_properties(board.main_loop_stall_ends_in_the_watchdog PROPERTIES LABELS board)
 endif()
 
 # The no-heap gate must refuse an image that allocates. EXCLUDE_FROM_ALL: only this test
