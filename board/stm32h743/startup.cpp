@@ -116,6 +116,13 @@ extern "C" void Reset_Handler() {
   // The FPU must be on before the first floating-point instruction (else a NOCP UsageFault).
   reg(cortex_m::kScbCpacr) = reg(cortex_m::kScbCpacr) | cortex_m::kCpacrCp10Cp11Full;
   barrier();
+  // ES0392, revision Y: reads from the AXI SRAM can return corrupted data; the workaround cuts
+  // the AXI SRAM target's read issuing capability to 1 (ST's SystemInit does the same).
+  // Before the first access to it (.bss_axi, when .bss spills there) and before the caches.
+  if ((reg(kDbgmcuIdc) >> kIdcRevIdShift) < kRevIdFirstWithoutAxiErratum) {
+    reg(kAxiTarg7FnMod) = reg(kAxiTarg7FnMod) | kFnModReadIssOverride;
+    barrier();
+  }
   enable_caches();
   // Paint the free stack below us so the high-water mark can be measured later.
   for (std::uint32_t* word = &__stack_start; word < current_stack_pointer() - 16; ++word) {

@@ -141,6 +141,11 @@ constexpr std::uint32_t kPwrcrOden = 1u << 0;  // overdrive: VOS1 becomes VOS0 (
 constexpr std::uintptr_t kDbgmcuIdc = 0x5C001000u;
 constexpr std::uint32_t kIdcRevIdShift = 16;
 constexpr std::uint32_t kRevIdV = 0x2003u;  // silicon revision V: 480 MHz at VOS0
+constexpr std::uint32_t kRevIdFirstWithoutAxiErratum = 0x2000u;  // revision Y is 0x1003
+
+// AXI interconnect (RM0433, AXI interconnect registers): target 7 is the AXI SRAM.
+constexpr std::uintptr_t kAxiTarg7FnMod = 0x51008108u;
+constexpr std::uint32_t kFnModReadIssOverride = 1u << 0;  // read issuing capability 1
 constexpr std::uintptr_t kDbgmcuApb4fz1 = 0x5C001054u;
 constexpr std::uint32_t kApb4fz1WdgLsd1 = 1u << 18;  // IWDG1 stops while the core is halted
 
