@@ -13,25 +13,31 @@ class CmsdkWatchdog {
 
   /// Starts the watchdog with `load_cycles` on the first call, restarts its count after.
   void kick(std::uint32_t load_cycles) {
-    reg(kLock) = kUnlockKey;
-    if (!started_) {
-      reg(kLoad) = load_cycles;
-      reg(kControl) = kInterruptEnable | kResetEnable;
-      started_ = true;
-    } else {
-      reg(kInterruptClear) = 1u;
+    if (started_) {
+      reload();
+      return;
     }
+    reg(kLock) = kUnlockKey;
+    reg(kLoad) = load_cycles;
+    reg(kControl) = kInterruptEnable | kResetEnable;
     reg(kLock) = 0u;
+    started_ = true;
   }
 
   /// Restarts the count if kick() has started the watchdog; nothing otherwise.
   void reload_if_started() {
     if (started_) {
-      kick(0u);
+      reload();
     }
   }
 
  private:
+  void reload() {
+    reg(kLock) = kUnlockKey;
+    reg(kInterruptClear) = 1u;
+    reg(kLock) = 0u;
+  }
+
   static constexpr std::uintptr_t kLoad = 0x000;
   static constexpr std::uintptr_t kControl = 0x008;
   static constexpr std::uintptr_t kInterruptClear = 0x00C;

@@ -31,12 +31,6 @@ constexpr Plan kRevisionV{480'000'000, true, 4};
 constexpr Plan kOlderRevisions{400'000'000, false, 2};
 constexpr std::uint32_t kWrHighFreq = 2;
 
-void start_cycle_count() {
-  reg(kDemcr) = reg(kDemcr) | kDemcrTrcena;
-  reg(kDwtLar) = kDwtLarKey;
-  reg(kDwtCtrl) = reg(kDwtCtrl) | kDwtCtrlCyccntena;
-}
-
 [[nodiscard]] bool wait_for(std::uintptr_t address, std::uint32_t mask, std::uint32_t value) {
   const std::uint32_t start = reg(kDwtCyccnt);
   while (reg(kDwtCyccnt) - start < kReadyTimeoutCycles) {
@@ -120,7 +114,7 @@ bool start_pll1(bool from_hse, std::uint32_t core_hz) {
 }  // namespace
 
 Clocks start_clocks() {
-  start_cycle_count();  // the ready flags' timeout
+  enable_cycle_counter();  // the ready flags' timeout
   // Revision V (REV_ID 0x2003) brought VOS0 and 480 MHz; a later REV_ID is taken to keep them
   // (matched with ==, later silicon ran at 400 MHz, a sixth of the tick's headroom lost).
   const bool revision_v = (reg(kDbgmcuIdc) >> kIdcRevIdShift) >= kRevIdV;

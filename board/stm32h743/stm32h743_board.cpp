@@ -77,10 +77,8 @@ void route_pin(std::uintptr_t port, std::uint32_t pin, std::uint32_t function) {
 }
 
 void start_cycle_counter() {
-  reg(kDemcr) = reg(kDemcr) | kDemcrTrcena;
-  reg(kDwtLar) = kDwtLarKey;
+  enable_cycle_counter();  // on since start_clocks(), which times its waits on it
   reg(kDwtCyccnt) = 0;
-  reg(kDwtCtrl) = reg(kDwtCtrl) | kDwtCtrlCyccntena;
 }
 
 void reload_watchdog_if_started() {

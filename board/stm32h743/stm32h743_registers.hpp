@@ -52,6 +52,13 @@ constexpr std::uintptr_t kDwtCyccnt = 0xE0001004u;
 constexpr std::uintptr_t kDwtLar = 0xE0001FB0u;  // the M7's DWT ignores writes until unlocked
 constexpr std::uint32_t kDwtLarKey = 0xC5ACCE55u;
 
+/// Turns the DWT cycle counter on (trace enable, the M7's lock, CYCCNTENA); it keeps counting.
+inline void enable_cycle_counter() {
+  reg(kDemcr) = reg(kDemcr) | kDemcrTrcena;
+  reg(kDwtLar) = kDwtLarKey;
+  reg(kDwtCtrl) = reg(kDwtCtrl) | kDwtCtrlCyccntena;
+}
+
 // Interrupt numbers (RM0433, NVIC vector table)
 constexpr std::uint32_t kIrqUsart1 = 37;
 constexpr std::uint32_t kIrqUsart3 = 39;

@@ -65,8 +65,9 @@ add_executable(assert_probe assert_probe.cpp)
 target_link_libraries(assert_probe PRIVATE wiper_algo_core wiper_warnings)
 wiper_image(assert_probe)
 if(WIPER_BOARD MATCHES "^mps2-")
-  # The CMSDK watchdog's registers: the MPS2 boards only.
+  # The CMSDK watchdog: the MPS2 boards only.
   add_executable(watchdog_report_probe watchdog_report_probe.cpp)
+  target_include_directories(watchdog_report_probe PRIVATE ${PROJECT_SOURCE_DIR}/board/cmsdk)
   target_link_libraries(watchdog_report_probe PRIVATE wiper_algo_core wiper_warnings)
   wiper_image(watchdog_report_probe)
 endif()

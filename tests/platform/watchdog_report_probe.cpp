@@ -11,6 +11,7 @@
 
 #include "algo/core/assert.hpp"
 #include "board/board.hpp"
+#include "cmsdk_watchdog.hpp"
 
 namespace {
 
@@ -43,20 +44,13 @@ constexpr auto kReport = [] {
   return text;
 }();
 
-void shorten_watchdog(std::uint32_t counts) {
-  auto reg = [](std::uintptr_t offset) -> volatile std::uint32_t& {
-    return *reinterpret_cast<volatile std::uint32_t*>(kWatchdogBase + offset);
-  };
-  reg(0xC00) = 0x1ACCE551u;  // WDOGLOCK: unlock
-  reg(0x000) = counts;       // WDOGLOAD: restarts the count from here
-  reg(0xC00) = 0u;
-}
-
 }  // namespace
 
 int main() {
   wiper::board::init();
   wiper::board::kick_watchdog();  // started by the board, as the firmware's tick does
-  shorten_watchdog(kShortLoadCounts);
+  // A second driver on the same watchdog starts it again: its LOAD write restarts the count
+  // from the short one, which the board's kicks then reload.
+  wiper::board::CmsdkWatchdog(kWatchdogBase).kick(kShortLoadCounts);
   wiper::assertion_failed(kReport.data(), __FILE__, __LINE__);
 }

@@ -41,15 +41,17 @@ int main(int argc, char** argv) {
   if (excepted.empty())
     return CommandLineTestRunner::RunAllTests(argc, argv);
 
+  std::size_t kept = 0;
   for (UtestShell* test = TestRegistry::getCurrentRegistry()->getFirstTest(); test != nullptr;
        test = test->getNext()) {
     const std::string name = test->getName().asCharString();
     if (!contains_any(name, excepted)) {
       arguments.emplace_back("-sn");
       arguments.push_back(name);
+      ++kept;
     }
   }
-  if (arguments.size() == static_cast<std::size_t>(argc) - 2 * excepted.size()) {
+  if (kept == 0) {
     return 0;  // every test is excepted: nothing left to run
   }
   std::vector<const char*> pointers;
