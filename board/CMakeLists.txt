@@ -37,6 +37,7 @@ function(wiper_add_mps2_board board_dir)
   add_library(wiper_board STATIC
     ${common}/cortex-m/startup.cpp
     ${common}/cortex-m/faults.cpp
+    ${common}/cortex-m/mpu.cpp
     ${common}/cortex-m/runtime.cpp
     ${common}/cortex-m/semihosting.cpp
     ${common}/cortex-m/semihosting_console.cpp

@@ -180,7 +180,8 @@ int main() {
 
   const board::StackUsage stack = board::stack_usage();
   if (stack.size_bytes > 0) {
-    out << "stack: " << stack.used_bytes << " of " << stack.size_bytes << " bytes used\n";
+    out << "stack: " << stack.used_bytes << " of " << stack.size_bytes << " bytes used, guard "
+        << stack.guard_bytes << " bytes\n";
   }
   const firmware::Application::Counters& counters = g_application.counters();
   out << "application: " << counters.ticks.load() << " ticks, " << counters.overruns.load()

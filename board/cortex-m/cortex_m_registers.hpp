@@ -32,5 +32,16 @@ constexpr std::uintptr_t kScbHfsr = 0xE000ED2Cu;    // HardFault status
 constexpr std::uintptr_t kScbMmfar = 0xE000ED34u;   // MemManage fault address
 constexpr std::uintptr_t kScbBfar = 0xE000ED38u;    // BusFault address
 constexpr std::uint32_t kCpacrCp10Cp11Full = 0xFu << 20;
+constexpr std::uint32_t kCfsrMstkerr = 1u << 4;  // MemManage on the exception frame's push
+constexpr std::uint32_t kCfsrStkerr = 1u << 12;  // BusFault on the exception frame's push
+
+// Memory protection unit, PMSAv7 (B3.5)
+constexpr std::uintptr_t kMpuType = 0xE000ED90u;  // DREGION (bits 15:8): data regions, 0 = none
+constexpr std::uintptr_t kMpuCtrl = 0xE000ED94u;
+constexpr std::uintptr_t kMpuRnr = 0xE000ED98u;   // region number the next two registers select
+constexpr std::uintptr_t kMpuRbar = 0xE000ED9Cu;  // region base address
+constexpr std::uintptr_t kMpuRasr = 0xE000EDA0u;  // region attributes and size
+constexpr std::uint32_t kMpuCtrlEnable = 1u << 0;
+constexpr std::uint32_t kMpuCtrlPrivDefEna = 1u << 2;  // the default map where no region is
 
 }  // namespace wiper::board::cortex_m

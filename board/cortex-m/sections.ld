@@ -1,8 +1,8 @@
 /* Section layout shared by the Cortex-M boards. The board's memory.ld defines the FLASH and RAM
  * regions and WIPER_STACK_SIZE, then INCLUDEs this file.
  *
- * RAM order is stack first, then .data and .bss: a stack overflow runs off the bottom of RAM
- * and faults, instead of silently overwriting statics. */
+ * RAM order is stack first, then .data and .bss: a stack overflow runs into the MPU's guard
+ * below the stack and is reported as a HardFault, instead of silently overwriting statics. */
 
 ENTRY(Reset_Handler)
 EXTERN(wiper_vector_table)  /* pull the startup object out of the board archive */
@@ -52,13 +52,25 @@ SECTIONS
     PROVIDE_HIDDEN(__fini_array_end = .);
   } > FLASH
 
-  .stack (NOLOAD) : ALIGN(8)
+  /* WIPER_STACK_SIZE in all, lowest first: the fault stack, which the HardFault handler
+   * switches to (board/cortex-m/faults.cpp); the guard, which the MPU makes no-access
+   * (board/cortex-m/mpu.cpp), aligned to its size as the MPU wants; then the stack itself.
+   * An overflow that skips part of the guard lands in the fault stack, still RAM, so the
+   * HardFault's own entry still has somewhere to push its frame. */
+  .stack (NOLOAD) : ALIGN(512)
   {
+    __fault_stack_start = .;
+    . += 512;
+    __fault_stack_end = .;
+    __stack_guard_start = .;
+    . += 512;
+    __stack_guard_end = .;
     __stack_start = .;
-    . += WIPER_STACK_SIZE;
+    . = __fault_stack_start + WIPER_STACK_SIZE;
     . = ALIGN(8);
     __stack_end = .;
   } > RAM
+  ASSERT(__stack_end - __stack_start >= 1024, "WIPER_STACK_SIZE leaves no stack above its guard")
 
   .data : ALIGN(4)
   {

@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "cortex_m_registers.hpp"
+#include "mpu.hpp"
 #include "semihosting.hpp"
 
 // Symbols from board/cortex-m/sections.ld.
@@ -64,6 +65,8 @@ extern "C" [[noreturn]] void Reset_Handler() {
   for (std::uint32_t* word = &_sbss; word < &_ebss;) {
     *word++ = 0u;
   }
+  // From here a stack overflow is a reported HardFault; stack_usage() says if the guard is on.
+  (void)mpu::enable_with_stack_guard();
   // Static constructors (newlib's __libc_init_array needs crti's _init: iterate ourselves).
   for (InitFunction* f = __preinit_array_start; f < __preinit_array_end; ++f) {
     (*f)();

@@ -17,7 +17,8 @@ inline constexpr std::uint32_t kStackPaint = 0x57495052u;
 /// Bytes of the main stack touched since reset (the stack is painted by Reset_Handler).
 StackUsage stack_usage();
 
-/// True if the lowest stack word no longer holds the paint: the stack has overflowed.
+/// True if the stack's lowest word, just above the MPU's guard, lost its paint: the stack reached
+/// its guard (or, on a core without an MPU, overflowed).
 bool stack_overflowed();
 
 /// Called first by every fatal path (fault handlers, assert, abort): from here on the console

@@ -148,7 +148,7 @@ bool set_deferred_handler(void (*)()) {
 }
 void request_deferred() {}
 StackUsage stack_usage() {
-  return {0, 0};
+  return {0, 0, 0};
 }
 std::uint32_t cycle_count() {
   return 0;  // no cycle counter: wall time only (now_ns)

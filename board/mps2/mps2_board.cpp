@@ -195,7 +195,8 @@ std::uint64_t now_ns() {
 void exit(int status) {
   if (cortex_m::stack_overflowed()) {
     cortex_m::begin_fatal_report();
-    hal::ConsoleStream(g_console) << "\n*** stack overflow (the guard paint is gone)\n";
+    hal::ConsoleStream(g_console)
+        << "\n*** stack overflow (its lowest word, above the guard, lost its paint)\n";
     cortex_m::fatal_exit(ExitCode::stack_overflow);
   }
   g_console.flush();

@@ -19,8 +19,10 @@ add_library(wiper_board STATIC
   ${h7}/clocks.cpp
   ${h7}/usart.cpp
   ${h7}/flash_bank2.cpp
+  ${h7}/memory_protection.cpp
   ${h7}/stm32h743_board.cpp
   ${cortex_m}/faults.cpp
+  ${cortex_m}/mpu.cpp
   ${cortex_m}/runtime.cpp
   ${cortex_m}/systick.cpp
   ${cortex_m}/deferred.cpp)

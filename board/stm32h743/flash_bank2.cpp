@@ -20,8 +20,8 @@ void barrier() {
   asm volatile("dsb\n\tisb" ::: "memory");
 }
 
-// The flash region is cached (write-through): after a program or an erase the cache may hold
-// what the flash held before.
+// Reads of bank 2 fill write-through cache lines (copy_checking_ecc): after a program or an
+// erase the cache could hold what the flash held before.
 void invalidate_data_cache(std::uintptr_t address, std::size_t bytes) {
   barrier();
   for (std::uintptr_t line = address & ~std::uintptr_t{kCacheLineBytes - 1}; line < address + bytes;
@@ -31,9 +31,23 @@ void invalidate_data_cache(std::uintptr_t address, std::size_t bytes) {
   barrier();
 }
 
+// True if the double ECC error the flash flags lies in a flash word of [from, from + bytes):
+// the flag is the bank's, and any read of the bank raises it, a neighbouring torn word's too.
+bool double_error_within(std::uintptr_t from, std::size_t bytes) {
+  if ((reg(kFlashSr2) & kFlashSrDbeccerr) == 0) {
+    return false;
+  }
+  const std::uintptr_t word =
+      kFlashBank2 + (reg(kFlashEccFa2r) & kEccFailWordMask) * kFlashWordBytes;
+  return word + kFlashWordBytes > from && word < from + bytes;
+}
+
 // Copies flash to RAM, ignoring the bus error that a flash word with an uncorrectable ECC error
 // raises: priority -1 (FAULTMASK) with CCR.BFHFNMIGN turns that precise BusFault into a no-op.
-// False if the copy hit one (the flash's double-error flag, or the BusFault status, says so).
+// False if the copy hit one (the BusFault status, or the flash's double-error flag with its
+// fail address in the words copied, says so). At priority -1 the MPU is off (HFNMIENA = 0), so
+// the copy reads through the default map's write-through cache: its lines are dropped after,
+// where the MPU's map has the bank uncached.
 bool copy_checking_ecc(std::uintptr_t from, std::span<std::byte> to) {
   reg(kFlashCcr2) = kFlashSrDbeccerr | kFlashSrSneccerr;
   reg(cortex_m::kScbCfsr) = kCfsrBfsrMask;  // write one to clear
@@ -44,12 +58,12 @@ bool copy_checking_ecc(std::uintptr_t from, std::span<std::byte> to) {
   for (std::size_t k = 0; k < to.size(); ++k) {
     to[k] = static_cast<std::byte>(source[k]);
   }
-  barrier();
+  invalidate_data_cache(from, to.size());  // under the same (default) map that filled them
   asm volatile("cpsie f" ::: "memory");
   reg(kScbCcr) = reg(kScbCcr) & ~kCcrBfhfnmign;
   barrier();
   const bool faulted = (reg(cortex_m::kScbCfsr) & kCfsrBfsrMask) != 0;
-  const bool double_error = (reg(kFlashSr2) & kFlashSrDbeccerr) != 0;
+  const bool double_error = double_error_within(from, to.size());
   reg(kFlashCcr2) = kFlashSrDbeccerr | kFlashSrSneccerr;
   reg(cortex_m::kScbCfsr) = kCfsrBfsrMask;
   return !faulted && !double_error;

@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "cortex_m_registers.hpp"
+#include "memory_protection.hpp"
 #include "startup.hpp"
 #include "stm32h743_registers.hpp"
 
@@ -123,6 +124,9 @@ extern "C" void Reset_Handler() {
     reg(kAxiTarg7FnMod) = reg(kAxiTarg7FnMod) | kFnModReadIssOverride;
     barrier();
   }
+  // The MPU's memory map before the caches, so that no line is ever filled from memory it
+  // makes uncached (init() reports a map that did not take).
+  (void)protect_memory();
   enable_caches();
   // Paint the free stack below us so the high-water mark can be measured later.
   for (std::uint32_t* word = &__stack_start; word < current_stack_pointer() - 16; ++word) {

@@ -13,6 +13,7 @@
 #include "deferred.hpp"
 #include "flash_bank2.hpp"
 #include "hal/console_stream.hpp"
+#include "mpu.hpp"
 #include "startup.hpp"
 #include "stm32h743_registers.hpp"
 #include "systick.hpp"
@@ -129,6 +130,10 @@ void init() {
   } else if (clocks.source == ClockSource::pll_from_hsi) {
     hal::ConsoleStream(g_console) << "stm32h743: no HSE, PLL1 runs from the HSI\n";
   }
+  if (cortex_m::mpu::stack_guard_bytes() == 0) {
+    hal::ConsoleStream(g_console) << "stm32h743: the MPU's map did not take: it is off, the "
+                                     "stack has no guard\n";
+  }
 
   // The cycle counter first, SysTick right after: now_ns() relies on them starting together.
   start_cycle_counter();
@@ -229,7 +234,8 @@ StackUsage stack_usage() {
 void exit(int status) {
   if (cortex_m::stack_overflowed()) {
     cortex_m::begin_fatal_report();
-    hal::ConsoleStream(g_console) << "\n*** stack overflow (the guard paint is gone)\n";
+    hal::ConsoleStream(g_console)
+        << "\n*** stack overflow (its lowest word, above the guard, lost its paint)\n";
     cortex_m::fatal_exit(ExitCode::stack_overflow);
   }
   hal::ConsoleStream(g_console) << "exit " << status << ", halted\n";

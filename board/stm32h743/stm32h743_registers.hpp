@@ -188,6 +188,10 @@ constexpr std::uint32_t kFlashSrRdserr = 1u << 24;
 constexpr std::uint32_t kFlashSrSneccerr = 1u << 25;
 constexpr std::uint32_t kFlashSrDbeccerr = 1u << 26;
 constexpr std::uintptr_t kFlashCcr2 = kFlash + 0x114;  // same bit positions as SR, write 1 to clear
+// FAIL_ECC_ADDR2: the flash word, counted from the bank's start, of the first ECC error since
+// the flags were last cleared.
+constexpr std::uintptr_t kFlashEccFa2r = kFlash + 0x160;
+constexpr std::uint32_t kEccFailWordMask = 0x7FFFu;
 constexpr std::uint32_t kFlashSrWriteErrors =
     kFlashSrWrperr | kFlashSrPgserr | kFlashSrStrberr | kFlashSrIncerr | kFlashSrOperr;
 constexpr std::uint32_t kFlashSrAllFlags = (1u << 16) | kFlashSrWriteErrors | kFlashSrRdperr |

@@ -10,7 +10,8 @@ if(WIPER_RUN_IN_QEMU)
   wiper_add_expect_test(firmware.self_check
     COMMAND ${qemu} -serial none -serial stdio -kernel ${firmware} INPUT ${exit_commands}
     EXIT 0 OUTPUT "on ${WIPER_BOARD}" "self-check passed" "application: ready"
-                  "ok status state=idle" "ok exit" "stack: [0-9]+ of [0-9]+ bytes used")
+                  "ok status state=idle" "ok exit"
+                  "stack: [0-9]+ of [0-9]+ bytes used, guard 512 bytes")
   # The UART driver, seen from outside: QEMU's UART0 (the joint bus) to a file, which must hold
   # the self-check's idle fill and nothing else (issue 21: it was a line of text).
   find_program(WIPER_PYTHON python3 REQUIRED)
@@ -71,6 +72,9 @@ if(WIPER_BOARD MATCHES "^mps2-")
   target_link_libraries(watchdog_report_probe PRIVATE wiper_algo_core wiper_warnings)
   wiper_image(watchdog_report_probe)
 endif()
+add_executable(stack_overflow_probe stack_overflow_probe.cpp)
+target_link_libraries(stack_overflow_probe PRIVATE wiper_hal wiper_warnings)
+wiper_image(stack_overflow_probe)
 add_executable(main_loop_stall_probe main_loop_stall_probe.cpp)
 target_include_directories(main_loop_stall_probe PRIVATE ${PROJECT_SOURCE_DIR}/firmware)
 target_link_libraries(main_loop_stall_probe PRIVATE wiper_hal wiper_warnings)
@@ -100,6 +104,16 @@ if(WIPER_RUN_IN_QEMU)
                     "report line 48 of 48: the watchdog must not cut this report short\n"
                     "watchdog_report_probe.cpp:[0-9]+")
   set_tests_properties(board.fatal_report_outlasts_the_watchdog PROPERTIES LABELS board)
+  # Issue 21: the MPU's guard turns a stack overflow into a reported fault, not a lock-up.
+  wiper_add_expect_test(board.stack_overflow_is_reported
+    COMMAND ${qemu} -serial none -kernel $<TARGET_FILE:stack_overflow_probe>
+    EXIT 101
+    OUTPUT "descending into a [0-9]+-byte stack with a 512-byte guard"
+           # MMFSR: MMARVALID, MSTKERR (the frame's push hit the guard too), DACCVIOL
+           "\\*\\*\\* HardFault" "CFSR  = 0x00000092"
+           "HFSR  = 0x40000000"  # FORCED: escalated from MemManage
+           "MMFAR = 0x20000[23][0-9a-f][0-9a-f]" "no exception frame" "the stack has overflowed")
+  set_tests_properties(board.stack_overflow_is_reported PROPERTIES LABELS board)
   # Issue 21: the watchdog needs the main loop alive too; a stalled one ends in its interrupt.
   # sleep=off: the waits in WFI cost no host time.
   wiper_add_expect_test(board.main_loop_stall_ends_in_the_watchdog

@@ -28,6 +28,7 @@ struct BoardInfo {
 struct StackUsage {
   std::uint32_t used_bytes;
   std::uint32_t size_bytes;
+  std::uint32_t guard_bytes;  ///< no-access guard below it (the MPU's), 0 if none
 };
 
 /// Exit statuses a board reports to QEMU (SYS_EXIT_EXTENDED) or the host shell. Test images
