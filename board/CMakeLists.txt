@@ -99,3 +99,7 @@ function(wiper_image target)
       VERBATIM)
   endif()
 endfunction()
+
+if(WIPER_BOARD STREQUAL "stm32h743")
+  add_subdirectory(stm32h743/bench_check)
+endif()

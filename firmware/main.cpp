@@ -104,6 +104,12 @@ void run_lockstep() {
 int main() {
   using namespace wiper;
   board::init();
+  // The watchdog from here on (issue 21): a start that hangs in the self-check or the
+  // application's init resets the board too, and IWDG1's start, which waits for its prescaler
+  // and reload to take (~0.3 ms), is paid here, not inside the first tick. The self-check
+  // (10 ms of ticks) and the application's init (22 500 instructions from empty storage, in
+  // QEMU's exact count) each take far less than the stm32h743's 50 ms.
+  board::kick_watchdog();
   hal::ConsoleStream out(board::console());
   const board::BoardInfo& info = board::info();
   out << "wiper " << WIPER_VERSION << " on " << info.name << " (" << info.cpu << ", FPU "
@@ -113,6 +119,8 @@ int main() {
     board::console().flush();
     return 1;
   }
+
+  board::kick_watchdog();
 
   // The bus: COBS-framed JTB v1 on the serial port (docs/bus-protocol.md), or on the
   // emulator's simulation link (docs/firmware.md), whose command port is then the board's too.
@@ -136,6 +144,7 @@ int main() {
   ports.clock_ns = &board_time_ns;
   ports.alive = &main_loop_alive;
   const Status started = g_application.init(ports);
+  board::kick_watchdog();
   if (started != Status::ok) {
     out << "application: " << to_string(started) << "\n";
     board::console().flush();

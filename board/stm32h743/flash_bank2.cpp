@@ -205,6 +205,25 @@ Status FlashBank2::do_program(std::size_t offset, std::span<const std::byte> byt
   return status;
 }
 
+Status FlashBank2::program_over(std::size_t offset, std::span<const std::uint32_t, 8> words) {
+  if (cycles_per_ms_ == 0) {
+    return Status::invalid_state;
+  }
+  if (offset > kFlashBankBytes - kFlashWordBytes) {
+    return Status::out_of_range;
+  }
+  if (offset % kFlashWordBytes != 0) {
+    return Status::degenerate_input;
+  }
+  if (!unlock()) {
+    return Status::invalid_state;
+  }
+  const Status status = program_word(kFlashBank2 + offset, words);
+  lock();
+  invalidate_data_cache(kFlashBank2 + offset, kFlashWordBytes);
+  return status;
+}
+
 Status FlashBank2::do_erase(std::size_t offset) {
   if (cycles_per_ms_ == 0) {
     return Status::invalid_state;

@@ -22,6 +22,11 @@ class FlashBank2 final : public hal::FlashStorage {
   /// erase takes about a second). Before start() every call returns invalid_state.
   void start(std::uint32_t core_hz, void (*while_waiting)());
 
+  /// Programs the flash word at `offset` over whatever it holds, without program()'s erased
+  /// check: the bench self-test's way to make a word its ECC cannot vouch for (a word programmed
+  /// twice, as a power cut leaves one half programmed). Never for records. Statuses as program().
+  Status program_over(std::size_t offset, std::span<const std::uint32_t, 8> words);
+
  private:
   std::size_t do_size() const override;
   std::size_t do_sector() const override;

@@ -15,9 +15,26 @@
 #include "hal/console_stream.hpp"
 #include "mpu.hpp"
 #include "startup.hpp"
+#include "stm32h743_board.hpp"
 #include "stm32h743_registers.hpp"
 #include "systick.hpp"
 #include "usart.hpp"
+
+namespace wiper::board::stm32h743 {
+
+// The function, speed and pull first, the mode last: set the other way round, the pin ran the
+// alternate function its AFR held at reset (AF0) for a moment after MODER switched it.
+void route_pin(std::uintptr_t port, std::uint32_t pin, std::uint32_t function) {
+  const std::uintptr_t afr = port + (pin < 8 ? kGpioAfrl : kGpioAfrh);
+  const std::uint32_t four_bits = (pin % 8u) * 4u;
+  reg(afr) = (reg(afr) & ~(0xFu << four_bits)) | (function << four_bits);
+  const std::uint32_t two_bits = pin * 2u;
+  reg(port + kGpioOspeedr) = (reg(port + kGpioOspeedr) & ~(0x3u << two_bits)) | (0x2u << two_bits);
+  reg(port + kGpioPupdr) = (reg(port + kGpioPupdr) & ~(0x3u << two_bits)) | (0x1u << two_bits);
+  reg(port + kGpioModer) = (reg(port + kGpioModer) & ~(0x3u << two_bits)) | (0x2u << two_bits);
+}
+
+}  // namespace wiper::board::stm32h743
 
 namespace wiper::board {
 namespace {
@@ -53,6 +70,7 @@ constinit FlashBank2 g_storage;
 
 constinit BoardInfo g_info{"stm32h743", "cortex-m7", "double", 0};
 bool g_initialised = false;
+Clocks g_clocks;
 bool g_watchdog_started = false;
 std::uint32_t g_cycles_per_tick = 0;
 // Nanoseconds per core cycle as a reduced fraction (25/12 at 480 MHz).
@@ -62,19 +80,6 @@ std::uint32_t g_ns_denominator = 1;
 void enable_clock(std::uintptr_t enable_register, std::uint32_t bits) {
   reg(enable_register) = reg(enable_register) | bits;
   read_back(enable_register);
-}
-
-// One pin to an alternate function, high speed, with a pull-up (a receive line idles high).
-// The function, speed and pull first, the mode last: set the other way round, the pin ran the
-// alternate function its AFR held at reset (AF0) for a moment after MODER switched it.
-void route_pin(std::uintptr_t port, std::uint32_t pin, std::uint32_t function) {
-  const std::uintptr_t afr = port + (pin < 8 ? kGpioAfrl : kGpioAfrh);
-  const std::uint32_t four_bits = (pin % 8u) * 4u;
-  reg(afr) = (reg(afr) & ~(0xFu << four_bits)) | (function << four_bits);
-  const std::uint32_t two_bits = pin * 2u;
-  reg(port + kGpioOspeedr) = (reg(port + kGpioOspeedr) & ~(0x3u << two_bits)) | (0x2u << two_bits);
-  reg(port + kGpioPupdr) = (reg(port + kGpioPupdr) & ~(0x3u << two_bits)) | (0x1u << two_bits);
-  reg(port + kGpioModer) = (reg(port + kGpioModer) & ~(0x3u << two_bits)) | (0x2u << two_bits);
 }
 
 void start_cycle_counter() {
@@ -105,7 +110,8 @@ void init() {
     return;  // clocks and peripherals are set up once per reset
   }
   g_initialised = true;
-  const Clocks clocks = start_clocks();
+  g_clocks = start_clocks();
+  const Clocks& clocks = g_clocks;
   g_info.core_hz = clocks.core_hz;
   const std::uint32_t common = std::gcd(1'000'000'000u, clocks.core_hz);
   g_ns_numerator = 1'000'000'000u / common;
@@ -182,6 +188,16 @@ hal::ByteTransport& command_port() {
   return g_command;
 }
 hal::FlashStorage& storage() {
+  return g_storage;
+}
+
+const stm32h743::Clocks& stm32h743::running_clocks() {
+  return g_clocks;
+}
+const stm32h743::Usart& stm32h743::bus_usart() {
+  return g_bus;
+}
+stm32h743::FlashBank2& stm32h743::flash_bank2() {
   return g_storage;
 }
 

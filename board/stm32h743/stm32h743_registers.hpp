@@ -80,6 +80,9 @@ constexpr std::uint32_t kCfgrSwHsi = 0x0u << 0;
 constexpr std::uint32_t kCfgrSwsMask = 0x7u << 3;
 constexpr std::uint32_t kCfgrSwsPll1 = 0x3u << 3;
 constexpr std::uint32_t kCfgrSwsHsi = 0x0u << 3;
+constexpr std::uint32_t kCfgrMco2preShift = 25;  // 4 bits: MCO2 = source / MCO2PRE (1..15)
+constexpr std::uint32_t kCfgrMco2preMask = 0xFu << kCfgrMco2preShift;
+constexpr std::uint32_t kCfgrMco2Mask = 0x7u << 29;  // MCO2's source, 0: sys_ck
 constexpr std::uintptr_t kRccD1cfgr = kRcc + 0x018;
 constexpr std::uint32_t kD1cfgrHpreMask = 0xFu << 0;
 constexpr std::uint32_t kD1cfgrHpreDiv2 = 0x8u << 0;  // AHB (HCLK) = sys_ck / 2
@@ -118,7 +121,11 @@ constexpr std::uint32_t kD2ccip2rUsart234578selMask = 0x7u << 0;  // 0: rcc_pclk
 constexpr std::uint32_t kD2ccip2rUsart16selMask = 0x7u << 3;      // 0: rcc_pclk2
 constexpr std::uintptr_t kRccAhb4enr = kRcc + 0x0E0;
 constexpr std::uint32_t kAhb4enrGpioben = 1u << 1;
+constexpr std::uint32_t kAhb4enrGpiocen = 1u << 2;
 constexpr std::uint32_t kAhb4enrGpioden = 1u << 3;
+constexpr std::uintptr_t kRccRsr = kRcc + 0x0D0;  // reset causes, kept until RMVF clears them
+constexpr std::uint32_t kRsrRmvf = 1u << 16;
+constexpr std::uint32_t kRsrIwdg1rstf = 1u << 26;
 constexpr std::uintptr_t kRccApb1lenr = kRcc + 0x0E8;
 constexpr std::uint32_t kApb1lenrUsart3en = 1u << 18;
 constexpr std::uintptr_t kRccApb2enr = kRcc + 0x0F0;
@@ -130,6 +137,7 @@ constexpr std::uint32_t kApb4enrSyscfgen = 1u << 1;
 constexpr std::uintptr_t kPwr = 0x58024800u;
 constexpr std::uintptr_t kPwrCsr1 = kPwr + 0x04;
 constexpr std::uint32_t kCsr1Actvosrdy = 1u << 13;
+constexpr std::uint32_t kCsr1ActvosShift = 14;  // 2 bits, the voltage scale in force: 3 = VOS1
 constexpr std::uintptr_t kPwrCr3 = kPwr + 0x0C;
 constexpr std::uint32_t kCr3Bypass = 1u << 0;
 constexpr std::uint32_t kCr3Ldoen = 1u << 1;
@@ -199,6 +207,7 @@ constexpr std::uint32_t kFlashSrAllFlags = (1u << 16) | kFlashSrWriteErrors | kF
 
 // GPIO (RM0433, GPIO registers): ports A..K, 0x400 apart
 constexpr std::uintptr_t kGpioB = 0x58020400u;
+constexpr std::uintptr_t kGpioC = 0x58020800u;
 constexpr std::uintptr_t kGpioD = 0x58020C00u;
 constexpr std::uintptr_t kGpioModer = 0x00;    // 2 bits per pin, 0b10 = alternate function
 constexpr std::uintptr_t kGpioOspeedr = 0x08;  // 2 bits per pin, 0b10 = high speed
@@ -213,13 +222,22 @@ constexpr std::uintptr_t kUsartCr1 = 0x00;
 constexpr std::uint32_t kCr1Ue = 1u << 0;
 constexpr std::uint32_t kCr1Re = 1u << 2;
 constexpr std::uint32_t kCr1Te = 1u << 3;
-constexpr std::uint32_t kCr1Rxfneie = 1u << 5;  // RXNEIE without the FIFO
-constexpr std::uint32_t kCr1Txfnfie = 1u << 7;  // TXEIE without the FIFO
 constexpr std::uint32_t kCr1Over8 = 1u << 15;
+constexpr std::uint32_t kCr1Rtoie = 1u << 26;
 constexpr std::uint32_t kCr1Fifoen = 1u << 29;
 constexpr std::uintptr_t kUsartCr2 = 0x04;
+constexpr std::uint32_t kCr2Rtoen = 1u << 23;
 constexpr std::uintptr_t kUsartCr3 = 0x08;
+// FIFO thresholds, 3 bits each: 0 to 4 are 1/8, 1/4, 1/2, 3/4 and 7/8 of the 16-byte FIFO.
+// RXFT: that many bytes received. TXFT: that many of the transmit FIFO's places empty.
+constexpr std::uint32_t kCr3Txftie = 1u << 23;
+constexpr std::uint32_t kCr3RxftcfgShift = 25;
+constexpr std::uint32_t kCr3Rxftie = 1u << 28;
+constexpr std::uint32_t kCr3TxftcfgShift = 29;
+constexpr std::uint32_t kFifoHalf = 0b010u;
+constexpr std::uint32_t kFifoThreeQuarters = 0b011u;
 constexpr std::uintptr_t kUsartBrr = 0x0C;
+constexpr std::uintptr_t kUsartRtor = 0x14;  // RTO: bit times of silence after a stop bit
 constexpr std::uintptr_t kUsartIsr = 0x1C;
 constexpr std::uint32_t kIsrPe = 1u << 0;
 constexpr std::uint32_t kIsrFe = 1u << 1;
@@ -228,9 +246,10 @@ constexpr std::uint32_t kIsrOre = 1u << 3;
 constexpr std::uint32_t kIsrRxfne = 1u << 5;
 constexpr std::uint32_t kIsrTc = 1u << 6;
 constexpr std::uint32_t kIsrTxfnf = 1u << 7;
+constexpr std::uint32_t kIsrRtof = 1u << 11;
 constexpr std::uint32_t kIsrTeack = 1u << 21;
 constexpr std::uint32_t kIsrReack = 1u << 22;
-constexpr std::uintptr_t kUsartIcr = 0x20;  // PECF, FECF, NECF, ORECF at the ISR flags' bits
+constexpr std::uintptr_t kUsartIcr = 0x20;  // PECF, FECF, NECF, ORECF, RTOCF at the ISR flags' bits
 constexpr std::uintptr_t kUsartRdr = 0x24;
 constexpr std::uintptr_t kUsartTdr = 0x28;
 constexpr std::uintptr_t kUsartPresc = 0x2C;

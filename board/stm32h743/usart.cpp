@@ -8,6 +8,14 @@ namespace {
 constexpr std::uint32_t kMinimumDivider = 16;  // RM0433: USARTDIV must be at least 16
 constexpr std::uint32_t kRxErrorFlags = kIsrPe | kIsrFe | kIsrNe;
 constexpr std::uint32_t kEnableAckPolls = 100'000;
+// A frame's tail, short of the receive threshold, is taken after two characters of silence
+// (5 µs at 4 Mbit/s).
+constexpr std::uint32_t kReceiverTimeoutBits = 20;
+// Interrupts come per half FIFO received (8 bytes, leaving 8 places, 20 µs at 4 Mbit/s, before
+// an overrun) and per 12 transmit places empty (4 bytes, 10 µs, still to send): about 23 for a
+// cycle's 62 + 166 bytes instead of one a byte (issue 21).
+constexpr std::uint32_t kFifoThresholds =
+    (kFifoHalf << kCr3RxftcfgShift) | kCr3Rxftie | (kFifoThreeQuarters << kCr3TxftcfgShift);
 
 // Masks interrupts for its lifetime (and restores the caller's PRIMASK), so a poller and the
 // interrupt handler never both take from the transmit ring.
@@ -45,13 +53,14 @@ bool Usart::start(std::uint32_t kernel_hz, std::uint32_t baud, std::uint8_t prio
   // By 8, BRR[3] stays clear and BRR[2:0] holds USARTDIV[3:0] shifted right once.
   const std::uint32_t brr = over8 ? (usartdiv & ~0xFu) | ((usartdiv & 0xFu) >> 1) : usartdiv;
 
-  reg(kUsartCr1) = 0;  // FIFOEN, OVER8 and the frame format only change while UE = 0
-  reg(kUsartCr2) = 0;  // 1 stop bit
-  reg(kUsartCr3) = 0;  // no flow control, no DMA
+  reg(kUsartCr1) = 0;                // FIFOEN, OVER8, the frame and the FIFO thresholds only change
+  reg(kUsartCr2) = kCr2Rtoen;        // while UE = 0; 1 stop bit
+  reg(kUsartCr3) = kFifoThresholds;  // no flow control, no DMA
+  reg(kUsartRtor) = kReceiverTimeoutBits;
   reg(kUsartPresc) = 0;
   reg(kUsartBrr) = brr;
-  reg(kUsartIcr) = kRxErrorFlags | kIsrOre;
-  const std::uint32_t cr1 = kCr1Fifoen | (over8 ? kCr1Over8 : 0u) | kCr1Te | kCr1Re | kCr1Rxfneie;
+  reg(kUsartIcr) = kRxErrorFlags | kIsrOre | kIsrRtof;
+  const std::uint32_t cr1 = kCr1Fifoen | (over8 ? kCr1Over8 : 0u) | kCr1Te | kCr1Re | kCr1Rtoie;
   reg(kUsartCr1) = cr1;
   reg(kUsartCr1) = cr1 | kCr1Ue;
   for (std::uint32_t poll = 0; poll < kEnableAckPolls; ++poll) {
@@ -67,6 +76,7 @@ bool Usart::start(std::uint32_t kernel_hz, std::uint32_t baud, std::uint8_t prio
 }
 
 void Usart::service() {
+  interrupts_ = interrupts_ + 1u;
   const std::uint32_t isr = reg(kUsartIsr);
   if ((isr & kIsrOre) != 0) {
     rx_lost_ = rx_lost_ + 1u;  // at least one byte: the FIFO was full
@@ -74,7 +84,7 @@ void Usart::service() {
   if ((isr & kRxErrorFlags) != 0) {
     rx_errors_ = rx_errors_ + 1u;
   }
-  reg(kUsartIcr) = isr & (kRxErrorFlags | kIsrOre);
+  reg(kUsartIcr) = isr & (kRxErrorFlags | kIsrOre | kIsrRtof);
   while ((reg(kUsartIsr) & kIsrRxfne) != 0) {
     if (!rx_.push(static_cast<std::byte>(reg(kUsartRdr) & 0xFFu))) {
       rx_lost_ = rx_lost_ + 1u;
@@ -83,7 +93,7 @@ void Usart::service() {
   while ((reg(kUsartIsr) & kIsrTxfnf) != 0) {
     std::byte byte;
     if (!tx_.pop(byte)) {
-      reg(kUsartCr1) = reg(kUsartCr1) & ~kCr1Txfnfie;  // nothing left: stop asking
+      reg(kUsartCr3) = reg(kUsartCr3) & ~kCr3Txftie;  // nothing left: stop asking
       break;
     }
     reg(kUsartTdr) = static_cast<std::uint32_t>(byte);
@@ -97,9 +107,9 @@ void Usart::keep_alive() const {
 }
 
 void Usart::enable_tx_interrupt() {
-  // The handler clears TXFNFIE when the ring runs dry; set it again without racing that.
+  // The handler clears TXFTIE when the ring runs dry; set it again without racing that.
   const InterruptsMasked masked;
-  reg(kUsartCr1) = reg(kUsartCr1) | kCr1Txfnfie;
+  reg(kUsartCr3) = reg(kUsartCr3) | kCr3Txftie;
 }
 
 void Usart::transmit_one() {

@@ -11,7 +11,8 @@
 namespace wiper::board::stm32h743 {
 
 /// An STM32H7 USART, 8N1, with its hardware FIFOs on: interrupt-driven reception into a ring
-/// and transmission from a ring. write() and read() never block; they move what the rings hold
+/// and transmission from a ring, an interrupt per FIFO threshold (and the receiver timeout for
+/// a frame's tail), not per byte. write() and read() never block; they move what the rings hold
 /// or have room for. The pins and the peripheral clock are the board's to set up first.
 class Usart final : public hal::ByteTransport {
  public:
@@ -26,7 +27,7 @@ class Usart final : public hal::ByteTransport {
   bool start(std::uint32_t kernel_hz, std::uint32_t baud, std::uint8_t priority);
 
   /// The interrupt handler's body: drains the receive FIFO into the ring, refills the transmit
-  /// FIFO from the ring, counts and clears receive errors.
+  /// FIFO from the ring, counts and clears receive errors and the receiver timeout.
   void service();
 
   /// Queues all of `bytes`, moving bytes to the wire itself while the ring is full, so it also
@@ -43,6 +44,8 @@ class Usart final : public hal::ByteTransport {
   std::uint32_t rx_lost() const { return rx_lost_; }
   /// Bytes received with a framing, noise or parity error (kept: the protocol's CRC decides).
   std::uint32_t rx_errors() const { return rx_errors_; }
+  /// Times service() ran (its interrupts, and any caller's): the bus's interrupt load.
+  std::uint32_t interrupts() const { return interrupts_; }
 
  private:
   std::size_t do_write(std::span<const std::byte> bytes) override;
@@ -64,6 +67,7 @@ class Usart final : public hal::ByteTransport {
   void (*feed_)() = nullptr;
   volatile std::uint32_t rx_lost_ = 0;
   volatile std::uint32_t rx_errors_ = 0;
+  volatile std::uint32_t interrupts_ = 0;
 };
 
 /// Console text on a USART (blocking while its ring is full; "\n" goes out as "\r\n").

@@ -89,9 +89,10 @@ hal::FlashStorage& storage();
 /// power-on garbage (its user frames it with a CRC). Empty where the board keeps none.
 std::span<std::byte> retained_memory();
 
-/// Starts the watchdog (first call) and restarts its count: the application calls it once per
-/// control tick; if it stops, the board resets and the arm, no longer commanded, brakes (the
-/// bus's timeout rule).
+/// Starts the watchdog (first call) and restarts its count: the firmware starts it right after
+/// init(), then its tick calls it while the main loop is alive; if that stops, the board resets
+/// and the arm, no longer commanded, brakes (the bus's timeout rule). Images that never call it
+/// (the test images) run without a watchdog.
 void kick_watchdog();
 
 /// Sleeps until the next interrupt (WFI on Cortex-M; returns at once on the host). For a loop
