@@ -219,8 +219,9 @@ if(WIPER_RUN_IN_QEMU)
             ${WIPER_QEMU} ${WIPER_QEMU_ARGS})
   # RUN_SERIAL: the pty carries a byte per QEMU main-loop iteration, and a second test beside it
   # slows that below the link's answer rate (seen on the m3: HOLD after 4 missed answers).
-  set_tests_properties(bus.uart_against_simulated_joints PROPERTIES LABELS bus TIMEOUT 300
-    RUN_SERIAL TRUE)
+  # Label board too: it bounds the bus's interrupts a cycle (issue 21).
+  set_tests_properties(bus.uart_against_simulated_joints PROPERTIES LABELS "bus;board"
+    TIMEOUT 300 RUN_SERIAL TRUE)
 endif()
 
 # Firmware in the loop (issue 7; paced by the tick interrupt and deterministic since issue 16):

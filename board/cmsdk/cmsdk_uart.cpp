@@ -47,6 +47,7 @@ void CmsdkUart::use_receive_interrupt() {
 }
 
 void CmsdkUart::on_receive_interrupt() {
+  receive_interrupts_ = receive_interrupts_ + 1u;
   reg(kIntStatus) = kIntRx;
   while ((reg(kState) & kStateRxFull) != 0) {
     const auto byte = static_cast<std::byte>(reg(kData) & 0xFFu);

@@ -29,6 +29,8 @@ class CmsdkUart final : public hal::ByteTransport {
   /// The RX interrupt: moves every received byte into the ring (dropping, and counting as
   /// overruns, what does not fit).
   void on_receive_interrupt();
+  /// Times on_receive_interrupt() ran: the bus's interrupt load (at least a byte each).
+  std::uint32_t receive_interrupts() const { return receive_interrupts_; }
 
  private:
   std::size_t do_write(std::span<const std::byte> bytes) override;
@@ -47,6 +49,7 @@ class CmsdkUart final : public hal::ByteTransport {
   volatile std::uint32_t ring_head_ = 0;  ///< next write (interrupt)
   volatile std::uint32_t ring_tail_ = 0;  ///< next read (read())
   bool interrupt_driven_ = false;
+  volatile std::uint32_t receive_interrupts_ = 0;
 };
 
 }  // namespace wiper::board

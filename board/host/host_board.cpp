@@ -136,6 +136,9 @@ std::span<std::byte> retained_memory() {
   return retained;
 }
 void kick_watchdog() {}
+std::uint32_t bus_interrupts() {
+  return 0;  // the host's serial port is a loopback in memory
+}
 hal::ByteTransport* simulation_bus() {
   return nullptr;  // the host runs the simulated arm in-process (tests, wipe sim)
 }

@@ -142,6 +142,9 @@ std::span<std::byte> retained_memory() {
   alignas(4) static std::byte retained[64] __attribute__((section(".noinit")));
   return retained;
 }
+std::uint32_t bus_interrupts() {
+  return g_uart.receive_interrupts();  // the CMSDK UART sends by polling: receive only
+}
 void kick_watchdog() {
   g_watchdog.kick(config::kCoreHz / 1000u * kWatchdogTimeoutMs);
 }

@@ -207,6 +207,9 @@ std::span<std::byte> retained_memory() {
   // stop and fault) until a retained region (the backup SRAM) is tried on the bench.
   return {};
 }
+std::uint32_t bus_interrupts() {
+  return g_bus.interrupts();
+}
 void kick_watchdog() {
   if (!g_watchdog_started) {
     reg(kDbgmcuApb4fz1) = reg(kDbgmcuApb4fz1) | kApb4fz1WdgLsd1;  // no resets at a breakpoint

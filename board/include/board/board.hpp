@@ -95,6 +95,10 @@ std::span<std::byte> retained_memory();
 /// (the test images) run without a watchdog.
 void kick_watchdog();
 
+/// Interrupts the serial port's driver (the joint bus) has taken since init(): its load on the
+/// control tick, which they preempt. 0 where nothing interrupts (the host).
+std::uint32_t bus_interrupts();
+
 /// Sleeps until the next interrupt (WFI on Cortex-M; returns at once on the host). For a loop
 /// that waits on an interrupt-fed input: in QEMU it also lets the emulator's I/O run.
 void wait_for_interrupt();
