@@ -236,10 +236,11 @@ void check_flash() {
       kFlashSectorOffset);  // leave the sector erased, as a settings slot expects
 }
 
-bool reset_by_watchdog() {
-  const bool by_watchdog = (reg(kRccRsr) & kRsrIwdg1rstf) != 0;
-  reg(kRccRsr) = reg(kRccRsr) | kRsrRmvf;
-  return by_watchdog;
+// The reset causes of this boot, which are then cleared for the next one.
+std::uint32_t take_reset_causes() {
+  const std::uint32_t causes = reg(kRccRsr);
+  reg(kRccRsr) = causes | kRsrRmvf;
+  return causes;
 }
 
 [[noreturn]] void stop_feeding_the_watchdog() {
@@ -258,9 +259,12 @@ bool reset_by_watchdog() {
 }  // namespace
 
 int main() {
-  const bool after_watchdog = reset_by_watchdog();
+  const std::uint32_t reset_causes = take_reset_causes();
+  const bool after_watchdog = (reset_causes & kRsrIwdg1rstf) != 0;
   board::init();
-  hal::ConsoleStream(board::console()) << "\nbench check on " << board::info().name << '\n';
+  hal::ConsoleStream(board::console())
+      << "\nbench check on " << board::info().name << ", reset causes RCC_RSR "
+      << hal::Hex{reset_causes} << '\n';
   check_chip();
   put_clock_on_mco2();
   check_bus_loopback();
@@ -268,7 +272,8 @@ int main() {
   if (!after_watchdog) {
     stop_feeding_the_watchdog();
   }
-  line(true, "watchdog") << "this boot followed IWDG1's reset (RCC_RSR.IWDG1RSTF)\n";
+  line(true, "watchdog") << "this boot followed IWDG1's reset (RCC_RSR " << hal::Hex{reset_causes}
+                         << ", IWDG1RSTF set)\n";
   hal::ConsoleStream(board::console())
       << "bench check complete: " << g_passed << " passed, " << g_failed << " failed\n";
   return g_failed == 0 ? 0 : 1;
