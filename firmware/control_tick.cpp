@@ -8,6 +8,9 @@ namespace {
 
 // A sample wipes when the tool presses with this fraction of the force set-point or more.
 constexpr float kPressingFraction = 0.2f;
+// ... with the tool this near the surface's plane: the joint torques cannot tell the table's
+// push from a hand lifting the tool off it (both push it away along n), its height can.
+constexpr float kPressingBandM = 0.01f;
 
 }  // namespace
 
@@ -113,9 +116,11 @@ void Application::follow_loop(Request request, const Loop::Tick& tick) {
       periods_.fetch_add(1);
       next_copy_.store(static_cast<std::uint16_t>(last_tick_.placement + 1));  // one period each
     }
-    // Pressing (the bench's measure: a fifth of the set-point or more, from the joint torques):
-    // the deferred work marks it on the record of what was wiped.
-    if (last_tick_.impedance.estimated_normal_force_n >= kPressingFraction * force_n_.load()) {
+    // Pressing (the bench's measure: a fifth of the set-point or more, from the joint torques,
+    // on the surface): the deferred work marks it on the record of what was wiped.
+    const float height = last_tick_.tool_plane.z();
+    if (last_tick_.impedance.estimated_normal_force_n >= kPressingFraction * force_n_.load() &&
+        height <= kPressingBandM && height >= -kPressingBandM) {
       pressed_x_.store(last_tick_.tool_plane.x());
       pressed_y_.store(last_tick_.tool_plane.y());
       pressed_sequence_.fetch_add(1);

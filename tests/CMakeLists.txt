@@ -235,7 +235,7 @@ set(sil_script ${CMAKE_CURRENT_SOURCE_DIR}/sil/sil_test.py)
 set(sil_arm ${PROJECT_SOURCE_DIR}/build/host/bin/arm_sim)
 set(sil_shipped_recording ${CMAKE_CURRENT_SOURCE_DIR}/tools/data/elliptic_stroke.csv)
 if(WIPER_RUN_IN_QEMU AND WIPER_BOARD STREQUAL "mps2-an386")
-  set(sil_tick_gate 19550)
+  set(sil_tick_gate 20000)
   add_test(NAME sil.teach_learn_plan_wipe
     COMMAND ${WIPER_HOST_PYTHON} ${sil_script} ${sil_arm} $<TARGET_FILE:wiper-firmware> m4
             ${sil_shipped_recording} --tick-budget ${sil_tick_gate} --runs 2)

@@ -312,11 +312,17 @@ struct WipedArea {
 
 // Ticks until the board leaves EXECUTE (at most 200 s), measuring what it wipes.
 // Executes to the end; the seconds it took from the execute request on.
-double wipe_to_the_end(Bench& bench, WipedArea& area) {
+// `lift` (N, base frame) on the tool from `lift_after_s` into the wipe for `lift_for_s`: a
+// person lifting it off the table.
+double wipe_to_the_end(Bench& bench, WipedArea& area, const V3& lift = V3::Zero(),
+                       double lift_after_s = 0.0, double lift_for_s = 0.0) {
   const double asked_s = bench.now_s;
   CHECK(!bench.await("event state execute").empty());
+  const double started_s = bench.now_s;
   for (int k = 0; k < 200000 && bench.app.state() == AppState::execute; ++k) {
-    bench.tick();
+    const double into = bench.now_s - started_s;
+    const bool lifting = into >= lift_after_s && into < lift_after_s + lift_for_s;
+    bench.tick(lifting ? lift : V3::Zero());
     area.add(bench.arm);
   }
   CHECK_TEXT(bench.app.state() == AppState::done, wiper::firmware::to_string(bench.app.state()));
@@ -465,14 +471,21 @@ TEST(Application, ToolPlansTheSweptFootprintAndRewipeWipesWhatItsRecordShowsMiss
   WipedArea area(0.4, 0.2, 0.02);
   bench.send("wipe");
   CHECK(!bench.await("ok wipe").empty());
-  const double took_s = wipe_to_the_end(bench, area);
+  // Someone lifts the tool off the table for two seconds in the middle of the wipe (30 N up
+  // against its 10 N): pieces of strokes are not wiped, and the board's record must see them as
+  // the bench does (the closed loop alone leaves almost nothing, and the copies' overlap
+  // closes a shorter lift's gap).
+  const double took_s = wipe_to_the_end(bench, area, V3(0.0, 0.0, 30.0), 12.0, 2.0);
   // The plan's duration as the board estimated it, against what the simulated arm took
   // (issue 20: within 5 %).
   DOUBLES_EQUAL(took_s, Bench::field(planned, "duration_s"), 0.05 * took_s);
   const double one_pass = area.coverage();
   std::printf("\n  swept coverage after one pass %.4f in %.3f s (%s)\n", one_pass, took_s,
               planned.c_str());
-  CHECK_TEXT(one_pass >= 0.99, planned.c_str());  // issue 18's bound for one pass
+  // The lift left a gap; the bound for one pass undisturbed (issue 18's 0.99) is wipe sim's
+  // (tests/tools/wipe_sim_test.py).
+  CHECK_TEXT(one_pass >= 0.9, planned.c_str());  // 0.952 measured
+  CHECK_TEXT(one_pass < 0.995, planned.c_str());
 
   // REWIPE: the board's record agrees with the bench's measure; what it shows missed is planned
   // and wiped at once.

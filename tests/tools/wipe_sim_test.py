@@ -371,9 +371,8 @@ class SimSurfaces(unittest.TestCase):
     def test_a_vertical_surface_planned_for_the_arm_is_wiped_where_it_was_planned(self):
         # A window 0.7 m in front of the base, facing it, 0.25 m to 0.51 m up: planned with the
         # arm's reach on it (wipe plan --arm lwr4 --table-normal), wiped there (plan.json's
-        # arm.table_normal), covered as a horizontal table is, the tool pressing on the window
-        # (height_m is along the normal, base -x, within 5 mm). The force's mean holds; its RMS
-        # error does not yet (1.2 N: the crossings lift the tool, docs/arm-control.md).
+        # arm.table_normal), with the horizontal table's force and coverage bounds, the tool
+        # pressing on the window (height_m is along the normal, base -x, within 5 mm).
         plan = self.plan("window.json", "--arm", "lwr4", "--table-origin", "0.7,0.25,0.25",
                          "--table-normal", "-1,0,0")
         with open(plan) as file:
@@ -381,10 +380,7 @@ class SimSurfaces(unittest.TestCase):
         self.assertEqual(arm["table_origin"], [0.7, 0.25, 0.25])
         self.assertEqual(arm["table_normal"], [-1.0, 0.0, 0.0])
         summary, log = self.wipe(plan)
-        self.assertTrue(summary["completed"])
-        self.assertGreaterEqual(summary["swept_coverage"], 0.99)
-        self.assertGreaterEqual(summary["hull_coverage"], 0.98)
-        self.assertAlmostEqual(summary["force_mean_contact_n"], 10.0, delta=0.2)
+        self.assert_wiped_as_a_horizontal_table(summary, log)
         pressing = [r for r in log if r["force_n"] > 2.0]
         self.assertLess(max(abs(r["height_m"]) for r in pressing), 0.005)
 

@@ -48,6 +48,15 @@ Mass test_mass() {
   return m;
 }
 
+// Λ = (J·M⁻¹·Jᵀ + λ²I)⁻¹ for test_mass(), by an explicit inverse (the law factors it).
+Eigen::Matrix<double, 6, 6> damped_task_inertia(const Controller::Jacobian& jacobian,
+                                                const wiper::ImpedanceParameters<double>& p) {
+  const double lambda = p.pseudo_inverse_damping;
+  return (jacobian * test_mass().inverse() * jacobian.transpose() +
+          lambda * lambda * Eigen::Matrix<double, 6, 6>::Identity())
+      .inverse();
+}
+
 Controller make(const wiper::ImpedanceParameters<double>& parameters = {}) {
   return Controller::create(lwr4(), table(), parameters).value();
 }
@@ -242,30 +251,47 @@ TEST(CartesianImpedance, AModeSwitchFiltersTheGainsAndNeverStepsTheTorque) {
   DOUBLES_EQUAL(10.0, controller.gains().normal_force_n, 0.01);
 }
 
+// The law started at the wiping posture in `mode` with no Cartesian spring (the teach gains,
+// no rotational stiffness, also for EXECUTE: no pressing force), then held at rest at q for 200
+// ticks while its torque ramps in: what is left is the posture torque K_n·(start − q),
+// projected. The Jacobian at q.
+struct PostureTorque {
+  wiper::ImpedanceParameters<double> parameters;
+  Vector start;
+  Vector q;
+  Vector torque;
+  Controller::Jacobian jacobian;
+};
+PostureTorque posture_torque_at_rest(ImpedanceMode mode) {
+  PostureTorque result;
+  result.parameters.teach.rotational_stiffness_nm_rad = 0.0;
+  result.parameters.teach.rotational_damping_floor_nm_s_rad = 1.0;  // a compliant axis needs one
+  result.parameters.execute = result.parameters.teach;
+  Controller controller = make(result.parameters);
+  result.start = wiping_posture();
+  CHECK_EQUAL(Status::ok, controller.start(result.start, test_mass(), Vector::Zero(), mode));
+  result.q = result.start;
+  result.q << 0.08, 0.55, -0.1, -1.3, 0.12, 0.95, -0.05;
+  CHECK_EQUAL(Status::ok, controller.design_damping(result.q, test_mass()));
+  for (int n = 0; n < 201; ++n) {  // the torque ramps at 1 N·m a cycle
+    const wiper::Result<Controller::Output> out =
+        controller.step(result.q, Vector::Zero(), Vector::Zero());
+    CHECK_EQUAL(Status::ok, out.status());
+    result.torque = out->torque;
+  }
+  V3 position;
+  Eigen::Matrix3d rotation;
+  controller.tool_kinematics(result.q, result.jacobian, position, rotation);
+  return result;
+}
+
 TEST(CartesianImpedance, ThePostureTorqueIsProjectedIntoTheNullSpaceOfTheDesignsJacobian) {
   // No Cartesian spring (teach, no rotational stiffness) and the arm at rest: the torque is the
   // posture torque τ₀ = K_n·(q_start − q) through N = I − Jᵀ(J·Jᵀ + λ²I)⁻¹J, N's weight from
-  // the damping designed at q. Expected: N from J's SVD, V·diag(λ²/(σ² + λ²))·Vᵀ plus the
-  // directions J does not see.
-  wiper::ImpedanceParameters<double> parameters;
-  parameters.teach.rotational_stiffness_nm_rad = 0.0;
-  parameters.teach.rotational_damping_floor_nm_s_rad = 1.0;  // a compliant axis needs one
-  Controller controller = make(parameters);
-  const Vector start = wiping_posture();
-  CHECK_EQUAL(Status::ok,
-              controller.start(start, test_mass(), Vector::Zero(), ImpedanceMode::teach));
-  Vector q = start;
-  q << 0.08, 0.55, -0.1, -1.3, 0.12, 0.95, -0.05;
-  CHECK_EQUAL(Status::ok, controller.design_damping(q, test_mass()));
-  wiper::Result<Controller::Output> out = controller.step(q, Vector::Zero(), Vector::Zero());
-  for (int n = 0; n < 200; ++n) {  // the torque ramps at 1 N·m a cycle
-    out = controller.step(q, Vector::Zero(), Vector::Zero());
-    CHECK_EQUAL(Status::ok, out.status());
-  }
-  Controller::Jacobian jacobian;
-  V3 position;
-  Eigen::Matrix3d rotation;
-  controller.tool_kinematics(q, jacobian, position, rotation);
+  // the damping designed at q (HOLD and TEACH: the hand feels the arm as it always has). Expected:
+  // N from J's SVD, V·diag(λ²/(σ² + λ²))·Vᵀ plus the directions J does not see.
+  const auto& [parameters, start, q, torque, jacobian] =
+      posture_torque_at_rest(ImpedanceMode::teach);
   const Eigen::JacobiSVD<Eigen::Matrix<double, 7, 6>> svd(jacobian.transpose(),
                                                           Eigen::ComputeFullU);
   const double lambda = parameters.pseudo_inverse_damping;
@@ -278,9 +304,83 @@ TEST(CartesianImpedance, ThePostureTorqueIsProjectedIntoTheNullSpaceOfTheDesigns
   const Vector expected = projector * (parameters.nullspace_stiffness_nm_rad * (start - q));
   CHECK(expected.norm() > 0.1);  // a torque worth checking, below the 5 N·m cap
   CHECK(expected.cwiseAbs().maxCoeff() < parameters.nullspace_torque_max_nm);
-  CHECK((out->torque - expected).cwiseAbs().maxCoeff() < 1e-9);
+  CHECK((torque - expected).cwiseAbs().maxCoeff() < 1e-9);
   // The task barely feels it: J·N·τ₀ = λ²(J·Jᵀ + λ²I)⁻¹·J·τ₀.
-  CHECK((jacobian * out->torque).norm() < 0.05 * (jacobian * (start - q) * 10.0).norm());
+  CHECK((jacobian * torque).norm() < 0.05 * (jacobian * (start - q) * 10.0).norm());
+}
+
+TEST(CartesianImpedance, InExecuteThePostureTorqueIsProjectedSoThatTheToolIsNotAccelerated) {
+  // EXECUTE with no Cartesian spring and no pressing force and the arm at rest: the torque is
+  // the posture torque τ₀ = K_n·(q_start − q) through the dynamically consistent N = I −
+  // Jᵀ·Λ·J·M⁻¹, Λ = (J·M⁻¹·Jᵀ + λ²I)⁻¹ from the damping designed at q (Khatib). Expected: N formed
+  // here by explicit inverses; and the tool point's acceleration under it, J·M⁻¹·N·τ₀, is what λ
+  // leaves of J·M⁻¹·τ₀ (a posture torque through the kinematic projector I − Jᵀ(J·Jᵀ)⁻¹J
+  // accelerates the tool, and a table under it feels that as force).
+  const auto& [parameters, start, q, torque, jacobian] =
+      posture_torque_at_rest(ImpedanceMode::execute);
+  const Mass mass_inverse = test_mass().inverse();
+  const Eigen::Matrix<double, 6, 6> task_inertia = damped_task_inertia(jacobian, parameters);
+  const Eigen::Matrix<double, 7, 7> projector =
+      Eigen::Matrix<double, 7, 7>::Identity() -
+      jacobian.transpose() * task_inertia * jacobian * mass_inverse;
+  const Vector posture = parameters.nullspace_stiffness_nm_rad * (start - q);
+  const Vector expected = projector * posture;
+  CHECK(expected.norm() > 0.1);  // a torque worth checking, below the 5 N·m cap
+  CHECK(expected.cwiseAbs().maxCoeff() < parameters.nullspace_torque_max_nm);
+  CHECK((torque - expected).cwiseAbs().maxCoeff() < 1e-9);
+  const double unprojected = (jacobian * mass_inverse * posture).norm();
+  CHECK((jacobian * mass_inverse * torque).norm() < 0.05 * unprojected);
+  const Eigen::Matrix<double, 7, 7> kinematic =
+      Eigen::Matrix<double, 7, 7>::Identity() -
+      jacobian.transpose() * (jacobian * jacobian.transpose()).inverse() * jacobian;
+  CHECK((jacobian * mass_inverse * kinematic * posture).norm() > 0.1 * unprojected);
+}
+
+TEST(CartesianImpedance, TheToolPointsBiasAccelerationIsFedForwardThroughTheTaskInertia) {
+  // Two laws in the same state, at q₁ with the joints moving at q̇; one came from q₀ = q₁ − q̇·dt
+  // a tick before, the other stood at q₁. They differ by Jᵀ·Λ·(−J̇·q̇) alone: the acceleration
+  // the moving joints give the tool point with q̈ = 0, which the joint-space c(q, q̇) does not
+  // cover (EXECUTE: in TEACH the hand moves the arm). J̇·q̇ checked against the tool point's
+  // second difference along q₀ + q̇·t.
+  wiper::ImpedanceParameters<double> parameters;
+  parameters.torque_step_max_nm = 1e6;  // no ramp: the torques as the law asks them
+  Controller moving = make(parameters);
+  Controller standing = make(parameters);
+  const Vector q1 = wiping_posture();
+  Vector qd;
+  qd << 0.3, -0.2, 0.25, 0.4, -0.3, 0.35, 0.2;
+  const double dt = parameters.control_period_s;
+  const Vector q0 = q1 - qd * dt;
+  for (Controller* c : {&moving, &standing}) {
+    CHECK_EQUAL(Status::ok, c->start(q1, test_mass(), Vector::Zero(), ImpedanceMode::execute));
+    CHECK_EQUAL(Status::ok, c->design_damping(q1, test_mass()));
+  }
+  CHECK(moving.step(q0, qd, Vector::Zero()).ok());
+  CHECK(standing.step(q1, qd, Vector::Zero()).ok());
+  const auto a = moving.step(q1, qd, Vector::Zero());
+  const auto b = standing.step(q1, qd, Vector::Zero());
+  Controller::Jacobian j0;
+  Controller::Jacobian j1;
+  V3 p;
+  Eigen::Matrix3d r;
+  moving.tool_kinematics(q0, j0, p, r);
+  moving.tool_kinematics(q1, j1, p, r);
+  const Eigen::Matrix<double, 6, 1> bias_acceleration = (j1 - j0) * qd / dt;
+  // The tool point's own acceleration along q(t) = q₁ + q̇·t (q̈ = 0), by finite differences.
+  const double h = 1e-4;
+  V3 ahead;
+  V3 here;
+  V3 behind;
+  moving.tool_kinematics(q1 + qd * h, j0, ahead, r);
+  moving.tool_kinematics(q1, j0, here, r);
+  moving.tool_kinematics(q1 - qd * h, j0, behind, r);
+  const V3 measured = (ahead - 2.0 * here + behind) / (h * h);
+  CHECK(measured.norm() > 0.05);  // worth feeding forward
+  CHECK((bias_acceleration.head<3>() - measured).norm() < 0.02 * measured.norm());
+  const Eigen::Matrix<double, 6, 6> task_inertia = damped_task_inertia(j1, parameters);
+  const Vector expected = -j1.transpose() * task_inertia * bias_acceleration;
+  CHECK(expected.norm() > 0.01);
+  CHECK((a->torque - b->torque - expected).cwiseAbs().maxCoeff() < 1e-6 * expected.norm() + 1e-9);
 }
 
 TEST(CartesianImpedance, HoldKeepsTheLastMeasuredPoseAndRefusesTargets) {
@@ -351,6 +451,58 @@ TEST(CartesianImpedance, TheNormalForceFadesWithApproachSpeedAndTurnsBelowTheTab
   CHECK(halfway->normal_guard_active);
   const auto fast = controller.step(q, downward(1.5 * guard), Vector::Zero());
   DOUBLES_EQUAL(0.0, fast->normal_force_n, 1e-12);
+}
+
+TEST(CartesianImpedance, TheToolLandsSlowerAndIsDampedMoreOnTheTable) {
+  // Over the last landing_height_m the guard's speeds fall linearly to landing_speed_fraction
+  // of theirs: at half that height over the table the force is half faded at 0.7 of the speed
+  // that halves it higher up. On the table (the estimate at the set-point) the normal damping
+  // rises by contact_damping_n_s_m — the torque of a law without it differs by Jᵀ of that
+  // force along n — and normal_force_n reports the pressing force alone.
+  wiper::ImpedanceParameters<double> p;
+  p.torque_step_max_nm = 1e6;  // no ramp: the torques as the law asks them
+  const Vector q = wiping_posture();
+  Controller::Jacobian j;
+  V3 position;
+  Eigen::Matrix3d r;
+  make(p).tool_kinematics(q, j, position, r);
+  const V3 origin = position - V3::UnitZ() * (0.5 * p.landing_height_m);
+  const wiper::TableFrame<double> near =
+      wiper::TableFrame<double>::create(origin, V3::UnitZ(), V3::UnitX()).value();
+  wiper::ImpedanceParameters<double> undamped = p;
+  undamped.contact_damping_n_s_m = 0.0;
+  Controller landing = Controller::create(lwr4(), near, p).value();
+  Controller plain = Controller::create(lwr4(), near, undamped).value();
+  auto downward = [&](double speed) {
+    Eigen::Matrix<double, 6, 1> twist = Eigen::Matrix<double, 6, 1>::Zero();
+    twist(2) = -speed;
+    return Vector(j.transpose() * (j * j.transpose()).ldlt().solve(twist));
+  };
+  const double scale = p.landing_speed_fraction + (1.0 - p.landing_speed_fraction) * 0.5;
+  const double halving = 0.5 * (p.normal_speed_soft_m_s + p.normal_speed_guard_m_s);
+  for (Controller* c : {&landing, &plain}) {
+    CHECK_EQUAL(Status::ok, c->start(q, test_mass(), Vector::Zero(), ImpedanceMode::execute));
+  }
+  const auto in_the_air = landing.step(q, downward(halving * scale), Vector::Zero());
+  DOUBLES_EQUAL(5.0, in_the_air->normal_force_n, 1e-6);
+  CHECK_FALSE(in_the_air->force_loop.in_contact);
+  // Pressed with the set-point (the sensors read Jᵀ of 10 N along n less), moving down slowly.
+  const Vector bias = Vector::Constant(1.0);
+  const Vector sensed = bias - j.topRows<3>().transpose() * (10.0 * V3::UnitZ());
+  const double speed = 0.01;
+  Vector torque[2];
+  for (int k = 0; k < 2; ++k) {
+    Controller& c = k == 0 ? landing : plain;
+    CHECK(c.observe_contact(Vector::Zero(), bias, sensed).ok());
+    const auto pressed = c.step(q, downward(speed), bias);
+    CHECK(pressed->force_loop.in_contact);
+    DOUBLES_EQUAL(10.0, pressed->normal_force_n, 0.1);
+    torque[k] = pressed->torque;
+  }
+  const Vector expected =
+      j.topRows<3>().transpose() * (V3::UnitZ() * (p.contact_damping_n_s_m * speed));
+  CHECK(expected.norm() > 0.1);
+  CHECK((torque[0] - torque[1] - expected).cwiseAbs().maxCoeff() < 1e-6);
 }
 
 TEST(CartesianImpedance, InExecuteTheObservedContactForceIsRegulatedToTheSetPoint) {
@@ -437,4 +589,15 @@ TEST(CartesianImpedance, BadInputIsRefusedAndNothingChanges) {
   p = {};
   p.lift_at_end_m = std::numeric_limits<double>::quiet_NaN();
   CHECK_EQUAL(Status::non_finite_input, Controller::create(lwr4(), table(), p).status());
+  p = {};
+  p.landing_height_m = 0.0;  // no band to slow down in
+  CHECK_EQUAL(Status::out_of_range, Controller::create(lwr4(), table(), p).status());
+  p = {};
+  p.landing_speed_fraction = 0.0;  // would never land
+  CHECK_EQUAL(Status::out_of_range, Controller::create(lwr4(), table(), p).status());
+  p.landing_speed_fraction = 1.5;
+  CHECK_EQUAL(Status::out_of_range, Controller::create(lwr4(), table(), p).status());
+  p = {};
+  p.contact_damping_n_s_m = -1.0;
+  CHECK_EQUAL(Status::out_of_range, Controller::create(lwr4(), table(), p).status());
 }

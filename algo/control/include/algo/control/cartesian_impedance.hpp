@@ -46,28 +46,33 @@ struct ImpedanceOutput {
 };
 
 /// D designed on the task inertia Λ(q) for a stiffness (CartesianImpedanceController::
-/// design_damping), that Λ, which also feeds the set-point's acceleration forward, the
-/// null-space projector's weight (J·Jᵀ + λ²I)⁻¹ and the contact force observer's rows at the
-/// same q: all change slowly with q, so the tick takes them from a design a few milliseconds
-/// old.
+/// design_damping), that Λ, which also feeds the set-point's and the bias acceleration
+/// forward, the null-space projectors' parts and the contact force observer's rows at the same
+/// q: all change slowly with q, so the tick takes them from a design a few milliseconds old.
 template <typename Scalar, int Joints>
 struct TaskDamping {
   Eigen::Matrix<Scalar, 6, 6> damping = Eigen::Matrix<Scalar, 6, 6>::Zero();
-  /// Λ's translational columns: the set-point's acceleration (translational only) goes through
-  /// them, and the rest of Λ is not needed in the tick.
-  Eigen::Matrix<Scalar, 6, 3> inertia = Eigen::Matrix<Scalar, 6, 3>::Zero();
+  /// Λ: the set-point's acceleration and the bias acceleration J̇·q̇ go through it.
+  Eigen::Matrix<Scalar, 6, 6> inertia = Eigen::Matrix<Scalar, 6, 6>::Zero();
+  /// Λ·J·M⁻¹, EXECUTE's null-space projector's task rows (dynamically consistent), formed
+  /// here so the tick pays one 6×7 product.
+  Eigen::Matrix<Scalar, 6, Joints> projector_rows = Eigen::Matrix<Scalar, 6, Joints>::Zero();
+  /// (J·Jᵀ + λ²I)⁻¹: HOLD's and TEACH's projector's weight, as the hand has always felt it.
   Eigen::Matrix<Scalar, 6, 6> projector_weight = Eigen::Matrix<Scalar, 6, 6>::Zero();
   ContactForceRows<Scalar, Joints> contact;
 };
 
 /// Cartesian impedance control of a torque-controlled arm (the paper's [1]; notes §1.2):
-///   τ = Jᵀ(K·e + D·(ẋ_d − ẋ) + Λ·ẍ_d + F_ff) + N·τ₀ + τ_limits + c(q, q̇) + g(q),
+///   τ = Jᵀ(K·e + D·(ẋ_d − ẋ) + Λ·(ẍ_d − J̇·q̇) + F_ff) + N·τ₀ + τ_limits + c(q, q̇) + g(q),
 /// F_ff = −(F_n + ΔF)·n pressing into the table, ΔF an outer PI loop on the contact force
 /// estimated from the joint torques (observe_contact(); NormalForceLoop), in EXECUTE,
 /// e = [p_d − p; 2·vec(q_d·q⁻¹)] (hemisphere-corrected, so q_d and −q_d give the same τ), K and
 /// D from the mode's gains in the table frame, D by double diagonalisation on Λ(q) plus a floor,
-/// N = I − Jᵀ(J·Jᵀ + λ²I)⁻¹J the damped null-space projector of the posture torque τ₀ (Λ, D
-/// and N's weight from the last damping design, at a lower rate than the law). Gains
+/// N the null-space projector of the posture torque τ₀: in EXECUTE the dynamically consistent
+/// I − Jᵀ·Λ·J·M⁻¹ (Λ from (J·M⁻¹·Jᵀ + λ²I)⁻¹), in HOLD and TEACH the damped I − Jᵀ(J·Jᵀ +
+/// λ²I)⁻¹J (Λ, D and N's parts from the last damping design, at a lower rate than the law). The
+/// bias acceleration J̇·q̇ is fed in EXECUTE only, and only EXECUTE's rate limit keeps the
+/// torque's direction (docs/arm-control.md, "Inclined and vertical surfaces"). Gains
 /// are filtered toward the mode's, the error is clipped, joints near a limit are pushed back,
 /// the normal force fades with approach speed, and the torque limiter has the last word.
 /// Allocation-free; the bias c + g and M(q) come from
@@ -144,6 +149,7 @@ class CartesianImpedanceController {
     mode_ = mode;
     posture_ = q;
     target_ = pose_of(q);
+    has_last_twist_ = false;
     observer_.restart();
     force_loop_.restart();
     estimate_ = Scalar(0);
@@ -326,7 +332,7 @@ class CartesianImpedanceController {
 
   static bool finite(const TaskDamping<Scalar, Joints>& design) {
     return design.damping.allFinite() && design.inertia.allFinite() &&
-           design.projector_weight.allFinite() && design.contact.force.allFinite() &&
+           design.projector_rows.allFinite() && design.contact.force.allFinite() &&
            design.contact.inertia.allFinite();
   }
 
@@ -371,10 +377,18 @@ class CartesianImpedanceController {
     const Vector3& n = table_.normal();
     const Scalar approach = -n.dot(velocity);
     const Scalar depth = -n.dot(position - table_.origin());
+    // The last landing_height_m over the table's plane the guard's speeds fall to
+    // landing_speed_fraction of theirs: the tool lands slower than it approaches.
+    const Scalar height = -depth;
+    Scalar near = height / parameters_.landing_height_m;
+    near = near < Scalar(0) ? Scalar(0) : (near > Scalar(1) ? Scalar(1) : near);
+    const Scalar slow = parameters_.landing_speed_fraction +
+                        (Scalar(1) - parameters_.landing_speed_fraction) * near;
+    const Scalar soft = parameters_.normal_speed_soft_m_s * slow;
+    const Scalar guard = parameters_.normal_speed_guard_m_s * slow;
     Scalar fade = Scalar(1);
-    if (approach > parameters_.normal_speed_soft_m_s) {
-      fade = (parameters_.normal_speed_guard_m_s - approach) /
-             (parameters_.normal_speed_guard_m_s - parameters_.normal_speed_soft_m_s);
+    if (approach > soft) {
+      fade = (guard - approach) / (guard - soft);
       fade = fade < Scalar(0) ? Scalar(0) : fade;
       out.normal_guard_active = true;
     }
@@ -391,6 +405,11 @@ class CartesianImpedanceController {
       out.normal_guard_active = true;
     }
     out.normal_force_n = -n.dot(force);
+    // On the table, more damping along n than in the air (ImpedanceParameters::
+    // contact_damping_n_s_m); normal_force_n stays the pressing force alone.
+    if (out.force_loop.in_contact) {
+      force -= n * (parameters_.contact_damping_n_s_m * n.dot(velocity));
+    }
     return force;
   }
 
@@ -434,6 +453,9 @@ class CartesianImpedanceController {
   CartesianTarget<Scalar> target_{};
   Vector posture_ = Vector::Zero();
   Vector3 last_position_ = Vector3::Zero();
+  Vector6 last_twist_ = Vector6::Zero();  // J·q̇ of the last tick, and its q̇: J̇·q̇'s difference
+  Vector last_qd_ = Vector::Zero();
+  bool has_last_twist_ = false;
   Quaternion last_orientation_ = Quaternion::Identity();
   bool has_damping_ = false;
   bool started_ = false;
@@ -477,9 +499,23 @@ auto CartesianImpedanceController<Scalar, Joints>::step(const Vector& q, const V
   velocity_error.template head<3>() = target_.velocity - twist.template head<3>();
   velocity_error.template tail<3>() = -twist.template tail<3>();
 
+  // Λ·(ẍ_d − J̇·q̇): c(q, q̇) is compensated in joint space, which leaves the tool point the
+  // acceleration J̇·q̇ the moving joints give it with q̈ = 0 (Khatib's operational-space bias).
+  // Along the normal there is no spring to take it up: on a steep surface, where the arm's
+  // joints swing across the stroke, it pressed or lifted the tool by a few newtons. J̇·q̇ by the
+  // backward difference of the Jacobian on the last tick's q̇: (J·q̇_last − J_last·q̇_last)/Δt,
+  // which differs from J̇·q̇ by J̇·q̈·Δt and keeps 13 numbers, not J_last's 42 (none on the first
+  // tick after start()). In
+  // EXECUTE only, where the law moves the tool along a set-point: in TEACH it made the hand
+  // feel the arm pull toward straight lines (the guided stroke 4.6 cm RMS off the hand's).
+  Vector6 feed_acceleration = Vector6::Zero();
+  if (has_last_twist_ && mode_ == ImpedanceMode::execute) {
+    feed_acceleration = (last_twist_ - jacobian * last_qd_) / parameters_.control_period_s;
+  }
+  feed_acceleration.template head<3>() += target_.acceleration;
+  Vector6 wrench = design_.damping * velocity_error + design_.inertia * feed_acceleration;
   // K·e + D_floor·ė without forming either 6×6: both are diag(k) in the table frame A = [u v
   // n] for the translation and isotropic for the rotation.
-  Vector6 wrench = design_.damping * velocity_error + design_.inertia * target_.acceleration;
   const Vector3 in_table =
       gains_.stiffness_n_m.cwiseProduct(axes_.transpose() * error.template head<3>()) +
       gains_.damping_floor_n_s_m.cwiseProduct(axes_.transpose() *
@@ -489,12 +525,18 @@ auto CartesianImpedanceController<Scalar, Joints>::step(const Vector& q, const V
       gains_.rotational_stiffness_nm_rad * error.template tail<3>() +
       gains_.rotational_damping_floor_nm_s_rad * velocity_error.template tail<3>();
 
-  // τ₀ = K_n(q_n − q) − D_n·q̇, projected: N·τ₀ = τ₀ − Jᵀ(J·Jᵀ + λ²I)⁻¹·J·τ₀, the weight
-  // (J·Jᵀ + λ²I)⁻¹ from the damping's design (a few ms old: J moves little meanwhile, and
-  // forming and factoring J·Jᵀ here was a quarter of the law).
+  // τ₀ = K_n(q_n − q) − D_n·q̇, projected. In EXECUTE dynamically consistently (Khatib): N·τ₀ =
+  // τ₀ − Jᵀ·Λ·J·M⁻¹·τ₀, so the posture torque gives the tool point no acceleration and a table
+  // under it feels nothing; the projector of J·Jᵀ + λ²I did not: where the arm's smallest
+  // singular value is near λ = 0.05 its leak pressed or lifted the tool by up to 5 N (a
+  // window's upper half). In HOLD and TEACH that projector stays, as the hand has always felt
+  // the arm: with the other the firmware in the loop learnt another stroke from the same hand.
+  // Both parts from the damping's design (a few ms old: they move little meanwhile).
   const Vector posture = parameters_.nullspace_stiffness_nm_rad * (posture_ - q) -
                          parameters_.nullspace_damping_nm_s_rad * qd;
-  const Vector6 task_part = design_.projector_weight * (jacobian * posture);
+  const Vector6 task_part = mode_ == ImpedanceMode::execute
+                                ? Vector6(design_.projector_rows * posture)
+                                : Vector6(design_.projector_weight * (jacobian * posture));
   Vector nullspace = posture - jacobian.transpose() * task_part;
   const Scalar nullspace_peak = nullspace.cwiseAbs().maxCoeff();
   if (nullspace_peak > parameters_.nullspace_torque_max_nm) {
@@ -504,7 +546,11 @@ auto CartesianImpedanceController<Scalar, Joints>::step(const Vector& q, const V
   wrench.template head<3>() += pressing_force(position, twist.template head<3>(), out);
   const Vector requested = jacobian.transpose() * wrench + nullspace +
                            joint_limit_torque(q, out.joint_limit_active) + bias;
-  const Status limited = limiter_.limit(requested, out.limits);
+  // EXECUTE keeps the torque's direction through the rate limit; HOLD and TEACH let each joint
+  // reach its weight as fast as allowed (RateLimit).
+  const Status limited = limiter_.limit(
+      requested, out.limits,
+      mode_ == ImpedanceMode::execute ? RateLimit::keep_direction : RateLimit::per_joint);
   if (limited != Status::ok) {
     gains_ = gains_before;  // a NaN from a degenerate pose: nothing changes
     force_loop_ = force_loop_before;
@@ -512,6 +558,9 @@ auto CartesianImpedanceController<Scalar, Joints>::step(const Vector& q, const V
   }
   last_position_ = position;
   last_orientation_ = current;
+  last_twist_ = twist;
+  last_qd_ = qd;
+  has_last_twist_ = true;
   out.torque = limiter_.output();
   return out;
 }
@@ -565,8 +614,9 @@ Status CartesianImpedanceController<Scalar, Joints>::design_damping(
   }
   TaskDamping<Scalar, Joints> result;
   result.damping = designed;
-  result.inertia = inertia.template leftCols<3>();
   result.projector_weight = jjt_cholesky.solve(Matrix6::Identity());
+  result.inertia = inertia;
+  result.projector_rows = inertia * solved.transpose();
   WIPER_TRY(contact_rows(jacobian, mass, result.contact));
   // Checked here, in the background, so that the tick takes a design as it is (take_damping).
   if (!finite(result)) {

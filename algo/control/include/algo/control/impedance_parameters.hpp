@@ -88,7 +88,7 @@ struct ImpedanceParameters {
   Scalar nullspace_stiffness_nm_rad = Scalar(10);
   Scalar nullspace_damping_nm_s_rad = Scalar(2);
   Scalar nullspace_torque_max_nm = Scalar(5);    ///< CRISP's default cap
-  Scalar pseudo_inverse_damping = Scalar(0.05);  ///< λ of (J·Jᵀ + λ²I)⁻¹
+  Scalar pseudo_inverse_damping = Scalar(0.05);  ///< λ of Λ = (J·M⁻¹·Jᵀ + λ²I)⁻¹
   Scalar joint_limit_zone_rad = Scalar(0.15);
   Scalar joint_limit_torque_max_nm = Scalar(10);  ///< at the limit, falling linearly to 0
   /// Normal guard (EXECUTE): the pressing force fades from full at `soft` to none at `guard`
@@ -98,6 +98,17 @@ struct ImpedanceParameters {
   Scalar normal_speed_guard_m_s = Scalar(0.1);
   Scalar normal_depth_max_m = Scalar(0.02);
   Scalar normal_depth_stiffness_n_m = Scalar(1000);
+  /// The landing (EXECUTE): over the last `landing_height_m` above the table's plane the
+  /// guard's speeds fall linearly to `landing_speed_fraction` of theirs, so the tool touches
+  /// down at about 0.03 m/s, not 0.06 (a vertical surface's landing peaked at 22 N, its arm's
+  /// ≈ 2 kg along n on the 20 kN/m sponge); a plane higher than configured is met at the
+  /// approach speed, as before. In contact (the force loop's test, NormalForceLoopGains::
+  /// contact_fraction) the normal damping rises by `contact_damping_n_s_m` over the floor's,
+  /// which takes the bounce out of the landing; in the air it does not slow the approach.
+  /// docs/arm-control.md, "Inclined and vertical surfaces".
+  Scalar landing_height_m = Scalar(0.01);
+  Scalar landing_speed_fraction = Scalar(0.4);
+  Scalar contact_damping_n_s_m = Scalar(120);
   /// The outer loop on the contact force estimated from the joint torques (EXECUTE), and the
   /// estimate's filter (ContactForceObserver): 5 ms, well below the contact's ≈ 13 Hz. Chosen
   /// on the simulated LWR4 (docs/arm-control.md, "The contact force"): k_P 1 → 3 takes the
@@ -133,6 +144,9 @@ struct ImpedanceParameters {
                              normal_speed_guard_m_s,
                              normal_depth_max_m,
                              normal_depth_stiffness_n_m,
+                             landing_height_m,
+                             landing_speed_fraction,
+                             contact_damping_n_s_m,
                              force_observer_time_constant_s,
                              control_period_s,
                              lift_at_end_m};
@@ -149,7 +163,8 @@ struct ImpedanceParameters {
         !(torque_step_max_nm > Scalar(0)) || !(pseudo_inverse_damping > Scalar(0)) ||
         !(normal_speed_soft_m_s < normal_speed_guard_m_s) || !(control_period_s > Scalar(0)) ||
         !(force_observer_time_constant_s >= control_period_s) ||
-        !(lift_at_end_m <= position_error_max_m)) {
+        !(lift_at_end_m <= position_error_max_m) || !(landing_height_m > Scalar(0)) ||
+        !(landing_speed_fraction > Scalar(0) && landing_speed_fraction <= Scalar(1))) {
       return Status::out_of_range;
     }
     return Status::ok;

@@ -13,6 +13,18 @@ struct TorqueLimitReport {
   bool rate_limited = false;       ///< some |Δτᵢ| was above the step limit
 };
 
+/// How the rate limit takes a step larger than Δτmax.
+enum class RateLimit : std::uint8_t {
+  /// Each joint clipped to Δτmax on its own: each reaches what it asks (its weight, in HOLD and
+  /// TEACH) as fast as allowed, whatever the others ask.
+  per_joint,
+  /// The step scaled as a whole (every joint by the same fraction, the one its largest joint
+  /// allows), so a limited torque still points the way the law asked. Clipped joint by joint,
+  /// a crossing's fast change reached the arm as a wrench the law never asked for, which on a
+  /// steep surface lifted the tool off it (EXECUTE).
+  keep_direction,
+};
+
 /// The last safety stage before the bus: |τᵢ| <= τmax,ᵢ, then |τᵢ − τᵢ,prev| <= Δτmax per cycle
 /// relative to its own last output (Franka's 1 N·m per 1 ms; notes §1.5), so a controller
 /// starts from τ = 0 and ramps, and no mode switch or set-point jump can step the torque. A
@@ -37,24 +49,38 @@ class TorqueLimiter {
   }
 
   /// Limits `requested` into the output. non_finite_input (output unchanged) for NaN/Inf.
-  Status limit(const Vector& requested, TorqueLimitReport& report) {
+  Status limit(const Vector& requested, TorqueLimitReport& report,
+               RateLimit rate_limit = RateLimit::per_joint) {
     if (!requested.allFinite()) {
       return Status::non_finite_input;
     }
     report = {};
+    Vector tau = requested;
     for (int i = 0; i < Joints; ++i) {
-      Scalar tau = requested(i);
-      if (tau > torque_max_(i) || tau < -torque_max_(i)) {
-        tau = tau > Scalar(0) ? torque_max_(i) : -torque_max_(i);
+      if (tau(i) > torque_max_(i) || tau(i) < -torque_max_(i)) {
+        tau(i) = tau(i) > Scalar(0) ? torque_max_(i) : -torque_max_(i);
         report.magnitude_limited = true;
       }
-      const Scalar low = output_(i) - step_max_;
-      const Scalar high = output_(i) + step_max_;
-      if (tau > high || tau < low) {
-        tau = tau > high ? high : low;
-        report.rate_limited = true;
+    }
+    if (rate_limit == RateLimit::per_joint) {
+      for (int i = 0; i < Joints; ++i) {
+        const Scalar low = output_(i) - step_max_;
+        const Scalar high = output_(i) + step_max_;
+        if (tau(i) > high || tau(i) < low) {
+          tau(i) = tau(i) > high ? high : low;
+          report.rate_limited = true;
+        }
       }
-      output_(i) = tau;
+      output_ = tau;
+      return Status::ok;
+    }
+    const Vector step = tau - output_;
+    const Scalar largest = step.cwiseAbs().maxCoeff();
+    if (largest > step_max_) {
+      output_ += step * (step_max_ / largest);
+      report.rate_limited = true;
+    } else {
+      output_ = tau;
     }
     return Status::ok;
   }
