@@ -22,6 +22,11 @@
 
 namespace wiper::board::stm32h743 {
 
+void enable_clock(std::uintptr_t enable_register, std::uint32_t bits) {
+  reg(enable_register) = reg(enable_register) | bits;
+  read_back(enable_register);
+}
+
 // The function, speed and pull first, the mode last: set the other way round, the pin ran the
 // alternate function its AFR held at reset (AF0) for a moment after MODER switched it.
 void route_pin(std::uintptr_t port, std::uint32_t pin, std::uint32_t function) {
@@ -76,11 +81,6 @@ std::uint32_t g_cycles_per_tick = 0;
 // Nanoseconds per core cycle as a reduced fraction (25/12 at 480 MHz).
 std::uint32_t g_ns_numerator = 0;
 std::uint32_t g_ns_denominator = 1;
-
-void enable_clock(std::uintptr_t enable_register, std::uint32_t bits) {
-  reg(enable_register) = reg(enable_register) | bits;
-  read_back(enable_register);
-}
 
 void start_cycle_counter() {
   enable_cycle_counter();  // on since start_clocks(), which times its waits on it

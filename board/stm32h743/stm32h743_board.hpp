@@ -18,6 +18,10 @@ const Usart& bus_usart();
 /// Flash bank 2 (board::storage()).
 FlashBank2& flash_bank2();
 
+/// Turns on a peripheral's clock (`bits` in an RCC enable register) and waits until it has taken
+/// effect (the read back).
+void enable_clock(std::uintptr_t enable_register, std::uint32_t bits);
+
 /// One pin to an alternate function, high speed, with a pull-up (a receive line idles high).
 void route_pin(std::uintptr_t port, std::uint32_t pin, std::uint32_t function);
 

@@ -10,6 +10,7 @@
 //   - the watchdog: the feeding stops, the board must reset, and the next boot reports IWDG1 as
 //     the reset's cause (that boot runs the other checks again and then halts).
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -93,8 +94,7 @@ void check_chip() {
 }
 
 void put_clock_on_mco2() {
-  reg(kRccAhb4enr) = reg(kRccAhb4enr) | kAhb4enrGpiocen;
-  read_back(kRccAhb4enr);
+  enable_clock(kRccAhb4enr, kAhb4enrGpiocen);
   reg(kRccCfgr) = (reg(kRccCfgr) & ~(kCfgrMco2Mask | kCfgrMco2preMask)) |
                   (kMco2Divider << kCfgrMco2preShift);  // source 0: sys_ck
   route_pin(kGpioC, 9, kAlternateFunctionMco);
@@ -181,18 +181,6 @@ void check_bus_loopback() {
       << worst_us << " us of " << kTickWorkLimitUs << " (the tick's own work, interrupts in it)\n";
 }
 
-bool bytes_equal(std::span<const std::byte> a, std::span<const std::byte> b) {
-  if (a.size() != b.size()) {
-    return false;
-  }
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    if (a[k] != b[k]) {
-      return false;
-    }
-  }
-  return true;
-}
-
 void check_flash() {
   FlashBank2& flash = flash_bank2();
   const std::uint32_t start = board::cycle_count();
@@ -208,7 +196,7 @@ void check_flash() {
   std::array<std::byte, 2 * kFlashWordBytes> read{};
   const Status read_status =
       programmed == Status::ok ? flash.read(kFlashSectorOffset, read) : programmed;
-  line(read_status == Status::ok && bytes_equal(read, written), "flash round trip")
+  line(read_status == Status::ok && std::ranges::equal(read, written), "flash round trip")
       << "erase " << erase_ms << " ms, program and read of " << written.size()
       << " bytes: " << to_string(read_status) << '\n';
 
@@ -227,7 +215,7 @@ void check_flash() {
   const Status neighbour_read = flash.read(kFlashSectorOffset + kFlashWordBytes, neighbour);
   const bool passed = first_status == Status::ok && second_status == Status::ok &&
                       torn_read == Status::no_record && neighbour_read == Status::ok &&
-                      bytes_equal(neighbour, std::span(written).subspan(kFlashWordBytes));
+                      std::ranges::equal(neighbour, std::span(written).subspan(kFlashWordBytes));
   line(passed, "torn word") << "programs " << to_string(first_status) << ", "
                             << to_string(second_status) << "; its read " << to_string(torn_read)
                             << " (no_record wanted), its neighbour's " << to_string(neighbour_read)
